@@ -1,0 +1,45 @@
+//! The `pamkit` subcommands.
+
+mod rigs;
+mod sim;
+
+use clap::{Parser, Subcommand};
+use std::process::ExitCode;
+
+/// pamkit: models, simulation and control of pneumatic-muscle rigs.
+#[derive(Parser, Debug)]
+#[command(name = "pamkit", version, about, long_about = None)]
+pub struct Cli {
+    #[command(subcommand)]
+    command: Command,
+}
+
+#[derive(Subcommand, Debug)]
+enum Command {
+    /// List the built-in rigs.
+    Rigs,
+    /// Inspect one rig's parameters.
+    Rig {
+        #[command(subcommand)]
+        action: rigs::RigAction,
+    },
+    /// Simulate a rig open loop and write a CSV log (and a plot).
+    Sim(sim::SimArgs),
+}
+
+/// Runs the command line; returns the process exit code.
+pub fn main() -> ExitCode {
+    let cli = Cli::parse();
+    let result = match cli.command {
+        Command::Rigs => rigs::list(),
+        Command::Rig { action } => rigs::run(action),
+        Command::Sim(args) => sim::run(args),
+    };
+    match result {
+        Ok(()) => ExitCode::SUCCESS,
+        Err(e) => {
+            eprintln!("error: {e}");
+            ExitCode::FAILURE
+        }
+    }
+}

@@ -1,0 +1,170 @@
+//! Default muscle characteristics from the reference data embedded in the binary.
+//!
+//! **Force.** The static force of a Festo DMSP-20 muscle, digitised from the manufacturer's
+//! datasheet (`data/festo-dmsp20-datasheet-force.csv`: gauge pressure in kPa, relative
+//! contraction, force in N), is fitted by plain least squares with the structure of seed 001
+//! eq. 4, `F = F1(dl) p - F2(dl)`, after scaling the relative contraction by the muscle's
+//! nominal length (`dl = kappa L0`); the fit is the same for every length, since the
+//! datasheet's force depends on the relative contraction only. `F1` is cubic and `F2` quintic
+//! (10 coefficients): on the 47 datasheet points this gives NRMSE 0.0042 and fit 98.3 %
+//! (largest error 18 N). Lower degrees of `F2` cannot follow the steep pre-stretch force at low
+//! pressure (cubic: NRMSE 0.020), and a quartic `F2` (seed 003 eq. 4's degrees) bends the force
+//! back up beyond 20 % contraction at 6 bar, outside the data; the quintic falls monotonically
+//! to zero there, as a muscle at its contraction limit does.
+//!
+//! **Volume.** An ideal braided (McKibben) muscle with braid length `b` and `N` turns has, at
+//! length `L = L0 - dl`, the volume `V = L (b^2 - L^2) / (4 pi N^2)`: a cubic in `dl`
+//! (seed 001 eq. 2 with `a_0..a_3`, `b_0 = 1`, `b_1 = 0`). The braid is fixed by the nominal
+//! inner diameter `D0` at rest and the rest braid angle `theta0`; the braid reaches its
+//! maximum-volume angle `arccos(1/sqrt 3) = 54.7 deg`, where the ideal muscle's force vanishes,
+//! at the maximum contraction `kappa_max`: `cos theta0 = cos(54.7 deg) / (1 - kappa_max)`.
+//! The rubber's radial compliance (`b_1`) is not modelled: no data for it.
+
+use crate::error::Error;
+use crate::plant::muscle::{MuscleParams, P_ATM_PA};
+use pamkit_identification::{fit_polynomial, FitMetrics};
+use pamkit_poly::Poly;
+
+/// The embedded datasheet table.
+pub const FESTO_DMSP20_FORCE_CSV: &str =
+    include_str!("../../data/festo-dmsp20-datasheet-force.csv");
+
+/// Nominal inner diameter of a DMSP-20 muscle at rest, m (the "20" of the type name).
+pub const DMSP20_DIAMETER_M: f64 = 0.020;
+
+/// Maximum relative contraction of a DMSP muscle: 0.25 (Festo rates 25 % of the nominal
+/// length; the datasheet curves reach near-zero force at 0.24 for 400 kPa, row `400,0.24,13`).
+pub const DMSP_MAX_CONTRACTION: f64 = 0.25;
+
+/// One row of the datasheet: gauge pressure (Pa), relative contraction, force (N).
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct DatasheetPoint {
+    /// Gauge pressure, Pa.
+    pub p_gauge_pa: f64,
+    /// Relative contraction (shortening / nominal length).
+    pub contraction: f64,
+    /// Force, N.
+    pub force_n: f64,
+}
+
+/// Parses the embedded datasheet.
+pub fn datasheet_points() -> Vec<DatasheetPoint> {
+    FESTO_DMSP20_FORCE_CSV
+        .lines()
+        .skip(1)
+        .filter(|l| !l.trim().is_empty())
+        .map(|l| {
+            let v: Vec<f64> = l
+                .split(',')
+                .map(|c| c.trim().parse().expect("embedded datasheet is numeric"))
+                .collect();
+            DatasheetPoint {
+                p_gauge_pa: v[0] * 1000.0,
+                contraction: v[1],
+                force_n: v[2],
+            }
+        })
+        .collect()
+}
+
+/// The least-squares force characteristic for a muscle of nominal length `l0_m`, with its
+/// metrics on the datasheet points.
+pub fn fit_datasheet_force(l0_m: f64) -> Result<(Poly, FitMetrics), Error> {
+    let points = datasheet_points();
+    let inputs: Vec<Vec<f64>> = points
+        .iter()
+        .map(|p| vec![p.contraction * l0_m, p.p_gauge_pa])
+        .collect();
+    let outputs: Vec<f64> = points.iter().map(|p| p.force_n).collect();
+    // F1(dl) p - F2(dl): exponents (i, 1) for i = 0..=3 and (i, 0) for i = 0..=5.
+    let basis: Vec<Vec<u32>> = (0..=3u32)
+        .map(|i| vec![i, 1])
+        .chain((0..=5u32).map(|i| vec![i, 0]))
+        .collect();
+    let fit = fit_polynomial(&inputs, &outputs, &basis)?;
+    Ok((fit.poly, fit.metrics))
+}
+
+/// Volume polynomial `V(dl, p)` of an ideal braided muscle (see the module docs).
+pub fn braided_volume(l0_m: f64, d0_m: f64, max_contraction: f64) -> Result<Poly, Error> {
+    let cos_max = (1.0f64 / 3.0).sqrt();
+    let cos0 = cos_max / (1.0 - max_contraction);
+    if !(cos0 > 0.0 && cos0 < 1.0) {
+        return Err(Error::invalid(
+            "max_contraction",
+            format!("{max_contraction} gives no valid rest braid angle"),
+        ));
+    }
+    let sin0 = (1.0 - cos0 * cos0).sqrt();
+    let b = l0_m / cos0;
+    let turns = b * sin0 / (std::f64::consts::PI * d0_m);
+    let k = 1.0 / (4.0 * std::f64::consts::PI * turns * turns);
+    // (L0 - dl)(b^2 - (L0 - dl)^2) expanded in dl.
+    let l = l0_m;
+    let terms = vec![
+        (vec![0, 0], k * (b * b * l - l * l * l)),
+        (vec![1, 0], k * (3.0 * l * l - b * b)),
+        (vec![2, 0], k * (-3.0 * l)),
+        (vec![3, 0], k),
+    ];
+    Ok(Poly::from_terms(2, terms)?)
+}
+
+/// The default DMSP-20 muscle of nominal length `l0_m`: datasheet force fit and braided volume.
+pub fn dmsp20_muscle(l0_m: f64) -> Result<MuscleParams, Error> {
+    Ok(MuscleParams {
+        nominal_length_m: l0_m,
+        force_n: fit_datasheet_force(l0_m)?.0,
+        volume_m3: braided_volume(l0_m, DMSP20_DIAMETER_M, DMSP_MAX_CONTRACTION)?,
+    })
+}
+
+/// Gauge pressure for an absolute pressure, Pa.
+pub fn gauge(p_abs_pa: f64) -> f64 {
+    p_abs_pa - P_ATM_PA
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use approx::assert_relative_eq;
+
+    #[test]
+    fn datasheet_fit_is_accurate() {
+        let (force, m) = fit_datasheet_force(1.0).unwrap();
+        assert_eq!(m.samples, 47);
+        // The figures in the module docs (NRMSE 0.0042, fit 98.3 %), checked independently
+        // of the fit by re-scoring the polynomial on the raw table.
+        let pts = datasheet_points();
+        let predicted: Vec<f64> = pts
+            .iter()
+            .map(|p| force.eval(&[p.contraction, p.p_gauge_pa]))
+            .collect();
+        let measured: Vec<f64> = pts.iter().map(|p| p.force_n).collect();
+        let rescored = FitMetrics::compute(&measured, &predicted).unwrap();
+        assert_relative_eq!(rescored.nrmse, m.nrmse, max_relative = 1e-9);
+        assert!(m.nrmse < 0.0045, "NRMSE {}", m.nrmse);
+        assert!(m.fit_percent > 98.0, "fit {}", m.fit_percent);
+        let worst = measured
+            .iter()
+            .zip(&predicted)
+            .map(|(a, b)| (a - b).abs())
+            .fold(0.0, f64::max);
+        assert!(worst < 20.0, "largest error {worst} N");
+        // Spot check against a datasheet row: 400 kPa, contraction 0.04 -> 737 N.
+        let f: f64 = force.eval(&[0.04, 4.0e5]);
+        assert!((f - 737.0).abs() < 20.0, "{f}");
+    }
+
+    #[test]
+    fn braided_volume_matches_the_cylinder_at_rest_and_peaks_at_max_contraction() {
+        let (l0, d0) = (0.2, 0.02);
+        let v = braided_volume(l0, d0, 0.25).unwrap();
+        let cylinder = std::f64::consts::PI * d0 * d0 / 4.0 * l0;
+        assert_relative_eq!(v.eval(&[0.0, 0.0]), cylinder, max_relative = 1e-12);
+        // dV/ddl = 0 where the braid angle is 54.7 deg, i.e. at 25 % contraction.
+        let dv = v.derivative(0);
+        assert!(dv.eval(&[0.25 * l0, 0.0]).abs() < 1e-12 * cylinder / l0);
+        assert!(dv.eval(&[0.1 * l0, 0.0]) > 0.0);
+    }
+}

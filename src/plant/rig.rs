@@ -1,0 +1,428 @@
+//! The rig registry: names, default parameters, JSON parameter files, and the open-loop
+//! simulators behind `pamkit sim`.
+
+use crate::error::Error;
+use crate::log::Log;
+use crate::plant::carbonell::{CarbonellParams, CarbonellPma};
+use crate::plant::disturbance::DisturbanceParams;
+use crate::plant::drive::AntagonisticDrive;
+use crate::plant::high_speed_axis::HighSpeedAxisParams;
+use crate::plant::ikerlan_arm::IkerlanArmParams;
+use crate::plant::ikerlan_models::IkerlanLinearModel;
+use crate::plant::linear_axis::LinearAxisParams;
+use crate::plant::signal::OpenLoopInput;
+use crate::plant::simulate::{simulate, SimOptions};
+use nalgebra::{DVector, SVector};
+use serde::Serialize;
+use std::path::Path;
+use std::str::FromStr;
+
+/// The rigs of the seeds.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum RigName {
+    /// Seed 000: single muscle and mass.
+    CarbonellPma,
+    /// Seed 001: linear axis with two antagonistic muscles.
+    LinearAxis,
+    /// Seed 003: high-speed axis with pulley tackles and hysteresis.
+    HighSpeedAxis,
+    /// Seed 002: 1-DoF arm.
+    IkerlanArm,
+}
+
+impl RigName {
+    /// Every rig.
+    pub const ALL: [RigName; 4] = [
+        RigName::CarbonellPma,
+        RigName::LinearAxis,
+        RigName::HighSpeedAxis,
+        RigName::IkerlanArm,
+    ];
+
+    /// The command-line name.
+    pub fn as_str(self) -> &'static str {
+        match self {
+            RigName::CarbonellPma => "carbonell-pma",
+            RigName::LinearAxis => "linear-axis",
+            RigName::HighSpeedAxis => "high-speed-axis",
+            RigName::IkerlanArm => "ikerlan-arm",
+        }
+    }
+
+    /// One line on what the rig is.
+    pub fn description(self) -> &'static str {
+        match self {
+            RigName::CarbonellPma => {
+                "seed 000: one muscle driving 10 lb, K/B polynomials per inflation/deflation mode"
+            }
+            RigName::LinearAxis => {
+                "seed 001: 30 kg carriage between two DMSP-20 muscles, polytropic pressures, valves"
+            }
+            RigName::HighSpeedAxis => {
+                "seed 003: pulley-tackle axis, four DMSP-20-1083N muscles, ASPI hysteresis"
+            }
+            RigName::IkerlanArm => {
+                "seed 002: 1-DoF arm, two DMSP-20-200N muscles (or linear models G0/G3N/G6)"
+            }
+        }
+    }
+}
+
+impl FromStr for RigName {
+    type Err = Error;
+    fn from_str(s: &str) -> Result<Self, Error> {
+        RigName::ALL
+            .into_iter()
+            .find(|r| r.as_str() == s)
+            .ok_or_else(|| Error::UnknownName {
+                what: "rig",
+                name: s.to_string(),
+                valid: RigName::ALL.map(RigName::as_str).join(", "),
+            })
+    }
+}
+
+/// The parameters of one rig.
+#[derive(Clone, Debug, PartialEq, Serialize)]
+#[serde(untagged)]
+pub enum RigParams {
+    /// `carbonell-pma`.
+    CarbonellPma(CarbonellParams),
+    /// `linear-axis`.
+    LinearAxis(LinearAxisParams),
+    /// `high-speed-axis`.
+    HighSpeedAxis(HighSpeedAxisParams),
+    /// `ikerlan-arm`.
+    IkerlanArm(IkerlanArmParams),
+}
+
+impl RigParams {
+    /// The embedded default of `name`.
+    pub fn default_for(name: RigName) -> RigParams {
+        match name {
+            RigName::CarbonellPma => RigParams::CarbonellPma(CarbonellParams::default()),
+            RigName::LinearAxis => RigParams::LinearAxis(LinearAxisParams::default()),
+            RigName::HighSpeedAxis => RigParams::HighSpeedAxis(HighSpeedAxisParams::default()),
+            RigName::IkerlanArm => RigParams::IkerlanArm(IkerlanArmParams::default()),
+        }
+    }
+
+    /// Parses parameters of rig `name` from JSON text (every field required, unknown fields
+    /// rejected) and validates them; `origin` names the source in errors.
+    pub fn from_json(name: RigName, text: &str, origin: &Path) -> Result<RigParams, Error> {
+        let err = |e: serde_json::Error| Error::json(origin, &e);
+        let params = match name {
+            RigName::CarbonellPma => {
+                RigParams::CarbonellPma(serde_json::from_str(text).map_err(err)?)
+            }
+            RigName::LinearAxis => RigParams::LinearAxis(serde_json::from_str(text).map_err(err)?),
+            RigName::HighSpeedAxis => {
+                RigParams::HighSpeedAxis(serde_json::from_str(text).map_err(err)?)
+            }
+            RigName::IkerlanArm => RigParams::IkerlanArm(serde_json::from_str(text).map_err(err)?),
+        };
+        params.simulator().map_err(|e| match e {
+            Error::InvalidParameter { field, reason } => Error::InvalidParameter {
+                field: format!("{}: {field}", origin.display()),
+                reason,
+            },
+            other => other,
+        })?;
+        Ok(params)
+    }
+
+    /// Reads and validates a parameter file.
+    pub fn from_file(name: RigName, path: &Path) -> Result<RigParams, Error> {
+        let text = std::fs::read_to_string(path).map_err(|e| Error::io(path, e))?;
+        RigParams::from_json(name, &text, path)
+    }
+
+    /// Pretty JSON of the parameters (the format `--rig-file` reads).
+    pub fn to_json(&self) -> String {
+        serde_json::to_string_pretty(self).expect("parameters serialise")
+    }
+
+    /// Builds the open-loop simulator (validating every field).
+    pub fn simulator(&self) -> Result<Box<dyn SimRig>, Error> {
+        Ok(match self {
+            RigParams::CarbonellPma(p) => {
+                let model = CarbonellPma::new(p.clone())?;
+                Box::new(CarbonellSim {
+                    x0: model.initial_state(),
+                    disturbance: p.disturbance,
+                    model,
+                })
+            }
+            RigParams::LinearAxis(p) => Box::new(DriveSim {
+                drive: p.build()?,
+                x0: p.initial_state(),
+                disturbance: p.disturbance,
+                labels: DriveLabels::AXIS_X,
+            }),
+            RigParams::HighSpeedAxis(p) => Box::new(DriveSim {
+                drive: p.build()?,
+                x0: p.initial_state(),
+                disturbance: p.disturbance,
+                labels: DriveLabels::AXIS_Z,
+            }),
+            RigParams::IkerlanArm(p) => match p.model.linear() {
+                Some(model) => {
+                    p.validate()?;
+                    Box::new(LinearArmSim { model })
+                }
+                None => Box::new(DriveSim {
+                    drive: p.build()?,
+                    x0: p.initial_state(),
+                    disturbance: p.disturbance,
+                    labels: DriveLabels::ARM,
+                }),
+            },
+        })
+    }
+}
+
+/// A rig that `pamkit sim` can run open loop.
+pub trait SimRig {
+    /// Input column names (with units), one per channel.
+    fn input_columns(&self) -> Vec<String>;
+    /// Nominal input `u_0` (an equilibrium with the initial state where there is one).
+    fn nominal_input(&self) -> Vec<f64>;
+    /// Per-channel excitation pattern.
+    fn excitation_pattern(&self) -> Vec<f64>;
+    /// Default excitation amplitude, input units.
+    fn default_amplitude(&self) -> f64;
+    /// Default excitation frequency, Hz.
+    fn default_frequency_hz(&self) -> f64;
+    /// Runs the simulation, calling `progress(done, total)` now and then.
+    fn run(
+        &mut self,
+        input: &OpenLoopInput,
+        options: &SimOptions,
+        progress: &mut dyn FnMut(u64, u64),
+    ) -> Result<Log, Error>;
+}
+
+const PROGRESS_EVERY: u64 = 1000;
+
+/// Column labels of a drive rig.
+#[derive(Clone, Copy, Debug)]
+struct DriveLabels {
+    position: &'static str,
+    velocity: &'static str,
+    force_unit: &'static str,
+    sides: [&'static str; 2],
+}
+
+impl DriveLabels {
+    const AXIS_X: DriveLabels = DriveLabels {
+        position: "x_m",
+        velocity: "v_mps",
+        force_unit: "n",
+        sides: ["l", "r"],
+    };
+    const AXIS_Z: DriveLabels = DriveLabels {
+        position: "z_m",
+        ..DriveLabels::AXIS_X
+    };
+    const ARM: DriveLabels = DriveLabels {
+        position: "theta_rad",
+        velocity: "omega_radps",
+        force_unit: "n",
+        sides: ["1", "2"],
+    };
+}
+
+struct DriveSim {
+    drive: AntagonisticDrive,
+    x0: SVector<f64, 4>,
+    disturbance: DisturbanceParams,
+    labels: DriveLabels,
+}
+
+impl SimRig for DriveSim {
+    fn input_columns(&self) -> Vec<String> {
+        self.labels
+            .sides
+            .iter()
+            .map(|s| format!("u_{s}_v"))
+            .collect()
+    }
+    fn nominal_input(&self) -> Vec<f64> {
+        vec![self.drive.valve.params().neutral_v; 2]
+    }
+    fn excitation_pattern(&self) -> Vec<f64> {
+        vec![1.0, -1.0]
+    }
+    fn default_amplitude(&self) -> f64 {
+        // 0.2 V of 5 V full scale: 4 % valve opening, pressures swing by about 1 bar at 0.5 Hz.
+        0.2
+    }
+    fn default_frequency_hz(&self) -> f64 {
+        0.5
+    }
+    fn run(
+        &mut self,
+        input: &OpenLoopInput,
+        options: &SimOptions,
+        progress: &mut dyn FnMut(u64, u64),
+    ) -> Result<Log, Error> {
+        let l = self.labels;
+        let mut columns = vec!["t_s".to_string(), l.position.into(), l.velocity.into()];
+        for s in l.sides {
+            columns.push(format!("p_{s}_bar"));
+        }
+        columns.extend(self.input_columns());
+        for s in l.sides {
+            columns.push(format!("f_{s}_{}", l.force_unit));
+        }
+        for s in l.sides {
+            columns.push(format!("mdot_{s}_kgps"));
+        }
+        columns.push("p_mean_bar".into());
+        let mut log = Log::new(columns);
+        let total = options.steps();
+        log.reserve_rows(total as usize + 1);
+        self.drive.reset_hysteresis(self.x0[0]);
+        let d = self.disturbance;
+        let mut row = [0.0; 12];
+        let result = simulate(
+            &mut self.drive,
+            self.x0,
+            options,
+            |t, u| input.at(t, u),
+            |t| d.at(t),
+            |k, t, drive, x, u| {
+                row[0] = t;
+                row[1] = x[0];
+                row[2] = x[1];
+                row[3] = x[2] * 1e-5;
+                row[4] = x[3] * 1e-5;
+                row[5] = u[0];
+                row[6] = u[1];
+                row[7] = drive.side_force(0, x);
+                row[8] = drive.side_force(1, x);
+                row[9] = drive.side_mass_flow(0, x, u);
+                row[10] = drive.side_mass_flow(1, x, u);
+                row[11] = 0.5 * (x[2] + x[3]) * 1e-5;
+                log.push_row(&row);
+                if k % PROGRESS_EVERY == 0 {
+                    progress(k, total);
+                }
+            },
+        );
+        result.map(|_| log)
+    }
+}
+
+struct CarbonellSim {
+    model: CarbonellPma,
+    x0: SVector<f64, 2>,
+    disturbance: DisturbanceParams,
+}
+
+impl SimRig for CarbonellSim {
+    fn input_columns(&self) -> Vec<String> {
+        vec!["u_n".into()]
+    }
+    fn nominal_input(&self) -> Vec<f64> {
+        vec![self.model.holding_input(self.x0[0])]
+    }
+    fn excitation_pattern(&self) -> Vec<f64> {
+        vec![1.0]
+    }
+    fn default_amplitude(&self) -> f64 {
+        // About 5 mm of contraction against the default spring (K near 2.3e4 N/m).
+        100.0
+    }
+    fn default_frequency_hz(&self) -> f64 {
+        // The seed's sine-tracking frequency (seed 000 section 6).
+        0.1
+    }
+    fn run(
+        &mut self,
+        input: &OpenLoopInput,
+        options: &SimOptions,
+        progress: &mut dyn FnMut(u64, u64),
+    ) -> Result<Log, Error> {
+        let mut log = Log::new(
+            ["t_s", "x_m", "v_mps", "u_n", "d_n"]
+                .map(String::from)
+                .to_vec(),
+        );
+        let total = options.steps();
+        log.reserve_rows(total as usize + 1);
+        let d = self.disturbance;
+        simulate(
+            &mut self.model,
+            self.x0,
+            options,
+            |t, u| input.at(t, u),
+            |t| d.at(t),
+            |k, t, _, x, u| {
+                log.push_row(&[t, x[0], x[1], u[0], d.at(t)]);
+                if k % PROGRESS_EVERY == 0 {
+                    progress(k, total);
+                }
+            },
+        )?;
+        Ok(log)
+    }
+}
+
+struct LinearArmSim {
+    model: IkerlanLinearModel,
+}
+
+impl SimRig for LinearArmSim {
+    fn input_columns(&self) -> Vec<String> {
+        vec!["du_v".into()]
+    }
+    fn nominal_input(&self) -> Vec<f64> {
+        vec![0.0]
+    }
+    fn excitation_pattern(&self) -> Vec<f64> {
+        vec![1.0]
+    }
+    fn default_amplitude(&self) -> f64 {
+        // About 3 degrees of swing at 1 Hz on G3N (|G3N(j 2 pi)| near 6 deg/V).
+        0.5
+    }
+    fn default_frequency_hz(&self) -> f64 {
+        1.0
+    }
+    fn run(
+        &mut self,
+        input: &OpenLoopInput,
+        options: &SimOptions,
+        progress: &mut dyn FnMut(u64, u64),
+    ) -> Result<Log, Error> {
+        options.validate()?;
+        let ss = crate::plant::linear_system::StateSpace::from_transfer_function(
+            &self.model.transfer_function(),
+        );
+        let dss = ss
+            .discretize_zoh(options.sample_time_s)
+            .map_err(|e| Error::invalid("sample_time_s", e.to_string()))?;
+        let mut x = DVector::zeros(dss.order());
+        let mut scratch = DVector::zeros(dss.order());
+        let mut log = Log::new(["t_s", "du_v", "theta_deg"].map(String::from).to_vec());
+        let total = options.steps();
+        let mut u = [0.0];
+        for k in 0..=total {
+            let t = k as f64 * options.sample_time_s;
+            input.at(t, &mut u);
+            let y = dss.step(&mut x, u[0], &mut scratch);
+            if !y.is_finite() {
+                return Err(Error::Diverged {
+                    t_s: t,
+                    detail: format!("{} output = {y}", self.model.name()),
+                });
+            }
+            log.push_row(&[t, u[0], y]);
+            if k % PROGRESS_EVERY == 0 {
+                progress(k, total);
+            }
+        }
+        Ok(log)
+    }
+}

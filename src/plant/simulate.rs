@@ -1,0 +1,122 @@
+//! The open-loop simulation loop: zero-order-hold inputs per sample, a fixed-step or adaptive
+//! integrator inside the sample, the model's memory committed at the end of each sample.
+//!
+//! The loop allocates nothing per sample; what is recorded is up to the `on_sample` callback.
+
+use crate::error::Error;
+use crate::plant::integrate::{
+    advance_fixed, all_finite, integrate_adaptive, AdaptiveSettings, FixedMethod,
+};
+use crate::plant::model::ContinuousModel;
+use nalgebra::SVector;
+
+/// How to integrate within one sample.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub enum Integrator {
+    /// A fixed-step method with `substeps` equal steps per sample.
+    Fixed {
+        /// The method.
+        method: FixedMethod,
+        /// Steps per sample (at least 1).
+        substeps: u32,
+    },
+    /// Dormand-Prince 5(4) with error control (reference runs).
+    Adaptive(AdaptiveSettings),
+}
+
+/// Simulation settings.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct SimOptions {
+    /// Simulated time, s.
+    pub duration_s: f64,
+    /// Sample time: input hold and logging period, s. Default 1 ms (a 1 kHz rig controller).
+    pub sample_time_s: f64,
+    /// Integrator. Default RK4 with 2 sub-steps per 1 ms sample: the muscles' fastest
+    /// pressure modes (valve fully open into a near-empty muscle) have time constants of a few
+    /// ms, well inside RK4's stability region at 0.5 ms.
+    pub integrator: Integrator,
+}
+
+impl Default for SimOptions {
+    fn default() -> Self {
+        SimOptions {
+            duration_s: 10.0,
+            sample_time_s: 1e-3,
+            integrator: Integrator::Fixed {
+                method: FixedMethod::Rk4,
+                substeps: 2,
+            },
+        }
+    }
+}
+
+impl SimOptions {
+    /// Validates the settings.
+    pub fn validate(&self) -> Result<(), Error> {
+        crate::error::require_positive("duration_s", self.duration_s)?;
+        crate::error::require_positive("sample_time_s", self.sample_time_s)?;
+        if let Integrator::Adaptive(a) = &self.integrator {
+            a.validate()
+                .map_err(|e| Error::invalid("adaptive", e.to_string()))?;
+        }
+        Ok(())
+    }
+
+    /// Number of samples after the initial one.
+    pub fn steps(&self) -> u64 {
+        (self.duration_s / self.sample_time_s).round() as u64
+    }
+}
+
+/// Runs `model` from `x0` for `options.duration_s`.
+///
+/// `input(t, u)` writes the input held over the sample starting at `t`; `disturbance(t)` is
+/// evaluated at every integrator stage. `on_sample(k, t, model, x, u)` is called for every sample
+/// `k = 0..=steps` with the input applied from `t` on (the last sample repeats the previous
+/// input). Returns [`Error::Diverged`] if the state becomes non-finite.
+pub fn simulate<const N: usize, const M: usize, R: ContinuousModel<N, M>>(
+    model: &mut R,
+    x0: SVector<f64, N>,
+    options: &SimOptions,
+    mut input: impl FnMut(f64, &mut [f64; M]),
+    disturbance: impl Fn(f64) -> f64,
+    mut on_sample: impl FnMut(u64, f64, &R, &SVector<f64, N>, &SVector<f64, M>),
+) -> Result<(), Error> {
+    options.validate()?;
+    let dt = options.sample_time_s;
+    let steps = options.steps();
+    let mut x = x0;
+    let mut u_arr = [0.0; M];
+    for k in 0..=steps {
+        let t = k as f64 * dt;
+        input(t, &mut u_arr);
+        let u = SVector::from(u_arr);
+        on_sample(k, t, model, &x, &u);
+        if k == steps {
+            break;
+        }
+        let mut f = |tau: f64, xs: &SVector<f64, N>| model.derivative(xs, &u, disturbance(tau));
+        x = match options.integrator {
+            Integrator::Fixed { method, substeps } => {
+                advance_fixed(method, &mut f, t, &x, dt, substeps)
+            }
+            Integrator::Adaptive(settings) => {
+                integrate_adaptive(&mut f, t, t + dt, &x, &settings)
+                    .map_err(|e| Error::Diverged {
+                        t_s: t,
+                        detail: e.to_string(),
+                    })?
+                    .0
+            }
+        };
+        if !all_finite(&x) {
+            let bad = x.iter().position(|v| !v.is_finite()).unwrap_or(0);
+            return Err(Error::Diverged {
+                t_s: t + dt,
+                detail: format!("state component {bad} = {}", x[bad]),
+            });
+        }
+        model.commit(&x);
+    }
+    Ok(())
+}

@@ -1,0 +1,163 @@
+//! Reading numeric CSV tables with named columns, with errors that name the file, line and
+//! column; and writing files atomically (a temporary file renamed into place, so a failed run
+//! never leaves a half-written output or destroys the previous one).
+
+use crate::error::Error;
+use std::io::Write;
+use std::path::Path;
+
+/// Selected numeric columns of a CSV file.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Table {
+    /// Column names, in the order asked for.
+    pub names: Vec<String>,
+    /// `columns[j][k]`: column `j`, data row `k`.
+    pub columns: Vec<Vec<f64>>,
+    /// 1-based file line of each data row (the header is line 1).
+    pub lines: Vec<usize>,
+}
+
+impl Table {
+    /// Reads the columns `wanted` (by header name) from `path`. Every value must parse as a
+    /// finite number; at least one data row is required.
+    pub fn read_columns(path: &Path, wanted: &[&str]) -> Result<Table, Error> {
+        let csv_err = |line: usize, message: String| Error::Csv {
+            path: path.to_path_buf(),
+            line,
+            message,
+        };
+        let file = std::fs::File::open(path).map_err(|e| Error::io(path, e))?;
+        let mut reader = csv::ReaderBuilder::new()
+            .trim(csv::Trim::All)
+            .comment(Some(b'#'))
+            .from_reader(file);
+        let headers = reader
+            .headers()
+            .map_err(|e| csv_err(1, format!("cannot read the header: {e}")))?
+            .clone();
+        let index: Vec<usize> = wanted
+            .iter()
+            .map(|name| {
+                headers.iter().position(|h| h == *name).ok_or_else(|| {
+                    csv_err(
+                        1,
+                        format!(
+                            "missing column `{name}` (found: {})",
+                            headers.iter().collect::<Vec<_>>().join(", ")
+                        ),
+                    )
+                })
+            })
+            .collect::<Result<_, _>>()?;
+        let mut columns = vec![Vec::new(); wanted.len()];
+        let mut lines = Vec::new();
+        for record in reader.records() {
+            let record = record.map_err(|e| {
+                let line = e.position().map_or(0, |p| p.line() as usize);
+                csv_err(line, e.to_string())
+            })?;
+            let line = record.position().map_or(0, |p| p.line() as usize);
+            for (j, &i) in index.iter().enumerate() {
+                let field = record.get(i).unwrap_or("");
+                let v: f64 = field.parse().map_err(|_| {
+                    csv_err(
+                        line,
+                        format!("column `{}`: `{field}` is not a number", wanted[j]),
+                    )
+                })?;
+                if !v.is_finite() {
+                    return Err(csv_err(
+                        line,
+                        format!("column `{}`: {v} is not finite", wanted[j]),
+                    ));
+                }
+                columns[j].push(v);
+            }
+            lines.push(line);
+        }
+        if lines.is_empty() {
+            return Err(csv_err(2, "no data rows".to_string()));
+        }
+        Ok(Table {
+            names: wanted.iter().map(|s| s.to_string()).collect(),
+            columns,
+            lines,
+        })
+    }
+}
+
+/// Writes `path` atomically: the content goes to a temporary file in the same folder, which
+/// is renamed over `path` only once it is complete. Creates missing parent folders.
+pub fn write_atomically(
+    path: &Path,
+    write: impl FnOnce(&mut dyn Write) -> std::io::Result<()>,
+) -> Result<(), Error> {
+    let parent = match path.parent() {
+        Some(p) if !p.as_os_str().is_empty() => p.to_path_buf(),
+        _ => std::path::PathBuf::from("."),
+    };
+    std::fs::create_dir_all(&parent).map_err(|e| Error::io(&parent, e))?;
+    let file_name = path
+        .file_name()
+        .ok_or_else(|| Error::io(path, std::io::Error::other("not a file path")))?;
+    let tmp = parent.join(format!(".{}.partial", file_name.to_string_lossy()));
+    let result = (|| {
+        let file = std::fs::File::create(&tmp)?;
+        let mut buf = std::io::BufWriter::new(file);
+        write(&mut buf)?;
+        buf.flush()?;
+        buf.into_inner().map_err(|e| e.into_error())?.sync_all()?;
+        std::fs::rename(&tmp, path)
+    })();
+    result.map_err(|e| {
+        let _ = std::fs::remove_file(&tmp);
+        Error::io(path, e)
+    })
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn errors_name_the_line_and_column() {
+        let dir = tempfile::tempdir().unwrap();
+        let p = dir.path().join("in.csv");
+        std::fs::write(&p, "t_s,u_v\n0,1\n0.1,abc\n").unwrap();
+        let e = Table::read_columns(&p, &["t_s", "u_v"])
+            .unwrap_err()
+            .to_string();
+        assert!(
+            e.contains("line 3") && e.contains("u_v") && e.contains("abc"),
+            "{e}"
+        );
+        std::fs::write(&p, "t_s,u_v\n0,NaN\n").unwrap();
+        let e = Table::read_columns(&p, &["t_s", "u_v"])
+            .unwrap_err()
+            .to_string();
+        assert!(e.contains("line 2") && e.contains("not finite"), "{e}");
+        let e = Table::read_columns(&p, &["t_s", "x_m"])
+            .unwrap_err()
+            .to_string();
+        assert!(e.contains("missing column `x_m`"), "{e}");
+        std::fs::write(&p, "t_s,u_v\n0,1\n0.1\n").unwrap();
+        let e = Table::read_columns(&p, &["t_s", "u_v"])
+            .unwrap_err()
+            .to_string();
+        assert!(e.contains("line 3"), "{e}");
+    }
+
+    #[test]
+    fn failed_writes_keep_the_previous_file() {
+        let dir = tempfile::tempdir().unwrap();
+        let p = dir.path().join("out.csv");
+        write_atomically(&p, |w| w.write_all(b"old")).unwrap();
+        let r = write_atomically(&p, |w| {
+            w.write_all(b"half")?;
+            Err(std::io::Error::other("simulated failure"))
+        });
+        assert!(r.is_err());
+        assert_eq!(std::fs::read_to_string(&p).unwrap(), "old");
+        assert_eq!(std::fs::read_dir(dir.path()).unwrap().count(), 1);
+    }
+}
