@@ -58,16 +58,14 @@ impl Log {
     pub fn write_csv(&self, path: &Path) -> Result<(), Error> {
         write_atomically(path, |w| {
             writeln!(w, "{}", self.columns.join(","))?;
-            let mut line = String::new();
             for k in 0..self.rows() {
-                line.clear();
                 for (j, v) in self.row(k).iter().enumerate() {
                     if j > 0 {
-                        line.push(',');
+                        w.write_all(b",")?;
                     }
-                    line.push_str(&format!("{v}"));
+                    write!(w, "{v}")?;
                 }
-                writeln!(w, "{line}")?;
+                w.write_all(b"\n")?;
             }
             Ok(())
         })

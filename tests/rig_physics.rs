@@ -218,3 +218,74 @@ fn documented_masses_and_inertias() {
     assert_eq!(LinearAxisParams::default().carriage_mass_kg, 30.0);
     assert!((CarbonellParams::default().mass_kg - 4.5359237).abs() < 1e-12);
 }
+
+#[test]
+fn default_integrator_steps_track_the_adaptive_reference_at_full_valve_opening() {
+    // The harshest open-loop case: a full-scale antagonistic step (one valve wide open to
+    // supply, the other to exhaust). With the rig's default RK4 steps the pressures must stay
+    // within 1 mbar of a tight adaptive Dormand-Prince reference (measured: 1.6e-5 bar for the
+    // Ikerlan arm with its 3 steps; a single step per sample misses by 2.9e-3 bar).
+    use pamkit::plant::integrate::AdaptiveSettings;
+    use pamkit::plant::signal::{InputSource, OpenLoopInput, Waveform};
+    use pamkit::plant::{RigName, RigParams};
+    for rig in [
+        RigName::LinearAxis,
+        RigName::HighSpeedAxis,
+        RigName::IkerlanArm,
+    ] {
+        let params = RigParams::default_for(rig);
+        let run = |integrator| {
+            let mut sim = params.simulator().unwrap();
+            let options = SimOptions {
+                duration_s: 1.0,
+                sample_time_s: 1e-3,
+                integrator,
+            };
+            let excitation = sim.excitation();
+            let input = OpenLoopInput {
+                nominal: excitation.nominal,
+                pattern: excitation.pattern,
+                source: InputSource::Generated {
+                    waveform: Waveform::Step { at_s: 0.1 },
+                    amplitude: 5.0,
+                },
+            };
+            sim.run(&input, &options, &mut |_, _| {}).unwrap()
+        };
+        let substeps = params.simulator().unwrap().default_substeps(1e-3);
+        let coarse = run(Integrator::Fixed {
+            method: FixedMethod::Rk4,
+            substeps,
+        });
+        let reference = run(Integrator::Adaptive(AdaptiveSettings {
+            rtol: 1e-10,
+            atol: 1e-6,
+            ..AdaptiveSettings::default()
+        }));
+        for column in coarse
+            .columns()
+            .iter()
+            .filter(|c| c.starts_with("p_") && c.ends_with("_bar") && !c.contains("mean"))
+        {
+            let (a, b) = (
+                coarse.column(column).unwrap(),
+                reference.column(column).unwrap(),
+            );
+            let worst = a
+                .iter()
+                .zip(&b)
+                .map(|(x, y)| (x - y).abs())
+                .fold(0.0, f64::max);
+            let swing = b.iter().fold(f64::MIN, |m, &v| m.max(v))
+                - b.iter().fold(f64::MAX, |m, &v| m.min(v));
+            assert!(
+                worst < 1e-3,
+                "{rig:?} {column}: {worst} bar from the reference ({substeps} steps)"
+            );
+            assert!(
+                swing > 1.0,
+                "{rig:?} {column}: the step must move the pressure"
+            );
+        }
+    }
+}

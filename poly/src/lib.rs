@@ -104,6 +104,7 @@
 #![warn(missing_docs)]
 
 mod arith;
+mod bivariate;
 mod compose;
 mod display;
 mod error;
@@ -111,6 +112,7 @@ mod json;
 mod monomial;
 mod poly;
 
+pub use bivariate::Bivariate;
 pub use compose::{jacobian, taylor_expand};
 pub use error::PolyError;
 pub use monomial::monomial_basis;

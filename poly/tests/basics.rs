@@ -206,3 +206,27 @@ fn dual_vector_types_are_scalars() {
     assert_scalar::<HyperDual64>();
     assert_scalar::<num_dual::DualSVec64<3>>();
 }
+
+#[test]
+fn eval_and_gradient_of_a_high_degree_product() {
+    // x0 * p for a dense degree-15 p: values and gradients must follow the product rule.
+    let terms = (0..=15u32)
+        .flat_map(|d| (0..=d).map(move |i| (vec![i, d - i], 1.0 / (1.0 + f64::from(d + i)))));
+    let p = pamkit_poly::Poly::from_terms(2, terms).unwrap();
+    let q = p.mul(&pamkit_poly::Poly::variable(2, 0));
+    assert_eq!(q.degree(), Some(16));
+    for &(a, b) in &[(0.7, -0.9), (1.1, 0.3), (-1.05, 1.02)] {
+        let (pv, qv): (f64, f64) = (p.eval(&[a, b]), q.eval(&[a, b]));
+        assert!(
+            (qv - a * pv).abs() <= 1e-12 * qv.abs().max(1.0),
+            "{qv} vs {}",
+            a * pv
+        );
+        let (mut gp, mut gq) = ([0.0; 2], [0.0; 2]);
+        p.eval_with_gradient(&[a, b], &mut gp);
+        q.eval_with_gradient(&[a, b], &mut gq);
+        // d(x0 p)/dx0 = p + x0 dp/dx0, d(x0 p)/dx1 = x0 dp/dx1.
+        assert!((gq[0] - (pv + a * gp[0])).abs() <= 1e-11 * gq[0].abs().max(1.0));
+        assert!((gq[1] - a * gp[1]).abs() <= 1e-11 * gq[1].abs().max(1.0));
+    }
+}

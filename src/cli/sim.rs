@@ -52,9 +52,10 @@ pub(crate) struct SimArgs {
     /// Integrator: euler, heun, rk4 (fixed steps) or rk45 (adaptive reference).
     #[arg(long, default_value = "rk4")]
     method: String,
-    /// Integrator steps per sample (fixed-step methods).
-    #[arg(long, default_value_t = 2)]
-    substeps: u32,
+    /// Integrator steps per sample (fixed-step methods); default: the rig's own, enough for
+    /// its fastest mode (printed at start).
+    #[arg(long)]
+    substeps: Option<u32>,
     /// Output CSV log.
     #[arg(long, value_name = "FILE")]
     log: PathBuf,
@@ -80,7 +81,10 @@ pub(crate) fn run(args: SimArgs) -> Result<(), Error> {
                     name: other.to_string(),
                     valid: "euler, heun, rk4, rk45".into(),
                 })?,
-            substeps: args.substeps.max(1),
+            substeps: args
+                .substeps
+                .unwrap_or_else(|| sim.default_substeps(args.sample_time_s))
+                .max(1),
         },
     };
     let options = SimOptions {
@@ -89,11 +93,10 @@ pub(crate) fn run(args: SimArgs) -> Result<(), Error> {
         integrator,
     };
     options.validate()?;
-    let amplitude = args.amplitude.unwrap_or_else(|| sim.default_amplitude());
-    let frequency_hz = args
-        .frequency_hz
-        .unwrap_or_else(|| sim.default_frequency_hz());
-    let columns = sim.input_columns();
+    let excitation = sim.excitation();
+    let amplitude = args.amplitude.unwrap_or(excitation.amplitude);
+    let frequency_hz = args.frequency_hz.unwrap_or(excitation.frequency_hz);
+    let columns = &excitation.input_columns;
     let source = match args.input.as_str() {
         "step" => generated(
             Waveform::Step {
@@ -115,19 +118,25 @@ pub(crate) fn run(args: SimArgs) -> Result<(), Error> {
             InputSource::Table(InputTable::from_csv(file.as_ref(), &refs)?)
         }
     };
+    if let Integrator::Fixed { method, substeps } = integrator {
+        eprintln!(
+            "integrator: {method}, {substeps} step(s) per {} s sample",
+            args.sample_time_s
+        );
+    }
     if let InputSource::Generated { .. } = source {
         eprintln!(
             "{}: {} input, amplitude {amplitude} on {} (pattern {:?}, nominal {:?})",
             rig.as_str(),
             args.input,
             columns.join(", "),
-            sim.excitation_pattern(),
-            sim.nominal_input()
+            excitation.pattern,
+            excitation.nominal
         );
     }
     let input = OpenLoopInput {
-        nominal: sim.nominal_input(),
-        pattern: sim.excitation_pattern(),
+        nominal: excitation.nominal,
+        pattern: excitation.pattern,
         source,
     };
     let bar = ProgressBar::new(options.steps());

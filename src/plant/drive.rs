@@ -45,6 +45,11 @@ impl Side {
     }
 }
 
+/// The state at rest at coordinate `q0` with both pressures at `p0_pa`.
+pub fn at_rest(q0: f64, p0_pa: f64) -> SVector<f64, 4> {
+    SVector::from([q0, 0.0, p0_pa, p0_pa])
+}
+
 /// The drive model (see the module docs).
 #[derive(Clone, Debug)]
 pub struct AntagonisticDrive {
@@ -107,6 +112,20 @@ impl AntagonisticDrive {
                 *st = h.model.initial_state(side.contraction(q0));
             }
         }
+    }
+
+    /// Upper bound of the pressure modes' rate, 1/s: `n R T |dmdot/dp|_max / (n_i V_min)`
+    /// over both sides, with the smallest volume taken at zero contraction (the braided
+    /// muscle's volume grows with contraction up to its limit).
+    pub fn fastest_pressure_rate(&self) -> f64 {
+        let sensitivity = self.valve.max_flow_sensitivity();
+        self.sides
+            .iter()
+            .map(|side| {
+                let v: f64 = self.muscle.volume(0.0, crate::plant::muscle::P_ATM_PA);
+                self.gas.polytropic_exponent * self.gas.rt() * sensitivity / (side.muscles * v)
+            })
+            .fold(0.0, f64::max)
     }
 
     /// Total muscle force (static + hysteresis) of side `i` at state `x`, N.

@@ -34,7 +34,7 @@
 use crate::error::{require_non_negative, require_positive, Error};
 use crate::plant::datasheet::dmsp20_muscle;
 use crate::plant::disturbance::DisturbanceParams;
-use crate::plant::drive::{AntagonisticDrive, Side};
+use crate::plant::drive::{at_rest, AntagonisticDrive, Side};
 use crate::plant::friction::FrictionParams;
 use crate::plant::hysteresis::{Aspi, AspiParams};
 use crate::plant::muscle::{Muscle, MuscleParams};
@@ -179,11 +179,6 @@ impl HighSpeedAxisParams {
 
     /// The initial state `(z, z', p_l, p_r)`.
     pub fn initial_state(&self) -> SVector<f64, 4> {
-        SVector::from([
-            self.initial_position_m,
-            0.0,
-            self.initial_pressure_pa,
-            self.initial_pressure_pa,
-        ])
+        at_rest(self.initial_position_m, self.initial_pressure_pa)
     }
 }

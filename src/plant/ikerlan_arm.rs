@@ -25,7 +25,7 @@
 use crate::error::{require_non_negative, require_positive, Error};
 use crate::plant::datasheet::dmsp20_muscle;
 use crate::plant::disturbance::DisturbanceParams;
-use crate::plant::drive::{AntagonisticDrive, Side};
+use crate::plant::drive::{at_rest, AntagonisticDrive, Side};
 use crate::plant::friction::FrictionParams;
 use crate::plant::ikerlan_models::IkerlanLinearModel;
 use crate::plant::muscle::{Muscle, MuscleParams};
@@ -169,11 +169,6 @@ impl IkerlanArmParams {
 
     /// The initial state `(theta, theta', p_1, p_2)`.
     pub fn initial_state(&self) -> SVector<f64, 4> {
-        SVector::from([
-            self.initial_angle_rad,
-            0.0,
-            self.initial_pressure_pa,
-            self.initial_pressure_pa,
-        ])
+        at_rest(self.initial_angle_rad, self.initial_pressure_pa)
     }
 }

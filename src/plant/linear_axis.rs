@@ -25,7 +25,7 @@
 use crate::error::{require_positive, Error};
 use crate::plant::datasheet::dmsp20_muscle;
 use crate::plant::disturbance::DisturbanceParams;
-use crate::plant::drive::{AntagonisticDrive, Side};
+use crate::plant::drive::{at_rest, AntagonisticDrive, Side};
 use crate::plant::friction::FrictionParams;
 use crate::plant::muscle::{Muscle, MuscleParams};
 use crate::plant::pressure::GasParams;
@@ -141,11 +141,6 @@ impl LinearAxisParams {
 
     /// The initial state `(x_s, v_s, p_l, p_r)`.
     pub fn initial_state(&self) -> SVector<f64, 4> {
-        SVector::from([
-            self.initial_position_m,
-            0.0,
-            self.initial_pressure_pa,
-            self.initial_pressure_pa,
-        ])
+        at_rest(self.initial_position_m, self.initial_pressure_pa)
     }
 }

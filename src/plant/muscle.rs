@@ -10,7 +10,7 @@
 
 use crate::error::{require_positive, Error};
 use crate::plant::model::positive_part;
-use pamkit_poly::{Poly, Scalar};
+use pamkit_poly::{Bivariate, Poly, Scalar};
 use serde::{Deserialize, Serialize};
 
 /// Atmospheric pressure, Pa: seed 001 section 1 ("discharged at atmospheric pressure, i.e.
@@ -57,12 +57,15 @@ pub struct VolumePartials {
     pub v_p_p: f64,
 }
 
-/// A validated muscle with the derivative polynomials cached.
+/// A validated muscle with the characteristics in dense Horner form (and the volume's
+/// partial derivatives precomputed) for the simulation hot path.
 #[derive(Clone, Debug)]
 pub struct Muscle {
     params: MuscleParams,
-    volume_dl: Poly,
-    volume_p: Poly,
+    force: Bivariate,
+    volume: Bivariate,
+    volume_dl: Bivariate,
+    volume_p: Bivariate,
 }
 
 impl Muscle {
@@ -91,8 +94,10 @@ impl Muscle {
             ));
         }
         Ok(Muscle {
-            volume_dl: params.volume_m3.derivative(0),
-            volume_p: params.volume_m3.derivative(1),
+            force: Bivariate::new(&params.force_n)?,
+            volume: Bivariate::new(&params.volume_m3)?,
+            volume_dl: Bivariate::new(&params.volume_m3.derivative(0))?,
+            volume_p: Bivariate::new(&params.volume_m3.derivative(1))?,
             params,
         })
     }
@@ -105,26 +110,18 @@ impl Muscle {
     /// Tension force, N, at contraction `dl_m` and absolute pressure `p_abs_pa`.
     #[inline]
     pub fn force<T: Scalar>(&self, dl_m: T, p_abs_pa: T) -> T {
-        positive_part(
-            self.params
-                .force_n
-                .eval(&[dl_m, p_abs_pa - T::from(P_ATM_PA)]),
-        )
+        positive_part(self.force.eval(dl_m, p_abs_pa - T::from(P_ATM_PA)))
     }
 
     /// Force and its partials (zero where the force is clamped).
     #[inline]
     pub fn force_partials(&self, dl_m: f64, p_abs_pa: f64) -> Partials {
-        let mut g = [0.0; 2];
-        let f = self
-            .params
-            .force_n
-            .eval_with_gradient(&[dl_m, p_abs_pa - P_ATM_PA], &mut g);
+        let (f, d_dl, d_p) = self.force.eval_with_gradient(dl_m, p_abs_pa - P_ATM_PA);
         if f > 0.0 {
             Partials {
                 value: f,
-                d_dl: g[0],
-                d_p: g[1],
+                d_dl,
+                d_p,
             }
         } else {
             Partials::default()
@@ -134,38 +131,29 @@ impl Muscle {
     /// Volume, m^3.
     #[inline]
     pub fn volume<T: Scalar>(&self, dl_m: T, p_abs_pa: T) -> T {
-        self.params
-            .volume_m3
-            .eval(&[dl_m, p_abs_pa - T::from(P_ATM_PA)])
+        self.volume.eval(dl_m, p_abs_pa - T::from(P_ATM_PA))
     }
 
     /// `(V, dV/ddl, dV/dp)` generically, for the pressure dynamics.
     #[inline]
     pub fn volume_first<T: Scalar>(&self, dl_m: T, p_abs_pa: T) -> (T, T, T) {
-        let z = [dl_m, p_abs_pa - T::from(P_ATM_PA)];
-        (
-            self.params.volume_m3.eval(&z),
-            self.volume_dl.eval(&z),
-            self.volume_p.eval(&z),
-        )
+        self.volume
+            .eval_with_gradient(dl_m, p_abs_pa - T::from(P_ATM_PA))
     }
 
     /// Volume with first and second partials.
     #[inline]
     pub fn volume_partials(&self, dl_m: f64, p_abs_pa: f64) -> VolumePartials {
-        let z = [dl_m, p_abs_pa - P_ATM_PA];
-        let v = self.params.volume_m3.eval(&z);
-        let mut g_dl = [0.0; 2];
-        let mut g_p = [0.0; 2];
-        let v_dl = self.volume_dl.eval_with_gradient(&z, &mut g_dl);
-        let v_p = self.volume_p.eval_with_gradient(&z, &mut g_p);
+        let pg = p_abs_pa - P_ATM_PA;
+        let (v_dl, v_dl_dl, v_dl_p) = self.volume_dl.eval_with_gradient(dl_m, pg);
+        let (v_p, _, v_p_p) = self.volume_p.eval_with_gradient(dl_m, pg);
         VolumePartials {
-            v,
+            v: self.volume.eval(dl_m, pg),
             v_dl,
             v_p,
-            v_dl_dl: g_dl[0],
-            v_dl_p: g_dl[1],
-            v_p_p: g_p[1],
+            v_dl_dl,
+            v_dl_p,
+            v_p_p,
         }
     }
 }

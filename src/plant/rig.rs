@@ -181,18 +181,28 @@ impl RigParams {
     }
 }
 
+/// A rig's input channels and default open-loop excitation `u_0 + A e s(t)`.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Excitation {
+    /// Input column names (with units), one per channel.
+    pub input_columns: Vec<String>,
+    /// Nominal input `u_0` (an equilibrium with the initial state where there is one).
+    pub nominal: Vec<f64>,
+    /// Per-channel pattern `e`.
+    pub pattern: Vec<f64>,
+    /// Default amplitude `A`, input units.
+    pub amplitude: f64,
+    /// Default sine frequency, Hz.
+    pub frequency_hz: f64,
+}
+
 /// A rig that `pamkit sim` can run open loop.
 pub trait SimRig {
-    /// Input column names (with units), one per channel.
-    fn input_columns(&self) -> Vec<String>;
-    /// Nominal input `u_0` (an equilibrium with the initial state where there is one).
-    fn nominal_input(&self) -> Vec<f64>;
-    /// Per-channel excitation pattern.
-    fn excitation_pattern(&self) -> Vec<f64>;
-    /// Default excitation amplitude, input units.
-    fn default_amplitude(&self) -> f64;
-    /// Default excitation frequency, Hz.
-    fn default_frequency_hz(&self) -> f64;
+    /// The input channels and the default open-loop excitation.
+    fn excitation(&self) -> Excitation;
+    /// RK4 steps per sample of `sample_time_s` that keep the rig's fastest mode `lambda` at
+    /// `|lambda h| <= 1`, well inside RK4's stability region (2.78 on the real axis).
+    fn default_substeps(&self, sample_time_s: f64) -> u32;
     /// Runs the simulation, calling `progress(done, total)` now and then.
     fn run(
         &mut self,
@@ -203,6 +213,11 @@ pub trait SimRig {
 }
 
 const PROGRESS_EVERY: u64 = 1000;
+
+/// Steps per sample so that `rate * h <= 1`.
+fn substeps_for(rate_per_s: f64, sample_time_s: f64) -> u32 {
+    (rate_per_s * sample_time_s).ceil().clamp(1.0, 1e6) as u32
+}
 
 /// Column labels of a drive rig.
 #[derive(Clone, Copy, Debug)]
@@ -239,7 +254,7 @@ struct DriveSim {
     labels: DriveLabels,
 }
 
-impl SimRig for DriveSim {
+impl DriveSim {
     fn input_columns(&self) -> Vec<String> {
         self.labels
             .sides
@@ -247,18 +262,24 @@ impl SimRig for DriveSim {
             .map(|s| format!("u_{s}_v"))
             .collect()
     }
-    fn nominal_input(&self) -> Vec<f64> {
-        vec![self.drive.valve.params().neutral_v; 2]
+}
+
+impl SimRig for DriveSim {
+    fn excitation(&self) -> Excitation {
+        Excitation {
+            input_columns: self.input_columns(),
+            nominal: vec![self.drive.valve.params().neutral_v; 2],
+            pattern: vec![1.0, -1.0],
+            // 0.2 V of 5 V full scale: 4 % valve opening; pressures swing by about 1 bar at
+            // 0.5 Hz on the linear axis.
+            amplitude: 0.2,
+            frequency_hz: 0.5,
+        }
     }
-    fn excitation_pattern(&self) -> Vec<f64> {
-        vec![1.0, -1.0]
-    }
-    fn default_amplitude(&self) -> f64 {
-        // 0.2 V of 5 V full scale: 4 % valve opening, pressures swing by about 1 bar at 0.5 Hz.
-        0.2
-    }
-    fn default_frequency_hz(&self) -> f64 {
-        0.5
+    fn default_substeps(&self, sample_time_s: f64) -> u32 {
+        // Fastest mode: a pressure filling through the fully open valve near supply pressure
+        // (about 390 1/s for the 1.5 m linear-axis muscles, 2900 1/s for the 0.2 m Ikerlan ones).
+        substeps_for(self.drive.fastest_pressure_rate(), sample_time_s)
     }
     fn run(
         &mut self,
@@ -321,22 +342,24 @@ struct CarbonellSim {
 }
 
 impl SimRig for CarbonellSim {
-    fn input_columns(&self) -> Vec<String> {
-        vec!["u_n".into()]
+    fn excitation(&self) -> Excitation {
+        Excitation {
+            input_columns: vec!["u_n".into()],
+            nominal: vec![self.model.holding_input(self.x0[0])],
+            pattern: vec![1.0],
+            // About 5 mm of contraction against the default spring (K near 2.3e4 N/m).
+            amplitude: 100.0,
+            // The seed's sine-tracking frequency (seed 000 section 6).
+            frequency_hz: 0.1,
+        }
     }
-    fn nominal_input(&self) -> Vec<f64> {
-        vec![self.model.holding_input(self.x0[0])]
-    }
-    fn excitation_pattern(&self) -> Vec<f64> {
-        vec![1.0]
-    }
-    fn default_amplitude(&self) -> f64 {
-        // About 5 mm of contraction against the default spring (K near 2.3e4 N/m).
-        100.0
-    }
-    fn default_frequency_hz(&self) -> f64 {
-        // The seed's sine-tracking frequency (seed 000 section 6).
-        0.1
+    fn default_substeps(&self, sample_time_s: f64) -> u32 {
+        // Fastest mode: the damping, B/M (2900/4.54 = 640 1/s for the defaults).
+        let p = self.model.params();
+        let b = p.damping_inflation[0]
+            .abs()
+            .max(p.damping_deflation[0].abs());
+        substeps_for(b / p.mass_kg, sample_time_s)
     }
     fn run(
         &mut self,
@@ -374,21 +397,19 @@ struct LinearArmSim {
 }
 
 impl SimRig for LinearArmSim {
-    fn input_columns(&self) -> Vec<String> {
-        vec!["du_v".into()]
+    fn excitation(&self) -> Excitation {
+        Excitation {
+            input_columns: vec!["du_v".into()],
+            nominal: vec![0.0],
+            pattern: vec![1.0],
+            // About 3 degrees of swing at 1 Hz on G3N (|G3N(j 2 pi)| near 6 deg/V).
+            amplitude: 0.5,
+            frequency_hz: 1.0,
+        }
     }
-    fn nominal_input(&self) -> Vec<f64> {
-        vec![0.0]
-    }
-    fn excitation_pattern(&self) -> Vec<f64> {
-        vec![1.0]
-    }
-    fn default_amplitude(&self) -> f64 {
-        // About 3 degrees of swing at 1 Hz on G3N (|G3N(j 2 pi)| near 6 deg/V).
-        0.5
-    }
-    fn default_frequency_hz(&self) -> f64 {
-        1.0
+    fn default_substeps(&self, _sample_time_s: f64) -> u32 {
+        // Exact zero-order-hold discretisation: no integrator.
+        1
     }
     fn run(
         &mut self,

@@ -31,9 +31,8 @@ pub struct SimOptions {
     pub duration_s: f64,
     /// Sample time: input hold and logging period, s. Default 1 ms (a 1 kHz rig controller).
     pub sample_time_s: f64,
-    /// Integrator. Default RK4 with 2 sub-steps per 1 ms sample: the muscles' fastest
-    /// pressure modes (valve fully open into a near-empty muscle) have time constants of a few
-    /// ms, well inside RK4's stability region at 0.5 ms.
+    /// Integrator. Default RK4, one step per sample; rigs with faster modes ask for more
+    /// (see `SimRig::default_substeps`).
     pub integrator: Integrator,
 }
 
@@ -44,7 +43,7 @@ impl Default for SimOptions {
             sample_time_s: 1e-3,
             integrator: Integrator::Fixed {
                 method: FixedMethod::Rk4,
-                substeps: 2,
+                substeps: 1,
             },
         }
     }

@@ -175,6 +175,13 @@ impl Valve {
         self.conductance * self.params.supply_pa
     }
 
+    /// The largest `|dmdot/dp|` anywhere (fully open, in the linear stretch near equal
+    /// pressures), kg/(s Pa): it sets the fastest pressure mode of a chamber.
+    pub fn max_flow_sensitivity(&self) -> f64 {
+        let rl = self.params.laminar_pressure_ratio;
+        self.conductance * self.params.psi(rl).0 / (1.0 - rl)
+    }
+
     /// Spool opening `s in [-1, 1]` and `ds/du`.
     fn opening(&self, u_v: f64) -> (f64, f64) {
         let s = (u_v - self.params.neutral_v) / self.params.full_scale_v;
