@@ -19,6 +19,19 @@ fn register_font() {
     });
 }
 
+/// The series legend, in the same style on every chart.
+fn draw_legend<'a, DB: DrawingBackend + 'a, CT: plotters::coord::CoordTranslate>(
+    chart: &mut ChartContext<'a, DB, CT>,
+) -> Result<(), String> {
+    chart
+        .configure_series_labels()
+        .background_style(WHITE.mix(0.8))
+        .border_style(BLACK)
+        .label_font((FONT, 13).into_font())
+        .draw()
+        .map_err(|err| err.to_string())
+}
+
 /// The unit suffix of a column name (`p_l_bar` -> `bar`), or the whole name.
 pub fn unit_of(column: &str) -> &str {
     column.rsplit_once('_').map_or(column, |(_, u)| u)
@@ -53,18 +66,22 @@ fn panels(log: &Log) -> Vec<(String, Vec<usize>)> {
     out
 }
 
-/// Plots every column of `log` against its first column (time) into `path` (.png or .svg).
-pub fn plot_log(log: &Log, path: &Path, title: &str) -> Result<(), Error> {
+/// Something that draws itself on any plotters backend.
+trait Figure {
+    /// Pixel size.
+    fn size(&self) -> (u32, u32);
+    /// Draws on `root`.
+    fn draw<DB: DrawingBackend>(&self, root: &DrawingArea<DB, Shift>) -> Result<(), String>;
+}
+
+/// Renders `figure` into `path` (.png or .svg) through a temporary file renamed into place
+/// when complete.
+fn render(figure: &impl Figure, path: &Path) -> Result<(), Error> {
     register_font();
     let plot_err = |message: String| Error::Plot {
         path: path.to_path_buf(),
         message,
     };
-    if log.rows() < 2 {
-        return Err(plot_err("fewer than two samples to plot".into()));
-    }
-    let panels = panels(log);
-    let height = 60 + 220 * panels.len() as u32;
     let ext = path
         .extension()
         .and_then(|e| e.to_str())
@@ -72,16 +89,19 @@ pub fn plot_log(log: &Log, path: &Path, title: &str) -> Result<(), Error> {
     if let Some(parent) = path.parent().filter(|p| !p.as_os_str().is_empty()) {
         std::fs::create_dir_all(parent).map_err(|e| Error::io(parent, e))?;
     }
-    // Draw into a temporary file, renamed into place when complete.
     let tmp = path.with_extension(format!("partial.{}", ext.as_deref().unwrap_or("")));
     let drawn = match ext.as_deref() {
         Some("png") => {
-            let root = BitMapBackend::new(&tmp, (1000, height)).into_drawing_area();
-            draw(&root, log, &panels, title).and_then(|_| root.present().map_err(|e| e.to_string()))
+            let root = BitMapBackend::new(&tmp, figure.size()).into_drawing_area();
+            figure
+                .draw(&root)
+                .and_then(|_| root.present().map_err(|e| e.to_string()))
         }
         Some("svg") => {
-            let root = SVGBackend::new(&tmp, (1000, height)).into_drawing_area();
-            draw(&root, log, &panels, title).and_then(|_| root.present().map_err(|e| e.to_string()))
+            let root = SVGBackend::new(&tmp, figure.size()).into_drawing_area();
+            figure
+                .draw(&root)
+                .and_then(|_| root.present().map_err(|e| e.to_string()))
         }
         _ => return Err(plot_err("the file name must end in .png or .svg".into())),
     };
@@ -92,6 +112,39 @@ pub fn plot_log(log: &Log, path: &Path, title: &str) -> Result<(), Error> {
             Err(plot_err(message))
         }
     }
+}
+
+struct TimeSeries<'a> {
+    log: &'a Log,
+    panels: Vec<(String, Vec<usize>)>,
+    title: &'a str,
+}
+
+impl Figure for TimeSeries<'_> {
+    fn size(&self) -> (u32, u32) {
+        (1000, 60 + 220 * self.panels.len() as u32)
+    }
+    fn draw<DB: DrawingBackend>(&self, root: &DrawingArea<DB, Shift>) -> Result<(), String> {
+        draw(root, self.log, &self.panels, self.title)
+    }
+}
+
+/// Plots every column of `log` against its first column (time) into `path` (.png or .svg).
+pub fn plot_log(log: &Log, path: &Path, title: &str) -> Result<(), Error> {
+    if log.rows() < 2 {
+        return Err(Error::Plot {
+            path: path.to_path_buf(),
+            message: "fewer than two samples to plot".into(),
+        });
+    }
+    render(
+        &TimeSeries {
+            log,
+            panels: panels(log),
+            title,
+        },
+        path,
+    )
 }
 
 fn draw<DB: DrawingBackend>(
@@ -147,13 +200,106 @@ fn draw<DB: DrawingBackend>(
                     PathElement::new(vec![(x, y), (x + 18, y)], color.stroke_width(2))
                 });
         }
-        chart
-            .configure_series_labels()
-            .background_style(WHITE.mix(0.8))
-            .border_style(BLACK)
-            .label_font((FONT, 13).into_font())
-            .draw()
-            .map_err(e)?;
+        draw_legend(&mut chart)?;
     }
     Ok(())
+}
+
+/// Histogram of durations (microseconds, log-spaced bins), one colour per series, into `path`
+/// (.png or .svg).
+pub fn plot_histogram(series: &[(&str, Vec<f64>)], path: &Path, title: &str) -> Result<(), Error> {
+    let all = series.iter().flat_map(|(_, v)| v.iter().copied());
+    let (lo, hi) = all.fold((f64::INFINITY, 0.0f64), |(l, h), v| (l.min(v), h.max(v)));
+    if !(lo > 0.0 && hi.is_finite()) {
+        return Err(Error::Plot {
+            path: path.to_path_buf(),
+            message: "no positive durations to plot".into(),
+        });
+    }
+    let (l0, l1) = (
+        lo.log10().floor(),
+        hi.log10().ceil().max(lo.log10().floor() + 1.0),
+    );
+    let width = (l1 - l0) / HISTOGRAM_BINS as f64;
+    let counts = series
+        .iter()
+        .map(|(name, v)| {
+            let mut c = vec![0u32; HISTOGRAM_BINS];
+            for &d in v {
+                let b = (((d.log10() - l0) / width) as usize).min(HISTOGRAM_BINS - 1);
+                c[b] += 1;
+            }
+            (name.to_string(), c)
+        })
+        .collect();
+    render(
+        &Histogram {
+            counts,
+            log_range: (l0, l1),
+            title,
+        },
+        path,
+    )
+}
+
+const HISTOGRAM_BINS: usize = 60;
+
+struct Histogram<'a> {
+    counts: Vec<(String, Vec<u32>)>,
+    log_range: (f64, f64),
+    title: &'a str,
+}
+
+impl Figure for Histogram<'_> {
+    fn size(&self) -> (u32, u32) {
+        (900, 500)
+    }
+    fn draw<DB: DrawingBackend>(&self, root: &DrawingArea<DB, Shift>) -> Result<(), String> {
+        let e = |err: DrawingAreaErrorKind<DB::ErrorType>| err.to_string();
+        let (l0, l1) = self.log_range;
+        let width = (l1 - l0) / HISTOGRAM_BINS as f64;
+        let top = self
+            .counts
+            .iter()
+            .flat_map(|(_, c)| c)
+            .copied()
+            .max()
+            .unwrap_or(1) as f64
+            * 1.1;
+        root.fill(&WHITE).map_err(e)?;
+        let mut chart = ChartBuilder::on(root)
+            .caption(self.title, (FONT, 20).into_font())
+            .margin(12)
+            .x_label_area_size(40)
+            .y_label_area_size(60)
+            .build_cartesian_2d(l0..l1, 0.0..top)
+            .map_err(e)?;
+        chart
+            .configure_mesh()
+            .x_desc("solve time, us")
+            .y_desc("samples")
+            .x_label_formatter(&|v| format!("{:.3}", 10f64.powf(*v)))
+            .label_style((FONT, 13).into_font())
+            .axis_desc_style((FONT, 14).into_font())
+            .draw()
+            .map_err(e)?;
+        for (i, (name, c)) in self.counts.iter().enumerate() {
+            let color = Palette99::pick(i).to_rgba();
+            chart
+                .draw_series(c.iter().enumerate().map(|(b, &n)| {
+                    let x0 = l0 + b as f64 * width;
+                    Rectangle::new(
+                        [(x0, 0.0), (x0 + width, f64::from(n))],
+                        color.mix(0.6).filled(),
+                    )
+                }))
+                .map_err(e)?
+                .label(name.as_str())
+                .legend(move |(x, y)| {
+                    Rectangle::new([(x, y - 5), (x + 14, y + 5)], color.filled())
+                });
+        }
+        draw_legend(&mut chart)?;
+        Ok(())
+    }
 }

@@ -1,5 +1,6 @@
 //! The `pamkit` subcommands.
 
+mod bench;
 mod rigs;
 mod sim;
 
@@ -25,6 +26,11 @@ enum Command {
     },
     /// Simulate a rig open loop and write a CSV log (and a plot).
     Sim(sim::SimArgs),
+    /// Measure controller solve times against the sampling budget.
+    Bench {
+        #[command(subcommand)]
+        action: bench::BenchAction,
+    },
 }
 
 /// Runs the command line; returns the process exit code.
@@ -34,6 +40,7 @@ pub fn main() -> ExitCode {
         Command::Rigs => rigs::list(),
         Command::Rig { action } => rigs::run(action),
         Command::Sim(args) => sim::run(args),
+        Command::Bench { action } => bench::run(action),
     };
     match result {
         Ok(()) => ExitCode::SUCCESS,

@@ -30,6 +30,17 @@ pub trait ContinuousModel<const N: usize, const M: usize> {
         SVector::from(self.rhs::<f64>(&(*x).into(), &(*u).into(), d))
     }
 
+    /// `(f, df/dx, df/du)` together; models override it when the two share work.
+    fn derivative_and_jacobians(
+        &self,
+        x: &SVector<f64, N>,
+        u: &SVector<f64, M>,
+        d: f64,
+    ) -> (SVector<f64, N>, SMatrix<f64, N, N>, SMatrix<f64, N, M>) {
+        let (a, b) = self.jacobians(x, u, d);
+        (self.derivative(x, u, d), a, b)
+    }
+
     /// Called with the state at the end of every accepted sample: models with memory
     /// (hysteresis operators) update it here. The default does nothing.
     fn commit(&mut self, _x: &SVector<f64, N>) {}

@@ -1,0 +1,129 @@
+//! `cargo bench --bench nmpc_step`: one NMPC sample (one Newton-Raphson iteration with its
+//! Armijo test and the shift) in the middle of a move of the seed 001 experiment.
+//!
+//! - `nmpc_step/newton-raphson/M` for the outer loop of the linear axis (n = 2, m = 2), with
+//!   M in {15, 30, 60, 120}: the cost should grow linearly in M;
+//! - `nmpc_step/newton-raphson-4-state/15`: the axis with its pressure states and the valve
+//!   commands as inputs (n = 4, m = 2), 1 ms steps, towards a reachable state;
+//! - `nmpc_step/open-panoc/M`: the same outer-loop problem solved by OpEn PANOC (same merit,
+//!   box instead of penalty, same warm start), tolerance 1e-6 on its fixed-point residual.
+
+use criterion::{criterion_group, criterion_main, BatchSize, BenchmarkId, Criterion};
+use nalgebra::SVector;
+use pamkit::cascade::outer_loop::OpenOuterSolver;
+use pamkit::cascade::setpoints::Schedule;
+use pamkit::control::linear_axis_nmpc::{
+    linear_axis_nmpc, outer_loop_settings, outer_target, pressure_bounds, LinearAxisNmpc,
+};
+use pamkit::control::open_peer::OpenPeerSettings;
+use pamkit::control::plant_dynamics::PlantDynamics;
+use pamkit::plant::linear_axis::LinearAxisParams;
+use pamkit_nmpc::{Euler, Nmpc, NmpcSettings, Target};
+use std::hint::black_box;
+
+/// Runs the loop (plant = model) for `warm` samples and returns the controller, the state and
+/// the time there; 2.6 s is in the middle of the first 0.155 -> 0.29 m move.
+fn warmed(
+    params: &LinearAxisParams,
+    horizon: usize,
+    warm: usize,
+) -> (LinearAxisNmpc, SVector<f64, 2>, f64) {
+    let schedule = Schedule::seed001_experiment();
+    let bounds = pressure_bounds(params);
+    let mut nmpc =
+        linear_axis_nmpc(params, outer_loop_settings(params, horizon), 0.155, 4e5).unwrap();
+    let mut x = SVector::from([0.155, 0.0]);
+    for k in 0..warm {
+        let t = k as f64 * 5e-3;
+        let end = schedule.at(t + horizon as f64 * 5e-3);
+        let p = [schedule.at(t).p_mean_pa];
+        let target = outer_target(&nmpc, (end.x_m, end.v_mps, end.a_mps2), &p, bounds);
+        nmpc.solve(&x, &target);
+        x = nmpc.predicted_states()[1];
+    }
+    (nmpc, x, warm as f64 * 5e-3)
+}
+
+fn nmpc_step(c: &mut Criterion) {
+    let params = LinearAxisParams::default();
+    let schedule = Schedule::seed001_experiment();
+    let bounds = pressure_bounds(&params);
+    let mut group = c.benchmark_group("nmpc_step");
+    for horizon in [15usize, 30, 60, 120] {
+        let (nmpc, x, t) = warmed(&params, horizon, 520);
+        let end = schedule.at(t + horizon as f64 * 5e-3);
+        let p = [schedule.at(t).p_mean_pa];
+        let target = outer_target(&nmpc, (end.x_m, end.v_mps, end.a_mps2), &p, bounds);
+        group.bench_with_input(
+            BenchmarkId::new("newton-raphson", horizon),
+            &horizon,
+            |b, _| {
+                b.iter_batched_ref(
+                    || nmpc.clone(),
+                    |n| black_box(n.solve(black_box(&x), &target)),
+                    BatchSize::SmallInput,
+                )
+            },
+        );
+        if horizon <= 30 {
+            group.bench_with_input(BenchmarkId::new("open-panoc", horizon), &horizon, |b, _| {
+                b.iter_batched_ref(
+                    || {
+                        let mut peer = OpenOuterSolver::new(
+                            &params,
+                            horizon,
+                            OpenPeerSettings::default(),
+                            x[0],
+                            p[0],
+                        )
+                        .unwrap();
+                        peer.set_sequence(nmpc.sequence());
+                        peer
+                    },
+                    |peer| black_box(peer.solve(black_box(&x), &target)),
+                    BatchSize::SmallInput,
+                )
+            });
+        }
+    }
+    // The 4-state model: pressures as states, valve commands as inputs, 1 ms steps.
+    let drive = params.build().unwrap();
+    let mut s4 = NmpcSettings::new([1e3, 1e2, 1e-4, 1e-4], [0.0, 0.0], [10.0, 10.0]);
+    s4.horizon = 15;
+    s4.penalty_weight = 10.0;
+    let model = Euler {
+        dynamics: PlantDynamics {
+            model: drive,
+            disturbance: 0.0,
+        },
+        step_s: 1e-3,
+    };
+    let x4 = SVector::from([0.16, 0.02, 4.1e5, 3.9e5]);
+    // A reachable target: where holding (5.3 V, 4.7 V) for the horizon leads.
+    let mut end4 = x4;
+    for _ in 0..15 {
+        end4 = pamkit_nmpc::DiscreteModel::next(&model, &end4, &SVector::from([5.3, 4.7]));
+    }
+    let nmpc4 = Nmpc::new(model, s4, SVector::from([5.0, 5.0])).unwrap();
+    let target4 = Target {
+        end_state: end4,
+        intermediate_states: &[],
+        outputs: &[],
+        tail_input: SVector::from([5.0, 5.0]),
+    };
+    group.bench_function(BenchmarkId::new("newton-raphson-4-state", 15), |b| {
+        b.iter_batched_ref(
+            || nmpc4.clone(),
+            |n| black_box(n.solve(black_box(&x4), &target4)),
+            BatchSize::SmallInput,
+        )
+    });
+    group.finish();
+}
+
+criterion_group! {
+    name = benches;
+    config = Criterion::default().without_plots();
+    targets = nmpc_step
+}
+criterion_main!(benches);

@@ -1,0 +1,48 @@
+//! # pamkit-nmpc
+//!
+//! The Newton-Raphson nonlinear model predictive control of Aschemann et al. (seed 001,
+//! sections 4-5), by single shooting on a discrete-time model `x_{k+1} = F(x_k, u_k)`
+//! (eq. 17), with fixed-size states and inputs and a workspace allocated once, so that a
+//! sample allocates nothing.
+//!
+//! Per sample `k`, with the input sequence `u_{k,M} = (u_k, ..., u_{k+M-1})` (eq. 18):
+//! 1. predict `phi_M(x_k, u_{k,M})` by repeated substitution (eq. 19) with the model's
+//!    Jacobians `A_i = dF/dx`, `B_i = dF/du` (eq. 35-36), Euler (eq. 45) or Heun;
+//! 2. form the error `e = phi_M - x_d` (eq. 20), optionally extended by intermediate points
+//!    `phi_{M_i} - x_{d,i}` (modification 1, eq. 40), by linear outputs of the input (the mean
+//!    pressure of the linear axis) and by the input-constraint penalties `h(u)` outside the
+//!    bounds (eq. 38-39); every row is weighted;
+//! 3. differentiate by the chain rule, `d phi_M / d u_i = A_{M-1} ... A_{i+1} B_i`
+//!    (eq. 34, 37), in `O(M n^2 m)`;
+//! 4. solve `(J J^T + mu I) lambda = e` by Cholesky (eq. 27-28), `du = -J^T lambda` (eq. 29),
+//!    the minimum-norm Newton step (`-pinv(J) e` as `mu -> 0`);
+//! 5. step `v = u + eta du` with `eta` from the Armijo rule on `1/2 ||e||^2` (eq. 30);
+//! 6. apply the first input (eq. 33) and shift the sequence, inserting the steady-state or
+//!    inverse-model input at the end (eq. 31-32, 41-43).
+//!
+//! One iteration per sample is the seed's choice and the default. The solver keeps the best
+//! iterate, reports a [`Status`] with every input, falls back to the shifted previous
+//! sequence when a state is not finite or no step is accepted, and reports the
+//! regularisation it used.
+//!
+//! Layout: [`dynamics`] (model traits, discretisations), [`settings`], [`target`], [`guess`]
+//! (initial sequences), `workspace` (prediction, error, chain-rule Jacobian), [`solver`] (the
+//! iteration), [`cholesky`], [`status`], [`timing`].
+
+pub mod cholesky;
+pub mod dynamics;
+pub mod guess;
+pub mod settings;
+pub mod solver;
+pub mod status;
+pub mod target;
+pub mod timing;
+mod workspace;
+
+pub use dynamics::{AutoJacobian, ContinuousDynamics, DiscreteModel, Euler, GenericDynamics, Heun};
+pub use guess::{ConstantInput, InitialGuess};
+pub use settings::{InputOutput, LineSearch, NmpcSettings, Regularisation, SettingsError};
+pub use solver::{Linearisation, Nmpc};
+pub use status::{SolveInfo, Status};
+pub use target::Target;
+pub use timing::TimingStats;

@@ -1,0 +1,376 @@
+//! The Newton-Raphson NMPC iteration of seed 001, section 4:
+//!
+//! ```text
+//!   e   = phi_M(x_k, u_{k,M}) - x_d  (+ intermediate points, input outputs, penalties)
+//!   J   = d e / d u_{k,M}                                      (chain rule, eq. 34-37)
+//!   S   = J J^T + mu I,  lambda = S^-1 e  (Cholesky)          (eq. 27-28)
+//!   du  = -J^T lambda  (the minimum-norm Newton step)         (eq. 29)
+//!   v   = u + eta du,  eta by Armijo on 1/2 ||e||^2           (eq. 30)
+//!   u_k = first M elements of v;  shift v, insert u_d at the tail  (eq. 31-33)
+//! ```
+
+use crate::cholesky::{factor, solve};
+use crate::dynamics::DiscreteModel;
+use crate::guess::InitialGuess;
+use crate::settings::{NmpcSettings, Regularisation, SettingsError};
+use crate::status::{SolveInfo, Status};
+use crate::target::Target;
+use crate::workspace::Workspace;
+use nalgebra::SVector;
+use std::time::Instant;
+
+/// The NMPC controller: model, settings, workspace and the current input sequence.
+#[derive(Clone, Debug)]
+pub struct Nmpc<const N: usize, const M: usize, D> {
+    model: D,
+    settings: NmpcSettings<N, M>,
+    work: Workspace<N, M>,
+    sequence: Vec<SVector<f64, M>>,
+    trial: Vec<SVector<f64, M>>,
+    mu_relative: f64,
+    fallbacks: u64,
+}
+
+/// A copy of the weighted error and its Jacobian (see [`Nmpc::linearisation`]).
+#[derive(Clone, Debug, PartialEq)]
+pub struct Linearisation {
+    /// Weighted error rows.
+    pub error: Vec<f64>,
+    /// Row-major Jacobian with respect to the scaled input sequence.
+    pub jacobian: Vec<f64>,
+    /// Number of rows.
+    pub rows: usize,
+    /// Number of columns (`horizon * M`).
+    pub cols: usize,
+}
+
+/// A weighted error below this is rounding noise (weights make one unit the resolution that
+/// matters, e.g. 1 mm): no Newton step can improve it, and the Armijo test would only
+/// compare rounding errors.
+const ROUNDING_FLOOR: f64 = 1e-12;
+
+/// Raising the regularisation this many times (x100 each) before giving up on `S`.
+const FACTOR_RETRIES: u32 = 4;
+
+impl<const N: usize, const M: usize, D: DiscreteModel<N, M>> Nmpc<N, M, D> {
+    /// Validates the settings and allocates the workspace; the input sequence starts at
+    /// `initial_input` everywhere.
+    pub fn new(
+        model: D,
+        settings: NmpcSettings<N, M>,
+        initial_input: SVector<f64, M>,
+    ) -> Result<Nmpc<N, M, D>, SettingsError> {
+        settings.validate()?;
+        if initial_input.iter().any(|v| !v.is_finite()) {
+            return Err(SettingsError {
+                field: "initial_input".into(),
+                reason: "must be finite".into(),
+            });
+        }
+        let h = settings.horizon;
+        let mu_relative = match settings.regularisation {
+            Regularisation::Fixed { relative, .. } => relative,
+            Regularisation::Adaptive { initial, .. } => initial,
+        };
+        Ok(Nmpc {
+            work: Workspace::new(&settings),
+            model,
+            settings,
+            sequence: vec![initial_input; h],
+            trial: vec![initial_input; h],
+            mu_relative,
+            fallbacks: 0,
+        })
+    }
+
+    /// The settings.
+    pub fn settings(&self) -> &NmpcSettings<N, M> {
+        &self.settings
+    }
+
+    /// The model (for example to update a disturbance estimate it carries).
+    pub fn model_mut(&mut self) -> &mut D {
+        &mut self.model
+    }
+
+    /// The model.
+    pub fn model(&self) -> &D {
+        &self.model
+    }
+
+    /// The current (already shifted) input sequence: the warm start of the next solve.
+    pub fn sequence(&self) -> &[SVector<f64, M>] {
+        &self.sequence
+    }
+
+    /// The states predicted along the sequence by the last solve's final evaluation.
+    pub fn predicted_states(&self) -> &[SVector<f64, N>] {
+        &self.work.states
+    }
+
+    /// How many solves fell back to the previous sequence so far.
+    pub fn fallbacks(&self) -> u64 {
+        self.fallbacks
+    }
+
+    /// The weighted error `e` and its Jacobian `J` (row-major, `rows x cols`, with respect to
+    /// the scaled input sequence) at the current sequence, without changing it: diagnostics
+    /// and tests (allocates the returned copies). `None` if the prediction is not finite.
+    pub fn linearisation(
+        &mut self,
+        x: &SVector<f64, N>,
+        target: &Target<'_, N, M>,
+    ) -> Option<Linearisation> {
+        let w = &mut self.work;
+        w.predict(&self.model, x, &self.sequence, true).ok()?;
+        w.error(&self.settings, target, &self.sequence);
+        w.jacobian(&self.settings);
+        let (rows, cols) = (w.rows, w.cols());
+        Some(Linearisation {
+            error: w.err[..rows].to_vec(),
+            jacobian: w.jac[..rows * cols].to_vec(),
+            rows,
+            cols,
+        })
+    }
+
+    /// The merit `1/2 ||e_w||^2` of the flat scaled sequence `u_scaled` (input-major,
+    /// `horizon * M` entries) and, if `gradient` is given, its gradient `J^T e_w` with respect
+    /// to it: for peer solvers that minimise the same cost. Allocates nothing; `None` if the
+    /// prediction is not finite.
+    pub fn merit(
+        &mut self,
+        x: &SVector<f64, N>,
+        target: &Target<'_, N, M>,
+        u_scaled: &[f64],
+        gradient: Option<&mut [f64]>,
+    ) -> Option<f64> {
+        let scale = self.settings.input_scale;
+        for (i, t) in self.trial.iter_mut().enumerate() {
+            for j in 0..M {
+                t[j] = u_scaled[i * M + j] * scale[j];
+            }
+        }
+        let w = &mut self.work;
+        w.predict(&self.model, x, &self.trial, gradient.is_some())
+            .ok()?;
+        let merit = w.error(&self.settings, target, &self.trial);
+        if let Some(g) = gradient {
+            w.jacobian(&self.settings);
+            let err = std::mem::take(&mut w.err);
+            w.transpose_times(&err, g);
+            w.err = err;
+        }
+        Some(merit)
+    }
+
+    /// Sets every element of the sequence to `u`.
+    pub fn reset(&mut self, u: SVector<f64, M>) {
+        self.sequence.iter_mut().for_each(|s| *s = u);
+    }
+
+    /// Replaces the sequence by an inverse-model guess (seed 001 modification 2).
+    pub fn warm_start(&mut self, guess: &dyn InitialGuess<M>, t_s: f64, sample_time_s: f64) {
+        guess.fill(t_s, sample_time_s, &mut self.sequence);
+    }
+
+    /// One NMPC sample: improves the sequence from state `x`, returns the input to apply now
+    /// and what happened, and shifts the sequence for the next sample with `target.tail_input`
+    /// at its end. Allocates nothing.
+    pub fn solve(
+        &mut self,
+        x: &SVector<f64, N>,
+        target: &Target<'_, N, M>,
+    ) -> (SVector<f64, M>, SolveInfo) {
+        let started = self.settings.time_limit_s.map(|_| Instant::now());
+        let info = self.iterate(x, target, started);
+        if info.status.is_fallback() {
+            self.fallbacks += 1;
+        }
+        let applied = self.sequence[0];
+        self.shift(target.tail_input);
+        (applied, info)
+    }
+
+    fn shift(&mut self, tail: SVector<f64, M>) {
+        self.sequence.rotate_left(1);
+        if let Some(last) = self.sequence.last_mut() {
+            *last = tail;
+        }
+    }
+
+    fn iterate(
+        &mut self,
+        x: &SVector<f64, N>,
+        target: &Target<'_, N, M>,
+        started: Option<Instant>,
+    ) -> SolveInfo {
+        let mut info = SolveInfo {
+            status: Status::NonFinite,
+            iterations: 0,
+            initial_error: f64::NAN,
+            final_error: f64::NAN,
+            regularisation: 0.0,
+            step_width: 0.0,
+            active_penalties: 0,
+            trials: 0,
+        };
+        if !x.iter().all(|v| v.is_finite()) || !target.is_finite() {
+            return info;
+        }
+        let (s, w) = (&self.settings, &mut self.work);
+        if w.predict(&self.model, x, &self.sequence, true).is_err() {
+            return info;
+        }
+        let mut merit = w.error(s, target, &self.sequence);
+        info.initial_error = (2.0 * merit).sqrt();
+        info.final_error = info.initial_error;
+        info.status = Status::IterationLimit;
+        // Whether the workspace holds the evaluation of `sequence`.
+        let mut current = true;
+        let tolerance = s.tolerance.max(ROUNDING_FLOOR);
+        for iteration in 0..s.iterations {
+            if info.final_error <= tolerance {
+                info.status = Status::Converged;
+                break;
+            }
+            if let (Some(t0), Some(limit)) = (started, s.time_limit_s) {
+                if iteration > 0 && t0.elapsed().as_secs_f64() >= limit {
+                    info.status = Status::TimeLimit;
+                    break;
+                }
+            }
+            info.iterations = iteration + 1;
+            info.active_penalties = w.penalties.len();
+            // Newton direction (eq. 27-29).
+            w.jacobian(s);
+            let Some(mu) = factor_regularised(w, s, self.mu_relative) else {
+                info.status = Status::FactorizationFailed;
+                break;
+            };
+            info.regularisation = mu;
+            let rows = w.rows;
+            w.lambda[..rows].copy_from_slice(&w.err[..rows]);
+            solve(&w.s, rows, w.max_rows, &mut w.lambda);
+            let lambda = std::mem::take(&mut w.lambda);
+            let mut step = std::mem::take(&mut w.step);
+            w.transpose_times(&lambda, &mut step);
+            step.iter_mut().for_each(|v| *v = -*v);
+            // Directional derivative of the merit: e^T J du.
+            let mut slope = 0.0;
+            let cols = w.cols();
+            for a in 0..rows {
+                let ra = &w.jac[a * cols..(a + 1) * cols];
+                slope += w.err[a] * ra.iter().zip(&step).map(|(j, d)| j * d).sum::<f64>();
+            }
+            w.lambda = lambda;
+            w.step = step;
+            // Step width (eq. 30).
+            let ls = s.line_search;
+            let mut eta = 1.0;
+            let mut accepted = None;
+            for _ in 0..=ls.max_backtracks {
+                for (i, (t, u)) in self.trial.iter_mut().zip(&self.sequence).enumerate() {
+                    for j in 0..M {
+                        t[j] = u[j] + eta * s.input_scale[j] * w.step[i * M + j];
+                    }
+                }
+                current = false;
+                info.trials += 1;
+                let ok = w.predict(&self.model, x, &self.trial, false).is_ok();
+                let trial_merit = if ok {
+                    w.error(s, target, &self.trial)
+                } else {
+                    f64::INFINITY
+                };
+                if trial_merit.is_finite()
+                    && (!ls.enabled || trial_merit <= merit + ls.sufficient_decrease * eta * slope)
+                {
+                    accepted = Some(trial_merit);
+                    break;
+                }
+                if !ls.enabled {
+                    break;
+                }
+                eta *= ls.backtrack;
+            }
+            let Some(trial_merit) = accepted else {
+                adapt_mu(&s.regularisation, &mut self.mu_relative, false);
+                info.status = Status::LineSearchFailed;
+                break;
+            };
+            adapt_mu(&s.regularisation, &mut self.mu_relative, eta == 1.0);
+            std::mem::swap(&mut self.sequence, &mut self.trial);
+            current = true;
+            merit = trial_merit;
+            info.step_width = eta;
+            info.final_error = (2.0 * merit).sqrt();
+            if iteration + 1 < s.iterations {
+                // Re-linearise at the new sequence for the next iteration.
+                if w.predict(&self.model, x, &self.sequence, true).is_err() {
+                    info.status = Status::NonFinite;
+                    break;
+                }
+                merit = w.error(s, target, &self.sequence);
+            }
+            if info.final_error <= tolerance {
+                info.status = Status::Converged;
+            }
+        }
+        // `sequence` is the best iterate (OpEn's rule): it changes only by accepted steps, which
+        // lower the merit. Leave the workspace describing it (after a failed line search it
+        // holds the last trial).
+        if !current && w.predict(&self.model, x, &self.sequence, false).is_ok() {
+            w.error(s, target, &self.sequence);
+        }
+        info
+    }
+}
+
+/// Levenberg-Marquardt update of the relative regularisation (no-op for a fixed one).
+fn adapt_mu(regularisation: &Regularisation, mu_relative: &mut f64, full_step: bool) {
+    if let Regularisation::Adaptive {
+        min,
+        max,
+        decrease,
+        increase,
+        ..
+    } = *regularisation
+    {
+        *mu_relative = if full_step {
+            (*mu_relative * decrease).max(min)
+        } else {
+            (*mu_relative * increase).min(max)
+        };
+    }
+}
+
+/// Forms `S = J J^T`, adds `mu I` and factors it, raising `mu` by 100x on failure; returns
+/// the `mu` used.
+fn factor_regularised<const N: usize, const M: usize>(
+    w: &mut Workspace<N, M>,
+    s: &NmpcSettings<N, M>,
+    mu_relative: f64,
+) -> Option<f64> {
+    let absolute = match s.regularisation {
+        Regularisation::Fixed { absolute, .. } => absolute,
+        Regularisation::Adaptive { .. } => 0.0,
+    };
+    let (rows, ld) = (w.rows, w.max_rows);
+    let mut mu = f64::NAN;
+    for attempt in 0..=FACTOR_RETRIES {
+        // (Re)build S's lower triangle from J: a failed factorisation overwrote it.
+        let max_diag = w.gram();
+        if attempt == 0 {
+            mu = (mu_relative * max_diag + absolute).max(f64::MIN_POSITIVE);
+        }
+        for a in 0..rows {
+            w.s[a * ld + a] += mu;
+        }
+        if factor(&mut w.s, rows, ld).is_ok() {
+            return Some(mu);
+        }
+        mu *= 100.0;
+    }
+    None
+}

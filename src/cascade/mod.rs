@@ -1,0 +1,4 @@
+//! Closed loops: references, controllers and plants composed.
+
+pub mod outer_loop;
+pub mod setpoints;

@@ -1,0 +1,238 @@
+//! The NMPC outer loop of the linear axis in closed loop with ideal inner pressure loops:
+//! every 5 ms the controller reads the carriage state, the commanded pressures are applied
+//! exactly, and the carriage mechanics (the NMPC's own model, so "plant = model") are
+//! integrated by RK4 between samples. This is the loop that `pamkit bench nmpc` times and
+//! the closed-loop tests check; the full cascade (HJB pressure loops, valves, observer) builds
+//! on it.
+//!
+//! Two solvers run the same problem: pamkit's Newton-Raphson NMPC, and OpEn's PANOC
+//! minimising the same merit `1/2 ||e_w||^2` over the same scaled sequence with the pressure
+//! bounds as a box (instead of the penalty), warm-started by the same shift.
+
+use crate::cascade::setpoints::Schedule;
+use crate::control::linear_axis_nmpc::{
+    linear_axis_nmpc, outer_loop_settings, outer_target, pressure_bounds, LinearAxisMechanics,
+    LinearAxisNmpc, OUTER_SAMPLE_TIME_S,
+};
+use crate::control::open_peer::{OpenPeer, OpenPeerSettings};
+use crate::error::Error;
+use crate::log::Log;
+use crate::plant::integrate::{advance_fixed, FixedMethod};
+use crate::plant::linear_axis::LinearAxisParams;
+use crate::plant::ContinuousModel;
+use nalgebra::SVector;
+use pamkit_nmpc::{SolveInfo, Status};
+use std::cell::RefCell;
+use std::time::Instant;
+
+/// Which solver closes the loop.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub enum OuterSolver {
+    /// pamkit's Newton-Raphson NMPC.
+    Newton,
+    /// OpEn PANOC on the same merit, with the given settings.
+    Open(OpenPeerSettings),
+}
+
+/// Result of a closed-loop run.
+#[derive(Clone, Debug)]
+pub struct OuterLoopRun {
+    /// Per sample: `t_s, x_m, v_mps, x_ref_m, p_l_bar, p_r_bar, p_mean_bar, p_mean_ref_bar`.
+    pub log: Log,
+    /// Wall time of every solve, microseconds.
+    pub solve_us: Vec<f64>,
+    /// Whether each solve iterated (a sample at rest on its target is converged on entry and
+    /// needs no step).
+    pub iterated: Vec<bool>,
+    /// Samples whose solver fell back or failed.
+    pub failures: u64,
+    /// Largest position error, m.
+    pub position_max_abs_m: f64,
+    /// Largest mean-pressure error, bar.
+    pub mean_pressure_max_abs_bar: f64,
+    /// Mean number of active input-penalty rows per sample (Newton solver only).
+    pub mean_active_penalties: f64,
+    /// Fraction of samples that took the full Newton step `eta = 1` (Newton solver only).
+    pub full_step_fraction: f64,
+    /// Mean line-search trials per sample (Newton solver only).
+    pub mean_trials: f64,
+}
+
+/// Runs `steps` outer-loop samples along `schedule`.
+pub fn run_outer_loop(
+    params: &LinearAxisParams,
+    schedule: &Schedule,
+    horizon: usize,
+    steps: usize,
+    solver: OuterSolver,
+) -> Result<OuterLoopRun, Error> {
+    let start = schedule.at(0.0);
+    let settings = outer_loop_settings(params, horizon);
+    let mut nmpc = linear_axis_nmpc(params, settings.clone(), start.x_m, start.p_mean_pa)?;
+    let plant = LinearAxisMechanics::new(params)?;
+    let bounds = pressure_bounds(params);
+    let mut peer = match solver {
+        OuterSolver::Newton => None,
+        OuterSolver::Open(peer_settings) => Some(OpenOuterSolver::new(
+            params,
+            horizon,
+            peer_settings,
+            start.x_m,
+            start.p_mean_pa,
+        )?),
+    };
+    let columns = [
+        "t_s",
+        "x_m",
+        "v_mps",
+        "x_ref_m",
+        "p_l_bar",
+        "p_r_bar",
+        "p_mean_bar",
+        "p_mean_ref_bar",
+    ];
+    let mut log = Log::new(columns.map(String::from).to_vec());
+    log.reserve_rows(steps);
+    let mut solve_us = Vec::with_capacity(steps);
+    let mut iterated = Vec::with_capacity(steps);
+    let mut x = SVector::from([start.x_m, 0.0]);
+    let (mut failures, mut e_x, mut e_p) = (0u64, 0.0f64, 0.0f64);
+    let (mut penalties, mut full_steps, mut trials) = (0usize, 0usize, 0u64);
+    let ts = OUTER_SAMPLE_TIME_S;
+    for k in 0..steps {
+        let t = k as f64 * ts;
+        let now = schedule.at(t);
+        let end = schedule.at(t + horizon as f64 * ts);
+        let p_mean = [now.p_mean_pa];
+        let target = outer_target(&nmpc, (end.x_m, end.v_mps, end.a_mps2), &p_mean, bounds);
+        let clock = Instant::now();
+        let (u, ok, steps_taken) = match peer.as_mut() {
+            None => {
+                let (u, info): (SVector<f64, 2>, SolveInfo) = nmpc.solve(&x, &target);
+                penalties += info.active_penalties;
+                trials += u64::from(info.trials);
+                full_steps += usize::from(info.step_width == 1.0);
+                let ok = !info.status.is_fallback() && info.status != Status::NonFinite;
+                (u, ok, info.iterations > 0)
+            }
+            Some(p) => p.solve(&x, &target),
+        };
+        iterated.push(steps_taken);
+        solve_us.push(clock.elapsed().as_secs_f64() * 1e6);
+        if !ok {
+            failures += 1;
+        }
+        log.push_row(&[
+            t,
+            x[0],
+            x[1],
+            now.x_m,
+            u[0] * 1e-5,
+            u[1] * 1e-5,
+            0.5 * (u[0] + u[1]) * 1e-5,
+            now.p_mean_pa * 1e-5,
+        ]);
+        e_x = e_x.max((x[0] - now.x_m).abs());
+        e_p = e_p.max((0.5 * (u[0] + u[1]) - now.p_mean_pa).abs() * 1e-5);
+        let mut f = |_t: f64, s: &SVector<f64, 2>| plant.derivative(s, &u, 0.0);
+        x = advance_fixed(FixedMethod::Rk4, &mut f, t, &x, ts, 5);
+        if !x.iter().all(|v| v.is_finite()) {
+            return Err(Error::Diverged {
+                t_s: t + ts,
+                detail: format!("carriage state {x:?}"),
+            });
+        }
+    }
+    Ok(OuterLoopRun {
+        log,
+        solve_us,
+        iterated,
+        failures,
+        position_max_abs_m: e_x,
+        mean_pressure_max_abs_bar: e_p,
+        mean_active_penalties: penalties as f64 / steps.max(1) as f64,
+        full_step_fraction: full_steps as f64 / steps.max(1) as f64,
+        mean_trials: trials as f64 / steps.max(1) as f64,
+    })
+}
+
+/// OpEn PANOC on the outer-loop problem: pamkit's merit `1/2 ||e_w||^2` and its chain-rule
+/// gradient (from an NMPC instance used only as the evaluator, penalties off), the pressure
+/// bounds as a box, the shifted sequence as the warm start.
+pub struct OpenOuterSolver {
+    open: OpenPeer,
+    evaluator: RefCell<LinearAxisNmpc>,
+    /// Flat scaled sequence (warm start).
+    sequence: Vec<f64>,
+    scale: f64,
+}
+
+impl OpenOuterSolver {
+    /// Sets up the peer for the outer-loop settings of `params` with horizon `horizon`,
+    /// starting from the steady state at `x0_m`, `p_mean_pa`.
+    pub fn new(
+        params: &LinearAxisParams,
+        horizon: usize,
+        settings: OpenPeerSettings,
+        x0_m: f64,
+        p_mean_pa: f64,
+    ) -> Result<OpenOuterSolver, Error> {
+        let mut evaluator_settings = outer_loop_settings(params, horizon);
+        evaluator_settings.penalty_weight = 0.0;
+        let scale = evaluator_settings.input_scale[0];
+        let evaluator = linear_axis_nmpc(params, evaluator_settings, x0_m, p_mean_pa)?;
+        let bounds = pressure_bounds(params);
+        let lo = vec![bounds.0 / scale; 2 * horizon];
+        let hi = vec![bounds.1 / scale; 2 * horizon];
+        let open =
+            OpenPeer::new(lo, hi, settings).map_err(|e| Error::invalid("peer", e.to_string()))?;
+        let u0 = evaluator.sequence()[0] / scale;
+        Ok(OpenOuterSolver {
+            open,
+            evaluator: RefCell::new(evaluator),
+            sequence: (0..horizon).flat_map(|_| [u0[0], u0[1]]).collect(),
+            scale,
+        })
+    }
+
+    /// Replaces the warm start by `sequence` (physical units), e.g. the Newton solver's.
+    pub fn set_sequence(&mut self, sequence: &[SVector<f64, 2>]) {
+        for (k, u) in sequence.iter().enumerate() {
+            self.sequence[2 * k] = u[0] / self.scale;
+            self.sequence[2 * k + 1] = u[1] / self.scale;
+        }
+    }
+
+    /// One sample: solves from the shifted sequence, returns the pressures to apply, whether
+    /// OpEn converged and whether it iterated, and shifts the sequence with the target's tail
+    /// input.
+    pub fn solve(
+        &mut self,
+        x: &SVector<f64, 2>,
+        target: &pamkit_nmpc::Target<'_, 2, 2>,
+    ) -> (SVector<f64, 2>, bool, bool) {
+        let ev = &self.evaluator;
+        let outcome = self.open.solve(
+            &mut self.sequence,
+            |u| {
+                ev.borrow_mut()
+                    .merit(x, target, u, None)
+                    .unwrap_or(f64::NAN)
+            },
+            |u, grad| {
+                if ev.borrow_mut().merit(x, target, u, Some(grad)).is_none() {
+                    grad.iter_mut().for_each(|g| *g = f64::NAN);
+                }
+            },
+        );
+        let ok = matches!(outcome, Ok(o) if o.converged);
+        let iterated = matches!(outcome, Ok(o) if o.iterations > 0);
+        let scale = self.scale;
+        let applied = SVector::from([self.sequence[0] * scale, self.sequence[1] * scale]);
+        self.sequence.rotate_left(2);
+        let n = self.sequence.len();
+        self.sequence[n - 2] = target.tail_input[0] / scale;
+        self.sequence[n - 1] = target.tail_input[1] / scale;
+        (applied, ok, iterated)
+    }
+}

@@ -1,0 +1,222 @@
+//! `pamkit bench nmpc`: the outer-loop NMPC of the linear axis in closed loop, every solve
+//! timed against the 5 ms sampling budget, optionally the same problem solved by OpEn PANOC
+//! in the same run.
+
+use crate::cascade::outer_loop::{run_outer_loop, OuterLoopRun, OuterSolver};
+use crate::cascade::setpoints::Schedule;
+use crate::control::linear_axis_nmpc::OUTER_SAMPLE_TIME_S;
+use crate::control::open_peer::OpenPeerSettings;
+use crate::error::Error;
+use crate::plant::linear_axis::LinearAxisParams;
+use crate::plant::{RigName, RigParams};
+use crate::table::write_atomically;
+use clap::{Args, Subcommand};
+use pamkit_nmpc::TimingStats;
+use serde_json::json;
+use std::path::PathBuf;
+
+#[derive(Subcommand, Debug)]
+pub(crate) enum BenchAction {
+    /// Time the NMPC outer loop in closed loop against the sampling budget.
+    Nmpc(NmpcArgs),
+}
+
+#[derive(Args, Debug)]
+pub(crate) struct NmpcArgs {
+    /// Rig (the seed 001 outer loop exists for `linear-axis`).
+    #[arg(long, default_value = "linear-axis")]
+    rig: String,
+    /// Rig parameter file (JSON, as printed by `pamkit rig show`).
+    #[arg(long, value_name = "FILE")]
+    rig_file: Option<PathBuf>,
+    /// Prediction horizon M, samples of 5 ms.
+    #[arg(long, default_value_t = 15)]
+    horizon: usize,
+    /// Closed-loop samples to time (4000 = 20 s of the seed 001 experiment).
+    #[arg(long, default_value_t = 4000)]
+    steps: usize,
+    /// Also solve the same problem with a peer solver: `open` (OpEn PANOC).
+    #[arg(long)]
+    peer: Option<String>,
+    /// OpEn PANOC tolerance on its fixed-point residual (scaled inputs, bar).
+    #[arg(long, default_value_t = 1e-6)]
+    peer_tolerance: f64,
+    /// Write the figures as JSON.
+    #[arg(long, value_name = "FILE")]
+    json: Option<PathBuf>,
+    /// Histogram of the solve times, .png or .svg.
+    #[arg(long, value_name = "FILE")]
+    plot: Option<PathBuf>,
+}
+
+pub(crate) fn run(action: BenchAction) -> Result<(), Error> {
+    match action {
+        BenchAction::Nmpc(args) => nmpc(args),
+    }
+}
+
+fn timing(run: &OuterLoopRun) -> Result<TimingStats, Error> {
+    TimingStats::from_samples(&mut run.solve_us.clone())
+        .ok_or_else(|| Error::invalid("steps", "must be at least 1"))
+}
+
+/// Median of the solves that iterated (moving samples), if any.
+fn iterating_median(run: &OuterLoopRun) -> Option<f64> {
+    let mut d: Vec<f64> = run
+        .solve_us
+        .iter()
+        .zip(&run.iterated)
+        .filter_map(|(&t, &it)| it.then_some(t))
+        .collect();
+    TimingStats::from_samples(&mut d).map(|t| t.median_us)
+}
+
+fn nmpc(args: NmpcArgs) -> Result<(), Error> {
+    let rig: RigName = args.rig.parse()?;
+    let params = match (rig, &args.rig_file) {
+        (RigName::LinearAxis, Some(path)) => match RigParams::from_file(rig, path)? {
+            RigParams::LinearAxis(p) => p,
+            _ => unreachable!("from_file returns the rig asked for"),
+        },
+        (RigName::LinearAxis, None) => LinearAxisParams::default(),
+        _ => {
+            return Err(Error::invalid(
+                "rig",
+                format!(
+                    "the NMPC outer loop exists for linear-axis (seed 001), not {}",
+                    rig.as_str()
+                ),
+            ))
+        }
+    };
+    if args.steps == 0 {
+        return Err(Error::invalid("steps", "must be at least 1"));
+    }
+    let peer = match args.peer.as_deref() {
+        None => None,
+        Some("open") => Some(OpenPeerSettings {
+            tolerance: args.peer_tolerance,
+            ..OpenPeerSettings::default()
+        }),
+        Some(other) => {
+            return Err(Error::UnknownName {
+                what: "peer",
+                name: other.into(),
+                valid: "open".into(),
+            })
+        }
+    };
+    let schedule = Schedule::seed001_experiment();
+    let budget_us = OUTER_SAMPLE_TIME_S * 1e6;
+    let ours = run_outer_loop(
+        &params,
+        &schedule,
+        args.horizon,
+        args.steps,
+        OuterSolver::Newton,
+    )?;
+    let t = timing(&ours)?;
+    let misses = ours.solve_us.iter().filter(|&&d| d > budget_us).count();
+    let ours_moving = iterating_median(&ours);
+    let moving_count = ours.iterated.iter().filter(|&&i| i).count();
+    println!(
+        "newton-raphson NMPC, M = {}, {} samples: median {:.2} us, p99 {:.2} us, max {:.1} us; \
+         {misses} deadline misses of {budget_us} us; {} failures",
+        args.horizon, t.samples, t.median_us, t.p99_us, t.max_us, ours.failures
+    );
+    if let Some(m) = ours_moving {
+        println!("  median over the {moving_count} samples that took a Newton step: {m:.2} us");
+    }
+    println!(
+        "  tracking: max position error {:.2} mm, max mean-pressure error {:.3} bar; \
+         full Newton steps {:.1} %, line-search trials {:.2} and active penalty rows {:.2} per sample",
+        ours.position_max_abs_m * 1e3,
+        ours.mean_pressure_max_abs_bar,
+        100.0 * ours.full_step_fraction,
+        ours.mean_trials,
+        ours.mean_active_penalties
+    );
+    let mut report = json!({
+        "variant": "newton-raphson",
+        "rig": rig.as_str(),
+        "horizon": args.horizon,
+        "samples": t.samples,
+        "budget_us": budget_us,
+        "min_us": t.min_us,
+        "median_us": t.median_us,
+        "p99_us": t.p99_us,
+        "max_us": t.max_us,
+        "deadline_misses": misses,
+        "failures": ours.failures,
+        "iterating_samples": moving_count,
+        "iterating_median_us": ours_moving,
+        "tracking": {
+            "position_max_abs_m": ours.position_max_abs_m,
+            "mean_pressure_max_abs_bar": ours.mean_pressure_max_abs_bar,
+        },
+        "full_step_fraction": ours.full_step_fraction,
+        "mean_active_penalties": ours.mean_active_penalties,
+        "mean_line_search_trials": ours.mean_trials,
+    });
+    let mut peer_run = None;
+    if let Some(settings) = peer {
+        let theirs = run_outer_loop(
+            &params,
+            &schedule,
+            args.horizon,
+            args.steps,
+            OuterSolver::Open(settings),
+        )?;
+        let tp = timing(&theirs)?;
+        let speedup = tp.median_us / t.median_us;
+        let theirs_moving = iterating_median(&theirs);
+        let moving_speedup = theirs_moving.zip(ours_moving).map(|(a, b)| a / b);
+        println!(
+            "open-panoc (tolerance {}), same problem: median {:.2} us, p99 {:.2} us, max {:.1} us; {} not converged",
+            settings.tolerance, tp.median_us, tp.p99_us, tp.max_us, theirs.failures
+        );
+        println!(
+            "  tracking: max position error {:.2} mm, max mean-pressure error {:.3} bar",
+            theirs.position_max_abs_m * 1e3,
+            theirs.mean_pressure_max_abs_bar
+        );
+        println!("speed-up of pamkit over open-panoc: {speedup:.1}x on the median of all samples");
+        if let (Some(m), Some(r)) = (theirs_moving, moving_speedup) {
+            println!("  open-panoc median over the samples it iterated: {m:.2} us; ratio of those medians {r:.1}x");
+        }
+        report["peer"] = json!({
+            "name": "open-panoc",
+            "tolerance": settings.tolerance,
+            "median_us": tp.median_us,
+            "p99_us": tp.p99_us,
+            "max_us": tp.max_us,
+            "not_converged": theirs.failures,
+            "iterating_median_us": theirs_moving,
+            "tracking": {
+                "position_max_abs_m": theirs.position_max_abs_m,
+                "mean_pressure_max_abs_bar": theirs.mean_pressure_max_abs_bar,
+            },
+        });
+        report["speedup_vs_peer"] = json!(speedup);
+        report["speedup_vs_peer_iterating"] = json!(moving_speedup);
+        peer_run = Some(theirs);
+    }
+    if let Some(path) = &args.json {
+        let text = serde_json::to_string_pretty(&report).expect("report serialises");
+        write_atomically(path, |w| writeln!(w, "{text}"))?;
+        eprintln!("wrote {}", path.display());
+    }
+    if let Some(path) = &args.plot {
+        let mut series = vec![("newton-raphson", ours.solve_us.clone())];
+        if let Some(p) = &peer_run {
+            series.push(("open-panoc", p.solve_us.clone()));
+        }
+        crate::plot::plot_histogram(
+            &series,
+            path,
+            &format!("NMPC solve time per sample, M = {}", args.horizon),
+        )?;
+        eprintln!("wrote {}", path.display());
+    }
+    Ok(())
+}

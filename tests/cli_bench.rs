@@ -1,0 +1,80 @@
+//! `pamkit bench nmpc` as a user runs it: the JSON report (its contract fields), the plot,
+//! and clear errors for rigs and peers it does not support.
+
+use std::process::Command;
+
+fn pamkit(args: &[&str]) -> std::process::Output {
+    Command::new(env!("CARGO_BIN_EXE_pamkit"))
+        .args(args)
+        .output()
+        .expect("pamkit runs")
+}
+
+#[test]
+fn bench_nmpc_writes_the_report_with_the_peer() {
+    let dir = tempfile::tempdir().unwrap();
+    let json = dir.path().join("bench.json");
+    let plot = dir.path().join("hist.png");
+    let o = pamkit(&[
+        "bench",
+        "nmpc",
+        "--horizon",
+        "15",
+        "--steps",
+        "300",
+        "--peer",
+        "open",
+        "--json",
+        json.to_str().unwrap(),
+        "--plot",
+        plot.to_str().unwrap(),
+    ]);
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    let report: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(&json).unwrap()).unwrap();
+    for key in [
+        "variant",
+        "horizon",
+        "budget_us",
+        "median_us",
+        "p99_us",
+        "max_us",
+        "deadline_misses",
+        "speedup_vs_peer",
+    ] {
+        assert!(report.get(key).is_some(), "missing `{key}` in {report}");
+    }
+    assert_eq!(report["horizon"], 15);
+    assert_eq!(report["budget_us"], 5000.0);
+    assert_eq!(report["peer"]["name"], "open-panoc");
+    let (ours, theirs) = (
+        report["median_us"].as_f64().unwrap(),
+        report["peer"]["median_us"].as_f64().unwrap(),
+    );
+    assert!(ours > 0.0 && theirs > 0.0);
+    let speedup = report["speedup_vs_peer"].as_f64().unwrap();
+    assert!((speedup - theirs / ours).abs() < 1e-9 * speedup);
+    // Both solvers track the same reference to the same accuracy (plant = model).
+    let e_ours = report["tracking"]["position_max_abs_m"].as_f64().unwrap();
+    let e_theirs = report["peer"]["tracking"]["position_max_abs_m"]
+        .as_f64()
+        .unwrap();
+    assert!(
+        e_ours < 1e-3 && (e_ours - e_theirs).abs() < 1e-4,
+        "{e_ours} vs {e_theirs}"
+    );
+    assert!(std::fs::metadata(&plot).unwrap().len() > 1000);
+}
+
+#[test]
+fn bench_nmpc_rejects_unsupported_rigs_and_peers() {
+    let o = pamkit(&["bench", "nmpc", "--rig", "carbonell-pma", "--steps", "10"]);
+    assert_eq!(o.status.code(), Some(1));
+    assert!(String::from_utf8_lossy(&o.stderr).contains("linear-axis"));
+    let o = pamkit(&["bench", "nmpc", "--peer", "acados", "--steps", "10"]);
+    assert_eq!(o.status.code(), Some(1));
+    assert!(String::from_utf8_lossy(&o.stderr).contains("unknown peer `acados`"));
+    let o = pamkit(&["bench", "nmpc", "--horizon", "0", "--steps", "10"]);
+    assert_eq!(o.status.code(), Some(1));
+    assert!(String::from_utf8_lossy(&o.stderr).contains("horizon"));
+}
