@@ -37,8 +37,13 @@ fn warmed(
         let t = k as f64 * 5e-3;
         let end = schedule.at(t + horizon as f64 * 5e-3);
         let p = [schedule.at(t).p_mean_pa];
-        let target = outer_target(&nmpc, (end.x_m, end.v_mps, end.a_mps2), &p, bounds);
-        nmpc.solve(&x, &target);
+        let target = outer_target(
+            &nmpc,
+            (end.x_m, end.v_mps, end.a_mps2, end.p_mean_pa),
+            &p,
+            bounds,
+        );
+        nmpc.solve(&x, &target).unwrap();
         x = nmpc.predicted_states()[1];
     }
     (nmpc, x, warm as f64 * 5e-3)
@@ -53,14 +58,19 @@ fn nmpc_step(c: &mut Criterion) {
         let (nmpc, x, t) = warmed(&params, horizon, 520);
         let end = schedule.at(t + horizon as f64 * 5e-3);
         let p = [schedule.at(t).p_mean_pa];
-        let target = outer_target(&nmpc, (end.x_m, end.v_mps, end.a_mps2), &p, bounds);
+        let target = outer_target(
+            &nmpc,
+            (end.x_m, end.v_mps, end.a_mps2, end.p_mean_pa),
+            &p,
+            bounds,
+        );
         group.bench_with_input(
             BenchmarkId::new("newton-raphson", horizon),
             &horizon,
             |b, _| {
                 b.iter_batched_ref(
                     || nmpc.clone(),
-                    |n| black_box(n.solve(black_box(&x), &target)),
+                    |n| black_box(n.solve(black_box(&x), &target).unwrap()),
                     BatchSize::SmallInput,
                 )
             },
@@ -114,7 +124,7 @@ fn nmpc_step(c: &mut Criterion) {
     group.bench_function(BenchmarkId::new("newton-raphson-4-state", 15), |b| {
         b.iter_batched_ref(
             || nmpc4.clone(),
-            |n| black_box(n.solve(black_box(&x4), &target4)),
+            |n| black_box(n.solve(black_box(&x4), &target4).unwrap()),
             BatchSize::SmallInput,
         )
     });

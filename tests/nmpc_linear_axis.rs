@@ -85,8 +85,13 @@ fn penalty_keeps_the_pressures_inside_their_limits() {
         let t = k as f64 * 5e-3;
         let end = s.at(t + 15.0 * 5e-3);
         let p = [s.at(t).p_mean_pa];
-        let target = outer_target(&nmpc, (end.x_m, end.v_mps, end.a_mps2), &p, bounds);
-        let (u, _) = nmpc.solve(&x, &target);
+        let target = outer_target(
+            &nmpc,
+            (end.x_m, end.v_mps, end.a_mps2, end.p_mean_pa),
+            &p,
+            bounds,
+        );
+        let (u, _) = nmpc.solve(&x, &target).unwrap();
         peak = peak.max(u[0]).max(u[1]);
         x = nmpc.predicted_states()[1];
     }
@@ -101,13 +106,15 @@ fn nan_measurement_gives_non_finite_and_the_fallback_input() {
     let params = LinearAxisParams::default();
     let mut nmpc = linear_axis_nmpc(&params, outer_loop_settings(&params, 15), 0.155, 4e5).unwrap();
     let p = [4e5];
-    let target = outer_target(&nmpc, (0.2, 0.0, 0.0), &p, pressure_bounds(&params));
+    let target = outer_target(&nmpc, (0.2, 0.0, 0.0, 4e5), &p, pressure_bounds(&params));
     let expected = nmpc.sequence()[0];
-    let (u, info) = nmpc.solve(&SVector::from([f64::NAN, 0.0]), &target);
+    let (u, info) = nmpc
+        .solve(&SVector::from([f64::NAN, 0.0]), &target)
+        .unwrap();
     assert_eq!(info.status, Status::NonFinite);
     assert_eq!(u, expected);
     // The next good sample recovers.
-    let (u, info) = nmpc.solve(&SVector::from([0.155, 0.0]), &target);
+    let (u, info) = nmpc.solve(&SVector::from([0.155, 0.0]), &target).unwrap();
     assert!(!info.status.is_fallback(), "{info:?}");
     assert!(u.iter().all(|v| v.is_finite()));
 }

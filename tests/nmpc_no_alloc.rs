@@ -56,8 +56,13 @@ fn solves_allocate_nothing() {
             } else {
                 x
             };
-            let target = outer_target(&nmpc, (end.x_m, end.v_mps, end.a_mps2), &p, bounds);
-            let (_, info) = nmpc.solve(&measured, &target);
+            let target = outer_target(
+                &nmpc,
+                (end.x_m, end.v_mps, end.a_mps2, end.p_mean_pa),
+                &p,
+                bounds,
+            );
+            let (_, info) = nmpc.solve(&measured, &target).unwrap();
             statuses += u32::from(info.status.is_fallback());
             x = nmpc.predicted_states()[1];
             if !x.iter().all(|v| v.is_finite()) {

@@ -13,7 +13,7 @@
 //!    pressure of the linear axis) and by the input-constraint penalties `h(u)` outside the
 //!    bounds (eq. 38-39); every row is weighted;
 //! 3. differentiate by the chain rule, `d phi_M / d u_i = A_{M-1} ... A_{i+1} B_i`
-//!    (eq. 34, 37), in `O(M n^2 m)`;
+//!    (eq. 34, 37), in `O(M n^2 (n + m))`;
 //! 4. solve `(J J^T + mu I) lambda = e` by Cholesky (eq. 27-28), `du = -J^T lambda` (eq. 29),
 //!    the minimum-norm Newton step (`-pinv(J) e` as `mu -> 0`);
 //! 5. step `v = u + eta du` with `eta` from the Armijo rule on `1/2 ||e||^2` (eq. 30);
@@ -42,7 +42,7 @@ mod workspace;
 pub use dynamics::{AutoJacobian, ContinuousDynamics, DiscreteModel, Euler, GenericDynamics, Heun};
 pub use guess::{ConstantInput, InitialGuess};
 pub use settings::{InputOutput, LineSearch, NmpcSettings, Regularisation, SettingsError};
-pub use solver::{Linearisation, Nmpc};
+pub use solver::{Linearisation, Nmpc, TargetError};
 pub use status::{SolveInfo, Status};
 pub use target::Target;
 pub use timing::TimingStats;

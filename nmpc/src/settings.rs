@@ -15,8 +15,8 @@ pub enum Regularisation {
         absolute: f64,
     },
     /// Levenberg-Marquardt adaptation: `mu` shrinks by `decrease` after an accepted full step
-    /// and grows by `increase` when the line search fails, within `[min, max]` (relative to
-    /// `max(diag S)`).
+    /// and grows by `increase` after a shortened or rejected one, within `[min, max]`
+    /// (relative to `max(diag S)`).
     Adaptive {
         /// Starting relative value.
         initial: f64,

@@ -31,6 +31,18 @@ pub struct Nmpc<const N: usize, const M: usize, D> {
     fallbacks: u64,
 }
 
+/// A target does not match the settings (a slice of the wrong length).
+#[derive(Debug, thiserror::Error, Clone, PartialEq, Eq)]
+#[error("target.{field} has {found} entries, the settings need {expected}")]
+pub struct TargetError {
+    /// The target field.
+    pub field: &'static str,
+    /// Entries the settings need.
+    pub expected: usize,
+    /// Entries given.
+    pub found: usize,
+}
+
 /// A copy of the weighted error and its Jacobian (see [`Nmpc::linearisation`]).
 #[derive(Clone, Debug, PartialEq)]
 pub struct Linearisation {
@@ -121,6 +133,7 @@ impl<const N: usize, const M: usize, D: DiscreteModel<N, M>> Nmpc<N, M, D> {
         x: &SVector<f64, N>,
         target: &Target<'_, N, M>,
     ) -> Option<Linearisation> {
+        self.check_target(target).ok()?;
         let w = &mut self.work;
         w.predict(&self.model, x, &self.sequence, true).ok()?;
         w.error(&self.settings, target, &self.sequence);
@@ -137,7 +150,7 @@ impl<const N: usize, const M: usize, D: DiscreteModel<N, M>> Nmpc<N, M, D> {
     /// The merit `1/2 ||e_w||^2` of the flat scaled sequence `u_scaled` (input-major,
     /// `horizon * M` entries) and, if `gradient` is given, its gradient `J^T e_w` with respect
     /// to it: for peer solvers that minimise the same cost. Allocates nothing; `None` if the
-    /// prediction is not finite.
+    /// prediction is not finite or a length does not match.
     pub fn merit(
         &mut self,
         x: &SVector<f64, N>,
@@ -145,6 +158,11 @@ impl<const N: usize, const M: usize, D: DiscreteModel<N, M>> Nmpc<N, M, D> {
         u_scaled: &[f64],
         gradient: Option<&mut [f64]>,
     ) -> Option<f64> {
+        self.check_target(target).ok()?;
+        let cols = self.work.cols();
+        if u_scaled.len() != cols || gradient.as_ref().is_some_and(|g| g.len() != cols) {
+            return None;
+        }
         let scale = self.settings.input_scale;
         for (i, t) in self.trial.iter_mut().enumerate() {
             for j in 0..M {
@@ -176,12 +194,15 @@ impl<const N: usize, const M: usize, D: DiscreteModel<N, M>> Nmpc<N, M, D> {
 
     /// One NMPC sample: improves the sequence from state `x`, returns the input to apply now
     /// and what happened, and shifts the sequence for the next sample with `target.tail_input`
-    /// at its end. Allocates nothing.
+    /// at its end (the previous last input is repeated if the tail is not finite). Allocates
+    /// nothing. A target whose slices do not match the settings is misuse: an error, with the
+    /// sequence untouched.
     pub fn solve(
         &mut self,
         x: &SVector<f64, N>,
         target: &Target<'_, N, M>,
-    ) -> (SVector<f64, M>, SolveInfo) {
+    ) -> Result<(SVector<f64, M>, SolveInfo), TargetError> {
+        self.check_target(target)?;
         let started = self.settings.time_limit_s.map(|_| Instant::now());
         let info = self.iterate(x, target, started);
         if info.status.is_fallback() {
@@ -189,13 +210,37 @@ impl<const N: usize, const M: usize, D: DiscreteModel<N, M>> Nmpc<N, M, D> {
         }
         let applied = self.sequence[0];
         self.shift(target.tail_input);
-        (applied, info)
+        Ok((applied, info))
+    }
+
+    fn check_target(&self, target: &Target<'_, N, M>) -> Result<(), TargetError> {
+        let s = &self.settings;
+        if target.intermediate_states.len() != s.intermediate_points.len() {
+            return Err(TargetError {
+                field: "intermediate_states",
+                expected: s.intermediate_points.len(),
+                found: target.intermediate_states.len(),
+            });
+        }
+        if target.outputs.len() != s.input_outputs.len() {
+            return Err(TargetError {
+                field: "outputs",
+                expected: s.input_outputs.len(),
+                found: target.outputs.len(),
+            });
+        }
+        Ok(())
     }
 
     fn shift(&mut self, tail: SVector<f64, M>) {
+        let previous_last = self.sequence[self.sequence.len() - 1];
         self.sequence.rotate_left(1);
         if let Some(last) = self.sequence.last_mut() {
-            *last = tail;
+            *last = if tail.iter().all(|v| v.is_finite()) {
+                tail
+            } else {
+                previous_last
+            };
         }
     }
 
@@ -228,6 +273,8 @@ impl<const N: usize, const M: usize, D: DiscreteModel<N, M>> Nmpc<N, M, D> {
         info.status = Status::IterationLimit;
         // Whether the workspace holds the evaluation of `sequence`.
         let mut current = true;
+        // Whether any step was accepted (a later failure then still returns an improvement).
+        let mut improved = false;
         let tolerance = s.tolerance.max(ROUNDING_FLOOR);
         for iteration in 0..s.iterations {
             if info.final_error <= tolerance {
@@ -245,7 +292,11 @@ impl<const N: usize, const M: usize, D: DiscreteModel<N, M>> Nmpc<N, M, D> {
             // Newton direction (eq. 27-29).
             w.jacobian(s);
             let Some(mu) = factor_regularised(w, s, self.mu_relative) else {
-                info.status = Status::FactorizationFailed;
+                info.status = if improved {
+                    Status::IterationLimit
+                } else {
+                    Status::FactorizationFailed
+                };
                 break;
             };
             info.regularisation = mu;
@@ -265,6 +316,14 @@ impl<const N: usize, const M: usize, D: DiscreteModel<N, M>> Nmpc<N, M, D> {
             }
             w.lambda = lambda;
             w.step = step;
+            if !slope.is_finite() || w.step.iter().any(|v| !v.is_finite()) {
+                info.status = if improved {
+                    Status::IterationLimit
+                } else {
+                    Status::FactorizationFailed
+                };
+                break;
+            }
             // Step width (eq. 30).
             let ls = s.line_search;
             let mut eta = 1.0;
@@ -296,9 +355,14 @@ impl<const N: usize, const M: usize, D: DiscreteModel<N, M>> Nmpc<N, M, D> {
             }
             let Some(trial_merit) = accepted else {
                 adapt_mu(&s.regularisation, &mut self.mu_relative, false);
-                info.status = Status::LineSearchFailed;
+                info.status = if improved {
+                    Status::IterationLimit
+                } else {
+                    Status::LineSearchFailed
+                };
                 break;
             };
+            improved = true;
             adapt_mu(&s.regularisation, &mut self.mu_relative, eta == 1.0);
             std::mem::swap(&mut self.sequence, &mut self.trial);
             current = true;

@@ -10,10 +10,12 @@ pub enum Status {
     IterationLimit,
     /// The time limit stopped the iterations; the best iterate so far is applied.
     TimeLimit,
-    /// No step width passed the Armijo test; the previous (shifted) sequence is kept.
+    /// No step width passed the Armijo test in this solve; the previous (shifted) sequence is
+    /// kept. (A failure after an accepted step reports `IterationLimit`: the improved iterate is
+    /// applied.)
     LineSearchFailed,
-    /// `S` could not be factored even after raising the regularisation; the previous sequence
-    /// is kept.
+    /// `S` could not be factored even after raising the regularisation, or the step was not
+    /// finite, before any step was accepted; the previous sequence is kept.
     FactorizationFailed,
     /// The state, the target or a prediction was NaN or infinite; the previous (shifted)
     /// sequence is applied as the fallback.

@@ -7,7 +7,8 @@
 //! each), input outputs (one per output and output step), active input penalties (one per
 //! input component outside its bounds). The Jacobian of a state at step `p` with respect to
 //! input `u_i` (`i < p`) is `A_{p-1} ... A_{i+1} B_i`, accumulated backwards from `p` in
-//! `O(p N^2 M)`: each product is formed once.
+//! `O(p N^2 (N + M))`; within one point's chain every product is formed once (each
+//! intermediate point has its own chain).
 
 use crate::dynamics::DiscreteModel;
 use crate::settings::NmpcSettings;
@@ -77,6 +78,14 @@ impl<const N: usize, const M: usize> Workspace<N, M> {
         jacobians: bool,
     ) -> Result<(), NonFinitePrediction> {
         self.states[0] = *x0;
+        // A non-finite input can vanish inside a model (a force clamped at zero), so inputs
+        // are checked as well as the end state.
+        if u.iter()
+            .take(self.horizon)
+            .any(|ui| ui.iter().any(|v| !v.is_finite()))
+        {
+            return Err(NonFinitePrediction);
+        }
         for (i, ui) in u.iter().enumerate().take(self.horizon) {
             let next = if jacobians {
                 let (x, a, b) = model.next_with_jacobians(&self.states[i], ui);

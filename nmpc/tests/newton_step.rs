@@ -175,7 +175,7 @@ fn unregularised_step_is_minus_pinv_j_times_e() {
     let pinv = j.clone().pseudo_inverse(1e-12).unwrap();
     let expected = -(&pinv * &e);
     let before: Vec<f64> = nmpc.sequence().iter().flat_map(|v| [v[0], v[1]]).collect();
-    let (applied, info) = nmpc.solve(&x0, &t);
+    let (applied, info) = nmpc.solve(&x0, &t).unwrap();
     assert_eq!(info.status, Status::IterationLimit);
     assert_eq!(info.step_width, 1.0);
     let after = improved(&nmpc, applied);
@@ -200,7 +200,7 @@ fn one_step_solves_a_linear_model_with_the_minimum_norm_change() {
     let x0 = SVector::from([1.0, -0.5]);
     let t = target([0.2, 0.1]);
     let before: Vec<f64> = nmpc.sequence().iter().flat_map(|v| [v[0], v[1]]).collect();
-    let (applied, info) = nmpc.solve(&x0, &t);
+    let (applied, info) = nmpc.solve(&x0, &t).unwrap();
     let after = improved(&nmpc, applied);
     // e = 0 after one step, checked by an independent rollout.
     let end = end_state(&model, &x0, &after);
@@ -236,7 +236,9 @@ fn one_newton_step_reduces_the_error_on_a_nonlinear_model() {
     s.line_search = LineSearch::default();
     s.regularisation = Regularisation::default();
     let mut nmpc = Nmpc::new(model, s, SVector::zeros()).unwrap();
-    let (_, info) = nmpc.solve(&SVector::from([1.2, 0.5]), &target([-0.4, 0.0]));
+    let (_, info) = nmpc
+        .solve(&SVector::from([1.2, 0.5]), &target([-0.4, 0.0]))
+        .unwrap();
     assert!(
         info.initial_error > 0.5,
         "non-trivial start: {}",
@@ -252,10 +254,14 @@ fn non_finite_state_or_target_falls_back_to_the_shifted_sequence() {
         step_s: 0.05,
     };
     let mut nmpc = Nmpc::new(model, settings(5), SVector::from([0.7, 0.1])).unwrap();
-    let (u, info) = nmpc.solve(&SVector::from([f64::NAN, 0.0]), &target([0.0, 0.0]));
+    let (u, info) = nmpc
+        .solve(&SVector::from([f64::NAN, 0.0]), &target([0.0, 0.0]))
+        .unwrap();
     assert_eq!(info.status, Status::NonFinite);
     assert_eq!(u, SVector::from([0.7, 0.1]));
-    let (_, info) = nmpc.solve(&SVector::from([0.0, 0.0]), &target([f64::INFINITY, 0.0]));
+    let (_, info) = nmpc
+        .solve(&SVector::from([0.0, 0.0]), &target([f64::INFINITY, 0.0]))
+        .unwrap();
     assert_eq!(info.status, Status::NonFinite);
     assert_eq!(nmpc.fallbacks(), 2);
 }
@@ -276,7 +282,7 @@ fn shift_moves_the_sequence_and_inserts_the_tail_input() {
     // A NaN state leaves the sequence untouched but still shifts it.
     let mut t = target([0.0, 0.0]);
     t.tail_input = SVector::from([9.0, 8.0]);
-    let (applied, _) = nmpc.solve(&SVector::from([f64::NAN, 0.0]), &t);
+    let (applied, _) = nmpc.solve(&SVector::from([f64::NAN, 0.0]), &t).unwrap();
     assert_eq!(applied, seq[0]);
     assert_eq!(
         nmpc.sequence(),
@@ -366,8 +372,8 @@ fn adaptive_regularisation_shrinks_after_full_steps_and_iterations_converge() {
     };
     let mut nmpc = Nmpc::new(model, s, SVector::zeros()).unwrap();
     let x0 = SVector::from([0.8, 0.0]);
-    let (_, first) = nmpc.solve(&x0, &target([0.2, 0.0]));
-    let (_, second) = nmpc.solve(&x0, &target([0.2, 0.0]));
+    let (_, first) = nmpc.solve(&x0, &target([0.2, 0.0])).unwrap();
+    let (_, second) = nmpc.solve(&x0, &target([0.2, 0.0])).unwrap();
     assert!(first.final_error < 1e-6 * first.initial_error, "{first:?}");
     assert!(
         second.regularisation < first.regularisation,
@@ -398,7 +404,9 @@ fn time_limit_stops_the_iterations_with_the_best_iterate() {
     s.line_search = LineSearch::default();
     s.time_limit_s = Some(1e-3);
     let mut nmpc = Nmpc::new(model, s, SVector::zeros()).unwrap();
-    let (u, info) = nmpc.solve(&SVector::from([0.8, 0.0]), &target([0.2, 0.0]));
+    let (u, info) = nmpc
+        .solve(&SVector::from([0.8, 0.0]), &target([0.2, 0.0]))
+        .unwrap();
     assert_eq!(info.status, Status::TimeLimit, "{info:?}");
     assert_eq!(
         info.iterations, 1,
@@ -406,4 +414,76 @@ fn time_limit_stops_the_iterations_with_the_best_iterate() {
     );
     assert!(info.final_error < info.initial_error);
     assert!(u.iter().all(|v| v.is_finite()));
+}
+
+#[test]
+fn a_non_finite_tail_input_never_enters_the_sequence() {
+    // Regression (review): a NaN tail was shifted in and applied M samples later.
+    let model = Euler {
+        dynamics: DoubleIntegrator,
+        step_s: 0.05,
+    };
+    let horizon = 4;
+    let mut nmpc = Nmpc::new(model, settings(horizon), SVector::from([0.2, 0.1])).unwrap();
+    let mut bad = target([0.0, 0.0]);
+    bad.tail_input = SVector::from([f64::NAN, 0.0]);
+    let (_, info) = nmpc.solve(&SVector::from([0.1, 0.0]), &bad).unwrap();
+    assert_eq!(info.status, Status::NonFinite);
+    assert!(nmpc
+        .sequence()
+        .iter()
+        .all(|u| u.iter().all(|v| v.is_finite())));
+    for _ in 0..2 * horizon {
+        let (u, info) = nmpc
+            .solve(&SVector::from([0.1, 0.0]), &target([0.0, 0.0]))
+            .unwrap();
+        assert!(u.iter().all(|v| v.is_finite()), "{info:?}");
+    }
+}
+
+#[test]
+fn a_target_that_does_not_match_the_settings_is_an_error_not_a_panic() {
+    // Regression (review): indexing target.outputs past its end panicked.
+    let model = Euler {
+        dynamics: DoubleIntegrator,
+        step_s: 0.05,
+    };
+    let mut s = settings(5);
+    s.input_outputs = vec![pamkit_nmpc::InputOutput {
+        coefficients: [0.5, 0.5],
+        weight: 1.0,
+    }];
+    s.intermediate_points = vec![2];
+    let mut nmpc = Nmpc::new(model, s, SVector::zeros()).unwrap();
+    let before = nmpc.sequence().to_vec();
+    let e = nmpc
+        .solve(&SVector::zeros(), &target([0.0, 0.0]))
+        .unwrap_err();
+    assert_eq!(e.field, "intermediate_states");
+    let mids = [SVector::zeros()];
+    let t = Target {
+        intermediate_states: &mids,
+        ..target([0.0, 0.0])
+    };
+    let e = nmpc.solve(&SVector::zeros(), &t).unwrap_err();
+    assert!(
+        e.to_string()
+            .contains("target.outputs has 0 entries, the settings need 1"),
+        "{e}"
+    );
+    assert_eq!(nmpc.sequence(), &before[..]);
+    // The peer interface refuses wrong lengths too.
+    let full = Target {
+        outputs: &[0.0],
+        ..t
+    };
+    assert!(nmpc
+        .merit(&SVector::zeros(), &full, &[0.0; 3], None)
+        .is_none());
+    assert!(nmpc
+        .merit(&SVector::zeros(), &full, &[0.0; 10], Some(&mut [0.0; 9]))
+        .is_none());
+    assert!(nmpc
+        .merit(&SVector::zeros(), &full, &[0.0; 10], Some(&mut [0.0; 10]))
+        .is_some());
 }

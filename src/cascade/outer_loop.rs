@@ -104,11 +104,18 @@ pub fn run_outer_loop(
         let now = schedule.at(t);
         let end = schedule.at(t + horizon as f64 * ts);
         let p_mean = [now.p_mean_pa];
-        let target = outer_target(&nmpc, (end.x_m, end.v_mps, end.a_mps2), &p_mean, bounds);
+        let target = outer_target(
+            &nmpc,
+            (end.x_m, end.v_mps, end.a_mps2, end.p_mean_pa),
+            &p_mean,
+            bounds,
+        );
         let clock = Instant::now();
         let (u, ok, steps_taken) = match peer.as_mut() {
             None => {
-                let (u, info): (SVector<f64, 2>, SolveInfo) = nmpc.solve(&x, &target);
+                let (u, info): (SVector<f64, 2>, SolveInfo) = nmpc
+                    .solve(&x, &target)
+                    .map_err(|e| Error::invalid("target", e.to_string()))?;
                 penalties += info.active_penalties;
                 trials += u64::from(info.trials);
                 full_steps += usize::from(info.step_width == 1.0);
@@ -164,7 +171,7 @@ pub struct OpenOuterSolver {
     evaluator: RefCell<LinearAxisNmpc>,
     /// Flat scaled sequence (warm start).
     sequence: Vec<f64>,
-    scale: f64,
+    scale: [f64; 2],
 }
 
 impl OpenOuterSolver {
@@ -179,14 +186,14 @@ impl OpenOuterSolver {
     ) -> Result<OpenOuterSolver, Error> {
         let mut evaluator_settings = outer_loop_settings(params, horizon);
         evaluator_settings.penalty_weight = 0.0;
-        let scale = evaluator_settings.input_scale[0];
+        let scale = evaluator_settings.input_scale;
         let evaluator = linear_axis_nmpc(params, evaluator_settings, x0_m, p_mean_pa)?;
         let bounds = pressure_bounds(params);
-        let lo = vec![bounds.0 / scale; 2 * horizon];
-        let hi = vec![bounds.1 / scale; 2 * horizon];
+        let lo: Vec<f64> = (0..2 * horizon).map(|c| bounds.0 / scale[c % 2]).collect();
+        let hi: Vec<f64> = (0..2 * horizon).map(|c| bounds.1 / scale[c % 2]).collect();
         let open =
             OpenPeer::new(lo, hi, settings).map_err(|e| Error::invalid("peer", e.to_string()))?;
-        let u0 = evaluator.sequence()[0] / scale;
+        let u0 = evaluator.sequence()[0].component_div(&SVector::from(scale));
         Ok(OpenOuterSolver {
             open,
             evaluator: RefCell::new(evaluator),
@@ -198,8 +205,8 @@ impl OpenOuterSolver {
     /// Replaces the warm start by `sequence` (physical units), e.g. the Newton solver's.
     pub fn set_sequence(&mut self, sequence: &[SVector<f64, 2>]) {
         for (k, u) in sequence.iter().enumerate() {
-            self.sequence[2 * k] = u[0] / self.scale;
-            self.sequence[2 * k + 1] = u[1] / self.scale;
+            self.sequence[2 * k] = u[0] / self.scale[0];
+            self.sequence[2 * k + 1] = u[1] / self.scale[1];
         }
     }
 
@@ -228,11 +235,11 @@ impl OpenOuterSolver {
         let ok = matches!(outcome, Ok(o) if o.converged);
         let iterated = matches!(outcome, Ok(o) if o.iterations > 0);
         let scale = self.scale;
-        let applied = SVector::from([self.sequence[0] * scale, self.sequence[1] * scale]);
+        let applied = SVector::from([self.sequence[0] * scale[0], self.sequence[1] * scale[1]]);
         self.sequence.rotate_left(2);
         let n = self.sequence.len();
-        self.sequence[n - 2] = target.tail_input[0] / scale;
-        self.sequence[n - 1] = target.tail_input[1] / scale;
+        self.sequence[n - 2] = target.tail_input[0] / scale[0];
+        self.sequence[n - 1] = target.tail_input[1] / scale[1];
         (applied, ok, iterated)
     }
 }

@@ -177,24 +177,25 @@ pub fn linear_axis_nmpc(
 }
 
 /// The target of one sample: desired position and velocity at the end of the horizon, the
-/// mean pressure, and the steady-state (or inverse-model, with `accel`) pressures as the tail.
+/// mean pressure now (scored on the applied input), and as the tail the inverse-model
+/// pressures at the end of the horizon for `end = (x, v, a, p_mean)` there (eq. 31-32, 47).
 pub fn outer_target<'a>(
     nmpc: &LinearAxisNmpc,
-    end: (f64, f64, f64),
-    p_mean: &'a [f64; 1],
+    end: (f64, f64, f64, f64),
+    p_mean_now: &'a [f64; 1],
     bounds: (f64, f64),
 ) -> Target<'a, 2, 2> {
-    let (x, v, a) = end;
+    let (x, v, a, p_mean_end) = end;
     let dynamics = &nmpc.model().dynamics;
     Target {
         end_state: SVector::from([x, v]),
         intermediate_states: &[],
-        outputs: p_mean,
+        outputs: p_mean_now,
         tail_input: dynamics.model.inverse_pressures(
             x,
             v,
             a,
-            p_mean[0],
+            p_mean_end,
             dynamics.disturbance,
             bounds,
         ),
