@@ -160,7 +160,10 @@ impl<const N: usize, const M: usize, D: DiscreteModel<N, M>> Nmpc<N, M, D> {
     ) -> Option<f64> {
         self.check_target(target).ok()?;
         let cols = self.work.cols();
-        if u_scaled.len() != cols || gradient.as_ref().is_some_and(|g| g.len() != cols) {
+        if u_scaled.len() != cols
+            || gradient.as_ref().is_some_and(|g| g.len() != cols)
+            || u_scaled.iter().any(|v| !v.is_finite())
+        {
             return None;
         }
         let scale = self.settings.input_scale;
@@ -182,14 +185,34 @@ impl<const N: usize, const M: usize, D: DiscreteModel<N, M>> Nmpc<N, M, D> {
         Some(merit)
     }
 
-    /// Sets every element of the sequence to `u`.
-    pub fn reset(&mut self, u: SVector<f64, M>) {
-        self.sequence.iter_mut().for_each(|s| *s = u);
+    /// Sets every element of the sequence to `u` (refused, returning `false`, if `u` is not
+    /// finite).
+    pub fn reset(&mut self, u: SVector<f64, M>) -> bool {
+        let finite = u.iter().all(|v| v.is_finite());
+        if finite {
+            self.sequence.iter_mut().for_each(|s| *s = u);
+        }
+        finite
     }
 
-    /// Replaces the sequence by an inverse-model guess (seed 001 modification 2).
-    pub fn warm_start(&mut self, guess: &dyn InitialGuess<M>, t_s: f64, sample_time_s: f64) {
+    /// Replaces the sequence by an inverse-model guess (seed 001 modification 2). A guess with
+    /// a non-finite entry is refused (the sequence is kept) and `false` returned.
+    pub fn warm_start(
+        &mut self,
+        guess: &dyn InitialGuess<M>,
+        t_s: f64,
+        sample_time_s: f64,
+    ) -> bool {
+        self.trial.copy_from_slice(&self.sequence);
         guess.fill(t_s, sample_time_s, &mut self.sequence);
+        let finite = self
+            .sequence
+            .iter()
+            .all(|u| u.iter().all(|v| v.is_finite()));
+        if !finite {
+            self.sequence.copy_from_slice(&self.trial);
+        }
+        finite
     }
 
     /// One NMPC sample: improves the sequence from state `x`, returns the input to apply now
@@ -260,7 +283,13 @@ impl<const N: usize, const M: usize, D: DiscreteModel<N, M>> Nmpc<N, M, D> {
             active_penalties: 0,
             trials: 0,
         };
-        if !x.iter().all(|v| v.is_finite()) || !target.is_finite() {
+        // Inputs: the sequence is checked here once; trials stay finite because the step is
+        // checked before the line search.
+        let finite_inputs = self
+            .sequence
+            .iter()
+            .all(|u| u.iter().all(|v| v.is_finite()));
+        if !x.iter().all(|v| v.is_finite()) || !target.is_finite() || !finite_inputs {
             return info;
         }
         let (s, w) = (&self.settings, &mut self.work);

@@ -69,7 +69,9 @@ impl<const N: usize, const M: usize> Workspace<N, M> {
         self.horizon * M
     }
 
-    /// Repeated substitution from `x0` (eq. 19), with `A_i`, `B_i` if `jacobians`.
+    /// Repeated substitution from `x0` (eq. 19), with `A_i`, `B_i` if `jacobians`. Checks the
+    /// end state only: callers keep the inputs finite (a non-finite input can vanish inside a
+    /// model, e.g. a force clamped at zero).
     pub fn predict<D: DiscreteModel<N, M>>(
         &mut self,
         model: &D,

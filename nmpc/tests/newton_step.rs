@@ -487,3 +487,23 @@ fn a_target_that_does_not_match_the_settings_is_an_error_not_a_panic() {
         .merit(&SVector::zeros(), &full, &[0.0; 10], Some(&mut [0.0; 10]))
         .is_some());
 }
+
+#[test]
+fn non_finite_guesses_and_resets_are_refused() {
+    let model = Euler {
+        dynamics: DoubleIntegrator,
+        step_s: 0.05,
+    };
+    let mut nmpc = Nmpc::new(model, settings(3), SVector::from([0.2, 0.1])).unwrap();
+    let before = nmpc.sequence().to_vec();
+    let bad = FixedSequence(vec![
+        SVector::zeros(),
+        SVector::from([f64::NAN, 0.0]),
+        SVector::zeros(),
+    ]);
+    assert!(!nmpc.warm_start(&bad, 0.0, 0.05));
+    assert!(!nmpc.reset(SVector::from([f64::INFINITY, 0.0])));
+    assert_eq!(nmpc.sequence(), &before[..]);
+    let (u, _) = nmpc.solve(&SVector::zeros(), &target([0.0, 0.0])).unwrap();
+    assert!(u.iter().all(|v| v.is_finite()));
+}
