@@ -10,10 +10,10 @@
 
 use criterion::{criterion_group, criterion_main, BatchSize, BenchmarkId, Criterion};
 use nalgebra::SVector;
-use pamkit::cascade::outer_loop::OpenOuterSolver;
+use pamkit::cascade::outer_loop::{schedule_target, OpenOuterSolver};
 use pamkit::cascade::setpoints::Schedule;
 use pamkit::control::linear_axis_nmpc::{
-    linear_axis_nmpc, outer_loop_settings, outer_target, pressure_bounds, LinearAxisNmpc,
+    linear_axis_nmpc, outer_loop_settings, pressure_bounds, LinearAxisNmpc,
 };
 use pamkit::control::open_peer::OpenPeerSettings;
 use pamkit::control::plant_dynamics::PlantDynamics;
@@ -34,15 +34,8 @@ fn warmed(
         linear_axis_nmpc(params, outer_loop_settings(params, horizon), 0.155, 4e5).unwrap();
     let mut x = SVector::from([0.155, 0.0]);
     for k in 0..warm {
-        let t = k as f64 * 5e-3;
-        let end = schedule.at(t + horizon as f64 * 5e-3);
-        let p = [schedule.at(t).p_mean_pa];
-        let target = outer_target(
-            &nmpc,
-            (end.x_m, end.v_mps, end.a_mps2, end.p_mean_pa),
-            &p,
-            bounds,
-        );
+        let mut p = [0.0];
+        let target = schedule_target(&nmpc, &schedule, k as f64 * 5e-3, &mut p, bounds);
         nmpc.solve(&x, &target).unwrap();
         x = nmpc.predicted_states()[1];
     }
@@ -56,14 +49,8 @@ fn nmpc_step(c: &mut Criterion) {
     let mut group = c.benchmark_group("nmpc_step");
     for horizon in [15usize, 30, 60, 120] {
         let (nmpc, x, t) = warmed(&params, horizon, 520);
-        let end = schedule.at(t + horizon as f64 * 5e-3);
-        let p = [schedule.at(t).p_mean_pa];
-        let target = outer_target(
-            &nmpc,
-            (end.x_m, end.v_mps, end.a_mps2, end.p_mean_pa),
-            &p,
-            bounds,
-        );
+        let mut p = [0.0];
+        let target = schedule_target(&nmpc, &schedule, t, &mut p, bounds);
         group.bench_with_input(
             BenchmarkId::new("newton-raphson", horizon),
             &horizon,
@@ -84,7 +71,7 @@ fn nmpc_step(c: &mut Criterion) {
                             horizon,
                             OpenPeerSettings::default(),
                             x[0],
-                            p[0],
+                            target.outputs[0],
                         )
                         .unwrap();
                         peer.set_sequence(nmpc.sequence());

@@ -3,7 +3,7 @@
 //! their limits by the penalty, and bad measurements handled by the fallback.
 
 use nalgebra::SVector;
-use pamkit::cascade::outer_loop::{run_outer_loop, OuterSolver};
+use pamkit::cascade::outer_loop::{run_outer_loop, schedule_target, OuterSolver};
 use pamkit::cascade::setpoints::{Move, Schedule};
 use pamkit::control::linear_axis_nmpc::{
     linear_axis_nmpc, outer_loop_settings, outer_target, pressure_bounds,
@@ -82,15 +82,8 @@ fn penalty_keeps_the_pressures_inside_their_limits() {
     let mut x = SVector::from([0.155, 0.0]);
     let mut peak: f64 = 0.0;
     for k in 0..600 {
-        let t = k as f64 * 5e-3;
-        let end = s.at(t + 15.0 * 5e-3);
-        let p = [s.at(t).p_mean_pa];
-        let target = outer_target(
-            &nmpc,
-            (end.x_m, end.v_mps, end.a_mps2, end.p_mean_pa),
-            &p,
-            bounds,
-        );
+        let mut p = [0.0];
+        let target = schedule_target(&nmpc, &s, k as f64 * 5e-3, &mut p, bounds);
         let (u, _) = nmpc.solve(&x, &target).unwrap();
         peak = peak.max(u[0]).max(u[1]);
         x = nmpc.predicted_states()[1];

@@ -3,10 +3,9 @@
 //! setup.
 
 use nalgebra::SVector;
+use pamkit::cascade::outer_loop::schedule_target;
 use pamkit::cascade::setpoints::Schedule;
-use pamkit::control::linear_axis_nmpc::{
-    linear_axis_nmpc, outer_loop_settings, outer_target, pressure_bounds,
-};
+use pamkit::control::linear_axis_nmpc::{linear_axis_nmpc, outer_loop_settings, pressure_bounds};
 use pamkit::plant::linear_axis::LinearAxisParams;
 use std::alloc::{GlobalAlloc, Layout, System};
 use std::sync::atomic::{AtomicUsize, Ordering};
@@ -48,25 +47,18 @@ fn solves_allocate_nothing() {
         let mut statuses = 0u32;
         for k in 0..3000 {
             let t = k as f64 * 5e-3;
-            let end = schedule.at(t + horizon as f64 * 5e-3);
-            p[0] = schedule.at(t).p_mean_pa;
             // Every 500th sample is a bad measurement.
             let measured = if k % 500 == 250 {
                 SVector::from([f64::NAN, 0.0])
             } else {
                 x
             };
-            let target = outer_target(
-                &nmpc,
-                (end.x_m, end.v_mps, end.a_mps2, end.p_mean_pa),
-                &p,
-                bounds,
-            );
+            let target = schedule_target(&nmpc, &schedule, t, &mut p, bounds);
             let (_, info) = nmpc.solve(&measured, &target).unwrap();
             statuses += u32::from(info.status.is_fallback());
             x = nmpc.predicted_states()[1];
             if !x.iter().all(|v| v.is_finite()) {
-                x = SVector::from([end.x_m, 0.0]);
+                x = SVector::from([schedule.at(t).x_m, 0.0]);
             }
         }
         let after = ALLOCATIONS.load(Ordering::SeqCst);

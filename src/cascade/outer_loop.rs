@@ -21,9 +21,30 @@ use crate::plant::integrate::{advance_fixed, FixedMethod};
 use crate::plant::linear_axis::LinearAxisParams;
 use crate::plant::ContinuousModel;
 use nalgebra::SVector;
-use pamkit_nmpc::{SolveInfo, Status};
+use pamkit_nmpc::{SolveInfo, Status, Target};
 use std::cell::RefCell;
 use std::time::Instant;
+
+/// The outer-loop target at time `t_s` along `schedule`: the reference at the end of the
+/// controller's horizon, and the mean pressure now, written into `p_mean_now` (which the
+/// target borrows).
+pub fn schedule_target<'a>(
+    nmpc: &LinearAxisNmpc,
+    schedule: &Schedule,
+    t_s: f64,
+    p_mean_now: &'a mut [f64; 1],
+    bounds: (f64, f64),
+) -> Target<'a, 2, 2> {
+    let horizon_s = nmpc.settings().horizon as f64 * OUTER_SAMPLE_TIME_S;
+    let end = schedule.at(t_s + horizon_s);
+    p_mean_now[0] = schedule.at(t_s).p_mean_pa;
+    outer_target(
+        nmpc,
+        (end.x_m, end.v_mps, end.a_mps2, end.p_mean_pa),
+        p_mean_now,
+        bounds,
+    )
+}
 
 /// Which solver closes the loop.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -102,14 +123,8 @@ pub fn run_outer_loop(
     for k in 0..steps {
         let t = k as f64 * ts;
         let now = schedule.at(t);
-        let end = schedule.at(t + horizon as f64 * ts);
-        let p_mean = [now.p_mean_pa];
-        let target = outer_target(
-            &nmpc,
-            (end.x_m, end.v_mps, end.a_mps2, end.p_mean_pa),
-            &p_mean,
-            bounds,
-        );
+        let mut p_mean = [0.0];
+        let target = schedule_target(&nmpc, schedule, t, &mut p_mean, bounds);
         let clock = Instant::now();
         let (u, ok, steps_taken) = match peer.as_mut() {
             None => {
