@@ -238,3 +238,20 @@ fn bad_input_files_and_names_are_clear_errors() {
         row_250[j]
     );
 }
+
+#[test]
+fn a_closed_stdout_is_not_a_panic() {
+    // Regression: `pamkit bench nmpc | head -1` panicked on the broken pipe. The reading end
+    // is closed right after the spawn, before the child has printed anything.
+    let mut child = Command::new(env!("CARGO_BIN_EXE_pamkit"))
+        .args(["rigs"])
+        .stdout(std::process::Stdio::piped())
+        .stderr(std::process::Stdio::piped())
+        .spawn()
+        .unwrap();
+    drop(child.stdout.take());
+    let out = child.wait_with_output().unwrap();
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert!(!err.contains("panicked"), "{err}");
+    assert_eq!(out.status.code(), Some(0), "{err}");
+}

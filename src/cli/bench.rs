@@ -119,15 +119,20 @@ fn nmpc(args: NmpcArgs) -> Result<(), Error> {
     let misses = ours.solve_us.iter().filter(|&&d| d > budget_us).count();
     let ours_moving = iterating_median(&ours);
     let moving_count = ours.iterated.iter().filter(|&&i| i).count();
-    println!(
+    say!(
         "newton-raphson NMPC, M = {}, {} samples: median {:.2} us, p99 {:.2} us, max {:.1} us; \
          {misses} deadline misses of {budget_us} us; {} failures",
-        args.horizon, t.samples, t.median_us, t.p99_us, t.max_us, ours.failures
+        args.horizon,
+        t.samples,
+        t.median_us,
+        t.p99_us,
+        t.max_us,
+        ours.failures
     );
     if let Some(m) = ours_moving {
-        println!("  median over the {moving_count} samples that took a Newton step: {m:.2} us");
+        say!("  median over the {moving_count} samples that took a Newton step: {m:.2} us");
     }
-    println!(
+    say!(
         "  tracking: max position error {:.2} mm, max mean-pressure error {:.3} bar; \
          full Newton steps {:.1} %, line-search trials {:.2} and active penalty rows {:.2} per sample",
         ours.position_max_abs_m * 1e3,
@@ -171,18 +176,18 @@ fn nmpc(args: NmpcArgs) -> Result<(), Error> {
         let speedup = tp.median_us / t.median_us;
         let theirs_moving = iterating_median(&theirs);
         let moving_speedup = theirs_moving.zip(ours_moving).map(|(a, b)| a / b);
-        println!(
+        say!(
             "open-panoc (tolerance {}), same problem: median {:.2} us, p99 {:.2} us, max {:.1} us; {} not converged",
             settings.tolerance, tp.median_us, tp.p99_us, tp.max_us, theirs.failures
         );
-        println!(
+        say!(
             "  tracking: max position error {:.2} mm, max mean-pressure error {:.3} bar",
             theirs.position_max_abs_m * 1e3,
             theirs.mean_pressure_max_abs_bar
         );
-        println!("speed-up of pamkit over open-panoc: {speedup:.1}x on the median of all samples");
+        say!("speed-up of pamkit over open-panoc: {speedup:.1}x on the median of all samples");
         if let (Some(m), Some(r)) = (theirs_moving, moving_speedup) {
-            println!("  open-panoc median over the samples it iterated: {m:.2} us; ratio of those medians {r:.1}x");
+            say!("  open-panoc median over the samples it iterated: {m:.2} us; ratio of those medians {r:.1}x");
         }
         report["peer"] = json!({
             "name": "open-panoc",

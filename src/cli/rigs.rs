@@ -21,16 +21,16 @@ pub(crate) enum RigAction {
 
 pub(crate) fn list() -> Result<(), Error> {
     for rig in RigName::ALL {
-        println!("{:<16} {}", rig.as_str(), rig.description());
+        say!("{:<16} {}", rig.as_str(), rig.description());
     }
     let (_, m) = fit_datasheet_force(1.0)?;
-    println!();
-    println!(
+    say!();
+    say!(
         "Muscle force of every muscle rig: least-squares fit F = F1(dl) p - F2(dl) (cubic F1, quintic F2)\n\
          to the Festo DMSP-20 datasheet ({} points): NRMSE {:.4}, fit {:.1} %, R^2 {:.4}.",
         m.samples, m.nrmse, m.fit_percent, m.r2
     );
-    println!("`pamkit rig show NAME` prints a rig's parameters as JSON.");
+    say!("`pamkit rig show NAME` prints a rig's parameters as JSON.");
     Ok(())
 }
 
@@ -42,7 +42,7 @@ pub(crate) fn run(action: RigAction) -> Result<(), Error> {
                 Some(path) => RigParams::from_file(rig, &path)?,
                 None => RigParams::default_for(rig),
             };
-            println!("{}", params.to_json());
+            say!("{}", params.to_json());
             Ok(())
         }
     }
