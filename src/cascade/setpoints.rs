@@ -1,10 +1,11 @@
 //! Set-point schedules: a list of moves, each a rest-to-rest transition of the position and
-//! the mean pressure, smooth up to the acceleration (quintic `s(tau) = 10 tau^3 - 15 tau^4 +
-//! 6 tau^5`, whose first and second derivatives vanish at both ends). The full reference
-//! machinery (higher derivatives, flat outputs, feedforward) belongs to the flatness crate;
-//! this is the minimal reference the outer-loop runs need.
+//! the mean pressure, smooth up to the acceleration (the `C^2` quintic of
+//! [`pamkit_flatness::RestToRest`], whose first and second derivatives vanish at both ends).
+//! The feedforward machinery (flat outputs, inverse dynamics) belongs to the flatness issue;
+//! this is the reference the outer-loop runs need.
 
 use crate::error::Error;
+use pamkit_flatness::RestToRest;
 
 /// One move: from the previous values to `(x_m, p_mean_pa)`, starting at `t_s`, lasting
 /// `duration_s`.
@@ -37,6 +38,7 @@ pub struct ReferencePoint {
 #[derive(Clone, Debug, PartialEq)]
 pub struct Schedule {
     moves: Vec<Move>,
+    shape: RestToRest,
 }
 
 impl Schedule {
@@ -67,7 +69,10 @@ impl Schedule {
                 ));
             }
         }
-        Ok(Schedule { moves })
+        Ok(Schedule {
+            moves,
+            shape: RestToRest::new(2).expect("C^2 is supported"),
+        })
     }
 
     /// The shape of the seed 001 experiment (section 6, Fig. 4) over 80 s: position moves
@@ -121,14 +126,16 @@ impl Schedule {
                 p0 = m.p_mean_pa;
                 continue;
             }
-            let (s, ds, dds) = quintic(tau);
-            let (dx, dp) = (m.x_m - x0, m.p_mean_pa - p0);
-            let d = m.duration_s;
+            let (mut x, mut p) = ([0.0; 3], [0.0; 1]);
+            self.shape
+                .sample(t_s, m.t_s, m.duration_s, x0, m.x_m, &mut x);
+            self.shape
+                .sample(t_s, m.t_s, m.duration_s, p0, m.p_mean_pa, &mut p);
             return ReferencePoint {
-                x_m: x0 + dx * s,
-                v_mps: dx * ds / d,
-                a_mps2: dx * dds / (d * d),
-                p_mean_pa: p0 + dp * s,
+                x_m: x[0],
+                v_mps: x[1],
+                a_mps2: x[2],
+                p_mean_pa: p[0],
             };
         }
         ReferencePoint {
@@ -138,16 +145,6 @@ impl Schedule {
             p_mean_pa: p0,
         }
     }
-}
-
-/// `s(tau) = 10 tau^3 - 15 tau^4 + 6 tau^5` and its first two derivatives.
-fn quintic(tau: f64) -> (f64, f64, f64) {
-    let t2 = tau * tau;
-    (
-        t2 * tau * (10.0 - 15.0 * tau + 6.0 * t2),
-        30.0 * t2 * (1.0 - tau) * (1.0 - tau),
-        60.0 * tau * (1.0 - tau) * (1.0 - 2.0 * tau),
-    )
 }
 
 #[cfg(test)]
