@@ -78,3 +78,60 @@ fn bench_nmpc_rejects_unsupported_rigs_and_peers() {
     assert_eq!(o.status.code(), Some(1));
     assert!(String::from_utf8_lossy(&o.stderr).contains("horizon"));
 }
+
+#[test]
+fn bench_nmpc_takes_edited_settings_and_names_bad_fields() {
+    let dir = tempfile::tempdir().unwrap();
+    let shown = pamkit(&["bench", "nmpc", "--print-settings", "--horizon", "20"]);
+    assert!(shown.status.success());
+    let mut settings: serde_json::Value = serde_json::from_slice(&shown.stdout).unwrap();
+    assert_eq!(settings["horizon"], 20);
+    settings["iterations"] = 2.into();
+    let file = dir.path().join("nmpc.json");
+    std::fs::write(&file, serde_json::to_string_pretty(&settings).unwrap()).unwrap();
+    let json = dir.path().join("bench.json");
+    let o = pamkit(&[
+        "bench",
+        "nmpc",
+        "--steps",
+        "200",
+        "--settings",
+        file.to_str().unwrap(),
+        "--json",
+        json.to_str().unwrap(),
+    ]);
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    let report: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(&json).unwrap()).unwrap();
+    assert_eq!(report["horizon"], 20, "the file's horizon is used");
+    // Bad settings: an unknown field and an out-of-range value, each named.
+    settings["iteratons"] = 1.into();
+    std::fs::write(&file, serde_json::to_string_pretty(&settings).unwrap()).unwrap();
+    let o = pamkit(&[
+        "bench",
+        "nmpc",
+        "--steps",
+        "10",
+        "--settings",
+        file.to_str().unwrap(),
+    ]);
+    assert_eq!(o.status.code(), Some(1));
+    assert!(String::from_utf8_lossy(&o.stderr).contains("unknown field `iteratons`"));
+    settings.as_object_mut().unwrap().remove("iteratons");
+    settings["intermediate_points"] = serde_json::json!([25]);
+    std::fs::write(&file, serde_json::to_string_pretty(&settings).unwrap()).unwrap();
+    let o = pamkit(&[
+        "bench",
+        "nmpc",
+        "--steps",
+        "10",
+        "--settings",
+        file.to_str().unwrap(),
+    ]);
+    assert_eq!(o.status.code(), Some(1));
+    let err = String::from_utf8_lossy(&o.stderr);
+    assert!(
+        err.contains("intermediate_points[0]") && err.contains("nmpc.json"),
+        "{err}"
+    );
+}

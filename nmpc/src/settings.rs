@@ -42,6 +42,7 @@ impl Default for Regularisation {
 
 /// Armijo backtracking on the merit `1/2 ||e||^2` (seed 001 eq. 30).
 #[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
 pub struct LineSearch {
     /// Off: always take the full Newton step (`eta = 1`). Default on.
     pub enabled: bool,
@@ -67,6 +68,7 @@ impl Default for LineSearch {
 
 /// NMPC settings for a model with `N` states and `M` inputs.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
 pub struct NmpcSettings<const N: usize, const M: usize> {
     /// Prediction horizon `M` in samples. Default 15 (seed 001 section 6: `T_p = 75 ms` at
     /// `t_s = 5 ms`; shorter horizons oscillated on the rig).
@@ -113,6 +115,7 @@ pub struct NmpcSettings<const N: usize, const M: usize> {
 
 /// A linear output of the input, `y = coefficients . u`, with its weight.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
 pub struct InputOutput<const M: usize> {
     /// `c` in `y = c . u`.
     #[serde(with = "serde_arrays")]

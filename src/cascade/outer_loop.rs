@@ -21,7 +21,7 @@ use crate::plant::integrate::{advance_fixed, FixedMethod};
 use crate::plant::linear_axis::LinearAxisParams;
 use crate::plant::ContinuousModel;
 use nalgebra::SVector;
-use pamkit_nmpc::{SolveInfo, Status, Target};
+use pamkit_nmpc::{NmpcSettings, SolveInfo, Status, Target};
 use std::cell::RefCell;
 use std::time::Instant;
 
@@ -79,7 +79,8 @@ pub struct OuterLoopRun {
     pub mean_trials: f64,
 }
 
-/// Runs `steps` outer-loop samples along `schedule`.
+/// Runs `steps` outer-loop samples along `schedule` with the default settings for `horizon`
+/// ([`outer_loop_settings`]).
 pub fn run_outer_loop(
     params: &LinearAxisParams,
     schedule: &Schedule,
@@ -87,16 +88,33 @@ pub fn run_outer_loop(
     steps: usize,
     solver: OuterSolver,
 ) -> Result<OuterLoopRun, Error> {
+    run_outer_loop_with(
+        params,
+        schedule,
+        outer_loop_settings(params, horizon),
+        steps,
+        solver,
+    )
+}
+
+/// Runs `steps` outer-loop samples along `schedule` with the given NMPC settings (the peer, if
+/// any, uses the same weights and horizon, with the input bounds as its box).
+pub fn run_outer_loop_with(
+    params: &LinearAxisParams,
+    schedule: &Schedule,
+    settings: NmpcSettings<2, 2>,
+    steps: usize,
+    solver: OuterSolver,
+) -> Result<OuterLoopRun, Error> {
     let start = schedule.at(0.0);
-    let settings = outer_loop_settings(params, horizon);
     let mut nmpc = linear_axis_nmpc(params, settings.clone(), start.x_m, start.p_mean_pa)?;
     let plant = LinearAxisMechanics::new(params)?;
     let bounds = pressure_bounds(params);
     let mut peer = match solver {
         OuterSolver::Newton => None,
-        OuterSolver::Open(peer_settings) => Some(OpenOuterSolver::new(
+        OuterSolver::Open(peer_settings) => Some(OpenOuterSolver::with_settings(
             params,
-            horizon,
+            &settings,
             peer_settings,
             start.x_m,
             start.p_mean_pa,
@@ -199,13 +217,34 @@ impl OpenOuterSolver {
         x0_m: f64,
         p_mean_pa: f64,
     ) -> Result<OpenOuterSolver, Error> {
-        let mut evaluator_settings = outer_loop_settings(params, horizon);
+        let nmpc_settings = outer_loop_settings(params, horizon);
+        OpenOuterSolver::with_settings(params, &nmpc_settings, settings, x0_m, p_mean_pa)
+    }
+
+    /// Sets up the peer for the given NMPC settings: the same weights and horizon, penalties
+    /// off, the input bounds as the box.
+    pub fn with_settings(
+        params: &LinearAxisParams,
+        nmpc_settings: &NmpcSettings<2, 2>,
+        settings: OpenPeerSettings,
+        x0_m: f64,
+        p_mean_pa: f64,
+    ) -> Result<OpenOuterSolver, Error> {
+        let horizon = nmpc_settings.horizon;
+        let mut evaluator_settings = nmpc_settings.clone();
         evaluator_settings.penalty_weight = 0.0;
         let scale = evaluator_settings.input_scale;
+        let (lower, upper) = (
+            evaluator_settings.input_lower,
+            evaluator_settings.input_upper,
+        );
         let evaluator = linear_axis_nmpc(params, evaluator_settings, x0_m, p_mean_pa)?;
-        let bounds = pressure_bounds(params);
-        let lo: Vec<f64> = (0..2 * horizon).map(|c| bounds.0 / scale[c % 2]).collect();
-        let hi: Vec<f64> = (0..2 * horizon).map(|c| bounds.1 / scale[c % 2]).collect();
+        let lo: Vec<f64> = (0..2 * horizon)
+            .map(|c| lower[c % 2] / scale[c % 2])
+            .collect();
+        let hi: Vec<f64> = (0..2 * horizon)
+            .map(|c| upper[c % 2] / scale[c % 2])
+            .collect();
         let open =
             OpenPeer::new(lo, hi, settings).map_err(|e| Error::invalid("peer", e.to_string()))?;
         let u0 = evaluator.sequence()[0].component_div(&SVector::from(scale));

@@ -2,8 +2,9 @@
 //! timed against the 5 ms sampling budget, optionally the same problem solved by OpEn PANOC
 //! in the same run.
 
-use crate::cascade::outer_loop::{run_outer_loop, OuterLoopRun, OuterSolver};
+use crate::cascade::outer_loop::{run_outer_loop_with, OuterLoopRun, OuterSolver};
 use crate::cascade::setpoints::Schedule;
+use crate::control::linear_axis_nmpc::outer_loop_settings;
 use crate::control::linear_axis_nmpc::OUTER_SAMPLE_TIME_S;
 use crate::control::open_peer::OpenPeerSettings;
 use crate::error::Error;
@@ -11,7 +12,7 @@ use crate::plant::linear_axis::LinearAxisParams;
 use crate::plant::{RigName, RigParams};
 use crate::table::write_atomically;
 use clap::{Args, Subcommand};
-use pamkit_nmpc::TimingStats;
+use pamkit_nmpc::{NmpcSettings, TimingStats};
 use serde_json::json;
 use std::path::PathBuf;
 
@@ -29,9 +30,16 @@ pub(crate) struct NmpcArgs {
     /// Rig parameter file (JSON, as printed by `pamkit rig show`).
     #[arg(long, value_name = "FILE")]
     rig_file: Option<PathBuf>,
-    /// Prediction horizon M, samples of 5 ms.
+    /// Prediction horizon M, samples of 5 ms (ignored with --settings, which has its own).
     #[arg(long, default_value_t = 15)]
     horizon: usize,
+    /// NMPC settings file (JSON, as printed by --print-settings): weights, horizon,
+    /// iterations, bounds, penalty, regularisation, line search.
+    #[arg(long, value_name = "FILE")]
+    settings: Option<PathBuf>,
+    /// Print the default NMPC settings for --horizon as JSON and exit.
+    #[arg(long)]
+    print_settings: bool,
     /// Closed-loop samples to time (4000 = 20 s of the seed 001 experiment).
     #[arg(long, default_value_t = 4000)]
     steps: usize,
@@ -89,9 +97,30 @@ fn nmpc(args: NmpcArgs) -> Result<(), Error> {
             ))
         }
     };
+    if args.print_settings {
+        let s = outer_loop_settings(&params, args.horizon);
+        say!(
+            "{}",
+            serde_json::to_string_pretty(&s).expect("settings serialise")
+        );
+        return Ok(());
+    }
     if args.steps == 0 {
         return Err(Error::invalid("steps", "must be at least 1"));
     }
+    let settings = match &args.settings {
+        Some(path) => {
+            let text = std::fs::read_to_string(path).map_err(|e| Error::io(path, e))?;
+            let s: NmpcSettings<2, 2> =
+                serde_json::from_str(&text).map_err(|e| Error::json(path, &e))?;
+            s.validate().map_err(|e| {
+                Error::invalid(format!("{}: {}", path.display(), e.field), e.reason)
+            })?;
+            s
+        }
+        None => outer_loop_settings(&params, args.horizon),
+    };
+    let horizon = settings.horizon;
     let peer = match args.peer.as_deref() {
         None => None,
         Some("open") => Some(OpenPeerSettings {
@@ -108,10 +137,10 @@ fn nmpc(args: NmpcArgs) -> Result<(), Error> {
     };
     let schedule = Schedule::seed001_experiment();
     let budget_us = OUTER_SAMPLE_TIME_S * 1e6;
-    let ours = run_outer_loop(
+    let ours = run_outer_loop_with(
         &params,
         &schedule,
-        args.horizon,
+        settings.clone(),
         args.steps,
         OuterSolver::Newton,
     )?;
@@ -144,7 +173,7 @@ fn nmpc(args: NmpcArgs) -> Result<(), Error> {
     let mut report = json!({
         "variant": "newton-raphson",
         "rig": rig.as_str(),
-        "horizon": args.horizon,
+        "horizon": horizon,
         "samples": t.samples,
         "budget_us": budget_us,
         "min_us": t.min_us,
@@ -164,13 +193,13 @@ fn nmpc(args: NmpcArgs) -> Result<(), Error> {
         "mean_line_search_trials": ours.mean_trials,
     });
     let mut peer_run = None;
-    if let Some(settings) = peer {
-        let theirs = run_outer_loop(
+    if let Some(peer_settings) = peer {
+        let theirs = run_outer_loop_with(
             &params,
             &schedule,
-            args.horizon,
+            settings.clone(),
             args.steps,
-            OuterSolver::Open(settings),
+            OuterSolver::Open(peer_settings),
         )?;
         let tp = timing(&theirs)?;
         let speedup = tp.median_us / t.median_us;
@@ -219,7 +248,7 @@ fn nmpc(args: NmpcArgs) -> Result<(), Error> {
         crate::plot::plot_histogram(
             &series,
             path,
-            &format!("NMPC solve time per sample, M = {}", args.horizon),
+            &format!("NMPC solve time per sample, M = {horizon}"),
         )?;
         eprintln!("wrote {}", path.display());
     }
