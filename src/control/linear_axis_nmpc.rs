@@ -45,9 +45,10 @@ pub struct LinearAxisMechanics {
 impl LinearAxisMechanics {
     /// The mechanics of a linear-axis rig.
     pub fn new(params: &LinearAxisParams) -> Result<LinearAxisMechanics, Error> {
-        params.build()?;
+        // Building the rig validates every parameter; its muscle is the one the model needs.
+        let drive = params.build()?;
         Ok(LinearAxisMechanics {
-            muscle: Muscle::new(params.muscle.clone())?,
+            muscle: drive.muscle,
             mass_kg: params.carriage_mass_kg,
             max_contraction_m: params.max_contraction_m,
             viscous: params.friction.viscous,

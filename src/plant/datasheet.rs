@@ -21,7 +21,7 @@
 //! The rubber's radial compliance (`b_1`) is not modelled: no data for it.
 
 use crate::error::Error;
-use crate::plant::muscle::{MuscleParams, P_ATM_PA};
+use crate::plant::muscle::MuscleParams;
 use pamkit_identification::{fit_polynomial, FitMetrics};
 use pamkit_poly::Poly;
 
@@ -117,11 +117,6 @@ pub fn dmsp20_muscle(l0_m: f64) -> Result<MuscleParams, Error> {
         force_n: fit_datasheet_force(l0_m)?.0,
         volume_m3: braided_volume(l0_m, DMSP20_DIAMETER_M, DMSP_MAX_CONTRACTION)?,
     })
-}
-
-/// Gauge pressure for an absolute pressure, Pa.
-pub fn gauge(p_abs_pa: f64) -> f64 {
-    p_abs_pa - P_ATM_PA
 }
 
 #[cfg(test)]

@@ -121,12 +121,6 @@ pub fn max_relative_mismatch<const R: usize, const C: usize>(
         .fold(0.0, f64::max)
 }
 
-/// The real part of a scalar, for branch decisions inside generic right-hand sides.
-#[inline]
-pub fn re<T: Scalar>(v: T) -> f64 {
-    v.re()
-}
-
 /// A scalar constant lifted into `T`.
 #[inline]
 pub fn lift<T: Scalar>(v: f64) -> T {
