@@ -64,6 +64,14 @@ pub enum Error {
         /// Which state.
         detail: String,
     },
+    /// The reference asks for more than the rig can do.
+    #[error("the rig cannot follow the reference at t = {t_s} s: {detail}")]
+    Infeasible {
+        /// Time of the first infeasible point.
+        t_s: f64,
+        /// The quantity, the value it would need and its limit.
+        detail: String,
+    },
     /// A plot could not be drawn.
     #[error("plot {}: {message}", path.display())]
     Plot {

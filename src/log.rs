@@ -54,6 +54,22 @@ impl Log {
         Some((0..self.rows()).map(|k| self.row(k)[j]).collect())
     }
 
+    /// Appends columns computed row by row: `fill(row, out)` writes one value per new name.
+    pub fn append_columns(&mut self, names: &[String], mut fill: impl FnMut(&[f64], &mut [f64])) {
+        let (old, new) = (self.columns.len(), names.len());
+        let rows = self.rows();
+        let mut data = Vec::with_capacity(rows * (old + new));
+        let mut extra = vec![0.0; new];
+        for k in 0..rows {
+            let row = &self.data[k * old..(k + 1) * old];
+            fill(row, &mut extra);
+            data.extend_from_slice(row);
+            data.extend_from_slice(&extra);
+        }
+        self.data = data;
+        self.columns.extend(names.iter().cloned());
+    }
+
     /// Writes the log as CSV (atomically).
     pub fn write_csv(&self, path: &Path) -> Result<(), Error> {
         write_atomically(path, |w| {

@@ -42,6 +42,11 @@ fn unit_label(unit: &str) -> String {
     match unit {
         "m" => "position, m".into(),
         "mps" => "velocity, m/s".into(),
+        "mps2" => "acceleration, m/s^2".into(),
+        "mps3" => "jerk, m/s^3".into(),
+        "barps" => "pressure rate, bar/s".into(),
+        "barps2" => "bar/s^2".into(),
+        "barps3" => "bar/s^3".into(),
         "bar" => "pressure, bar (abs)".into(),
         "v" => "valve command, V".into(),
         "n" => "force, N".into(),

@@ -2,28 +2,11 @@
 //! parameters, simulating every rig, and clear errors (never a panic, never a half-written or
 //! lost output) on bad parameter files and inputs.
 
+mod common;
+
+use common::{assert_clean_failure, pamkit, stderr};
 use std::path::Path;
-use std::process::{Command, Output};
-
-fn pamkit(args: &[&str]) -> Output {
-    Command::new(env!("CARGO_BIN_EXE_pamkit"))
-        .args(args)
-        .output()
-        .expect("pamkit runs")
-}
-
-fn stderr(o: &Output) -> String {
-    String::from_utf8_lossy(&o.stderr).into_owned()
-}
-
-fn assert_clean_failure(o: &Output, needles: &[&str]) {
-    let err = stderr(o);
-    assert_eq!(o.status.code(), Some(1), "exit code; stderr: {err}");
-    assert!(!err.contains("panicked"), "panic: {err}");
-    for n in needles {
-        assert!(err.contains(n), "stderr lacks `{n}`: {err}");
-    }
-}
+use std::process::Command;
 
 #[test]
 fn rigs_lists_all_four_with_the_datasheet_fit() {

@@ -250,7 +250,8 @@ fn default_integrator_steps_track_the_adaptive_reference_at_full_valve_opening()
                     amplitude: 5.0,
                 },
             };
-            sim.run(&input, &options, &mut |_, _| {}).unwrap()
+            sim.run(&mut |t, u| input.at(t, u), &options, &mut |_, _| {})
+                .unwrap()
         };
         let substeps = params.simulator().unwrap().default_substeps(1e-3);
         let coarse = run(Integrator::Fixed {

@@ -1,12 +1,6 @@
 //! The rest-to-rest polynomial transition (see the crate docs).
 
-/// Invalid trajectory parameters.
-#[derive(Debug, thiserror::Error, Clone, PartialEq)]
-pub enum FlatnessError {
-    /// The smoothness is outside the supported range.
-    #[error("smoothness C^{0} is outside the supported range C^1 to C^{max}", max = MAX_SMOOTHNESS)]
-    Smoothness(u32),
-}
+use crate::FlatnessError;
 
 /// Highest supported smoothness: degree 2k + 1 = 21 keeps the monomial coefficients (up to
 /// about 1.8e5 for k = 10) far from any loss of precision on [0, 1].

@@ -1,4 +1,8 @@
 //! Closed loops: references, controllers and plants composed.
 
+pub mod feedforward;
 pub mod outer_loop;
+pub mod reference;
+pub mod scenario;
 pub mod setpoints;
+pub mod summary;

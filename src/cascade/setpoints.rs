@@ -1,11 +1,12 @@
-//! Set-point schedules: a list of moves, each a rest-to-rest transition of the position and
-//! the mean pressure, smooth up to the acceleration (the `C^2` quintic of
-//! [`pamkit_flatness::RestToRest`], whose first and second derivatives vanish at both ends).
-//! The feedforward machinery (flat outputs, inverse dynamics) belongs to the flatness issue;
-//! this is the reference the outer-loop runs need.
+//! The linear axis's set-point schedule: position and mean pressure moves (a two-output
+//! [`MoveList`] of `C^3` transitions, so the acceleration the outer loop needs is smooth and
+//! the feedforward's pressure rates are continuous), with the seed 001 experiment built in.
 
 use crate::error::Error;
-use pamkit_flatness::RestToRest;
+use pamkit_flatness::{Move as FlatMove, MoveList, MoveShape, RestToRest, JET_LEN};
+
+/// Smoothness of the schedule's transitions (see the module docs).
+pub const SCHEDULE_SMOOTHNESS: u32 = 3;
 
 /// One move: from the previous values to `(x_m, p_mean_pa)`, starting at `t_s`, lasting
 /// `duration_s`.
@@ -37,42 +38,46 @@ pub struct ReferencePoint {
 /// A validated schedule: the first move sets the initial values.
 #[derive(Clone, Debug, PartialEq)]
 pub struct Schedule {
-    moves: Vec<Move>,
-    shape: RestToRest,
+    list: MoveList,
 }
 
 impl Schedule {
     /// Validates: at least one move, finite values, increasing non-overlapping times.
     pub fn new(moves: Vec<Move>) -> Result<Schedule, Error> {
-        if moves.is_empty() {
+        let Some(first) = moves.first() else {
             return Err(Error::invalid("moves", "need at least the initial move"));
+        };
+        let initial = vec![first.x_m, first.p_mean_pa];
+        let rest = moves[1..]
+            .iter()
+            .map(|m| FlatMove {
+                t_s: m.t_s,
+                duration_s: m.duration_s,
+                targets: vec![m.x_m, m.p_mean_pa],
+            })
+            .collect();
+        let shape =
+            MoveShape::Polynomial(RestToRest::new(SCHEDULE_SMOOTHNESS).expect("C^3 is supported"));
+        Schedule::from_move_list(
+            MoveList::new(initial, rest, shape)
+                .map_err(|e| Error::invalid("moves", e.to_string()))?,
+        )
+    }
+
+    /// A schedule from a move list of (position m, mean pressure Pa).
+    pub fn from_move_list(list: MoveList) -> Result<Schedule, Error> {
+        if list.outputs() != 2 {
+            return Err(Error::invalid(
+                "reference",
+                format!("needs 2 outputs (x_m, p_mean), has {}", list.outputs()),
+            ));
         }
-        for (i, m) in moves.iter().enumerate() {
-            let field = |f: &str| format!("moves[{i}].{f}");
-            for (f, v) in [
-                ("t_s", m.t_s),
-                ("duration_s", m.duration_s),
-                ("x_m", m.x_m),
-                ("p_mean_pa", m.p_mean_pa),
-            ] {
-                if !v.is_finite() {
-                    return Err(Error::invalid(field(f), "must be finite"));
-                }
-            }
-            if m.duration_s < 0.0 {
-                return Err(Error::invalid(field("duration_s"), "must be >= 0"));
-            }
-            if i > 0 && m.t_s < moves[i - 1].t_s + moves[i - 1].duration_s {
-                return Err(Error::invalid(
-                    field("t_s"),
-                    "starts before the previous move ends",
-                ));
-            }
-        }
-        Ok(Schedule {
-            moves,
-            shape: RestToRest::new(2).expect("C^2 is supported"),
-        })
+        Ok(Schedule { list })
+    }
+
+    /// The move list (position m, mean pressure Pa).
+    pub fn move_list(&self) -> &MoveList {
+        &self.list
     }
 
     /// The shape of the seed 001 experiment (section 6, Fig. 4) over 80 s: position moves
@@ -110,39 +115,13 @@ impl Schedule {
 
     /// Reference at time `t_s`.
     pub fn at(&self, t_s: f64) -> ReferencePoint {
-        let first = self.moves[0];
-        let (mut x0, mut p0) = (first.x_m, first.p_mean_pa);
-        for m in &self.moves[1..] {
-            if t_s < m.t_s {
-                break;
-            }
-            let tau = if m.duration_s > 0.0 {
-                (t_s - m.t_s) / m.duration_s
-            } else {
-                1.0
-            };
-            if tau >= 1.0 {
-                x0 = m.x_m;
-                p0 = m.p_mean_pa;
-                continue;
-            }
-            let (mut x, mut p) = ([0.0; 3], [0.0; 1]);
-            self.shape
-                .sample(t_s, m.t_s, m.duration_s, x0, m.x_m, &mut x);
-            self.shape
-                .sample(t_s, m.t_s, m.duration_s, p0, m.p_mean_pa, &mut p);
-            return ReferencePoint {
-                x_m: x[0],
-                v_mps: x[1],
-                a_mps2: x[2],
-                p_mean_pa: p[0],
-            };
-        }
+        let mut y = [[0.0; JET_LEN]; 2];
+        self.list.sample(t_s, &mut y);
         ReferencePoint {
-            x_m: x0,
-            v_mps: 0.0,
-            a_mps2: 0.0,
-            p_mean_pa: p0,
+            x_m: y[0][0],
+            v_mps: y[0][1],
+            a_mps2: y[0][2],
+            p_mean_pa: y[1][0],
         }
     }
 }
@@ -176,6 +155,6 @@ mod tests {
             p_mean_pa: 4e5,
         };
         let e = Schedule::new(vec![m(0.0, 0.0), m(1.0, 2.0), m(2.0, 1.0)]).unwrap_err();
-        assert!(e.to_string().contains("moves[2].t_s"), "{e}");
+        assert!(e.to_string().contains("moves[2]"), "{e}");
     }
 }

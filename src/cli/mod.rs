@@ -12,7 +12,9 @@ macro_rules! say {
 }
 
 mod bench;
+mod reference;
 mod rigs;
+mod scenario_run;
 mod sim;
 
 use clap::{Parser, Subcommand};
@@ -35,8 +37,10 @@ enum Command {
         #[command(subcommand)]
         action: rigs::RigAction,
     },
-    /// Simulate a rig open loop and write a CSV log (and a plot).
+    /// Simulate a rig: open loop (--input), or along a scenario with a controller.
     Sim(sim::SimArgs),
+    /// Sample a scenario's reference with its derivatives and the rig's feedforward.
+    Reference(reference::ReferenceArgs),
     /// Measure controller solve times against the sampling budget.
     Bench {
         #[command(subcommand)]
@@ -51,6 +55,7 @@ pub fn main() -> ExitCode {
         Command::Rigs => rigs::list(),
         Command::Rig { action } => rigs::run(action),
         Command::Sim(args) => sim::run(args),
+        Command::Reference(args) => reference::run(args),
         Command::Bench { action } => bench::run(action),
     };
     match result {

@@ -1,7 +1,9 @@
-//! `pamkit sim`: open-loop simulation of a rig.
+//! `pamkit sim`: simulation of a rig, open loop (`--input`) or along a scenario's reference
+//! with a controller (`--scenario ... --controller ...`).
 
 use crate::error::Error;
 use crate::plant::integrate::{AdaptiveSettings, FixedMethod};
+use crate::plant::rig::SimRig;
 use crate::plant::signal::{InputSource, InputTable, OpenLoopInput, Waveform};
 use crate::plant::simulate::{Integrator, SimOptions};
 use crate::plant::{RigName, RigParams};
@@ -14,81 +16,83 @@ use std::path::PathBuf;
 pub(crate) struct SimArgs {
     /// Rig to simulate (see `pamkit rigs`).
     #[arg(long, default_value = "linear-axis")]
-    rig: String,
+    pub(super) rig: String,
     /// Rig parameter file (JSON, as printed by `pamkit rig show NAME`); default: embedded.
     #[arg(long, value_name = "FILE")]
-    rig_file: Option<PathBuf>,
+    pub(super) rig_file: Option<PathBuf>,
     /// Input: `step`, `sine`, `chirp`, or a CSV file with `t_s` and the rig's input columns
     /// (e.g. `u_l_v,u_r_v` for the linear axis), interpolated linearly.
     #[arg(long, default_value = "sine")]
-    input: String,
-    /// Simulated time, seconds.
-    #[arg(
-        long,
-        value_name = "SECONDS",
-        default_value_t = 10.0,
-        alias = "duration-s"
-    )]
-    duration: f64,
+    pub(super) input: String,
+    /// Built-in scenario (reference and rig): seed001 (linear-axis), seed003
+    /// (high-speed-axis). Needs --controller.
+    #[arg(long)]
+    pub(super) scenario: Option<String>,
+    /// Reference CSV (columns t_s, duration_s and the rig's flat outputs, e.g. x_m,p_mean_bar;
+    /// one row per move, see README); replaces the scenario's reference.
+    #[arg(long, value_name = "FILE")]
+    pub(super) reference: Option<PathBuf>,
+    /// Controller for scenario runs: feedforward (flatness inverse dynamics, open loop).
+    #[arg(long)]
+    pub(super) controller: Option<String>,
+    /// Summary JSON of a scenario run (tracking errors, controller timing).
+    #[arg(long, value_name = "FILE")]
+    pub(super) summary: Option<PathBuf>,
+    /// Simulated time, seconds; default: the scenario's (10 s open loop).
+    #[arg(long, value_name = "SECONDS", alias = "duration-s")]
+    pub(super) duration: Option<f64>,
     /// Sample time (input hold and log period), seconds.
     #[arg(long, value_name = "SECONDS", default_value_t = 1e-3)]
-    sample_time_s: f64,
+    pub(super) sample_time_s: f64,
     /// Excitation amplitude in the rig's input unit (V for valves, N for the single muscle);
     /// default: the rig's own (printed at start).
     #[arg(long)]
-    amplitude: Option<f64>,
+    pub(super) amplitude: Option<f64>,
     /// Sine frequency, Hz; default: the rig's own.
     #[arg(long)]
-    frequency_hz: Option<f64>,
+    pub(super) frequency_hz: Option<f64>,
     /// Step time, seconds.
     #[arg(long, value_name = "SECONDS", default_value_t = 0.5)]
-    step_time_s: f64,
+    pub(super) step_time_s: f64,
     /// Chirp start frequency, Hz.
     #[arg(long, default_value_t = 0.1)]
-    chirp_start_hz: f64,
+    pub(super) chirp_start_hz: f64,
     /// Chirp end frequency, Hz (reached at the end of the run).
     #[arg(long, default_value_t = 5.0)]
-    chirp_end_hz: f64,
+    pub(super) chirp_end_hz: f64,
     /// Integrator: euler, heun, rk4 (fixed steps) or rk45 (adaptive reference).
     #[arg(long, default_value = "rk4")]
-    method: String,
+    pub(super) method: String,
     /// Integrator steps per sample (fixed-step methods); default: the rig's own, enough for
     /// its fastest mode (printed at start).
     #[arg(long)]
-    substeps: Option<u32>,
-    /// Output CSV log.
+    pub(super) substeps: Option<u32>,
+    /// Output CSV log (required open loop).
     #[arg(long, value_name = "FILE")]
-    log: PathBuf,
+    pub(super) log: Option<PathBuf>,
     /// Plot of the log, .png or .svg.
     #[arg(long, value_name = "FILE")]
-    plot: Option<PathBuf>,
+    pub(super) plot: Option<PathBuf>,
 }
 
 pub(crate) fn run(args: SimArgs) -> Result<(), Error> {
+    if args.scenario.is_some() || args.controller.is_some() || args.reference.is_some() {
+        return super::scenario_run::run(&args);
+    }
+    let log_path = args
+        .log
+        .clone()
+        .ok_or_else(|| Error::invalid("log", "open-loop runs need --log FILE"))?;
+    let duration = args.duration.unwrap_or(OPEN_LOOP_DURATION_S);
     let rig: RigName = args.rig.parse()?;
     let params = match &args.rig_file {
         Some(path) => RigParams::from_file(rig, path)?,
         None => RigParams::default_for(rig),
     };
     let mut sim = params.simulator()?;
-    let integrator = match args.method.as_str() {
-        "rk45" => Integrator::Adaptive(AdaptiveSettings::default()),
-        other => Integrator::Fixed {
-            method: other
-                .parse::<FixedMethod>()
-                .map_err(|_| Error::UnknownName {
-                    what: "integrator",
-                    name: other.to_string(),
-                    valid: "euler, heun, rk4, rk45".into(),
-                })?,
-            substeps: args
-                .substeps
-                .unwrap_or_else(|| sim.default_substeps(args.sample_time_s))
-                .max(1),
-        },
-    };
+    let integrator = integrator(&args, sim.as_ref())?;
     let options = SimOptions {
-        duration_s: args.duration,
+        duration_s: duration,
         sample_time_s: args.sample_time_s,
         integrator,
     };
@@ -109,7 +113,7 @@ pub(crate) fn run(args: SimArgs) -> Result<(), Error> {
             Waveform::Chirp {
                 start_hz: args.chirp_start_hz,
                 end_hz: args.chirp_end_hz,
-                duration_s: args.duration,
+                duration_s: duration,
             },
             amplitude,
         )?,
@@ -139,22 +143,19 @@ pub(crate) fn run(args: SimArgs) -> Result<(), Error> {
         pattern: excitation.pattern,
         source,
     };
-    let bar = ProgressBar::new(options.steps());
-    bar.set_style(
-        ProgressStyle::with_template("{spinner} simulating [{bar:40}] {pos}/{len} samples {eta}")
-            .expect("static template")
-            .progress_chars("=> "),
-    );
+    let bar = progress_bar(options.steps());
     let started = std::time::Instant::now();
-    let log = sim.run(&input, &options, &mut |done, _| bar.set_position(done))?;
+    let log = sim.run(&mut |t, u| input.at(t, u), &options, &mut |done, _| {
+        bar.set_position(done)
+    })?;
     bar.finish_and_clear();
     let elapsed = started.elapsed();
-    log.write_csv(&args.log)?;
+    log.write_csv(&log_path)?;
     eprintln!(
         "wrote {} ({} samples, {:.1} s simulated in {:.3} s)",
-        args.log.display(),
+        log_path.display(),
         log.rows(),
-        args.duration,
+        duration,
         elapsed.as_secs_f64()
     );
     if let Some(plot) = &args.plot {
@@ -163,6 +164,40 @@ pub(crate) fn run(args: SimArgs) -> Result<(), Error> {
         eprintln!("wrote {}", plot.display());
     }
     Ok(())
+}
+
+/// Open-loop runs last 10 s unless told otherwise: a few periods of the default 0.5 Hz sine.
+const OPEN_LOOP_DURATION_S: f64 = 10.0;
+
+/// The integrator chosen by `--method` and `--substeps` (default: the rig's own substeps).
+pub(super) fn integrator(args: &SimArgs, sim: &dyn SimRig) -> Result<Integrator, Error> {
+    Ok(match args.method.as_str() {
+        "rk45" => Integrator::Adaptive(AdaptiveSettings::default()),
+        other => Integrator::Fixed {
+            method: other
+                .parse::<FixedMethod>()
+                .map_err(|_| Error::UnknownName {
+                    what: "integrator",
+                    name: other.to_string(),
+                    valid: "euler, heun, rk4, rk45".into(),
+                })?,
+            substeps: args
+                .substeps
+                .unwrap_or_else(|| sim.default_substeps(args.sample_time_s))
+                .max(1),
+        },
+    })
+}
+
+/// The simulation progress bar.
+pub(super) fn progress_bar(samples: u64) -> ProgressBar {
+    let bar = ProgressBar::new(samples);
+    bar.set_style(
+        ProgressStyle::with_template("{spinner} simulating [{bar:40}] {pos}/{len} samples {eta}")
+            .expect("static template")
+            .progress_chars("=> "),
+    );
+    bar
 }
 
 fn generated(waveform: Waveform, amplitude: f64) -> Result<InputSource, Error> {

@@ -139,8 +139,10 @@ impl AntagonisticDrive {
         self.valve.mass_flow(u[i], x[2 + i])
     }
 
+    /// Hysteresis force of side `i` at contraction `dl` from the current memory (0 without
+    /// hysteresis), generic for automatic differentiation.
     #[inline]
-    fn hysteresis_force<T: Scalar>(&self, i: usize, dl: T) -> T {
+    pub fn hysteresis_force<T: Scalar>(&self, i: usize, dl: T) -> T {
         match &self.hysteresis {
             Some(h) => h.model.output(&h.state[i], dl),
             None => T::zero(),

@@ -10,7 +10,6 @@ use crate::plant::high_speed_axis::HighSpeedAxisParams;
 use crate::plant::ikerlan_arm::IkerlanArmParams;
 use crate::plant::ikerlan_models::IkerlanLinearModel;
 use crate::plant::linear_axis::LinearAxisParams;
-use crate::plant::signal::OpenLoopInput;
 use crate::plant::simulate::{simulate, SimOptions};
 use nalgebra::{DVector, SVector};
 use serde::Serialize;
@@ -203,16 +202,33 @@ pub trait SimRig {
     /// RK4 steps per sample of `sample_time_s` that keep the rig's fastest mode `lambda` at
     /// `|lambda h| <= 1`, well inside RK4's stability region (2.78 on the real axis).
     fn default_substeps(&self, sample_time_s: f64) -> u32;
-    /// Runs the simulation, calling `progress(done, total)` now and then.
+    /// Starts the next run from state `x0` (the rig's state vector, SI units) instead of the
+    /// parameters' initial state.
+    fn set_initial_state(&mut self, x0: &[f64]) -> Result<(), Error>;
+    /// Runs the simulation with `input(t, u)` writing the input held over the sample that
+    /// starts at `t` (an open-loop signal or a feedforward), calling `progress(done, total)`
+    /// now and then.
     fn run(
         &mut self,
-        input: &OpenLoopInput,
+        input: &mut dyn FnMut(f64, &mut [f64]),
         options: &SimOptions,
         progress: &mut dyn FnMut(u64, u64),
     ) -> Result<Log, Error>;
 }
 
 const PROGRESS_EVERY: u64 = 1000;
+
+/// Copies a finite state of the right length into `x0`.
+fn set_state<const N: usize>(x0: &mut SVector<f64, N>, x: &[f64]) -> Result<(), Error> {
+    if x.len() != N || x.iter().any(|v| !v.is_finite()) {
+        return Err(Error::invalid(
+            "initial_state",
+            format!("needs {N} finite values, got {x:?}"),
+        ));
+    }
+    x0.copy_from_slice(x);
+    Ok(())
+}
 
 /// Steps per sample so that `rate * h <= 1`.
 fn substeps_for(rate_per_s: f64, sample_time_s: f64) -> u32 {
@@ -281,9 +297,12 @@ impl SimRig for DriveSim {
         // (about 390 1/s for the 1.5 m linear-axis muscles, 2900 1/s for the 0.2 m Ikerlan ones).
         substeps_for(self.drive.fastest_pressure_rate(), sample_time_s)
     }
+    fn set_initial_state(&mut self, x0: &[f64]) -> Result<(), Error> {
+        set_state(&mut self.x0, x0)
+    }
     fn run(
         &mut self,
-        input: &OpenLoopInput,
+        input: &mut dyn FnMut(f64, &mut [f64]),
         options: &SimOptions,
         progress: &mut dyn FnMut(u64, u64),
     ) -> Result<Log, Error> {
@@ -310,7 +329,7 @@ impl SimRig for DriveSim {
             &mut self.drive,
             self.x0,
             options,
-            |t, u| input.at(t, u),
+            |t, u| input(t, u),
             |t| d.at(t),
             |k, t, drive, x, u| {
                 row[0] = t;
@@ -361,9 +380,12 @@ impl SimRig for CarbonellSim {
             .max(p.damping_deflation[0].abs());
         substeps_for(b / p.mass_kg, sample_time_s)
     }
+    fn set_initial_state(&mut self, x0: &[f64]) -> Result<(), Error> {
+        set_state(&mut self.x0, x0)
+    }
     fn run(
         &mut self,
-        input: &OpenLoopInput,
+        input: &mut dyn FnMut(f64, &mut [f64]),
         options: &SimOptions,
         progress: &mut dyn FnMut(u64, u64),
     ) -> Result<Log, Error> {
@@ -379,7 +401,7 @@ impl SimRig for CarbonellSim {
             &mut self.model,
             self.x0,
             options,
-            |t, u| input.at(t, u),
+            |t, u| input(t, u),
             |t| d.at(t),
             |k, t, _, x, u| {
                 log.push_row(&[t, x[0], x[1], u[0], d.at(t)]);
@@ -411,9 +433,15 @@ impl SimRig for LinearArmSim {
         // Exact zero-order-hold discretisation: no integrator.
         1
     }
+    fn set_initial_state(&mut self, _x0: &[f64]) -> Result<(), Error> {
+        Err(Error::invalid(
+            "initial_state",
+            "the linear arm models start at rest in their own coordinates",
+        ))
+    }
     fn run(
         &mut self,
-        input: &OpenLoopInput,
+        input: &mut dyn FnMut(f64, &mut [f64]),
         options: &SimOptions,
         progress: &mut dyn FnMut(u64, u64),
     ) -> Result<Log, Error> {
@@ -431,7 +459,7 @@ impl SimRig for LinearArmSim {
         let mut u = [0.0];
         for k in 0..=total {
             let t = k as f64 * options.sample_time_s;
-            input.at(t, &mut u);
+            input(t, &mut u);
             let y = dss.step(&mut x, u[0], &mut scratch);
             if !y.is_finite() {
                 return Err(Error::Diverged {

@@ -253,18 +253,38 @@ impl Valve {
     /// at `p_pa`, saturated to the command range. Where the requested direction cannot flow
     /// (filling at or above supply, venting at or below exhaust) the valve is closed.
     pub fn command_for(&self, mdot_kgps: f64, p_pa: f64) -> f64 {
+        let s = self.required_opening(mdot_kgps, p_pa);
+        let s = if s.is_finite() {
+            s.clamp(-1.0, 1.0)
+        } else {
+            0.0
+        };
+        self.command_for_opening(s)
+    }
+
+    /// The unsaturated spool opening `s` (`|s| <= 1` is reachable) that delivers `mdot_kgps`
+    /// into a chamber at `p_pa`; infinite where the direction cannot flow at all (filling at or
+    /// above supply, venting at or below exhaust), 0 for zero flow.
+    pub fn required_opening(&self, mdot_kgps: f64, p_pa: f64) -> f64 {
         let p = &self.params;
-        let q = if mdot_kgps >= 0.0 {
+        if mdot_kgps == 0.0 {
+            return 0.0;
+        }
+        let q = if mdot_kgps > 0.0 {
             self.orifice(p.supply_pa, p_pa).0
         } else {
             self.orifice(p_pa, p.exhaust_pa).0
         };
-        let s = if q > 0.0 {
-            (mdot_kgps / q).clamp(-1.0, 1.0)
+        if q > 0.0 {
+            mdot_kgps / q
         } else {
-            0.0
-        };
-        p.neutral_v + p.full_scale_v * s
+            f64::INFINITY.copysign(mdot_kgps)
+        }
+    }
+
+    /// The command voltage of spool opening `s`.
+    pub fn command_for_opening(&self, s: f64) -> f64 {
+        self.params.neutral_v + self.params.full_scale_v * s
     }
 }
 

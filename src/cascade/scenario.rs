@@ -1,0 +1,204 @@
+//! Built-in scenarios: a rig, a reference of its flat outputs and a duration.
+//!
+//! - `seed001` (linear axis, seed 001 section 6, Fig. 4): position moves between 0.02 m and
+//!   0.29 m at 4 bar mean pressure, the mean pressure raised to 5 bar, fast +-0.02 m moves,
+//!   larger moves at 5 bar; 80 s ([`Schedule::seed001_experiment`]).
+//! - `seed003` (high-speed axis, seed 003 section 6, Fig. 4): synchronous time-optimal moves
+//!   of the carriage between -0.3 m and 0.35 m at up to 1.3 m/s, mean pressure 4 bar; 18 s.
+//!
+//! `--reference FILE` replaces a scenario's reference (the reference CSV of DESIGN.md) and
+//! keeps its rig.
+
+use crate::cascade::reference::Reference;
+use crate::cascade::setpoints::Schedule;
+use crate::error::Error;
+use crate::plant::RigName;
+use pamkit_flatness::{moves_from_waypoints, MotionBounds, MoveList, MoveShape, Waypoint};
+use std::path::Path;
+
+/// A built-in scenario's name.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum ScenarioName {
+    /// Seed 001's experiment on `linear-axis`.
+    Seed001,
+    /// Seed 003's experiment on `high-speed-axis`.
+    Seed003,
+}
+
+impl ScenarioName {
+    /// Every built-in scenario.
+    pub const ALL: [ScenarioName; 2] = [ScenarioName::Seed001, ScenarioName::Seed003];
+
+    /// The name on the command line.
+    pub fn as_str(self) -> &'static str {
+        match self {
+            ScenarioName::Seed001 => "seed001",
+            ScenarioName::Seed003 => "seed003",
+        }
+    }
+}
+
+impl std::str::FromStr for ScenarioName {
+    type Err = Error;
+    fn from_str(s: &str) -> Result<ScenarioName, Error> {
+        ScenarioName::ALL
+            .into_iter()
+            .find(|n| n.as_str() == s)
+            .ok_or_else(|| Error::UnknownName {
+                what: "scenario",
+                name: s.to_string(),
+                valid: ScenarioName::ALL.map(ScenarioName::as_str).join(", "),
+            })
+    }
+}
+
+/// A rig, the reference of its flat outputs and how long to run.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Scenario {
+    /// The scenario's name (or the reference file's, once replaced).
+    pub name: String,
+    /// The rig it runs on.
+    pub rig: RigName,
+    /// The flat-output reference.
+    pub reference: Reference,
+    /// Simulated time, s.
+    pub duration_s: f64,
+}
+
+/// Rest after the last move of a reference read from a file, s: long enough for the
+/// closed loops' transients to settle and show in the tracking figures.
+pub const SETTLE_AFTER_REFERENCE_S: f64 = 2.0;
+
+/// Bounds of the seed 003 carriage moves: 1.3 m/s is the seed's top speed (section 6);
+/// 8 m/s^2 and 150 m/s^3 are engineering choices that keep the four muscles' forces and the
+/// valves' flows inside the default rig's reach (checked by the feedforward's feasibility test).
+pub const SEED003_BOUNDS: MotionBounds = MotionBounds {
+    velocity: 1.3,
+    acceleration: 8.0,
+    jerk: 150.0,
+};
+
+/// Mean-pressure bounds for synchronised moves on the drives: 2 bar/s, 20 bar/s^2,
+/// 400 bar/s^3 (slow against the valves, so the position sets the pace).
+pub const MEAN_PRESSURE_BOUNDS: MotionBounds = MotionBounds {
+    velocity: 2e5,
+    acceleration: 2e6,
+    jerk: 4e7,
+};
+
+impl Scenario {
+    /// The built-in scenario.
+    pub fn builtin(name: ScenarioName) -> Scenario {
+        match name {
+            ScenarioName::Seed001 => {
+                let schedule = Schedule::seed001_experiment();
+                Scenario {
+                    name: name.as_str().into(),
+                    rig: RigName::LinearAxis,
+                    reference: Reference::new(
+                        vec!["x_m".into(), "p_mean_bar".into()],
+                        schedule.move_list().clone(),
+                    )
+                    .expect("two outputs"),
+                    duration_s: 80.0,
+                }
+            }
+            ScenarioName::Seed003 => Scenario {
+                name: name.as_str().into(),
+                rig: RigName::HighSpeedAxis,
+                reference: seed003_reference(),
+                duration_s: 18.0,
+            },
+        }
+    }
+
+    /// The columns a reference file for `rig` must have (one set of alternatives per rig).
+    pub fn reference_columns(rig: RigName) -> &'static [&'static [&'static str]] {
+        match rig {
+            RigName::LinearAxis => &[&["x_m", "p_mean_bar"]],
+            RigName::HighSpeedAxis => &[&["x_m", "p_mean_bar"], &["x_m", "f_mean_n"]],
+            RigName::CarbonellPma => &[&["x"]],
+            RigName::IkerlanArm => &[&["theta_rad"]],
+        }
+    }
+
+    /// The scenario with its reference replaced by the file at `path`; it runs until the last
+    /// move has ended plus [`SETTLE_AFTER_REFERENCE_S`].
+    pub fn with_reference_file(self, path: &Path) -> Result<Scenario, Error> {
+        let reference = read_reference_for(self.rig, path)?;
+        Ok(Scenario {
+            name: format!("{}+{}", self.name, path.display()),
+            duration_s: reference.end_s() + SETTLE_AFTER_REFERENCE_S,
+            reference,
+            rig: self.rig,
+        })
+    }
+}
+
+/// Reads a reference CSV for `rig`, accepting any of its column sets.
+pub fn read_reference_for(rig: RigName, path: &Path) -> Result<Reference, Error> {
+    let mut first_error = None;
+    for columns in Scenario::reference_columns(rig) {
+        match Reference::from_csv(path, columns) {
+            Ok(r) => return Ok(r),
+            Err(e) => {
+                first_error.get_or_insert(e);
+            }
+        }
+    }
+    Err(first_error.expect("every rig has a column set"))
+}
+
+fn seed003_reference() -> Reference {
+    // (position m, hold s) after a 1 s rest at the centre, all at 4 bar mean pressure.
+    let visits = [
+        (0.35, 1.5),
+        (-0.3, 1.5),
+        (0.1, 1.0),
+        (-0.1, 1.0),
+        (0.35, 1.5),
+        (-0.3, 1.5),
+        (0.0, 1.0),
+    ];
+    let waypoints: Vec<Waypoint> = visits
+        .iter()
+        .map(|&(z, hold_s)| Waypoint {
+            targets: vec![z, 4e5],
+            duration_s: None,
+            hold_s,
+        })
+        .collect();
+    let bounds = [SEED003_BOUNDS, MEAN_PRESSURE_BOUNDS];
+    let moves = moves_from_waypoints(&[0.0, 4e5], 1.0, &waypoints, Some(&bounds))
+        .expect("the built-in waypoints are valid");
+    let list = MoveList::new(
+        vec![0.0, 4e5],
+        moves,
+        MoveShape::JerkLimited(bounds.to_vec()),
+    )
+    .expect("the built-in moves are valid");
+    Reference::new(vec!["x_m".into(), "p_mean_bar".into()], list).expect("two outputs")
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use pamkit_flatness::JET_LEN;
+
+    #[test]
+    fn seed003_spans_the_seeds_range_at_its_top_speed_and_fits_its_duration() {
+        let s = Scenario::builtin(ScenarioName::Seed003);
+        let (mut lo, mut hi, mut vmax) = (0.0f64, 0.0f64, 0.0f64);
+        let mut y = [[0.0; JET_LEN]; 2];
+        for k in 0..=18_000 {
+            s.reference.sample_si(k as f64 * 1e-3, &mut y);
+            lo = lo.min(y[0][0]);
+            hi = hi.max(y[0][0]);
+            vmax = vmax.max(y[0][1].abs());
+        }
+        assert_eq!((lo, hi), (-0.3, 0.35));
+        assert!(vmax > 1.29 && vmax <= 1.3 * (1.0 + 1e-12), "{vmax}");
+        assert!(s.reference.end_s() < s.duration_s);
+        assert!("seed004".parse::<ScenarioName>().is_err());
+    }
+}

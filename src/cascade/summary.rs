@@ -1,0 +1,94 @@
+//! The simulation summary JSON of DESIGN.md (`pamkit sim ... --summary FILE`): tracking
+//! errors of the flat outputs and the controller's computation time against its budget.
+
+use crate::error::Error;
+use crate::log::Log;
+use crate::table::write_atomically;
+use pamkit_nmpc::TimingStats;
+use serde::Serialize;
+use std::path::Path;
+
+/// Tracking errors over the whole run.
+#[derive(Clone, Copy, Debug, PartialEq, Serialize)]
+pub struct Tracking {
+    /// Largest |position reference - position|, m (rad for the arm).
+    pub position_max_abs_m: f64,
+    /// Root mean square of the position error, m.
+    pub position_rms_m: f64,
+    /// Largest |mean-pressure error|, bar (`null` where it is not an output).
+    pub mean_pressure_max_abs_bar: Option<f64>,
+    /// Largest |mean-force error|, N, for the mean-force flat output.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub mean_force_max_abs_n: Option<f64>,
+}
+
+/// The controller's per-sample computation against the sampling budget.
+#[derive(Clone, Copy, Debug, PartialEq, Serialize)]
+pub struct SolverSummary {
+    /// The budget: one sample time, us.
+    pub budget_us: f64,
+    /// Median computation time, us.
+    pub median_us: f64,
+    /// 99th percentile, us.
+    pub p99_us: f64,
+    /// Longest, us.
+    pub max_us: f64,
+    /// Samples whose computation exceeded the budget.
+    pub deadline_misses: u64,
+    /// Samples where the controller failed and fell back.
+    pub failures: u64,
+}
+
+impl SolverSummary {
+    /// Summarises per-sample durations (us) against `budget_us` (sorts `durations_us`).
+    pub fn from_durations(durations_us: &mut [f64], budget_us: f64, failures: u64) -> Self {
+        let misses = durations_us.iter().filter(|d| **d > budget_us).count() as u64;
+        let stats = TimingStats::from_samples(durations_us);
+        SolverSummary {
+            budget_us,
+            median_us: stats.map_or(0.0, |s| s.median_us),
+            p99_us: stats.map_or(0.0, |s| s.p99_us),
+            max_us: stats.map_or(0.0, |s| s.max_us),
+            deadline_misses: misses,
+            failures,
+        }
+    }
+}
+
+/// The summary of one closed-loop (or feedforward) run.
+#[derive(Clone, Debug, PartialEq, Serialize)]
+pub struct SimSummary {
+    /// Rig name.
+    pub rig: String,
+    /// Scenario name.
+    pub scenario: String,
+    /// Controller name.
+    pub controller: String,
+    /// Simulated time, s.
+    pub duration_s: f64,
+    /// Samples logged.
+    pub samples: u64,
+    /// Tracking errors.
+    pub tracking: Tracking,
+    /// Controller timing.
+    pub solver: SolverSummary,
+}
+
+impl SimSummary {
+    /// Writes the summary as pretty JSON (atomically).
+    pub fn write_json(&self, path: &Path) -> Result<(), Error> {
+        let text = serde_json::to_string_pretty(self).expect("the summary serialises");
+        write_atomically(path, |w| writeln!(w, "{text}"))
+    }
+}
+
+/// Largest absolute value and root mean square of the log column `name` (0 if missing).
+pub fn error_stats(log: &Log, name: &str) -> (f64, f64) {
+    let values = log.column(name).unwrap_or_default();
+    if values.is_empty() {
+        return (0.0, 0.0);
+    }
+    let max = values.iter().fold(0.0f64, |m, v| m.max(v.abs()));
+    let rms = (values.iter().map(|v| v * v).sum::<f64>() / values.len() as f64).sqrt();
+    (max, rms)
+}

@@ -1,0 +1,141 @@
+//! `pamkit sim --scenario NAME --controller NAME`: a rig along a scenario's reference with a
+//! controller, its log, plot and summary.
+
+use super::sim::{integrator, progress_bar, SimArgs};
+use crate::cascade::feedforward::run_feedforward;
+use crate::cascade::scenario::{Scenario, ScenarioName};
+use crate::cascade::summary::SimSummary;
+use crate::error::Error;
+use crate::plant::simulate::SimOptions;
+use crate::plant::{RigName, RigParams};
+use crate::plot::plot_log;
+
+/// Controllers a scenario run accepts.
+const CONTROLLERS: &str = "feedforward";
+
+pub(super) fn run(args: &SimArgs) -> Result<(), Error> {
+    let controller = args.controller.as_deref().ok_or_else(|| {
+        Error::invalid(
+            "controller",
+            format!("a scenario run needs --controller ({CONTROLLERS})"),
+        )
+    })?;
+    if controller != "feedforward" {
+        return Err(Error::UnknownName {
+            what: "controller",
+            name: controller.into(),
+            valid: CONTROLLERS.into(),
+        });
+    }
+    let rig: RigName = args.rig.parse()?;
+    let scenario = match &args.scenario {
+        Some(name) => {
+            let scenario = Scenario::builtin(name.parse::<ScenarioName>()?);
+            if scenario.rig != rig {
+                return Err(Error::invalid(
+                    "rig",
+                    format!(
+                        "scenario {name} runs on {}, not {}",
+                        scenario.rig.as_str(),
+                        rig.as_str()
+                    ),
+                ));
+            }
+            scenario
+        }
+        None => {
+            let path = args.reference.as_ref().expect("checked by the caller");
+            Scenario {
+                name: "reference".into(),
+                rig,
+                reference: crate::cascade::scenario::read_reference_for(rig, path)?,
+                duration_s: 0.0,
+            }
+            .with_reference_file(path)?
+        }
+    };
+    let scenario = match (&args.scenario, &args.reference) {
+        (Some(_), Some(path)) => scenario.with_reference_file(path)?,
+        _ => scenario,
+    };
+    let params = match &args.rig_file {
+        Some(path) => RigParams::from_file(rig, path)?,
+        None => RigParams::default_for(rig),
+    };
+    let sim = params.simulator()?;
+    let options = SimOptions {
+        duration_s: args.duration.unwrap_or(scenario.duration_s),
+        sample_time_s: args.sample_time_s,
+        integrator: integrator(args, sim.as_ref())?,
+    };
+    options.validate()?;
+    let bar = progress_bar(options.steps());
+    let started = std::time::Instant::now();
+    let run = run_feedforward(&params, &scenario, &options, &mut |done, _| {
+        bar.set_position(done)
+    });
+    bar.finish_and_clear();
+    let run = run?;
+    eprintln!(
+        "{:.1} s simulated in {:.3} s",
+        options.duration_s,
+        started.elapsed().as_secs_f64()
+    );
+    if let Some(path) = &args.log {
+        run.log.write_csv(path)?;
+        eprintln!("wrote {}", path.display());
+    }
+    if let Some(path) = &args.summary {
+        run.summary.write_json(path)?;
+        eprintln!("wrote {}", path.display());
+    }
+    if let Some(path) = &args.plot {
+        let title = format!("{} on {}, {}", scenario.name, rig.as_str(), controller);
+        plot_log(&run.log, path, &title)?;
+        eprintln!("wrote {}", path.display());
+    }
+    print_summary(&run.summary);
+    Ok(())
+}
+
+fn print_summary(s: &SimSummary) {
+    say!(
+        "{} on {}, controller {}: {} s, {} samples",
+        s.scenario,
+        s.rig,
+        s.controller,
+        s.duration_s,
+        s.samples
+    );
+    let t = &s.tracking;
+    say!(
+        "  position error       max {}   rms {}",
+        length(t.position_max_abs_m),
+        length(t.position_rms_m)
+    );
+    if let Some(p) = t.mean_pressure_max_abs_bar {
+        say!("  mean-pressure error  max {p:.3e} bar");
+    }
+    if let Some(f) = t.mean_force_max_abs_n {
+        say!("  mean-force error     max {f:.3} N");
+    }
+    let c = &s.solver;
+    say!(
+        "  controller time      median {:.2} us   p99 {:.2} us   max {:.2} us   (budget {} us: {} misses, {} failures)",
+        c.median_us,
+        c.p99_us,
+        c.max_us,
+        c.budget_us,
+        c.deadline_misses,
+        c.failures
+    );
+}
+
+/// A length in mm, or in um below 0.01 mm.
+fn length(m: f64) -> String {
+    if m.abs() < 1e-5 {
+        format!("{:.3} um", m * 1e6)
+    } else {
+        format!("{:.4} mm", m * 1e3)
+    }
+}

@@ -1,0 +1,26 @@
+//! Helpers shared by the command-line tests: run the `pamkit` binary, check clean failures.
+
+use std::process::{Command, Output};
+
+/// Runs `pamkit` with `args` and collects its output.
+pub fn pamkit(args: &[&str]) -> Output {
+    Command::new(env!("CARGO_BIN_EXE_pamkit"))
+        .args(args)
+        .output()
+        .expect("pamkit runs")
+}
+
+/// Standard error as text.
+pub fn stderr(o: &Output) -> String {
+    String::from_utf8_lossy(&o.stderr).into_owned()
+}
+
+/// Exit code 1, no panic, and every needle in standard error.
+pub fn assert_clean_failure(o: &Output, needles: &[&str]) {
+    let err = stderr(o);
+    assert_eq!(o.status.code(), Some(1), "exit code; stderr: {err}");
+    assert!(!err.contains("panicked"), "panic: {err}");
+    for n in needles {
+        assert!(err.contains(n), "stderr lacks `{n}`: {err}");
+    }
+}
