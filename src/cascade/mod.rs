@@ -6,3 +6,4 @@ pub mod reference;
 pub mod scenario;
 pub mod setpoints;
 pub mod summary;
+pub mod waypoint_file;

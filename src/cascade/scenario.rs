@@ -6,11 +6,12 @@
 //! - `seed003` (high-speed axis, seed 003 section 6, Fig. 4): synchronous time-optimal moves
 //!   of the carriage between -0.3 m and 0.35 m at up to 1.3 m/s, mean pressure 4 bar; 18 s.
 //!
-//! `--reference FILE` replaces a scenario's reference (the reference CSV of DESIGN.md) and
-//! keeps its rig.
+//! `--reference FILE` replaces a scenario's reference (the reference CSV of DESIGN.md, or a
+//! waypoint list `.json`) and keeps its rig.
 
 use crate::cascade::reference::Reference;
 use crate::cascade::setpoints::Schedule;
+use crate::cascade::waypoint_file::read_waypoint_file;
 use crate::error::Error;
 use crate::plant::RigName;
 use pamkit_flatness::{moves_from_waypoints, MotionBounds, MoveList, MoveShape, Waypoint};
@@ -135,11 +136,18 @@ impl Scenario {
     }
 }
 
-/// Reads a reference CSV for `rig`, accepting any of its column sets.
+/// Reads a reference file for `rig`, accepting any of its column sets: a waypoint list if the
+/// name ends in `.json` (`crate::cascade::waypoint_file`), else the move-list CSV.
 pub fn read_reference_for(rig: RigName, path: &Path) -> Result<Reference, Error> {
+    let json = path.extension().is_some_and(|e| e == "json");
     let mut first_error = None;
     for columns in Scenario::reference_columns(rig) {
-        match Reference::from_csv(path, columns) {
+        let read = if json {
+            read_waypoint_file(path, columns)
+        } else {
+            Reference::from_csv(path, columns)
+        };
+        match read {
             Ok(r) => return Ok(r),
             Err(e) => {
                 first_error.get_or_insert(e);

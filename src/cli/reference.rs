@@ -17,7 +17,8 @@ pub(crate) struct ReferenceArgs {
     /// Built-in scenario: seed001 (linear-axis) or seed003 (high-speed-axis).
     #[arg(long)]
     scenario: Option<String>,
-    /// Reference CSV (t_s, duration_s and the rig's flat outputs) instead of a scenario.
+    /// Reference file instead of a scenario: a move-list CSV (t_s, duration_s and the rig's
+    /// flat outputs) or a waypoint list .json (see README).
     #[arg(long, value_name = "FILE")]
     reference: Option<PathBuf>,
     /// Rig for --reference (a scenario brings its own).

@@ -28,8 +28,9 @@ pub(crate) struct SimArgs {
     /// (high-speed-axis). Needs --controller.
     #[arg(long)]
     pub(super) scenario: Option<String>,
-    /// Reference CSV (columns t_s, duration_s and the rig's flat outputs, e.g. x_m,p_mean_bar;
-    /// one row per move, see README); replaces the scenario's reference.
+    /// Reference file: a move-list CSV (columns t_s, duration_s and the rig's flat outputs,
+    /// e.g. x_m,p_mean_bar; one row per move) or a waypoint list .json (see README); replaces
+    /// the scenario's reference.
     #[arg(long, value_name = "FILE")]
     pub(super) reference: Option<PathBuf>,
     /// Controller for scenario runs: feedforward (flatness inverse dynamics, open loop).
