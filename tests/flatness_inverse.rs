@@ -46,7 +46,7 @@ fn assert_round_trip(inv: &DriveInverse, y: &[Jet; 2]) -> Result<(), pamkit_flat
             point.state_rate[k]
         );
     }
-    let h = inv.outputs(&point.state);
+    let h = inv.outputs(&point.state, &point.input);
     for j in 0..2 {
         assert!(
             (h[j] - y[j][0]).abs() <= 1e-9 * y[j][0].abs().max(1.0),
@@ -188,6 +188,6 @@ fn single_muscle_inverse_reproduces_the_forward_model() {
         let p = inv.inverse(&y).unwrap();
         let rate = model.derivative(&SVector::from(p.state), &SVector::from(p.input), 0.0);
         assert!((rate[1] - y[0][2]).abs() <= 1e-9 * y[0][2].abs().max(1.0));
-        assert_eq!(inv.outputs(&p.state), [y[0][0]]);
+        assert_eq!(inv.outputs(&p.state, &p.input), [y[0][0]]);
     }
 }

@@ -36,8 +36,9 @@ pub trait FlatSystem<const P: usize, const N: usize, const M: usize> {
     /// system cannot do instead of clipping it. Allocates nothing.
     fn inverse(&self, y: &[Jet; P]) -> Result<FlatPoint<N, M>, Infeasible>;
 
-    /// The forward output map `y = h(x)`.
-    fn outputs(&self, state: &[f64; N]) -> [f64; P];
+    /// The forward output map `y = h(x, u)` (a flat output may be an input, as the mean
+    /// pressure is for the carriage mechanics).
+    fn outputs(&self, state: &[f64; N], input: &[f64; M]) -> [f64; P];
 
     /// Advances internal memory (hysteresis) to `point`, the last point evaluated along the
     /// trajectory. Memoryless systems keep the default, which does nothing.

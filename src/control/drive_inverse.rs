@@ -316,7 +316,7 @@ impl FlatSystem<2, 4, 2> for DriveInverse {
         })
     }
 
-    fn outputs(&self, state: &[f64; 4]) -> [f64; 2] {
+    fn outputs(&self, state: &[f64; 4], _input: &[f64; 2]) -> [f64; 2] {
         let second = match self.second {
             SecondFlatOutput::MeanPressure => 0.5 * (state[2] + state[3]),
             SecondFlatOutput::MeanForce => {

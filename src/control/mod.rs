@@ -2,6 +2,7 @@
 //! for one rig; the solver crates know nothing of rigs.
 
 pub mod drive_inverse;
+pub mod flat_guess;
 pub mod linear_axis_nmpc;
 pub mod open_peer;
 pub mod plant_dynamics;

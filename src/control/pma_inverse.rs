@@ -45,7 +45,7 @@ impl FlatSystem<1, 2, 1> for PmaInverse {
         })
     }
 
-    fn outputs(&self, state: &[f64; 2]) -> [f64; 1] {
+    fn outputs(&self, state: &[f64; 2], _input: &[f64; 1]) -> [f64; 1] {
         [state[0]]
     }
 }

@@ -1,0 +1,127 @@
+//! The inverse-model warm start of the NMPC (seed 001 modification 2, eq. 41-43): instead of
+//! the shifted previous solution, the input sequence over the horizon comes from a flat
+//! system's inverse dynamics evaluated along the reference, `u_ref,j = u(y_d(t + j t_s), ...)`.
+//! Any [`FlatSystem`] whose inputs are the NMPC's inputs serves; for the linear-axis outer loop
+//! that is [`MechanicsInverse`], the carriage mechanics with the pressures as inputs (eq. 44,
+//! 47).
+
+use crate::control::linear_axis_nmpc::{pressure_bounds, LinearAxisMechanics};
+use crate::error::Error;
+use crate::plant::linear_axis::LinearAxisParams;
+use nalgebra::SVector;
+use pamkit_flatness::{FlatPoint, FlatSystem, Infeasible, Jet, MoveList, JET_LEN};
+use pamkit_nmpc::InitialGuess;
+
+/// A flat system's inverse along a reference, as the NMPC's initial guess (`P` flat outputs,
+/// `N` states).
+pub struct FlatGuess<'a, S, const P: usize, const N: usize> {
+    /// The inverse dynamics (inputs = the NMPC's inputs).
+    pub system: S,
+    /// The reference of the flat outputs, SI units.
+    pub reference: &'a MoveList,
+}
+
+impl<S, const P: usize, const N: usize, const M: usize> InitialGuess<M> for FlatGuess<'_, S, P, N>
+where
+    S: FlatSystem<P, N, M>,
+{
+    /// Writes `u_j` for `t_s + j sample_time_s`; where the reference is infeasible the entry is
+    /// NaN, so [`pamkit_nmpc::Nmpc::warm_start`] refuses the guess and keeps its sequence.
+    fn fill(&self, t_s: f64, sample_time_s: f64, out: &mut [SVector<f64, M>]) {
+        let mut y = [[0.0; JET_LEN]; P];
+        for (j, u) in out.iter_mut().enumerate() {
+            self.reference
+                .sample(t_s + j as f64 * sample_time_s, &mut y);
+            *u = match self.system.inverse(&y) {
+                Ok(point) => SVector::from(point.input),
+                Err(_) => SVector::repeat(f64::NAN),
+            };
+        }
+    }
+}
+
+/// The linear-axis mechanics inverted for the pressures (eq. 47), with the outer loop's
+/// pressure bounds checked, not clipped.
+#[derive(Clone, Debug)]
+pub struct MechanicsInverse {
+    mechanics: LinearAxisMechanics,
+    bounds_pa: (f64, f64),
+}
+
+impl MechanicsInverse {
+    /// The inverse of the outer-loop model of `params`.
+    pub fn new(params: &LinearAxisParams) -> Result<MechanicsInverse, Error> {
+        Ok(MechanicsInverse {
+            mechanics: LinearAxisMechanics::new(params)?,
+            bounds_pa: pressure_bounds(params),
+        })
+    }
+}
+
+const PRESSURES: [&str; 2] = ["p_l_pa", "p_r_pa"];
+
+impl FlatSystem<2, 2, 2> for MechanicsInverse {
+    fn output_names(&self) -> [&'static str; 2] {
+        ["x_m", "p_mean_pa"]
+    }
+
+    fn inverse(&self, y: &[Jet; 2]) -> Result<FlatPoint<2, 2>, Infeasible> {
+        let [x, v, a, ..] = y[0];
+        let unbounded = (f64::NEG_INFINITY, f64::INFINITY);
+        let p = self
+            .mechanics
+            .inverse_pressures(x, v, a, y[1][0], 0.0, unbounded);
+        let (lo, hi) = self.bounds_pa;
+        for (i, name) in PRESSURES.iter().enumerate() {
+            if !(lo..=hi).contains(&p[i]) {
+                return Err(Infeasible {
+                    quantity: name,
+                    value: p[i],
+                    limit: if p[i] < lo { lo } else { hi },
+                });
+            }
+        }
+        Ok(FlatPoint {
+            state: [x, v],
+            state_rate: [v, a],
+            input: [p[0], p[1]],
+        })
+    }
+
+    fn outputs(&self, state: &[f64; 2], input: &[f64; 2]) -> [f64; 2] {
+        [state[0], 0.5 * (input[0] + input[1])]
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::cascade::setpoints::Schedule;
+    use crate::plant::ContinuousModel;
+
+    #[test]
+    fn the_guess_produces_the_reference_acceleration_and_mean_pressure() {
+        let params = LinearAxisParams::default();
+        let schedule = Schedule::seed001_experiment();
+        let guess: FlatGuess<_, 2, 2> = FlatGuess {
+            system: MechanicsInverse::new(&params).unwrap(),
+            reference: schedule.move_list(),
+        };
+        let mechanics = LinearAxisMechanics::new(&params).unwrap();
+        let mut seq = [SVector::<f64, 2>::zeros(); 15];
+        let t0 = 2.4;
+        guess.fill(t0, 5e-3, &mut seq);
+        for (j, u) in seq.iter().enumerate() {
+            let r = schedule.at(t0 + j as f64 * 5e-3);
+            let rate = mechanics.derivative(&SVector::from([r.x_m, r.v_mps]), u, 0.0);
+            assert!(
+                (rate[1] - r.a_mps2).abs() < 1e-9,
+                "step {j}: {} vs {}",
+                rate[1],
+                r.a_mps2
+            );
+            let y = guess.system.outputs(&[r.x_m, r.v_mps], &[u[0], u[1]]);
+            assert!((y[0] - r.x_m).abs() < 1e-15 && (y[1] - r.p_mean_pa).abs() < 1e-6);
+        }
+    }
+}
