@@ -126,12 +126,19 @@ impl Scenario {
     /// The scenario with its reference replaced by the file at `path`; it runs until the last
     /// move has ended plus [`SETTLE_AFTER_REFERENCE_S`].
     pub fn with_reference_file(self, path: &Path) -> Result<Scenario, Error> {
-        let reference = read_reference_for(self.rig, path)?;
+        let mut s = Scenario::from_reference_file(self.rig, path)?;
+        s.name = format!("{}+{}", self.name, s.name);
+        Ok(s)
+    }
+
+    /// A scenario on `rig` made of the reference file at `path` alone, named after the file.
+    pub fn from_reference_file(rig: RigName, path: &Path) -> Result<Scenario, Error> {
+        let reference = read_reference_for(rig, path)?;
         Ok(Scenario {
-            name: format!("{}+{}", self.name, path.display()),
+            name: path.display().to_string(),
             duration_s: reference.end_s() + SETTLE_AFTER_REFERENCE_S,
             reference,
-            rig: self.rig,
+            rig,
         })
     }
 }

@@ -3,7 +3,7 @@
 //! commands, computed offline as seed 001 section 4.4 suggests), a feasibility check and a plot.
 
 use crate::cascade::feedforward::feedforward_for;
-use crate::cascade::scenario::{read_reference_for, Scenario, ScenarioName};
+use crate::cascade::scenario::{Scenario, ScenarioName};
 use crate::error::Error;
 use crate::log::Log;
 use crate::plant::{RigName, RigParams};
@@ -46,24 +46,22 @@ pub(crate) fn run(args: ReferenceArgs) -> Result<(), Error> {
     if !(1..JET_LEN).contains(&args.order) {
         return Err(Error::invalid("order", "must be 1 to 4"));
     }
-    let (rig, reference, duration_s, name) = match (&args.scenario, &args.reference) {
-        (Some(_), Some(_)) | (None, None) => {
+    let scenario = match (&args.scenario, &args.reference) {
+        (Some(name), None) => Scenario::builtin(name.parse::<ScenarioName>()?),
+        (None, Some(path)) => Scenario::from_reference_file(args.rig.parse()?, path)?,
+        _ => {
             return Err(Error::invalid(
                 "scenario",
                 "give either --scenario NAME or --reference FILE",
             ))
         }
-        (Some(name), None) => {
-            let s = Scenario::builtin(name.parse::<ScenarioName>()?);
-            (s.rig, s.reference, s.duration_s, s.name)
-        }
-        (None, Some(path)) => {
-            let rig: RigName = args.rig.parse()?;
-            let r = read_reference_for(rig, path)?;
-            let end = r.end_s() + crate::cascade::scenario::SETTLE_AFTER_REFERENCE_S;
-            (rig, r, end, path.display().to_string())
-        }
     };
+    let Scenario {
+        name,
+        rig,
+        reference,
+        duration_s,
+    } = scenario;
     let params = match &args.rig_file {
         Some(path) => RigParams::from_file(rig, path)?,
         None => RigParams::default_for(rig),

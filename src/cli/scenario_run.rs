@@ -28,8 +28,8 @@ pub(super) fn run(args: &SimArgs) -> Result<(), Error> {
         });
     }
     let rig: RigName = args.rig.parse()?;
-    let scenario = match &args.scenario {
-        Some(name) => {
+    let scenario = match (&args.scenario, &args.reference) {
+        (Some(name), reference) => {
             let scenario = Scenario::builtin(name.parse::<ScenarioName>()?);
             if scenario.rig != rig {
                 return Err(Error::invalid(
@@ -41,22 +41,18 @@ pub(super) fn run(args: &SimArgs) -> Result<(), Error> {
                     ),
                 ));
             }
-            scenario
-        }
-        None => {
-            let path = args.reference.as_ref().expect("checked by the caller");
-            Scenario {
-                name: "reference".into(),
-                rig,
-                reference: crate::cascade::scenario::read_reference_for(rig, path)?,
-                duration_s: 0.0,
+            match reference {
+                Some(path) => scenario.with_reference_file(path)?,
+                None => scenario,
             }
-            .with_reference_file(path)?
         }
-    };
-    let scenario = match (&args.scenario, &args.reference) {
-        (Some(_), Some(path)) => scenario.with_reference_file(path)?,
-        _ => scenario,
+        (None, Some(path)) => Scenario::from_reference_file(rig, path)?,
+        (None, None) => {
+            return Err(Error::invalid(
+                "scenario",
+                "give --scenario NAME or --reference FILE",
+            ))
+        }
     };
     let params = match &args.rig_file {
         Some(path) => RigParams::from_file(rig, path)?,
