@@ -25,13 +25,26 @@
 //! sequence when a state is not finite or no step is accepted, and reports the
 //! regularisation it used.
 //!
+//! The constrained variant ([`qp_nmpc`]) keeps steps 1-3 and replaces 4-5 by the condensed
+//! Gauss-Newton QP `min 1/2 ||e + J du||^2 + 1/2 ||du||^2_R (+ rate weights)` with hard input
+//! bounds (instead of the penalty of eq. 38-39), optional rate limits, state bounds along the
+//! horizon and terminal equalities, linearised through the same sensitivities; one QP per
+//! sample (real-time iteration) or several (SQP with Armijo on the merit). Back ends behind
+//! [`qp::QpSolver`]: a dense primal active set for bounds only, allocation-free, and Clarabel
+//! for general constraints.
+//!
 //! Layout: [`dynamics`] (model traits, discretisations), [`settings`], [`target`], [`guess`]
 //! (initial sequences), `workspace` (prediction, error, chain-rule Jacobian), [`solver`] (the
-//! iteration), [`cholesky`], [`status`], [`timing`].
+//! iteration), [`cholesky`], [`status`], [`timing`]; the QP variant: [`qp_settings`], `qp_assembly`
+//! (the condensed QP), [`qp`] (the QP and its back ends), [`qp_nmpc`] (the iteration).
 
 pub mod cholesky;
 pub mod dynamics;
 pub mod guess;
+pub mod qp;
+mod qp_assembly;
+pub mod qp_nmpc;
+pub mod qp_settings;
 pub mod settings;
 pub mod solver;
 pub mod status;
@@ -41,6 +54,9 @@ mod workspace;
 
 pub use dynamics::{AutoJacobian, ContinuousDynamics, DiscreteModel, Euler, GenericDynamics, Heun};
 pub use guess::{ConstantInput, InitialGuess};
+pub use qp::{BoxQp, ClarabelQp, ClarabelTuning, CondensedQp, QpOutcome, QpSolver, QpStatus};
+pub use qp_nmpc::{QpNmpc, QpReport};
+pub use qp_settings::{QpBackendKind, QpMode, QpSettings, StateBound};
 pub use settings::{InputOutput, LineSearch, NmpcSettings, Regularisation, SettingsError};
 pub use solver::{Linearisation, Nmpc, TargetError};
 pub use status::{SolveInfo, Status};

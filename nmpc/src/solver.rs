@@ -237,34 +237,11 @@ impl<const N: usize, const M: usize, D: DiscreteModel<N, M>> Nmpc<N, M, D> {
     }
 
     fn check_target(&self, target: &Target<'_, N, M>) -> Result<(), TargetError> {
-        let s = &self.settings;
-        if target.intermediate_states.len() != s.intermediate_points.len() {
-            return Err(TargetError {
-                field: "intermediate_states",
-                expected: s.intermediate_points.len(),
-                found: target.intermediate_states.len(),
-            });
-        }
-        if target.outputs.len() != s.input_outputs.len() {
-            return Err(TargetError {
-                field: "outputs",
-                expected: s.input_outputs.len(),
-                found: target.outputs.len(),
-            });
-        }
-        Ok(())
+        check_target(&self.settings, target)
     }
 
     fn shift(&mut self, tail: SVector<f64, M>) {
-        let previous_last = self.sequence[self.sequence.len() - 1];
-        self.sequence.rotate_left(1);
-        if let Some(last) = self.sequence.last_mut() {
-            *last = if tail.iter().all(|v| v.is_finite()) {
-                tail
-            } else {
-                previous_last
-            };
-        }
+        shift_sequence(&mut self.sequence, tail);
     }
 
     fn iterate(
@@ -417,6 +394,45 @@ impl<const N: usize, const M: usize, D: DiscreteModel<N, M>> Nmpc<N, M, D> {
             w.error(s, target, &self.sequence);
         }
         info
+    }
+}
+
+/// Checks that the target's slices match the settings.
+pub(crate) fn check_target<const N: usize, const M: usize>(
+    s: &NmpcSettings<N, M>,
+    target: &Target<'_, N, M>,
+) -> Result<(), TargetError> {
+    if target.intermediate_states.len() != s.intermediate_points.len() {
+        return Err(TargetError {
+            field: "intermediate_states",
+            expected: s.intermediate_points.len(),
+            found: target.intermediate_states.len(),
+        });
+    }
+    if target.outputs.len() != s.input_outputs.len() {
+        return Err(TargetError {
+            field: "outputs",
+            expected: s.input_outputs.len(),
+            found: target.outputs.len(),
+        });
+    }
+    Ok(())
+}
+
+/// Shifts the sequence by one step with `tail` at its end (the previous last input repeated
+/// if the tail is not finite) (seed 001 eq. 31-33).
+pub(crate) fn shift_sequence<const M: usize>(
+    sequence: &mut [SVector<f64, M>],
+    tail: SVector<f64, M>,
+) {
+    let previous_last = sequence[sequence.len() - 1];
+    sequence.rotate_left(1);
+    if let Some(last) = sequence.last_mut() {
+        *last = if tail.iter().all(|v| v.is_finite()) {
+            tail
+        } else {
+            previous_last
+        };
     }
 }
 

@@ -1,5 +1,7 @@
 //! What one NMPC solve reports: a status for the outcome and the numbers behind it.
 
+use crate::qp::QpStatus;
+
 /// Outcome of one solve. Every outcome comes with an input to apply.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub enum Status {
@@ -20,6 +22,25 @@ pub enum Status {
     /// The state, the target or a prediction was NaN or infinite; the previous (shifted)
     /// sequence is applied as the fallback.
     NonFinite,
+    /// QP variant: the QP was solved to reduced accuracy; its step is applied.
+    AlmostSolved,
+    /// QP variant: the constraints contradict each other (primal infeasible QP, with the
+    /// certificate's residual in the QP report); the previous (shifted) sequence is applied.
+    Infeasible,
+    /// QP variant: infeasible to reduced accuracy; fallback as for `Infeasible`.
+    AlmostInfeasible,
+    /// QP variant: the QP is unbounded below (dual infeasible; cannot happen with a positive
+    /// step weight); fallback.
+    Unbounded,
+    /// QP variant: unbounded to reduced accuracy; fallback.
+    AlmostUnbounded,
+    /// QP variant: the QP solver's iteration cap stopped it; its iterate (projected into the
+    /// input bounds) is applied.
+    QpIterationLimit,
+    /// QP variant: the QP solver reported a numerical error; fallback.
+    NumericalError,
+    /// QP variant: the interior-point method stopped making progress; fallback.
+    InsufficientProgress,
 }
 
 impl Status {
@@ -28,8 +49,36 @@ impl Status {
     pub fn is_fallback(self) -> bool {
         matches!(
             self,
-            Status::LineSearchFailed | Status::FactorizationFailed | Status::NonFinite
+            Status::LineSearchFailed
+                | Status::FactorizationFailed
+                | Status::NonFinite
+                | Status::Infeasible
+                | Status::AlmostInfeasible
+                | Status::Unbounded
+                | Status::AlmostUnbounded
+                | Status::NumericalError
+                | Status::InsufficientProgress
         )
+    }
+}
+
+impl Status {
+    /// The NMPC status of a QP outcome, one to one: `Solved` maps to `solved` (what the
+    /// iteration itself reached, `IterationLimit` or `Converged`), `MaxTime` to `TimeLimit`,
+    /// every other QP status to its own variant.
+    pub fn from_qp(qp: QpStatus, solved: Status) -> Status {
+        match qp {
+            QpStatus::Solved => solved,
+            QpStatus::AlmostSolved => Status::AlmostSolved,
+            QpStatus::PrimalInfeasible => Status::Infeasible,
+            QpStatus::DualInfeasible => Status::Unbounded,
+            QpStatus::AlmostPrimalInfeasible => Status::AlmostInfeasible,
+            QpStatus::AlmostDualInfeasible => Status::AlmostUnbounded,
+            QpStatus::MaxIterations => Status::QpIterationLimit,
+            QpStatus::MaxTime => Status::TimeLimit,
+            QpStatus::NumericalError => Status::NumericalError,
+            QpStatus::InsufficientProgress => Status::InsufficientProgress,
+        }
     }
 }
 

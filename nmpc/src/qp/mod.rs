@@ -1,0 +1,136 @@
+//! The condensed quadratic program of one Gauss-Newton step and the solvers behind one trait.
+//!
+//! ```text
+//!   min_x  1/2 x^T H x + g^T x
+//!   s.t.   lower <= x <= upper                       (variable bounds)
+//!          a_lower <= A x <= a_upper                 (general rows; the first `equalities`
+//!                                                     rows have a_lower = a_upper)
+//! ```
+//!
+//! Two back ends implement [`QpSolver`]: [`BoxQp`] (variable bounds only: a primal
+//! active-set method on the dense Hessian with Cholesky up/down-dates, warm-started from the
+//! previous working set, allocation-free) and [`ClarabelQp`] (general rows: Clarabel's
+//! interior-point method on a CSC structure built once and updated in place).
+
+mod box_qp;
+mod clarabel_qp;
+
+pub use box_qp::BoxQp;
+pub use clarabel_qp::{ClarabelQp, ClarabelTuning};
+
+/// A dense QP of fixed dimensions; the values change every sample, the shape never.
+#[derive(Clone, Debug, PartialEq)]
+pub struct CondensedQp {
+    /// Number of variables.
+    pub n: usize,
+    /// `H`, row-major `n x n`, symmetric (both triangles filled).
+    pub hessian: Vec<f64>,
+    /// `g`.
+    pub gradient: Vec<f64>,
+    /// Variable lower bounds (finite).
+    pub lower: Vec<f64>,
+    /// Variable upper bounds (finite).
+    pub upper: Vec<f64>,
+    /// Number of general rows.
+    pub rows: usize,
+    /// How many of the general rows (the first ones) are equalities.
+    pub equalities: usize,
+    /// `A`, row-major `rows x n`.
+    pub a: Vec<f64>,
+    /// Lower bounds of `A x` (finite).
+    pub a_lower: Vec<f64>,
+    /// Upper bounds of `A x` (finite; equal to `a_lower` on equality rows).
+    pub a_upper: Vec<f64>,
+}
+
+impl CondensedQp {
+    /// A zero QP with `n` variables and `rows` general rows, the first `equalities` of them
+    /// equalities.
+    pub fn zeros(n: usize, rows: usize, equalities: usize) -> CondensedQp {
+        CondensedQp {
+            n,
+            hessian: vec![0.0; n * n],
+            gradient: vec![0.0; n],
+            lower: vec![0.0; n],
+            upper: vec![0.0; n],
+            rows,
+            equalities: equalities.min(rows),
+            a: vec![0.0; rows * n],
+            a_lower: vec![0.0; rows],
+            a_upper: vec![0.0; rows],
+        }
+    }
+
+    /// `1/2 x^T H x + g^T x`.
+    pub fn objective(&self, x: &[f64]) -> f64 {
+        let n = self.n;
+        let mut v = 0.0;
+        for i in 0..n {
+            let hx: f64 = (0..n).map(|j| self.hessian[i * n + j] * x[j]).sum();
+            v += x[i] * (0.5 * hx + self.gradient[i]);
+        }
+        v
+    }
+}
+
+/// Outcome of one QP solve, one to one with Clarabel's statuses (the box back end uses the
+/// subset that can happen to it).
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum QpStatus {
+    /// Optimal to the solver's tolerances.
+    Solved,
+    /// Optimal to reduced tolerances.
+    AlmostSolved,
+    /// The constraints contradict each other; the certificate's residual is reported.
+    PrimalInfeasible,
+    /// The objective is unbounded below on the feasible set (impossible with `H > 0`).
+    DualInfeasible,
+    /// Infeasible to reduced tolerances.
+    AlmostPrimalInfeasible,
+    /// Unbounded to reduced tolerances.
+    AlmostDualInfeasible,
+    /// The iteration cap stopped the solver; its last iterate is returned.
+    MaxIterations,
+    /// The time limit stopped the solver; its last iterate is returned.
+    MaxTime,
+    /// A factorisation failed or a number was not finite (also Clarabel's `Unsolved` and
+    /// `CallbackTerminated`, which cannot happen here: no callback is set).
+    NumericalError,
+    /// The interior-point method stopped making progress.
+    InsufficientProgress,
+}
+
+impl QpStatus {
+    /// Whether the returned point may be applied (optimal, nearly so, or a capped iterate,
+    /// which the caller projects into the variable bounds).
+    pub fn is_usable(self) -> bool {
+        matches!(
+            self,
+            QpStatus::Solved | QpStatus::AlmostSolved | QpStatus::MaxIterations | QpStatus::MaxTime
+        )
+    }
+}
+
+/// What a QP solve reports with its point.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct QpOutcome {
+    /// Outcome.
+    pub status: QpStatus,
+    /// Iterations (active-set changes, or interior-point iterations).
+    pub iterations: u32,
+    /// For an infeasible QP: `||A^T z||_inf / |b^T z|` of the Farkas certificate `z`
+    /// (0 for an exact one, such as a variable with `lower > upper`); NaN otherwise.
+    pub certificate_residual: f64,
+}
+
+/// A QP back end: solves [`CondensedQp`] from the start point in `x` (overwritten with the
+/// solution), within `time_limit_s` seconds (infinite for no limit).
+pub trait QpSolver {
+    /// Solves `qp`.
+    fn solve(&mut self, qp: &CondensedQp, x: &mut [f64], time_limit_s: f64) -> QpOutcome;
+    /// Called after the controller shifted its sequence by one step of `m` inputs: a back end
+    /// with a working set shifts it the same way (the default does nothing).
+    fn shift(&mut self, _m: usize) {}
+    /// Forgets any warm-start information.
+    fn reset(&mut self) {}
+}

@@ -1,0 +1,503 @@
+//! The constrained Gauss-Newton variant of the NMPC: the same prediction, error and
+//! chain-rule Jacobian as the Newton-Raphson iteration of seed 001 (eq. 19-20, 34-37), but the
+//! step solves the condensed QP of [`crate::qp_assembly`] with hard input bounds (instead of
+//! the penalty of eq. 38-39), optional rate limits, state bounds and terminal equalities:
+//!
+//! ```text
+//!   RTI (default): one QP per sample, full step  u <- u + scale du
+//!   SQP:           QPs until ||du||_inf <= tol or the cap, each step
+//!                  u <- u + eta scale du,  eta by Armijo on
+//!                  1/2 ||e||^2 + 1/2 ||r||^2  (slope g^T du < 0, since du = 0 is feasible)
+//! ```
+//!
+//! Outcomes: the QP status maps one to one onto [`Status`] ([`Status::from_qp`]); an
+//! infeasible, unbounded or failed QP keeps the previous (shifted) sequence, and after
+//! `failures_before_reset` such samples in a row the sequence is reset to the target's tail
+//! input and the QP warm start forgotten. With no active constraint and `R = mu I` the step
+//! is the regularised Newton step `-J^T (J J^T + mu I)^-1 e` of eq. 27-29.
+
+use crate::dynamics::DiscreteModel;
+use crate::guess::InitialGuess;
+use crate::qp::{BoxQp, ClarabelQp, CondensedQp, QpSolver, QpStatus};
+use crate::qp_assembly::{assemble, general_rows, rate_merit};
+use crate::qp_settings::{QpBackendKind, QpMode, QpSettings};
+use crate::settings::{NmpcSettings, SettingsError};
+use crate::solver::{check_target, shift_sequence, TargetError};
+use crate::status::{SolveInfo, Status};
+use crate::target::Target;
+use crate::workspace::Workspace;
+use nalgebra::SVector;
+use std::time::Instant;
+
+/// A step within this fraction of its bound range from a bound counts as active (an
+/// interior-point solution approaches its active bounds to about its tolerance).
+const ACTIVE_TOLERANCE: f64 = 1e-6;
+
+/// What the QP did in the last solve.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct QpReport {
+    /// Status of the last QP solved.
+    pub status: QpStatus,
+    /// QPs solved.
+    pub qps: u32,
+    /// QP iterations over all of them.
+    pub qp_iterations: u32,
+    /// Input bounds active at the last step.
+    pub active_bounds: usize,
+    /// Residual of the infeasibility certificate when the QP was infeasible (NaN otherwise).
+    pub certificate_residual: f64,
+    /// Whether this sample reset the sequence after repeated failures.
+    pub reset: bool,
+}
+
+enum Backend {
+    Box(BoxQp),
+    Clarabel(Box<ClarabelQp>),
+}
+
+impl Backend {
+    fn solver(&mut self) -> &mut dyn QpSolver {
+        match self {
+            Backend::Box(b) => b,
+            Backend::Clarabel(c) => c.as_mut(),
+        }
+    }
+}
+
+/// The constrained NMPC: model, settings, workspace, QP and its back end, the sequence.
+pub struct QpNmpc<const N: usize, const M: usize, D> {
+    model: D,
+    settings: NmpcSettings<N, M>,
+    qp_settings: QpSettings,
+    work: Workspace<N, M>,
+    qp: CondensedQp,
+    sens: Vec<f64>,
+    backend: Backend,
+    du: Vec<f64>,
+    sequence: Vec<SVector<f64, M>>,
+    trial: Vec<SVector<f64, M>>,
+    previous_input: SVector<f64, M>,
+    consecutive_failures: u32,
+    fallbacks: u64,
+    resets: u64,
+    report: QpReport,
+}
+
+impl<const N: usize, const M: usize, D> std::fmt::Debug for QpNmpc<N, M, D> {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.debug_struct("QpNmpc")
+            .field("qp_settings", &self.qp_settings)
+            .field("fallbacks", &self.fallbacks)
+            .field("resets", &self.resets)
+            .finish_non_exhaustive()
+    }
+}
+
+impl<const N: usize, const M: usize, D: DiscreteModel<N, M>> QpNmpc<N, M, D> {
+    /// Validates both settings, builds the QP's structure and back end; the sequence starts at
+    /// `initial_input` (clamped into the bounds) everywhere. The NMPC settings' penalty is not
+    /// used (the bounds are hard), nor their regularisation (`step_weight` plays its part).
+    pub fn new(
+        model: D,
+        mut settings: NmpcSettings<N, M>,
+        qp_settings: QpSettings,
+        initial_input: SVector<f64, M>,
+    ) -> Result<QpNmpc<N, M, D>, SettingsError> {
+        settings.validate()?;
+        qp_settings.validate(N, M)?;
+        if initial_input.iter().any(|v| !v.is_finite()) {
+            return Err(SettingsError {
+                field: "initial_input".into(),
+                reason: "must be finite".into(),
+            });
+        }
+        settings.penalty_weight = 0.0;
+        let h = settings.horizon;
+        let cols = h * M;
+        let (rows, eq) = general_rows(&qp_settings, M, h);
+        let qp = CondensedQp::zeros(cols, rows, eq);
+        let backend = match qp_settings.backend {
+            QpBackendKind::Box => Backend::Box(BoxQp::new(cols, qp_settings.box_max_iterations)),
+            QpBackendKind::Clarabel => Backend::Clarabel(Box::new(
+                ClarabelQp::new(&qp, qp_settings.clarabel).map_err(|e| SettingsError {
+                    field: "clarabel".into(),
+                    reason: e.to_string(),
+                })?,
+            )),
+        };
+        let needs_sens =
+            !qp_settings.state_bounds.is_empty() || !qp_settings.terminal_equalities.is_empty();
+        let u0 = clamp(&settings, initial_input);
+        Ok(QpNmpc {
+            work: Workspace::new(&settings),
+            sens: vec![0.0; if needs_sens { (h + 1) * N * cols } else { 0 }],
+            model,
+            settings,
+            qp_settings,
+            qp,
+            backend,
+            du: vec![0.0; cols],
+            sequence: vec![u0; h],
+            trial: vec![u0; h],
+            previous_input: u0,
+            consecutive_failures: 0,
+            fallbacks: 0,
+            resets: 0,
+            report: QpReport {
+                status: QpStatus::Solved,
+                qps: 0,
+                qp_iterations: 0,
+                active_bounds: 0,
+                certificate_residual: f64::NAN,
+                reset: false,
+            },
+        })
+    }
+
+    /// The NMPC settings (penalty set to 0).
+    pub fn settings(&self) -> &NmpcSettings<N, M> {
+        &self.settings
+    }
+
+    /// The QP settings.
+    pub fn qp_settings(&self) -> &QpSettings {
+        &self.qp_settings
+    }
+
+    /// The model.
+    pub fn model(&self) -> &D {
+        &self.model
+    }
+
+    /// The model, mutable (e.g. to update a disturbance estimate it carries).
+    pub fn model_mut(&mut self) -> &mut D {
+        &mut self.model
+    }
+
+    /// The current (already shifted) input sequence.
+    pub fn sequence(&self) -> &[SVector<f64, M>] {
+        &self.sequence
+    }
+
+    /// The states predicted along the sequence by the last linearisation.
+    pub fn predicted_states(&self) -> &[SVector<f64, N>] {
+        &self.work.states
+    }
+
+    /// Samples that fell back to the previous sequence so far.
+    pub fn fallbacks(&self) -> u64 {
+        self.fallbacks
+    }
+
+    /// Resets after repeated failures so far.
+    pub fn resets(&self) -> u64 {
+        self.resets
+    }
+
+    /// What the QP did in the last solve.
+    pub fn last_qp(&self) -> &QpReport {
+        &self.report
+    }
+
+    /// The QP of the last linearisation (diagnostics and tests).
+    pub fn last_problem(&self) -> &CondensedQp {
+        &self.qp
+    }
+
+    /// The scaled step `du` of the last QP (diagnostics and tests).
+    pub fn last_step(&self) -> &[f64] {
+        &self.du
+    }
+
+    /// Replaces the sequence (and the input applied last, the rates' reference) and forgets
+    /// the QP warm start; refused (`false`) if a length or value is wrong.
+    pub fn set_sequence(
+        &mut self,
+        sequence: &[SVector<f64, M>],
+        previous: SVector<f64, M>,
+    ) -> bool {
+        let finite = |u: &SVector<f64, M>| u.iter().all(|v| v.is_finite());
+        if sequence.len() != self.sequence.len()
+            || !sequence.iter().all(finite)
+            || !finite(&previous)
+        {
+            return false;
+        }
+        for (s, u) in self.sequence.iter_mut().zip(sequence) {
+            *s = clamp(&self.settings, *u);
+        }
+        self.previous_input = previous;
+        self.backend.solver().reset();
+        true
+    }
+
+    /// Sets every element of the sequence to `u` (clamped into the bounds) and forgets the
+    /// warm start (refused, `false`, if `u` is not finite).
+    pub fn reset(&mut self, u: SVector<f64, M>) -> bool {
+        if !u.iter().all(|v| v.is_finite()) {
+            return false;
+        }
+        let u = clamp(&self.settings, u);
+        self.sequence.iter_mut().for_each(|s| *s = u);
+        self.backend.solver().reset();
+        true
+    }
+
+    /// Replaces the sequence by an inverse-model guess (seed 001 modification 2), clamped into
+    /// the bounds; a guess with a non-finite entry is refused and `false` returned.
+    pub fn warm_start(
+        &mut self,
+        guess: &dyn InitialGuess<M>,
+        t_s: f64,
+        sample_time_s: f64,
+    ) -> bool {
+        guess.fill(t_s, sample_time_s, &mut self.trial);
+        if !self.trial.iter().all(|u| u.iter().all(|v| v.is_finite())) {
+            return false;
+        }
+        for (s, u) in self.sequence.iter_mut().zip(&self.trial) {
+            *s = clamp(&self.settings, *u);
+        }
+        true
+    }
+
+    /// One sample: improves the sequence from state `x`, returns the input to apply and what
+    /// happened, and shifts the sequence with `target.tail_input` (clamped) at its end.
+    /// Allocates nothing with the box back end. A target whose slices do not match the
+    /// settings is misuse: an error, with the sequence untouched.
+    pub fn solve(
+        &mut self,
+        x: &SVector<f64, N>,
+        target: &Target<'_, N, M>,
+    ) -> Result<(SVector<f64, M>, SolveInfo), TargetError> {
+        check_target(&self.settings, target)?;
+        let started = self.settings.time_limit_s.map(|_| Instant::now());
+        self.report = QpReport {
+            status: QpStatus::Solved,
+            qps: 0,
+            qp_iterations: 0,
+            active_bounds: 0,
+            certificate_residual: f64::NAN,
+            reset: false,
+        };
+        let info = self.iterate(x, target, started);
+        if info.status.is_fallback() {
+            self.fallbacks += 1;
+            self.consecutive_failures += 1;
+            if self.consecutive_failures >= self.qp_settings.failures_before_reset
+                && self.reset(target.tail_input)
+            {
+                self.resets += 1;
+                self.consecutive_failures = 0;
+                self.report.reset = true;
+            }
+        } else {
+            self.consecutive_failures = 0;
+        }
+        let applied = self.sequence[0];
+        self.previous_input = applied;
+        let tail = clamp(&self.settings, target.tail_input);
+        shift_sequence(&mut self.sequence, tail);
+        self.backend.solver().shift(M);
+        Ok((applied, info))
+    }
+
+    fn merit(&mut self, target: &Target<'_, N, M>, trial: bool) -> f64 {
+        let u = if trial { &self.trial } else { &self.sequence };
+        self.work.error(&self.settings, target, u)
+            + rate_merit(&self.qp_settings, u, &self.previous_input)
+    }
+
+    fn iterate(
+        &mut self,
+        x: &SVector<f64, N>,
+        target: &Target<'_, N, M>,
+        started: Option<Instant>,
+    ) -> SolveInfo {
+        let mut info = SolveInfo {
+            status: Status::NonFinite,
+            iterations: 0,
+            initial_error: f64::NAN,
+            final_error: f64::NAN,
+            regularisation: self.qp_settings.step_weight,
+            step_width: 0.0,
+            active_penalties: 0,
+            trials: 0,
+        };
+        let finite_inputs = self
+            .sequence
+            .iter()
+            .all(|u| u.iter().all(|v| v.is_finite()));
+        if !x.iter().all(|v| v.is_finite()) || !target.is_finite() || !finite_inputs {
+            return info;
+        }
+        if self
+            .work
+            .predict(&self.model, x, &self.sequence, true)
+            .is_err()
+        {
+            return info;
+        }
+        let mut merit = self.merit(target, false);
+        info.initial_error = (2.0 * merit).sqrt();
+        info.final_error = info.initial_error;
+        info.status = Status::IterationLimit;
+        let (iterations, tolerance) = match self.qp_settings.mode {
+            QpMode::Rti => (1, 0.0),
+            QpMode::Sqp {
+                iterations,
+                tolerance,
+            } => (iterations, tolerance),
+        };
+        let limit = self.settings.time_limit_s.unwrap_or(f64::INFINITY);
+        let elapsed = || started.map_or(0.0, |t| t.elapsed().as_secs_f64());
+        let scale = self.settings.input_scale;
+        let mut improved = false;
+        for iteration in 0..iterations {
+            if iteration > 0 && elapsed() >= limit {
+                info.status = Status::TimeLimit;
+                break;
+            }
+            info.iterations = iteration + 1;
+            self.work.jacobian(&self.settings);
+            assemble(
+                &self.work,
+                &self.settings,
+                &self.qp_settings,
+                &self.sequence,
+                &self.previous_input,
+                target,
+                &mut self.sens,
+                &mut self.qp,
+            );
+            self.du.iter_mut().for_each(|v| *v = 0.0);
+            let outcome = self
+                .backend
+                .solver()
+                .solve(&self.qp, &mut self.du, limit - elapsed());
+            let r = &mut self.report;
+            r.status = outcome.status;
+            r.qps += 1;
+            r.qp_iterations += outcome.iterations;
+            r.certificate_residual = outcome.certificate_residual;
+            let finite_step = self.du.iter().all(|v| v.is_finite());
+            if !outcome.status.is_usable() || !finite_step {
+                let failed = if finite_step {
+                    Status::from_qp(outcome.status, Status::IterationLimit)
+                } else {
+                    Status::NumericalError
+                };
+                info.status = if improved {
+                    Status::IterationLimit
+                } else {
+                    failed
+                };
+                break;
+            }
+            let qp = &self.qp;
+            for (d, (lo, hi)) in self.du.iter_mut().zip(qp.lower.iter().zip(&qp.upper)) {
+                *d = d.clamp(*lo, *hi);
+            }
+            r.active_bounds = self
+                .du
+                .iter()
+                .zip(qp.lower.iter().zip(&qp.upper))
+                .filter(|(d, (lo, hi))| {
+                    let near = ACTIVE_TOLERANCE * (**hi - **lo);
+                    **d - **lo <= near || **hi - **d <= near
+                })
+                .count();
+            let slope: f64 = qp.gradient.iter().zip(&self.du).map(|(g, d)| g * d).sum();
+            let step_norm = self.du.iter().fold(0.0f64, |m, d| m.max(d.abs()));
+            let qp_status = Status::from_qp(outcome.status, Status::IterationLimit);
+            if self.qp_settings.mode == QpMode::Rti {
+                for (i, u) in self.sequence.iter_mut().enumerate() {
+                    for j in 0..M {
+                        u[j] += scale[j] * self.du[i * M + j];
+                    }
+                    *u = clamp(&self.settings, *u);
+                }
+                // The QP model's prediction of the new merit (no second prediction in RTI).
+                let model = merit + qp.objective(&self.du);
+                info.final_error = (2.0 * model.max(0.0)).sqrt();
+                info.step_width = 1.0;
+                info.status = qp_status;
+                break;
+            }
+            // SQP: Armijo on the merit (seed 001 eq. 30).
+            let ls = self.settings.line_search;
+            let mut eta = 1.0;
+            let mut accepted = None;
+            for _ in 0..=ls.max_backtracks {
+                for (i, (t, u)) in self.trial.iter_mut().zip(&self.sequence).enumerate() {
+                    for j in 0..M {
+                        t[j] = u[j] + eta * scale[j] * self.du[i * M + j];
+                    }
+                    *t = clamp(&self.settings, *t);
+                }
+                info.trials += 1;
+                let ok = self
+                    .work
+                    .predict(&self.model, x, &self.trial, false)
+                    .is_ok();
+                let trial_merit = if ok {
+                    self.merit(target, true)
+                } else {
+                    f64::INFINITY
+                };
+                if trial_merit.is_finite()
+                    && (!ls.enabled || trial_merit <= merit + ls.sufficient_decrease * eta * slope)
+                {
+                    accepted = Some(trial_merit);
+                    break;
+                }
+                if !ls.enabled {
+                    break;
+                }
+                eta *= ls.backtrack;
+            }
+            let Some(trial_merit) = accepted else {
+                info.status = if improved {
+                    Status::IterationLimit
+                } else {
+                    Status::LineSearchFailed
+                };
+                break;
+            };
+            improved = true;
+            std::mem::swap(&mut self.sequence, &mut self.trial);
+            merit = trial_merit;
+            info.step_width = eta;
+            info.final_error = (2.0 * merit).sqrt();
+            info.status = qp_status;
+            if step_norm * eta <= tolerance {
+                if qp_status == Status::IterationLimit {
+                    info.status = Status::Converged;
+                }
+                break;
+            }
+            if iteration + 1 < iterations {
+                if self
+                    .work
+                    .predict(&self.model, x, &self.sequence, true)
+                    .is_err()
+                {
+                    info.status = Status::NonFinite;
+                    break;
+                }
+                merit = self.merit(target, false);
+            }
+        }
+        info
+    }
+}
+
+/// `u` clamped into the settings' input bounds.
+fn clamp<const N: usize, const M: usize>(
+    s: &NmpcSettings<N, M>,
+    u: SVector<f64, M>,
+) -> SVector<f64, M> {
+    SVector::from(std::array::from_fn(|j| {
+        u[j].clamp(s.input_lower[j], s.input_upper[j])
+    }))
+}
