@@ -5,14 +5,16 @@
 //! the closed-loop tests check; the full cascade (HJB pressure loops, valves, observer) builds
 //! on it.
 //!
-//! Two solvers run the same problem: pamkit's Newton-Raphson NMPC, and OpEn's PANOC
-//! minimising the same merit `1/2 ||e_w||^2` over the same scaled sequence with the pressure
-//! bounds as a box (instead of the penalty), warm-started by the same shift.
+//! Four solvers run the same problem: pamkit's Newton-Raphson NMPC (pressure bounds by the
+//! penalty), its constrained Gauss-Newton QP variant with the bounds hard (dense box active
+//! set or Clarabel), and OpEn's PANOC minimising the same merit `1/2 ||e_w||^2` over the same
+//! scaled sequence with the pressure bounds as a box, warm-started by the same shift.
 
 use crate::cascade::setpoints::Schedule;
 use crate::control::linear_axis_nmpc::{
-    linear_axis_nmpc, outer_loop_settings, outer_target, pressure_bounds, LinearAxisMechanics,
-    LinearAxisNmpc, OUTER_SAMPLE_TIME_S,
+    linear_axis_nmpc, linear_axis_qp_nmpc, outer_loop_qp_settings, outer_loop_settings,
+    outer_target, pressure_bounds, LinearAxisMechanics, LinearAxisNmpc, LinearAxisQpNmpc,
+    OUTER_SAMPLE_TIME_S,
 };
 use crate::control::open_peer::{OpenPeer, OpenPeerSettings};
 use crate::error::Error;
@@ -21,7 +23,7 @@ use crate::plant::integrate::{advance_fixed, FixedMethod};
 use crate::plant::linear_axis::LinearAxisParams;
 use crate::plant::ContinuousModel;
 use nalgebra::SVector;
-use pamkit_nmpc::{NmpcSettings, SolveInfo, Status, Target};
+use pamkit_nmpc::{NmpcSettings, QpBackendKind, QpSettings, SolveInfo, Status, Target};
 use std::cell::RefCell;
 use std::time::Instant;
 
@@ -53,6 +55,11 @@ pub enum OuterSolver {
     Newton,
     /// OpEn PANOC on the same merit, with the given settings.
     Open(OpenPeerSettings),
+    /// The constrained Gauss-Newton QP NMPC, dense box back end, default QP settings
+    /// ([`outer_loop_qp_settings`]).
+    QpBox,
+    /// The constrained Gauss-Newton QP NMPC, Clarabel back end, default QP settings.
+    QpClarabel,
 }
 
 /// Result of a closed-loop run.
@@ -77,6 +84,10 @@ pub struct OuterLoopRun {
     pub full_step_fraction: f64,
     /// Mean line-search trials per sample (Newton solver only).
     pub mean_trials: f64,
+    /// Mean input bounds active in the QP per sample (QP variants only).
+    pub mean_active_bounds: f64,
+    /// Samples whose QP was infeasible (QP variants only).
+    pub infeasible: u64,
 }
 
 /// Runs `steps` outer-loop samples along `schedule` with the default settings for `horizon`
@@ -106,12 +117,51 @@ pub fn run_outer_loop_with(
     steps: usize,
     solver: OuterSolver,
 ) -> Result<OuterLoopRun, Error> {
+    let qp = match solver {
+        OuterSolver::QpBox => Some(outer_loop_qp_settings(QpBackendKind::Box)),
+        OuterSolver::QpClarabel => Some(outer_loop_qp_settings(QpBackendKind::Clarabel)),
+        _ => None,
+    };
+    match qp {
+        Some(q) => run_outer_loop_qp(params, schedule, settings, q, steps),
+        None => run_loop(params, schedule, settings, steps, solver, None),
+    }
+}
+
+/// Runs `steps` outer-loop samples along `schedule` with the constrained QP NMPC, the given
+/// NMPC settings and QP settings.
+pub fn run_outer_loop_qp(
+    params: &LinearAxisParams,
+    schedule: &Schedule,
+    settings: NmpcSettings<2, 2>,
+    qp_settings: QpSettings,
+    steps: usize,
+) -> Result<OuterLoopRun, Error> {
+    run_loop(
+        params,
+        schedule,
+        settings,
+        steps,
+        OuterSolver::Newton,
+        Some(qp_settings),
+    )
+}
+
+/// The loop; `qp` replaces the Newton solver by the QP variant.
+fn run_loop(
+    params: &LinearAxisParams,
+    schedule: &Schedule,
+    settings: NmpcSettings<2, 2>,
+    steps: usize,
+    solver: OuterSolver,
+    qp: Option<QpSettings>,
+) -> Result<OuterLoopRun, Error> {
     let start = schedule.at(0.0);
+    // The Newton NMPC also builds every sample's target (its model's inverse pressures).
     let mut nmpc = linear_axis_nmpc(params, settings.clone(), start.x_m, start.p_mean_pa)?;
     let plant = LinearAxisMechanics::new(params)?;
     let bounds = pressure_bounds(params);
     let mut peer = match solver {
-        OuterSolver::Newton => None,
         OuterSolver::Open(peer_settings) => Some(OpenOuterSolver::with_settings(
             params,
             &settings,
@@ -119,7 +169,19 @@ pub fn run_outer_loop_with(
             start.x_m,
             start.p_mean_pa,
         )?),
+        _ => None,
     };
+    let mut constrained: Option<LinearAxisQpNmpc> = match qp {
+        Some(q) => Some(linear_axis_qp_nmpc(
+            params,
+            settings.clone(),
+            q,
+            start.x_m,
+            start.p_mean_pa,
+        )?),
+        None => None,
+    };
+    let (mut active_bounds, mut infeasible) = (0usize, 0u64);
     let columns = [
         "t_s",
         "x_m",
@@ -144,8 +206,19 @@ pub fn run_outer_loop_with(
         let mut p_mean = [0.0];
         let target = schedule_target(&nmpc, schedule, t, &mut p_mean, bounds);
         let clock = Instant::now();
-        let (u, ok, steps_taken) = match peer.as_mut() {
-            None => {
+        let (u, ok, steps_taken) = match (peer.as_mut(), constrained.as_mut()) {
+            (_, Some(c)) => {
+                let (u, info) = c
+                    .solve(&x, &target)
+                    .map_err(|e| Error::invalid("target", e.to_string()))?;
+                active_bounds += c.last_qp().active_bounds;
+                infeasible += u64::from(matches!(
+                    info.status,
+                    Status::Infeasible | Status::AlmostInfeasible
+                ));
+                (u, !info.status.is_fallback(), info.iterations > 0)
+            }
+            (None, None) => {
                 let (u, info): (SVector<f64, 2>, SolveInfo) = nmpc
                     .solve(&x, &target)
                     .map_err(|e| Error::invalid("target", e.to_string()))?;
@@ -155,7 +228,7 @@ pub fn run_outer_loop_with(
                 let ok = !info.status.is_fallback() && info.status != Status::NonFinite;
                 (u, ok, info.iterations > 0)
             }
-            Some(p) => p.solve(&x, &target),
+            (Some(p), None) => p.solve(&x, &target),
         };
         iterated.push(steps_taken);
         solve_us.push(clock.elapsed().as_secs_f64() * 1e6);
@@ -193,6 +266,8 @@ pub fn run_outer_loop_with(
         mean_active_penalties: penalties as f64 / steps.max(1) as f64,
         full_step_fraction: full_steps as f64 / steps.max(1) as f64,
         mean_trials: trials as f64 / steps.max(1) as f64,
+        mean_active_bounds: active_bounds as f64 / steps.max(1) as f64,
+        infeasible,
     })
 }
 

@@ -1,18 +1,22 @@
 //! `pamkit bench nmpc`: the outer-loop NMPC of the linear axis in closed loop, every solve
 //! timed against the 5 ms sampling budget, optionally the same problem solved by OpEn PANOC
-//! in the same run.
+//! in the same run. `--variant` picks the Newton-Raphson NMPC (penalty on the pressure
+//! bounds, the default) or the constrained Gauss-Newton QP variant (hard bounds) with its
+//! dense box or Clarabel back end.
 
-use crate::cascade::outer_loop::{run_outer_loop_with, OuterLoopRun, OuterSolver};
+use crate::cascade::outer_loop::{
+    run_outer_loop_qp, run_outer_loop_with, OuterLoopRun, OuterSolver,
+};
 use crate::cascade::setpoints::Schedule;
-use crate::control::linear_axis_nmpc::outer_loop_settings;
 use crate::control::linear_axis_nmpc::OUTER_SAMPLE_TIME_S;
+use crate::control::linear_axis_nmpc::{outer_loop_qp_settings, outer_loop_settings};
 use crate::control::open_peer::OpenPeerSettings;
 use crate::error::Error;
 use crate::plant::linear_axis::LinearAxisParams;
 use crate::plant::{RigName, RigParams};
 use crate::table::write_atomically;
 use clap::{Args, Subcommand};
-use pamkit_nmpc::{NmpcSettings, TimingStats};
+use pamkit_nmpc::{NmpcSettings, QpBackendKind, QpSettings, TimingStats};
 use serde_json::json;
 use std::path::PathBuf;
 
@@ -40,6 +44,14 @@ pub(crate) struct NmpcArgs {
     /// Print the default NMPC settings for --horizon as JSON and exit.
     #[arg(long)]
     print_settings: bool,
+    /// Solver: `newton` (Newton-Raphson, penalty bounds), `qp-box` (Gauss-Newton QP, hard
+    /// bounds, dense active set) or `qp-clarabel` (the same QP through Clarabel).
+    #[arg(long, default_value = "newton")]
+    variant: String,
+    /// QP settings file (JSON, the fields of pamkit_nmpc::QpSettings) for the qp variants;
+    /// its `backend` is overridden by --variant.
+    #[arg(long, value_name = "FILE")]
+    qp_settings: Option<PathBuf>,
     /// Closed-loop samples to time (4000 = 20 s of the seed 001 experiment).
     #[arg(long, default_value_t = 4000)]
     steps: usize,
@@ -77,6 +89,17 @@ fn iterating_median(run: &OuterLoopRun) -> Option<f64> {
         .filter_map(|(&t, &it)| it.then_some(t))
         .collect();
     TimingStats::from_samples(&mut d).map(|t| t.median_us)
+}
+
+/// Smallest and largest commanded muscle pressure of the run, bar.
+fn pressure_range(run: &OuterLoopRun) -> (f64, f64) {
+    ["p_l_bar", "p_r_bar"]
+        .iter()
+        .filter_map(|c| run.log.column(c))
+        .flatten()
+        .fold((f64::INFINITY, f64::NEG_INFINITY), |(lo, hi), p| {
+            (lo.min(p), hi.max(p))
+        })
 }
 
 fn nmpc(args: NmpcArgs) -> Result<(), Error> {
@@ -121,6 +144,37 @@ fn nmpc(args: NmpcArgs) -> Result<(), Error> {
         None => outer_loop_settings(&params, args.horizon),
     };
     let horizon = settings.horizon;
+    let backend = match args.variant.as_str() {
+        "newton" => None,
+        "qp-box" => Some(QpBackendKind::Box),
+        "qp-clarabel" => Some(QpBackendKind::Clarabel),
+        other => {
+            return Err(Error::UnknownName {
+                what: "variant",
+                name: other.into(),
+                valid: "newton, qp-box, qp-clarabel".into(),
+            })
+        }
+    };
+    let qp_settings = match (backend, &args.qp_settings) {
+        (None, _) => None,
+        (Some(b), None) => Some(outer_loop_qp_settings(b)),
+        (Some(b), Some(path)) => {
+            let text = std::fs::read_to_string(path).map_err(|e| Error::io(path, e))?;
+            let mut q: QpSettings =
+                serde_json::from_str(&text).map_err(|e| Error::json(path, &e))?;
+            q.backend = b;
+            q.validate(2, 2).map_err(|e| {
+                Error::invalid(format!("{}: {}", path.display(), e.field), e.reason)
+            })?;
+            Some(q)
+        }
+    };
+    let variant = match backend {
+        None => "newton-raphson",
+        Some(QpBackendKind::Box) => "qp-box",
+        Some(QpBackendKind::Clarabel) => "qp-clarabel",
+    };
     let peer = match args.peer.as_deref() {
         None => None,
         Some("open") => Some(OpenPeerSettings {
@@ -137,19 +191,22 @@ fn nmpc(args: NmpcArgs) -> Result<(), Error> {
     };
     let schedule = Schedule::seed001_experiment();
     let budget_us = OUTER_SAMPLE_TIME_S * 1e6;
-    let ours = run_outer_loop_with(
-        &params,
-        &schedule,
-        settings.clone(),
-        args.steps,
-        OuterSolver::Newton,
-    )?;
+    let ours = match &qp_settings {
+        None => run_outer_loop_with(
+            &params,
+            &schedule,
+            settings.clone(),
+            args.steps,
+            OuterSolver::Newton,
+        )?,
+        Some(q) => run_outer_loop_qp(&params, &schedule, settings.clone(), q.clone(), args.steps)?,
+    };
     let t = timing(&ours)?;
     let misses = ours.solve_us.iter().filter(|&&d| d > budget_us).count();
     let ours_moving = iterating_median(&ours);
     let moving_count = ours.iterated.iter().filter(|&&i| i).count();
     say!(
-        "newton-raphson NMPC, M = {}, {} samples: median {:.2} us, p99 {:.2} us, max {:.1} us; \
+        "{variant} NMPC, M = {}, {} samples: median {:.2} us, p99 {:.2} us, max {:.1} us; \
          {misses} deadline misses of {budget_us} us; {} failures",
         args.horizon,
         t.samples,
@@ -159,7 +216,7 @@ fn nmpc(args: NmpcArgs) -> Result<(), Error> {
         ours.failures
     );
     if let Some(m) = ours_moving {
-        say!("  median over the {moving_count} samples that took a Newton step: {m:.2} us");
+        say!("  median over the {moving_count} samples that took a step: {m:.2} us");
     }
     say!(
         "  tracking: max position error {:.2} mm, max mean-pressure error {:.3} bar; \
@@ -170,8 +227,16 @@ fn nmpc(args: NmpcArgs) -> Result<(), Error> {
         ours.mean_trials,
         ours.mean_active_penalties
     );
+    if backend.is_some() {
+        let (lo, hi) = pressure_range(&ours);
+        say!(
+            "  hard bounds: {:.2} active per sample, {} infeasible QPs; pressures within [{lo:.4}, {hi:.4}] bar",
+            ours.mean_active_bounds,
+            ours.infeasible
+        );
+    }
     let mut report = json!({
-        "variant": "newton-raphson",
+        "variant": variant,
         "rig": rig.as_str(),
         "horizon": horizon,
         "samples": t.samples,
@@ -191,6 +256,9 @@ fn nmpc(args: NmpcArgs) -> Result<(), Error> {
         "full_step_fraction": ours.full_step_fraction,
         "mean_active_penalties": ours.mean_active_penalties,
         "mean_line_search_trials": ours.mean_trials,
+        "mean_active_bounds": ours.mean_active_bounds,
+        "infeasible_qps": ours.infeasible,
+        "pressure_range_bar": pressure_range(&ours),
     });
     let mut peer_run = None;
     if let Some(peer_settings) = peer {
@@ -241,7 +309,7 @@ fn nmpc(args: NmpcArgs) -> Result<(), Error> {
         eprintln!("wrote {}", path.display());
     }
     if let Some(path) = &args.plot {
-        let mut series = vec![("newton-raphson", ours.solve_us.clone())];
+        let mut series = vec![(variant, ours.solve_us.clone())];
         if let Some(p) = &peer_run {
             series.push(("open-panoc", p.solve_us.clone()));
         }

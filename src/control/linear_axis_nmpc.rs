@@ -26,7 +26,9 @@ use crate::plant::linear_axis::LinearAxisParams;
 use crate::plant::muscle::Muscle;
 use crate::plant::ContinuousModel;
 use nalgebra::{SMatrix, SVector};
-use pamkit_nmpc::{Euler, InputOutput, Nmpc, NmpcSettings, Target};
+use pamkit_nmpc::{
+    Euler, InputOutput, Nmpc, NmpcSettings, QpBackendKind, QpNmpc, QpSettings, Target,
+};
 use pamkit_poly::Scalar;
 
 /// Sample time of the outer loop, s (seed 001 section 6).
@@ -154,17 +156,21 @@ pub fn outer_loop_settings(params: &LinearAxisParams, horizon: usize) -> NmpcSet
     s
 }
 
-/// The NMPC of the linear axis.
-pub type LinearAxisNmpc = Nmpc<2, 2, Euler<PlantDynamics<LinearAxisMechanics>>>;
+/// The discrete outer-loop model of the linear axis (eq. 44-45).
+pub type LinearAxisModel = Euler<PlantDynamics<LinearAxisMechanics>>;
 
-/// Builds the outer-loop NMPC, starting from the steady-state pressures at `x0` with mean
-/// `p_mean_pa`.
-pub fn linear_axis_nmpc(
+/// The NMPC of the linear axis.
+pub type LinearAxisNmpc = Nmpc<2, 2, LinearAxisModel>;
+
+/// The constrained Gauss-Newton QP NMPC of the linear axis (hard pressure bounds).
+pub type LinearAxisQpNmpc = QpNmpc<2, 2, LinearAxisModel>;
+
+/// The model and the steady-state pressures at `x0_m` with mean `p_mean_pa`.
+fn outer_model(
     params: &LinearAxisParams,
-    settings: NmpcSettings<2, 2>,
     x0_m: f64,
     p_mean_pa: f64,
-) -> Result<LinearAxisNmpc, Error> {
+) -> Result<(LinearAxisModel, SVector<f64, 2>), Error> {
     let mechanics = LinearAxisMechanics::new(params)?;
     let u0 = mechanics.inverse_pressures(x0_m, 0.0, 0.0, p_mean_pa, 0.0, pressure_bounds(params));
     let model = Euler {
@@ -174,7 +180,42 @@ pub fn linear_axis_nmpc(
         },
         step_s: OUTER_SAMPLE_TIME_S,
     };
+    Ok((model, u0))
+}
+
+/// Builds the outer-loop NMPC, starting from the steady-state pressures at `x0` with mean
+/// `p_mean_pa`.
+pub fn linear_axis_nmpc(
+    params: &LinearAxisParams,
+    settings: NmpcSettings<2, 2>,
+    x0_m: f64,
+    p_mean_pa: f64,
+) -> Result<LinearAxisNmpc, Error> {
+    let (model, u0) = outer_model(params, x0_m, p_mean_pa)?;
     Nmpc::new(model, settings, u0).map_err(|e| Error::invalid(e.field, e.reason))
+}
+
+/// The default QP settings of the outer loop for `backend`: RTI, the step weight and
+/// Clarabel tuning of [`QpSettings::default`], no general rows (the pressure bounds of
+/// `outer_loop_settings` are the hard input box, the same box OpEn's peer gets).
+pub fn outer_loop_qp_settings(backend: QpBackendKind) -> QpSettings {
+    QpSettings {
+        backend,
+        ..QpSettings::default()
+    }
+}
+
+/// Builds the constrained outer-loop NMPC (the NMPC settings' penalty is replaced by the hard
+/// bounds), starting as [`linear_axis_nmpc`] does.
+pub fn linear_axis_qp_nmpc(
+    params: &LinearAxisParams,
+    settings: NmpcSettings<2, 2>,
+    qp_settings: QpSettings,
+    x0_m: f64,
+    p_mean_pa: f64,
+) -> Result<LinearAxisQpNmpc, Error> {
+    let (model, u0) = outer_model(params, x0_m, p_mean_pa)?;
+    QpNmpc::new(model, settings, qp_settings, u0).map_err(|e| Error::invalid(e.field, e.reason))
 }
 
 /// The target of one sample: desired position and velocity at the end of the horizon, the
