@@ -6,19 +6,26 @@
 //! - `nmpc_step/newton-raphson-4-state/15`: the axis with its pressure states and the valve
 //!   commands as inputs (n = 4, m = 2), 1 ms steps, towards a reachable state;
 //! - `nmpc_step/open-panoc/M`: the same outer-loop problem solved by OpEn PANOC (same merit,
-//!   box instead of penalty, same warm start), tolerance 1e-6 on its fixed-point residual.
+//!   box instead of penalty, same warm start), tolerance 1e-6 on its fixed-point residual;
+//! - `nmpc_step/qp-box/M` and `nmpc_step/qp-clarabel/M`: the constrained Gauss-Newton QP
+//!   variant (one RTI sample: linearisation, condensed QP, solve, step, shift) with the same
+//!   pressure box as hard bounds, from the same warm start (copied in before each sample,
+//!   which also clears the box solver's working set: a cold working set, the all-free start);
+//!   Clarabel with the default tuning (`ClarabelTuning::default`, one solver built at setup and
+//!   updated in place).
 
 use criterion::{criterion_group, criterion_main, BatchSize, BenchmarkId, Criterion};
 use nalgebra::SVector;
 use pamkit::cascade::outer_loop::{schedule_target, OpenOuterSolver};
 use pamkit::cascade::setpoints::Schedule;
 use pamkit::control::linear_axis_nmpc::{
-    linear_axis_nmpc, outer_loop_settings, pressure_bounds, LinearAxisNmpc,
+    linear_axis_nmpc, linear_axis_qp_nmpc, outer_loop_qp_settings, outer_loop_settings,
+    pressure_bounds, LinearAxisNmpc,
 };
 use pamkit::control::open_peer::OpenPeerSettings;
 use pamkit::control::plant_dynamics::PlantDynamics;
 use pamkit::plant::linear_axis::LinearAxisParams;
-use pamkit_nmpc::{Euler, Nmpc, NmpcSettings, Target};
+use pamkit_nmpc::{Euler, Nmpc, NmpcSettings, QpBackendKind, Target};
 use std::hint::black_box;
 
 /// Runs the loop (plant = model) for `warm` samples and returns the controller, the state and
@@ -63,6 +70,27 @@ fn nmpc_step(c: &mut Criterion) {
             },
         );
         if horizon <= 30 {
+            for (name, backend) in [
+                ("qp-box", QpBackendKind::Box),
+                ("qp-clarabel", QpBackendKind::Clarabel),
+            ] {
+                let mut qp = linear_axis_qp_nmpc(
+                    &params,
+                    outer_loop_settings(&params, horizon),
+                    outer_loop_qp_settings(backend),
+                    x[0],
+                    target.outputs[0],
+                )
+                .unwrap();
+                let warm = nmpc.sequence().to_vec();
+                let previous = warm[0];
+                group.bench_with_input(BenchmarkId::new(name, horizon), &horizon, |b, _| {
+                    b.iter(|| {
+                        qp.set_sequence(&warm, previous);
+                        black_box(qp.solve(black_box(&x), &target).unwrap())
+                    })
+                });
+            }
             group.bench_with_input(BenchmarkId::new("open-panoc", horizon), &horizon, |b, _| {
                 b.iter_batched_ref(
                     || {

@@ -135,3 +135,99 @@ fn bench_nmpc_takes_edited_settings_and_names_bad_fields() {
         "{err}"
     );
 }
+
+#[test]
+fn bench_nmpc_qp_variants_write_the_same_report() {
+    let dir = tempfile::tempdir().unwrap();
+    let newton_json = dir.path().join("newton.json");
+    let o = pamkit(&[
+        "bench",
+        "nmpc",
+        "--steps",
+        "200",
+        "--json",
+        newton_json.to_str().unwrap(),
+    ]);
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    let newton: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(&newton_json).unwrap()).unwrap();
+    assert_eq!(newton["variant"], "newton-raphson");
+    for variant in ["qp-box", "qp-clarabel"] {
+        let json = dir.path().join(format!("{variant}.json"));
+        let o = pamkit(&[
+            "bench",
+            "nmpc",
+            "--variant",
+            variant,
+            "--steps",
+            "200",
+            "--json",
+            json.to_str().unwrap(),
+        ]);
+        assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+        let report: serde_json::Value =
+            serde_json::from_str(&std::fs::read_to_string(&json).unwrap()).unwrap();
+        assert_eq!(report["variant"], variant);
+        // The same keys as the Newton report.
+        for key in newton.as_object().unwrap().keys() {
+            assert!(report.get(key).is_some(), "{variant}: missing `{key}`");
+        }
+        assert_eq!(report["failures"], 0);
+        let (lo, hi) = (
+            report["pressure_range_bar"][0].as_f64().unwrap(),
+            report["pressure_range_bar"][1].as_f64().unwrap(),
+        );
+        assert!(
+            (1.0..=7.0).contains(&lo) && (1.0..=7.0).contains(&hi),
+            "{lo}..{hi}"
+        );
+        // The seed 001 experiment's first second does not touch the bounds: the QP variant
+        // tracks as the Newton NMPC does.
+        let (a, b) = (
+            report["tracking"]["position_max_abs_m"].as_f64().unwrap(),
+            newton["tracking"]["position_max_abs_m"].as_f64().unwrap(),
+        );
+        assert!((a - b).abs() < 1e-5, "{variant}: {a} vs {b}");
+    }
+}
+
+#[test]
+fn bench_nmpc_rejects_unknown_variants_and_box_with_general_rows() {
+    let o = pamkit(&["bench", "nmpc", "--variant", "qp-osqp", "--steps", "10"]);
+    assert_eq!(o.status.code(), Some(1));
+    let err = String::from_utf8_lossy(&o.stderr);
+    assert!(
+        err.contains("qp-osqp") && err.contains("qp-clarabel"),
+        "{err}"
+    );
+    let dir = tempfile::tempdir().unwrap();
+    let file = dir.path().join("qp.json");
+    let mut q = serde_json::to_value(pamkit_nmpc::QpSettings::default()).unwrap();
+    q["rate_limit"] = serde_json::json!([2e4, 2e4]);
+    std::fs::write(&file, q.to_string()).unwrap();
+    let o = pamkit(&[
+        "bench",
+        "nmpc",
+        "--variant",
+        "qp-box",
+        "--qp-settings",
+        file.to_str().unwrap(),
+        "--steps",
+        "10",
+    ]);
+    assert_eq!(o.status.code(), Some(1));
+    let err = String::from_utf8_lossy(&o.stderr);
+    assert!(err.contains("qp.json") && err.contains("backend"), "{err}");
+    // The same file with Clarabel runs (rate limit 0.2 bar per 5 ms sample).
+    let o = pamkit(&[
+        "bench",
+        "nmpc",
+        "--variant",
+        "qp-clarabel",
+        "--qp-settings",
+        file.to_str().unwrap(),
+        "--steps",
+        "50",
+    ]);
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+}

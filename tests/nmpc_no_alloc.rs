@@ -1,29 +1,49 @@
 //! The per-sample NMPC path allocates nothing: a counting global allocator watches a run of
 //! solves (moving targets, active penalties, line-search backtracks, a NaN fallback) after
-//! setup.
+//! setup, for the Newton-Raphson NMPC and the constrained QP variant's box back end (active
+//! bounds, working-set changes, infeasible QPs from contradictory runtime bounds are not
+//! possible there, so a NaN fallback and the reset after repeated failures stand in).
+//! Allocations are counted per thread, so the tests may run in parallel.
 
 use nalgebra::SVector;
 use pamkit::cascade::outer_loop::schedule_target;
 use pamkit::cascade::setpoints::Schedule;
-use pamkit::control::linear_axis_nmpc::{linear_axis_nmpc, outer_loop_settings, pressure_bounds};
+use pamkit::control::linear_axis_nmpc::{
+    linear_axis_nmpc, linear_axis_qp_nmpc, outer_loop_qp_settings, outer_loop_settings,
+    pressure_bounds,
+};
+use pamkit::plant::integrate::{advance_fixed, FixedMethod};
 use pamkit::plant::linear_axis::LinearAxisParams;
+use pamkit::plant::ContinuousModel;
+use pamkit_nmpc::{QpBackendKind, QpMode};
 use std::alloc::{GlobalAlloc, Layout, System};
-use std::sync::atomic::{AtomicUsize, Ordering};
+use std::cell::Cell;
 
 struct Counting;
 
-static ALLOCATIONS: AtomicUsize = AtomicUsize::new(0);
+thread_local! {
+    static ALLOCATIONS: Cell<usize> = const { Cell::new(0) };
+}
+
+fn count() {
+    // `try_with`: the thread-local may already be gone while a thread shuts down.
+    let _ = ALLOCATIONS.try_with(|c| c.set(c.get() + 1));
+}
+
+fn allocations() -> usize {
+    ALLOCATIONS.with(Cell::get)
+}
 
 unsafe impl GlobalAlloc for Counting {
     unsafe fn alloc(&self, layout: Layout) -> *mut u8 {
-        ALLOCATIONS.fetch_add(1, Ordering::SeqCst);
+        count();
         unsafe { System.alloc(layout) }
     }
     unsafe fn dealloc(&self, ptr: *mut u8, layout: Layout) {
         unsafe { System.dealloc(ptr, layout) }
     }
     unsafe fn realloc(&self, ptr: *mut u8, layout: Layout, new_size: usize) -> *mut u8 {
-        ALLOCATIONS.fetch_add(1, Ordering::SeqCst);
+        count();
         unsafe { System.realloc(ptr, layout, new_size) }
     }
 }
@@ -43,7 +63,7 @@ fn solves_allocate_nothing() {
         let mut nmpc = linear_axis_nmpc(&params, settings, 0.155, 4e5).unwrap();
         let mut x = SVector::from([0.155, 0.0]);
         let mut p = [4e5];
-        let before = ALLOCATIONS.load(Ordering::SeqCst);
+        let before = allocations();
         let mut statuses = 0u32;
         for k in 0..3000 {
             let t = k as f64 * 5e-3;
@@ -61,7 +81,7 @@ fn solves_allocate_nothing() {
                 x = SVector::from([schedule.at(t).x_m, 0.0]);
             }
         }
-        let after = ALLOCATIONS.load(Ordering::SeqCst);
+        let after = allocations();
         assert_eq!(
             after - before,
             0,
@@ -72,5 +92,82 @@ fn solves_allocate_nothing() {
             statuses >= 6,
             "the NaN samples must have gone through the fallback"
         );
+    }
+}
+
+#[test]
+fn box_qp_solves_allocate_nothing() {
+    let params = LinearAxisParams::default();
+    let bounds = pressure_bounds(&params);
+    // The saturating move of nmpc_qp_linear_axis.rs (bounds active, working-set changes),
+    // then the seed 001 experiment; RTI and SQP.
+    let saturating = pamkit::cascade::setpoints::Schedule::new(vec![
+        pamkit::cascade::setpoints::Move {
+            t_s: 0.0,
+            duration_s: 0.0,
+            x_m: 0.155,
+            p_mean_pa: 4e5,
+        },
+        pamkit::cascade::setpoints::Move {
+            t_s: 0.1,
+            duration_s: 1.5,
+            x_m: 0.03,
+            p_mean_pa: 6.5e5,
+        },
+    ])
+    .unwrap();
+    let plant = pamkit::control::linear_axis_nmpc::LinearAxisMechanics::new(&params).unwrap();
+    for (schedule, mode, saturates) in [
+        (saturating.clone(), QpMode::Rti, true),
+        (Schedule::seed001_experiment(), QpMode::Rti, false),
+        (
+            saturating,
+            QpMode::Sqp {
+                iterations: 3,
+                tolerance: 1e-9,
+            },
+            true,
+        ),
+    ] {
+        let mut settings = outer_loop_settings(&params, 15);
+        settings.time_limit_s = Some(1.0);
+        let newton = linear_axis_nmpc(&params, settings.clone(), 0.155, 4e5).unwrap();
+        let mut q = outer_loop_qp_settings(QpBackendKind::Box);
+        q.mode = mode;
+        q.failures_before_reset = 2;
+        let mut qp = linear_axis_qp_nmpc(&params, settings, q, 0.155, 4e5).unwrap();
+        let mut x = SVector::from([0.155, 0.0]);
+        let mut p = [4e5];
+        let (mut active, mut fallbacks) = (0usize, 0u32);
+        let before = allocations();
+        for k in 0..1200 {
+            let t = k as f64 * 5e-3;
+            // Two bad measurements in a row every 400 samples: fallback, then reset.
+            let measured = if k % 400 == 250 || k % 400 == 251 {
+                SVector::from([f64::NAN, 0.0])
+            } else {
+                x
+            };
+            let target = schedule_target(&newton, &schedule, t, &mut p, bounds);
+            let (u, info) = qp.solve(&measured, &target).unwrap();
+            fallbacks += u32::from(info.status.is_fallback());
+            active += qp.last_qp().active_bounds;
+            let mut f = |_t: f64, s: &SVector<f64, 2>| plant.derivative(s, &u, 0.0);
+            x = advance_fixed(FixedMethod::Rk4, &mut f, t, &x, 5e-3, 5);
+        }
+        let after = allocations();
+        assert_eq!(
+            after - before,
+            0,
+            "{mode:?}: {} allocations",
+            after - before
+        );
+        assert!(
+            fallbacks >= 6 && qp.resets() >= 3,
+            "{mode:?}: {fallbacks} fallbacks"
+        );
+        if saturates {
+            assert!(active > 1000, "{mode:?}: only {active} active bounds");
+        }
     }
 }

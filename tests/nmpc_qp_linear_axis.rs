@@ -117,6 +117,8 @@ fn every_box_qp_of_the_saturating_run_is_optimal_and_matches_clarabel() {
         max_iter: 200,
         tolerance: 1e-12,
         equilibrate: true,
+        iterative_refinement: true,
+        lift: true,
     };
     let mut x = SVector::from([0.155, 0.0]);
     let mut active = 0;

@@ -102,6 +102,11 @@ pub(crate) fn assemble<const N: usize, const M: usize>(
             }
         }
     }
+    if qp.lifted > 0 {
+        debug_assert_eq!(qp.lifted, rows, "the error rows are the low-rank part");
+        qp.factor[..rows * cols].copy_from_slice(&w.jac[..rows * cols]);
+        qp.factor_residual[..rows].copy_from_slice(&w.err[..rows]);
+    }
     for i in 0..h {
         for j in 0..M {
             qp.lower[i * M + j] = (s.input_lower[j] - u[i][j]) / scale[j];

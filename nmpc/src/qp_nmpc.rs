@@ -115,7 +115,17 @@ impl<const N: usize, const M: usize, D: DiscreteModel<N, M>> QpNmpc<N, M, D> {
         let h = settings.horizon;
         let cols = h * M;
         let (rows, eq) = general_rows(&qp_settings, M, h);
-        let qp = CondensedQp::zeros(cols, rows, eq);
+        let mut qp = CondensedQp::zeros(cols, rows, eq);
+        if qp_settings.backend == QpBackendKind::Clarabel && qp_settings.clarabel.lift {
+            // H = J^T J + H_rest: the error rows are the low-rank part; R is diagonal and the
+            // rate weights couple u_i with u_{i-1} (offset M).
+            let offsets: &[usize] = if qp_settings.rate_weights.is_empty() {
+                &[0]
+            } else {
+                &[0, M]
+            };
+            qp = qp.with_lift(settings.base_error_rows(), offsets);
+        }
         let backend = match qp_settings.backend {
             QpBackendKind::Box => Backend::Box(BoxQp::new(cols, qp_settings.box_max_iterations)),
             QpBackendKind::Clarabel => Backend::Clarabel(Box::new(

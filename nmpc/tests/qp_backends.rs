@@ -62,6 +62,8 @@ fn tight() -> ClarabelTuning {
         max_iter: 200,
         tolerance: 1e-12,
         equilibrate: true,
+        iterative_refinement: true,
+        lift: true,
     }
 }
 
@@ -90,6 +92,16 @@ fn box_and_clarabel_agree_on_random_box_qps_including_degenerate_ones() {
             let mut x_ipm = vec![0.0; n];
             let out = ipm.solve(&qp, &mut x_ipm, f64::INFINITY);
             prop_assert!(out.status == QpStatus::Solved, "{:?}", out);
+            // The dense form (no lifting) gives the same point.
+            let dense = ClarabelTuning {
+                lift: false,
+                ..tight()
+            };
+            let mut x_dense = vec![0.0; n];
+            let out = ClarabelQp::new(&qp, dense)
+                .unwrap()
+                .solve(&qp, &mut x_dense, f64::INFINITY);
+            prop_assert!(out.status == QpStatus::Solved, "dense {:?}", out);
             prop_assert!(
                 box_kkt(&qp, &x_box) < 1e-9,
                 "box KKT {}",

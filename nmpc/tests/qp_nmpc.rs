@@ -247,3 +247,20 @@ fn state_bounds_are_met_by_the_linearised_step_and_box_refuses_them() {
         .fold(0.0f64, |m, s| m.max(s[1].abs()));
     assert!(v_max <= 0.6 + 1e-6, "velocity {v_max}");
 }
+
+#[test]
+fn clarabel_time_limit_comes_from_the_budget_and_reports_time_limit() {
+    let q = QpSettings {
+        backend: QpBackendKind::Clarabel,
+        ..QpSettings::default()
+    };
+    let mut s = settings(1.0);
+    // A budget that is over before Clarabel starts: its time limit is what remains (none).
+    s.time_limit_s = Some(1e-12);
+    let mut qp = QpNmpc::new(model(), s, q, SVector::zeros()).unwrap();
+    let (u, info) = qp.solve(&SVector::from(X0), &target([1.5, 0.0])).unwrap();
+    assert_eq!(qp.last_qp().status, QpStatus::MaxTime);
+    assert_eq!(info.status, Status::TimeLimit);
+    // The capped iterate is applied inside the bounds.
+    assert!(u.iter().all(|v| v.abs() <= 1.0), "{u}");
+}

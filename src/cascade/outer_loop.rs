@@ -88,6 +88,9 @@ pub struct OuterLoopRun {
     pub mean_active_bounds: f64,
     /// Samples whose QP was infeasible (QP variants only).
     pub infeasible: u64,
+    /// Mean QP iterations per sample (working-set changes or interior-point iterations; QP
+    /// variants only).
+    pub mean_qp_iterations: f64,
 }
 
 /// Runs `steps` outer-loop samples along `schedule` with the default settings for `horizon`
@@ -181,7 +184,7 @@ fn run_loop(
         )?),
         None => None,
     };
-    let (mut active_bounds, mut infeasible) = (0usize, 0u64);
+    let (mut active_bounds, mut infeasible, mut qp_iterations) = (0usize, 0u64, 0u64);
     let columns = [
         "t_s",
         "x_m",
@@ -212,6 +215,7 @@ fn run_loop(
                     .solve(&x, &target)
                     .map_err(|e| Error::invalid("target", e.to_string()))?;
                 active_bounds += c.last_qp().active_bounds;
+                qp_iterations += u64::from(c.last_qp().qp_iterations);
                 infeasible += u64::from(matches!(
                     info.status,
                     Status::Infeasible | Status::AlmostInfeasible
@@ -268,6 +272,7 @@ fn run_loop(
         mean_trials: trials as f64 / steps.max(1) as f64,
         mean_active_bounds: active_bounds as f64 / steps.max(1) as f64,
         infeasible,
+        mean_qp_iterations: qp_iterations as f64 / steps.max(1) as f64,
     })
 }
 

@@ -230,8 +230,10 @@ fn nmpc(args: NmpcArgs) -> Result<(), Error> {
     if backend.is_some() {
         let (lo, hi) = pressure_range(&ours);
         say!(
-            "  hard bounds: {:.2} active per sample, {} infeasible QPs; pressures within [{lo:.4}, {hi:.4}] bar",
+            "  hard bounds: {:.2} active per sample, {:.2} QP iterations per sample, {} infeasible QPs; \
+             pressures within [{lo:.4}, {hi:.4}] bar",
             ours.mean_active_bounds,
+            ours.mean_qp_iterations,
             ours.infeasible
         );
     }
@@ -258,6 +260,7 @@ fn nmpc(args: NmpcArgs) -> Result<(), Error> {
         "mean_line_search_trials": ours.mean_trials,
         "mean_active_bounds": ours.mean_active_bounds,
         "infeasible_qps": ours.infeasible,
+        "mean_qp_iterations": ours.mean_qp_iterations,
         "pressure_range_bar": pressure_range(&ours),
     });
     let mut peer_run = None;

@@ -4,16 +4,23 @@
 //! ```text
 //!   rows             cone        b
 //!   A_eq x           zero        a_lower (= a_upper)   equalities
+//!   F x - y          zero        0                     lifted residuals (if any)
 //!    x               nonneg      upper
 //!   -x               nonneg      -lower
 //!    A_in x          nonneg      a_upper
 //!   -A_in x          nonneg      -a_lower
 //! ```
 //!
-//! `P` (the upper triangle of `H`) and `A` are dense CSC patterns built once in
-//! [`ClarabelQp::new`]; every solve overwrites their values with `update_P/q/A/b` (presolve
-//! off, structural zeros kept, so the updates are allowed), and Clarabel's time limit is set to
-//! what remains of the sample's budget.
+//! Without a low-rank form the variables are `x` and `P` is the dense upper triangle of `H`.
+//! With one (`H = F^T F + H_rest`, `k` rows) the variables are `(x, y)`, `y = F x`, and
+//! `P = blockdiag(H_rest, I_k)`, `q = (g - F^T r, r)`: the same QP, but a sparse KKT system
+//! (`O(n k^2)` to factor instead of `O(n^3)`), which is the tuning that matters for the NMPC
+//! (`k` = 3 error rows against `n` = 30 inputs on the linear axis).
+//!
+//! The CSC patterns are built once in [`ClarabelQp::new`], with a map from every stored
+//! entry to the QP datum it holds; every solve overwrites the values with `update_P/q/A/b`
+//! (presolve off, structural zeros kept, so the updates are allowed), and Clarabel's time
+//! limit is set to what remains of the sample's budget.
 
 use super::{CondensedQp, QpOutcome, QpSolver, QpStatus};
 use clarabel::algebra::CscMatrix;
@@ -33,6 +40,13 @@ pub struct ClarabelTuning {
     /// Ruiz equilibration at setup. Default on (Clarabel's default): the rows mix bar and
     /// metres.
     pub equilibrate: bool,
+    /// Iterative refinement of every KKT solve. Default off: the condensed KKT system is
+    /// small and dense, its LDL solve is accurate without refinement, and each refinement
+    /// step costs another solve.
+    pub iterative_refinement: bool,
+    /// Solve the lifted form `y = F x` when the QP has a low-rank objective (see the module
+    /// docs). Default on: a sparse KKT system instead of a dense one.
+    pub lift: bool,
 }
 
 impl Default for ClarabelTuning {
@@ -41,8 +55,25 @@ impl Default for ClarabelTuning {
             max_iter: 30,
             tolerance: 1e-7,
             equilibrate: true,
+            iterative_refinement: false,
+            lift: true,
         }
     }
+}
+
+/// Where a stored entry of `P` or `A` comes from.
+#[derive(Clone, Copy, Debug)]
+enum Entry {
+    /// `H[i][j]` (dense form).
+    Hessian(usize, usize),
+    /// `H[i][j] - (F^T F)[i][j]` (lifted form).
+    Rest(usize, usize),
+    /// A constant.
+    Constant(f64),
+    /// `sign * A[r][j]`.
+    Row(usize, usize, f64),
+    /// `F[t][j]`.
+    Factor(usize, usize),
 }
 
 /// Clarabel on a QP of fixed shape.
@@ -52,11 +83,16 @@ pub struct ClarabelQp {
     n: usize,
     rows: usize,
     equalities: usize,
+    lifted: usize,
+    p_entries: Vec<Entry>,
+    a_entries: Vec<Entry>,
+    a_colptr: Vec<usize>,
+    a_rowval: Vec<usize>,
     p_values: Vec<f64>,
     a_values: Vec<f64>,
+    q: Vec<f64>,
     b: Vec<f64>,
-    /// Last duals (`z`), for the certificate residual.
-    pub(crate) dual: Vec<f64>,
+    dual: Vec<f64>,
 }
 
 impl std::fmt::Debug for ClarabelQp {
@@ -65,6 +101,7 @@ impl std::fmt::Debug for ClarabelQp {
             .field("n", &self.n)
             .field("rows", &self.rows)
             .field("equalities", &self.equalities)
+            .field("lifted", &self.lifted)
             .finish_non_exhaustive()
     }
 }
@@ -74,6 +111,34 @@ impl std::fmt::Debug for ClarabelQp {
 #[error("Clarabel setup failed: {0}")]
 pub struct ClarabelSetupError(pub String);
 
+/// CSC pattern and entry map, column by column.
+struct Pattern {
+    colptr: Vec<usize>,
+    rowval: Vec<usize>,
+    entries: Vec<Entry>,
+}
+
+impl Pattern {
+    fn new() -> Pattern {
+        Pattern {
+            colptr: vec![0],
+            rowval: Vec::new(),
+            entries: Vec::new(),
+        }
+    }
+    fn push(&mut self, row: usize, entry: Entry) {
+        self.rowval.push(row);
+        self.entries.push(entry);
+    }
+    fn end_column(&mut self) {
+        self.colptr.push(self.rowval.len());
+    }
+    fn matrix(&self, m: usize, n: usize) -> CscMatrix<f64> {
+        let values = vec![1.0; self.rowval.len()];
+        CscMatrix::new(m, n, self.colptr.clone(), self.rowval.clone(), values)
+    }
+}
+
 impl ClarabelQp {
     /// Builds the CSC structure for the shape of `shape` (its values are not used) and the
     /// solver.
@@ -81,34 +146,51 @@ impl ClarabelQp {
         shape: &CondensedQp,
         tuning: ClarabelTuning,
     ) -> Result<ClarabelQp, ClarabelSetupError> {
+        let k = if tuning.lift { shape.lifted } else { 0 };
         let (n, rows, eq) = (shape.n, shape.rows, shape.equalities);
         let ineq = rows - eq;
-        let m = eq + 2 * n + 2 * ineq;
-        // P: upper triangle, column j holds rows 0..=j.
-        let mut colptr = vec![0];
-        let mut rowval = Vec::new();
+        let nv = n + k;
+        let zero_rows = eq + k;
+        let m = zero_rows + 2 * n + 2 * ineq;
+        let mut p = Pattern::new();
+        let mut offsets = shape.rest_offsets.clone();
+        offsets.sort_unstable_by(|a, b| b.cmp(a));
+        offsets.dedup();
         for j in 0..n {
-            rowval.extend(0..=j);
-            colptr.push(rowval.len());
+            if k == 0 {
+                (0..=j).for_each(|i| p.push(i, Entry::Hessian(i, j)));
+            } else {
+                for &off in offsets.iter().filter(|&&o| o <= j) {
+                    p.push(j - off, Entry::Rest(j - off, j));
+                }
+            }
+            p.end_column();
         }
-        let p_values = vec![1.0; rowval.len()];
-        let p = CscMatrix::new(n, n, colptr, rowval, p_values.clone());
-        // A: column j holds every equality row, its two bound rows and every inequality row
-        // twice, in row order.
-        let mut colptr = vec![0];
-        let mut rowval = Vec::new();
+        for t in 0..k {
+            p.push(n + t, Entry::Constant(1.0));
+            p.end_column();
+        }
+        let mut a = Pattern::new();
         for j in 0..n {
-            rowval.extend(0..eq);
-            rowval.push(eq + j);
-            rowval.push(eq + n + j);
-            rowval.extend(eq + 2 * n..m);
-            colptr.push(rowval.len());
+            (0..eq).for_each(|r| a.push(r, Entry::Row(r, j, 1.0)));
+            (0..k).for_each(|t| a.push(eq + t, Entry::Factor(t, j)));
+            a.push(zero_rows + j, Entry::Constant(1.0));
+            a.push(zero_rows + n + j, Entry::Constant(-1.0));
+            for r in 0..ineq {
+                a.push(zero_rows + 2 * n + r, Entry::Row(eq + r, j, 1.0));
+            }
+            for r in 0..ineq {
+                a.push(zero_rows + 2 * n + ineq + r, Entry::Row(eq + r, j, -1.0));
+            }
+            a.end_column();
         }
-        let a_values = vec![1.0; rowval.len()];
-        let a = CscMatrix::new(m, n, colptr, rowval, a_values.clone());
+        for t in 0..k {
+            a.push(eq + t, Entry::Constant(-1.0));
+            a.end_column();
+        }
         let mut cones = Vec::new();
-        if eq > 0 {
-            cones.push(SupportedConeT::ZeroConeT(eq));
+        if zero_rows > 0 {
+            cones.push(SupportedConeT::ZeroConeT(zero_rows));
         }
         cones.push(SupportedConeT::NonnegativeConeT(2 * n + 2 * ineq));
         let settings = DefaultSettings {
@@ -117,84 +199,98 @@ impl ClarabelQp {
             tol_gap_rel: tuning.tolerance,
             tol_feas: tuning.tolerance,
             equilibrate_enable: tuning.equilibrate,
+            iterative_refinement_enable: tuning.iterative_refinement,
             presolve_enable: false,
             input_sparse_dropzeros: false,
             verbose: false,
             ..DefaultSettings::default()
         };
-        let q = vec![0.0; n];
+        let q = vec![0.0; nv];
         let b = vec![1.0; m];
-        let solver = DefaultSolver::new(&p, &q, &a, &b, &cones, settings.clone())
-            .map_err(|e| ClarabelSetupError(e.to_string()))?;
+        let solver = DefaultSolver::new(
+            &p.matrix(nv, nv),
+            &q,
+            &a.matrix(m, nv),
+            &b,
+            &cones,
+            settings.clone(),
+        )
+        .map_err(|e| ClarabelSetupError(e.to_string()))?;
         Ok(ClarabelQp {
             solver,
             settings,
             n,
             rows,
             equalities: eq,
-            p_values,
-            a_values,
+            lifted: k,
+            p_values: vec![0.0; p.entries.len()],
+            a_values: vec![0.0; a.entries.len()],
+            p_entries: p.entries,
+            a_entries: a.entries,
+            a_colptr: a.colptr,
+            a_rowval: a.rowval,
+            q,
             b,
             dual: vec![0.0; m],
         })
     }
 
+    fn value(qp: &CondensedQp, k: usize, entry: Entry) -> f64 {
+        let n = qp.n;
+        match entry {
+            Entry::Hessian(i, j) => qp.hessian[i * n + j],
+            Entry::Rest(i, j) => {
+                qp.hessian[i * n + j]
+                    - (0..k)
+                        .map(|t| qp.factor[t * n + i] * qp.factor[t * n + j])
+                        .sum::<f64>()
+            }
+            Entry::Constant(c) => c,
+            Entry::Row(r, j, sign) => sign * qp.a[r * n + j],
+            Entry::Factor(t, j) => qp.factor[t * n + j],
+        }
+    }
+
     fn fill(&mut self, qp: &CondensedQp) {
-        let (n, eq, rows) = (self.n, self.equalities, self.rows);
-        let mut k = 0;
-        for j in 0..n {
-            for i in 0..=j {
-                self.p_values[k] = qp.hessian[i * n + j];
-                k += 1;
-            }
+        let (n, eq, rows, k) = (self.n, self.equalities, self.rows, self.lifted);
+        for (v, e) in self.p_values.iter_mut().zip(&self.p_entries) {
+            *v = Self::value(qp, k, *e);
         }
-        let mut k = 0;
-        for j in 0..n {
-            for r in 0..eq {
-                self.a_values[k] = qp.a[r * n + j];
-                k += 1;
-            }
-            self.a_values[k] = 1.0;
-            self.a_values[k + 1] = -1.0;
-            k += 2;
-            for r in eq..rows {
-                self.a_values[k] = qp.a[r * n + j];
-                k += 1;
-            }
-            for r in eq..rows {
-                self.a_values[k] = -qp.a[r * n + j];
-                k += 1;
-            }
+        for (v, e) in self.a_values.iter_mut().zip(&self.a_entries) {
+            *v = Self::value(qp, k, *e);
         }
+        for j in 0..n {
+            let lifted: f64 = (0..k)
+                .map(|t| qp.factor[t * n + j] * qp.factor_residual[t])
+                .sum();
+            self.q[j] = qp.gradient[j] - lifted;
+        }
+        self.q[n..].copy_from_slice(&qp.factor_residual[..k]);
         let ineq = rows - eq;
+        let zero_rows = eq + k;
         self.b[..eq].copy_from_slice(&qp.a_lower[..eq]);
+        self.b[eq..zero_rows].iter_mut().for_each(|v| *v = 0.0);
         for j in 0..n {
-            self.b[eq + j] = qp.upper[j];
-            self.b[eq + n + j] = -qp.lower[j];
+            self.b[zero_rows + j] = qp.upper[j];
+            self.b[zero_rows + n + j] = -qp.lower[j];
         }
         for r in 0..ineq {
-            self.b[eq + 2 * n + r] = qp.a_upper[eq + r];
-            self.b[eq + 2 * n + ineq + r] = -qp.a_lower[eq + r];
+            self.b[zero_rows + 2 * n + r] = qp.a_upper[eq + r];
+            self.b[zero_rows + 2 * n + ineq + r] = -qp.a_lower[eq + r];
         }
     }
 
     /// `||A^T z||_inf / |b^T z|` for the stacked conic data and the duals of the last solve.
-    fn certificate_residual(&self, qp: &CondensedQp) -> f64 {
-        let (n, eq, rows) = (self.n, self.equalities, self.rows);
-        let ineq = rows - eq;
-        let z = &self.dual;
+    fn certificate_residual(&self) -> f64 {
         let mut worst: f64 = 0.0;
-        for j in 0..n {
-            let mut v = z[eq + j] - z[eq + n + j];
-            for r in 0..eq {
-                v += qp.a[r * n + j] * z[r];
-            }
-            for r in 0..ineq {
-                v += qp.a[(eq + r) * n + j] * (z[eq + 2 * n + r] - z[eq + 2 * n + ineq + r]);
-            }
+        for c in 0..self.a_colptr.len() - 1 {
+            let range = self.a_colptr[c]..self.a_colptr[c + 1];
+            let v: f64 = range
+                .map(|e| self.a_values[e] * self.dual[self.a_rowval[e]])
+                .sum();
             worst = worst.max(v.abs());
         }
-        let btz: f64 = self.b.iter().zip(z).map(|(b, z)| b * z).sum();
+        let btz: f64 = self.b.iter().zip(&self.dual).map(|(b, z)| b * z).sum();
         worst / btz.abs().max(f64::MIN_POSITIVE)
     }
 }
@@ -224,20 +320,23 @@ impl QpSolver for ClarabelQp {
             iterations: 0,
             certificate_residual: f64::NAN,
         };
-        if qp.n != self.n || qp.rows != self.rows || qp.equalities != self.equalities {
+        if qp.n != self.n
+            || qp.rows != self.rows
+            || qp.equalities != self.equalities
+            || (self.lifted > 0 && qp.lifted != self.lifted)
+        {
             return outcome;
         }
         self.fill(qp);
         let finite = |v: &[f64]| v.iter().all(|a| a.is_finite());
-        if !(finite(&self.p_values) && finite(&self.a_values) && finite(&self.b))
-            || !finite(&qp.gradient)
+        if !(finite(&self.p_values) && finite(&self.a_values) && finite(&self.b) && finite(&self.q))
         {
             return outcome;
         }
         let updated = self
             .solver
             .update_P(&self.p_values)
-            .and_then(|_| self.solver.update_q(&qp.gradient))
+            .and_then(|_| self.solver.update_q(&self.q))
             .and_then(|_| self.solver.update_A(&self.a_values))
             .and_then(|_| self.solver.update_b(&self.b));
         if updated.is_err() {
@@ -264,7 +363,7 @@ impl QpSolver for ClarabelQp {
             outcome.status,
             QpStatus::PrimalInfeasible | QpStatus::AlmostPrimalInfeasible
         ) {
-            outcome.certificate_residual = self.certificate_residual(qp);
+            outcome.certificate_residual = self.certificate_residual();
         }
         outcome
     }

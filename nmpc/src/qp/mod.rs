@@ -41,6 +41,16 @@ pub struct CondensedQp {
     pub a_lower: Vec<f64>,
     /// Upper bounds of `A x` (finite; equal to `a_lower` on equality rows).
     pub a_upper: Vec<f64>,
+    /// Rows `k` of an optional low-rank form of the objective, `H = F^T F + H_rest`,
+    /// `g = F^T r + g_rest` (a Gauss-Newton Hessian of few residual rows); 0 for none. A back
+    /// end may lift it (`y = F x`), which keeps its Hessian sparse.
+    pub lifted: usize,
+    /// `F`, row-major `lifted x n`.
+    pub factor: Vec<f64>,
+    /// `r`, `lifted` entries.
+    pub factor_residual: Vec<f64>,
+    /// Diagonal offsets (0 = main) outside which `H_rest` is zero.
+    pub rest_offsets: Vec<usize>,
 }
 
 impl CondensedQp {
@@ -58,7 +68,21 @@ impl CondensedQp {
             a: vec![0.0; rows * n],
             a_lower: vec![0.0; rows],
             a_upper: vec![0.0; rows],
+            lifted: 0,
+            factor: Vec::new(),
+            factor_residual: Vec::new(),
+            rest_offsets: vec![0],
         }
+    }
+
+    /// Declares a low-rank form with `k` residual rows and `H_rest` on the diagonals
+    /// `rest_offsets` (the values are filled per sample).
+    pub fn with_lift(mut self, k: usize, rest_offsets: &[usize]) -> CondensedQp {
+        self.lifted = k;
+        self.factor = vec![0.0; k * self.n];
+        self.factor_residual = vec![0.0; k];
+        self.rest_offsets = rest_offsets.to_vec();
+        self
     }
 
     /// `1/2 x^T H x + g^T x`.
