@@ -18,10 +18,8 @@ pub struct NotPositiveDefinite {
 #[inline]
 pub fn factor(a: &mut [f64], n: usize, ld: usize) -> Result<(), NotPositiveDefinite> {
     for j in 0..n {
-        let mut d = a[j * ld + j];
-        for k in 0..j {
-            d -= a[j * ld + k] * a[j * ld + k];
-        }
+        let row_j = &a[j * ld..j * ld + j];
+        let d = a[j * ld + j] - dot(row_j, row_j);
         if !(d > 0.0 && d.is_finite()) {
             return Err(NotPositiveDefinite { index: j, pivot: d });
         }
@@ -29,24 +27,33 @@ pub fn factor(a: &mut [f64], n: usize, ld: usize) -> Result<(), NotPositiveDefin
         a[j * ld + j] = ljj;
         let inv = 1.0 / ljj;
         for i in j + 1..n {
-            let mut s = a[i * ld + j];
-            for k in 0..j {
-                s -= a[i * ld + k] * a[j * ld + k];
-            }
+            let s = a[i * ld + j] - dot(&a[i * ld..i * ld + j], &a[j * ld..j * ld + j]);
             a[i * ld + j] = s * inv;
         }
     }
     Ok(())
 }
 
+/// `x . y` over equal-length slices (written so that it vectorises: four partial sums).
+#[inline]
+pub(crate) fn dot(x: &[f64], y: &[f64]) -> f64 {
+    let mut acc = [0.0; 4];
+    let (xc, yc) = (x.chunks_exact(4), y.chunks_exact(4));
+    let (xr, yr) = (xc.remainder(), yc.remainder());
+    for (a, b) in xc.zip(yc) {
+        for k in 0..4 {
+            acc[k] += a[k] * b[k];
+        }
+    }
+    let tail: f64 = xr.iter().zip(yr).map(|(a, b)| a * b).sum();
+    (acc[0] + acc[1]) + (acc[2] + acc[3]) + tail
+}
+
 /// Solves `L L^T x = b` in place (`b` becomes `x`) with the factor from [`factor`].
 #[inline]
 pub fn solve(l: &[f64], n: usize, ld: usize, b: &mut [f64]) {
     for i in 0..n {
-        let mut s = b[i];
-        for k in 0..i {
-            s -= l[i * ld + k] * b[k];
-        }
+        let s = b[i] - dot(&l[i * ld..i * ld + i], &b[..i]);
         b[i] = s / l[i * ld + i];
     }
     for i in (0..n).rev() {

@@ -427,9 +427,17 @@ impl<const N: usize, const M: usize, D: DiscreteModel<N, M>> QpNmpc<N, M, D> {
                     }
                     *u = clamp(&self.settings, *u);
                 }
-                // The QP model's prediction of the new merit (no second prediction in RTI).
-                let model = merit + qp.objective(&self.du);
-                info.final_error = (2.0 * model.max(0.0)).sqrt();
+                // The linearised error ||e + J du|| (no second prediction in RTI).
+                let w = &self.work;
+                let cols = w.cols();
+                let linearised: f64 = (0..w.rows)
+                    .map(|r| {
+                        let row = &w.jac[r * cols..(r + 1) * cols];
+                        let jd: f64 = row.iter().zip(&self.du).map(|(j, d)| j * d).sum();
+                        (w.err[r] + jd).powi(2)
+                    })
+                    .sum();
+                info.final_error = linearised.sqrt();
                 info.step_width = 1.0;
                 info.status = qp_status;
                 break;

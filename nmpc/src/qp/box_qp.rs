@@ -15,7 +15,7 @@
 //! horizon by [`QpSolver::shift`]). Every buffer is allocated in [`BoxQp::new`].
 
 use super::{CondensedQp, QpOutcome, QpSolver, QpStatus};
-use crate::cholesky::{factor, solve};
+use crate::cholesky::{dot, factor, solve};
 
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 enum Bound {
@@ -118,12 +118,19 @@ impl BoxQp {
         self.order.remove(q);
     }
 
+    fn fixed_gradient_at(&mut self, qp: &CondensedQp, x: &[f64]) {
+        let n = qp.n;
+        for i in (0..n).filter(|&i| self.working[i] != Bound::Free) {
+            let row = &qp.hessian[i * n..(i + 1) * n];
+            self.gradient[i] = qp.gradient[i] + dot(row, &x[..n]);
+        }
+    }
+
     fn gradient_at(&mut self, qp: &CondensedQp, x: &[f64]) {
         let n = qp.n;
         for i in 0..n {
             let row = &qp.hessian[i * n..(i + 1) * n];
-            self.gradient[i] =
-                qp.gradient[i] + row.iter().zip(&x[..n]).map(|(h, v)| h * v).sum::<f64>();
+            self.gradient[i] = qp.gradient[i] + dot(row, &x[..n]);
         }
     }
 }
@@ -171,11 +178,11 @@ impl QpSolver for BoxQp {
             // positive definite.
             return outcome;
         }
+        // H > 0: its largest entry is on the diagonal.
         let scale = 1.0
-            + qp.gradient[..n]
-                .iter()
-                .chain(&qp.hessian[..n * n])
-                .fold(0.0f64, |m, v| m.max(v.abs()));
+            + (0..n)
+                .map(|i| qp.hessian[i * n + i].abs().max(qp.gradient[i].abs()))
+                .fold(0.0f64, f64::max);
         let dual_tolerance = RELATIVE_TOLERANCE * scale;
         let ld = self.capacity;
         for _ in 0..self.max_iterations {
@@ -220,7 +227,8 @@ impl QpSolver for BoxQp {
                     self.remove(a);
                     continue;
                 }
-                self.gradient_at(qp, x);
+                // The multipliers need the gradient of the fixed variables only.
+                self.fixed_gradient_at(qp, x);
             }
             // Subspace minimiser: multipliers of the fixed variables.
             let mut worst = None;
