@@ -107,10 +107,10 @@ pub(crate) fn assemble<const N: usize, const M: usize>(
         qp.factor[..rows * cols].copy_from_slice(&w.jac[..rows * cols]);
         qp.factor_residual[..rows].copy_from_slice(&w.err[..rows]);
     }
-    for i in 0..h {
+    for (i, ui) in u.iter().enumerate().take(h) {
         for j in 0..M {
-            qp.lower[i * M + j] = (s.input_lower[j] - u[i][j]) / scale[j];
-            qp.upper[i * M + j] = (s.input_upper[j] - u[i][j]) / scale[j];
+            qp.lower[i * M + j] = (s.input_lower[j] - ui[j]) / scale[j];
+            qp.upper[i * M + j] = (s.input_upper[j] - ui[j]) / scale[j];
         }
     }
     if qp.rows == 0 {

@@ -50,6 +50,18 @@ pub struct QpReport {
     pub reset: bool,
 }
 
+impl QpReport {
+    /// The report before any QP: no QP solved, no bound active.
+    pub const NONE: QpReport = QpReport {
+        status: QpStatus::Solved,
+        qps: 0,
+        qp_iterations: 0,
+        active_bounds: 0,
+        certificate_residual: f64::NAN,
+        reset: false,
+    };
+}
+
 enum Backend {
     Box(BoxQp),
     Clarabel(Box<ClarabelQp>),
@@ -153,14 +165,7 @@ impl<const N: usize, const M: usize, D: DiscreteModel<N, M>> QpNmpc<N, M, D> {
             consecutive_failures: 0,
             fallbacks: 0,
             resets: 0,
-            report: QpReport {
-                status: QpStatus::Solved,
-                qps: 0,
-                qp_iterations: 0,
-                active_bounds: 0,
-                certificate_residual: f64::NAN,
-                reset: false,
-            },
+            report: QpReport::NONE,
         })
     }
 
@@ -282,14 +287,7 @@ impl<const N: usize, const M: usize, D: DiscreteModel<N, M>> QpNmpc<N, M, D> {
     ) -> Result<(SVector<f64, M>, SolveInfo), TargetError> {
         check_target(&self.settings, target)?;
         let started = self.settings.time_limit_s.map(|_| Instant::now());
-        self.report = QpReport {
-            status: QpStatus::Solved,
-            qps: 0,
-            qp_iterations: 0,
-            active_bounds: 0,
-            certificate_residual: f64::NAN,
-            reset: false,
-        };
+        self.report = QpReport::NONE;
         let info = self.iterate(x, target, started);
         if info.status.is_fallback() {
             self.fallbacks += 1;
@@ -443,38 +441,24 @@ impl<const N: usize, const M: usize, D: DiscreteModel<N, M>> QpNmpc<N, M, D> {
                 break;
             }
             // SQP: Armijo on the merit (seed 001 eq. 30).
-            let ls = self.settings.line_search;
-            let mut eta = 1.0;
-            let mut accepted = None;
-            for _ in 0..=ls.max_backtracks {
-                for (i, (t, u)) in self.trial.iter_mut().zip(&self.sequence).enumerate() {
+            let (work, model, settings) = (&mut self.work, &self.model, &self.settings);
+            let (trial, sequence, du) = (&mut self.trial, &self.sequence, &self.du);
+            let (q, previous) = (&self.qp_settings, &self.previous_input);
+            let (accepted, evaluations) = settings.line_search.search(merit, slope, |eta| {
+                for (i, (t, u)) in trial.iter_mut().zip(sequence).enumerate() {
                     for j in 0..M {
-                        t[j] = u[j] + eta * scale[j] * self.du[i * M + j];
+                        t[j] = u[j] + eta * scale[j] * du[i * M + j];
                     }
-                    *t = clamp(&self.settings, *t);
+                    *t = clamp(settings, *t);
                 }
-                info.trials += 1;
-                let ok = self
-                    .work
-                    .predict(&self.model, x, &self.trial, false)
-                    .is_ok();
-                let trial_merit = if ok {
-                    self.merit(target, true)
+                if work.predict(model, x, trial, false).is_ok() {
+                    work.error(settings, target, trial) + rate_merit(q, trial, previous)
                 } else {
                     f64::INFINITY
-                };
-                if trial_merit.is_finite()
-                    && (!ls.enabled || trial_merit <= merit + ls.sufficient_decrease * eta * slope)
-                {
-                    accepted = Some(trial_merit);
-                    break;
                 }
-                if !ls.enabled {
-                    break;
-                }
-                eta *= ls.backtrack;
-            }
-            let Some(trial_merit) = accepted else {
+            });
+            info.trials += evaluations;
+            let Some((eta, trial_merit)) = accepted else {
                 info.status = if improved {
                     Status::IterationLimit
                 } else {

@@ -66,6 +66,35 @@ impl Default for LineSearch {
     }
 }
 
+impl LineSearch {
+    /// Armijo backtracking from the merit `merit` with slope `slope` (< 0) along the step:
+    /// `trial(eta)` evaluates the merit at step width `eta` (infinite if the prediction is not
+    /// finite). Returns the accepted `(eta, merit)`, if any, and the evaluations made.
+    pub(crate) fn search(
+        &self,
+        merit: f64,
+        slope: f64,
+        mut trial: impl FnMut(f64) -> f64,
+    ) -> (Option<(f64, f64)>, u32) {
+        let mut eta = 1.0;
+        let mut evaluations = 0;
+        for _ in 0..=self.max_backtracks {
+            evaluations += 1;
+            let trial_merit = trial(eta);
+            if trial_merit.is_finite()
+                && (!self.enabled || trial_merit <= merit + self.sufficient_decrease * eta * slope)
+            {
+                return (Some((eta, trial_merit)), evaluations);
+            }
+            if !self.enabled {
+                break;
+            }
+            eta *= self.backtrack;
+        }
+        (None, evaluations)
+    }
+}
+
 /// NMPC settings for a model with `N` states and `M` inputs.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]

@@ -331,35 +331,21 @@ impl<const N: usize, const M: usize, D: DiscreteModel<N, M>> Nmpc<N, M, D> {
                 break;
             }
             // Step width (eq. 30).
-            let ls = s.line_search;
-            let mut eta = 1.0;
-            let mut accepted = None;
-            for _ in 0..=ls.max_backtracks {
+            current = false;
+            let (accepted, evaluations) = s.line_search.search(merit, slope, |eta| {
                 for (i, (t, u)) in self.trial.iter_mut().zip(&self.sequence).enumerate() {
                     for j in 0..M {
                         t[j] = u[j] + eta * s.input_scale[j] * w.step[i * M + j];
                     }
                 }
-                current = false;
-                info.trials += 1;
-                let ok = w.predict(&self.model, x, &self.trial, false).is_ok();
-                let trial_merit = if ok {
+                if w.predict(&self.model, x, &self.trial, false).is_ok() {
                     w.error(s, target, &self.trial)
                 } else {
                     f64::INFINITY
-                };
-                if trial_merit.is_finite()
-                    && (!ls.enabled || trial_merit <= merit + ls.sufficient_decrease * eta * slope)
-                {
-                    accepted = Some(trial_merit);
-                    break;
                 }
-                if !ls.enabled {
-                    break;
-                }
-                eta *= ls.backtrack;
-            }
-            let Some(trial_merit) = accepted else {
+            });
+            info.trials += evaluations;
+            let Some((eta, trial_merit)) = accepted else {
                 adapt_mu(&s.regularisation, &mut self.mu_relative, false);
                 info.status = if improved {
                     Status::IterationLimit

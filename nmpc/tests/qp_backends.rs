@@ -3,6 +3,9 @@
 //! ones whose optimum has bounds active with zero multiplier, warm starts, general rows
 //! through Clarabel, and contradictory bounds.
 
+// Index loops mirror the maths (x_i, H_ij) here.
+#![allow(clippy::needless_range_loop)]
+
 use pamkit_nmpc::{BoxQp, ClarabelQp, ClarabelTuning, CondensedQp, QpSolver, QpStatus};
 use proptest::prelude::*;
 use proptest::test_runner::{Config, RngAlgorithm, TestRng, TestRunner};

@@ -162,15 +162,15 @@ impl QpSolver for BoxQp {
             return outcome;
         }
         // Start: the previous working set, everything else clamped into the box.
-        for i in 0..n {
+        for (i, xi) in x.iter_mut().enumerate().take(n) {
             let (lo, hi) = (qp.lower[i], qp.upper[i]);
             if lo == hi {
                 self.working[i] = Bound::Lower;
             }
-            x[i] = match self.working[i] {
+            *xi = match self.working[i] {
                 Bound::Lower => lo,
                 Bound::Upper => hi,
-                Bound::Free => x[i].clamp(lo, hi),
+                Bound::Free => xi.clamp(lo, hi),
             };
         }
         if !self.refactor(&qp.hessian, n) {
