@@ -3,10 +3,13 @@
 //! commanded pressure inside [1, 7] bar at every sample with hard bounds (box and Clarabel
 //! back ends), beside the penalty Newton-Raphson NMPC on the same run; every box QP of that
 //! run is optimal (KKT recomputed here) and matches Clarabel; unconstrained moves track like
-//! the Newton NMPC.
+//! the Newton NMPC; contradictory constraints (terminal equality against a rate limit) give
+//! infeasible QPs, fallbacks, and a loop that runs on inside the bounds.
 
 use nalgebra::SVector;
-use pamkit::cascade::outer_loop::{run_outer_loop, schedule_target, OuterLoopRun, OuterSolver};
+use pamkit::cascade::outer_loop::{
+    run_outer_loop, run_outer_loop_qp, schedule_target, OuterLoopRun, OuterSolver,
+};
 use pamkit::cascade::setpoints::{Move, Schedule};
 use pamkit::control::linear_axis_nmpc::{
     linear_axis_nmpc, linear_axis_qp_nmpc, outer_loop_qp_settings, outer_loop_settings,
@@ -178,4 +181,28 @@ fn unconstrained_moves_track_like_the_newton_nmpc() {
         .fold(0.0, f64::max);
     assert!(worst < 1e-4, "trajectories differ by {worst} m");
     assert!(qp.position_max_abs_m < 2e-3, "{}", qp.position_max_abs_m);
+}
+
+#[test]
+fn contradictory_constraints_in_the_closed_loop_fall_back_and_the_loop_runs_on() {
+    // A terminal equality on the position (reach the reference at the end of the horizon)
+    // with a rate limit of 1 mbar per sample: during a move the two contradict each other.
+    let params = LinearAxisParams::default();
+    let s = schedule(&[(0.0, 0.0, 0.155, 4.0), (0.2, 0.5, 0.22, 4.0)]);
+    let mut q = outer_loop_qp_settings(QpBackendKind::Clarabel);
+    q.terminal_equalities = vec![0];
+    q.rate_limit = vec![100.0, 100.0];
+    let run = run_outer_loop_qp(&params, &s, outer_loop_settings(&params, 15), q, 400).unwrap();
+    println!(
+        "{} infeasible QPs, {} fallbacks of 400 samples",
+        run.infeasible, run.failures
+    );
+    assert!(run.infeasible > 10, "only {} infeasible", run.infeasible);
+    // Every infeasible sample fell back (other fallbacks would be numerical failures).
+    assert!(run.failures >= run.infeasible);
+    let (lo, hi) = pressure_range(&run);
+    assert!(lo >= 1.0 && hi <= 7.0, "[{lo}, {hi}]");
+    // The loop ran every sample and the carriage state stayed finite.
+    assert_eq!(run.log.rows(), 400);
+    assert!(run.log.column("x_m").unwrap().iter().all(|x| x.is_finite()));
 }
