@@ -237,34 +237,11 @@ impl<const N: usize, const M: usize, D: DiscreteModel<N, M>> Nmpc<N, M, D> {
     }
 
     fn check_target(&self, target: &Target<'_, N, M>) -> Result<(), TargetError> {
-        let s = &self.settings;
-        if target.intermediate_states.len() != s.intermediate_points.len() {
-            return Err(TargetError {
-                field: "intermediate_states",
-                expected: s.intermediate_points.len(),
-                found: target.intermediate_states.len(),
-            });
-        }
-        if target.outputs.len() != s.input_outputs.len() {
-            return Err(TargetError {
-                field: "outputs",
-                expected: s.input_outputs.len(),
-                found: target.outputs.len(),
-            });
-        }
-        Ok(())
+        check_target(&self.settings, target)
     }
 
     fn shift(&mut self, tail: SVector<f64, M>) {
-        let previous_last = self.sequence[self.sequence.len() - 1];
-        self.sequence.rotate_left(1);
-        if let Some(last) = self.sequence.last_mut() {
-            *last = if tail.iter().all(|v| v.is_finite()) {
-                tail
-            } else {
-                previous_last
-            };
-        }
+        shift_sequence(&mut self.sequence, tail);
     }
 
     fn iterate(
@@ -354,35 +331,21 @@ impl<const N: usize, const M: usize, D: DiscreteModel<N, M>> Nmpc<N, M, D> {
                 break;
             }
             // Step width (eq. 30).
-            let ls = s.line_search;
-            let mut eta = 1.0;
-            let mut accepted = None;
-            for _ in 0..=ls.max_backtracks {
+            current = false;
+            let (accepted, evaluations) = s.line_search.search(merit, slope, |eta| {
                 for (i, (t, u)) in self.trial.iter_mut().zip(&self.sequence).enumerate() {
                     for j in 0..M {
                         t[j] = u[j] + eta * s.input_scale[j] * w.step[i * M + j];
                     }
                 }
-                current = false;
-                info.trials += 1;
-                let ok = w.predict(&self.model, x, &self.trial, false).is_ok();
-                let trial_merit = if ok {
+                if w.predict(&self.model, x, &self.trial, false).is_ok() {
                     w.error(s, target, &self.trial)
                 } else {
                     f64::INFINITY
-                };
-                if trial_merit.is_finite()
-                    && (!ls.enabled || trial_merit <= merit + ls.sufficient_decrease * eta * slope)
-                {
-                    accepted = Some(trial_merit);
-                    break;
                 }
-                if !ls.enabled {
-                    break;
-                }
-                eta *= ls.backtrack;
-            }
-            let Some(trial_merit) = accepted else {
+            });
+            info.trials += evaluations;
+            let Some((eta, trial_merit)) = accepted else {
                 adapt_mu(&s.regularisation, &mut self.mu_relative, false);
                 info.status = if improved {
                     Status::IterationLimit
@@ -417,6 +380,45 @@ impl<const N: usize, const M: usize, D: DiscreteModel<N, M>> Nmpc<N, M, D> {
             w.error(s, target, &self.sequence);
         }
         info
+    }
+}
+
+/// Checks that the target's slices match the settings.
+pub(crate) fn check_target<const N: usize, const M: usize>(
+    s: &NmpcSettings<N, M>,
+    target: &Target<'_, N, M>,
+) -> Result<(), TargetError> {
+    if target.intermediate_states.len() != s.intermediate_points.len() {
+        return Err(TargetError {
+            field: "intermediate_states",
+            expected: s.intermediate_points.len(),
+            found: target.intermediate_states.len(),
+        });
+    }
+    if target.outputs.len() != s.input_outputs.len() {
+        return Err(TargetError {
+            field: "outputs",
+            expected: s.input_outputs.len(),
+            found: target.outputs.len(),
+        });
+    }
+    Ok(())
+}
+
+/// Shifts the sequence by one step with `tail` at its end (the previous last input repeated
+/// if the tail is not finite) (seed 001 eq. 31-33).
+pub(crate) fn shift_sequence<const M: usize>(
+    sequence: &mut [SVector<f64, M>],
+    tail: SVector<f64, M>,
+) {
+    let previous_last = sequence[sequence.len() - 1];
+    sequence.rotate_left(1);
+    if let Some(last) = sequence.last_mut() {
+        *last = if tail.iter().all(|v| v.is_finite()) {
+            tail
+        } else {
+            previous_last
+        };
     }
 }
 
