@@ -1,9 +1,65 @@
-//! Riccati equations for the linear-quadratic part of HJB synthesis.
+//! Riccati equations and power-series (Lukes) HJB synthesis for polynomial systems.
 //!
-//! This crate is the linear-quadratic foundation of power-series (Lukes) HJB synthesis: the
-//! quadratic term of the value function and the linear term of the feedback are given by the
-//! continuous algebraic Riccati equation (CARE). Only the CARE and the Lyapunov equation are
-//! implemented so far.
+//! The linear-quadratic part of the problem is the continuous algebraic Riccati equation
+//! (CARE, [`care`]); the nonlinear feedback is Lukes' power series ([`synthesise`], seed 001
+//! section 3, eq. 6-12); [`ScheduledTable`] holds one law per point of a 2-D grid of
+//! scheduling variables (seed 001 section 3.1, eq. 13-15).
+//!
+//! # Power-series synthesis (seed 001 eq. 6-12; Lukes, SIAM J. Control 7 (1969))
+//!
+//! Problem ([`PolySystem`]): `x' = F(x, u) = A x + B u + f(x, u)` (eq. 6) with polynomial
+//! `f` of degree `≥ 2`, and the running cost (eq. 8)
+//!
+//! ```text
+//! L(x, u) = 1/2 x'Q x + x'N u + 1/2 u'R u + l(x, u),     J = ∫₀^∞ L dt,
+//! ```
+//!
+//! `l` of degree `≥ 3`. This is the same convention as the CARE below: the `1/2` multiplies
+//! the quadratic part, and the cross term is `x'N u` **outside** the `1/2` (equivalently
+//! `2 x'N u` inside it). The value function `V` solves the HJB equation (eq. 9-12)
+//!
+//! ```text
+//! H(x, u) = ∇V(x)·F(x, u) + L(x, u) = 0,     H_u = F_u(x, u)'∇V(x) + L_u(x, u) = 0.
+//! ```
+//!
+//! Writing `V = V⁽²⁾ + V⁽³⁾ + …` and `u = u⁽¹⁾ + u⁽²⁾ + …` (superscripts are homogeneous
+//! degrees), the lowest degree is the LQ problem: `V⁽²⁾ = 1/2 x'P x`, `u⁽¹⁾ = -K x` from the
+//! CARE. For `d = 2, …, k`, with `V` known to degree `d` and `u` to degree `d - 1`:
+//!
+//! ```text
+//! ∇V⁽ᵈ⁺¹⁾(x) · (A - B K) x = -[H(x, u⁽¹⁾ + … + u⁽ᵈ⁻¹⁾)]_(d+1)      (V to degree d)
+//! u⁽ᵈ⁾ = -R⁻¹ [H_u(x, u⁽¹⁾ + … + u⁽ᵈ⁻¹⁾)]_d                       (V to degree d + 1)
+//! ```
+//!
+//! where `[·]_j` is the homogeneous part of degree `j`. `u⁽ᵈ⁾` does not enter the first line
+//! because the degree-1 part of `H_u` vanishes. The first line is linear in `V⁽ᵈ⁺¹⁾`, with the
+//! closed-loop Kronecker-sum operator; it is solved through the real Schur form of `A - B K`
+//! by a block-triangular sweep over the monomials (module `lukes::homogeneous`), never as a
+//! dense `n^(d+1)`-square system. The result is the value to degree `k + 1` and the feedback
+//! to degree `k`; the HJB residual of the truncated pair is `O(|x|^(k+2))`
+//! ([`hjb_residual`], [`residual_check`]). [`Synthesis`] reports the spectral abscissa of
+//! `A - B K` (the linear closed loop is Hurwitz by construction); an unstabilisable
+//! linearisation is the error [`RiccatiError::NotStabilisable`] inside [`HjbError::Riccati`].
+//!
+//! Files: [`SystemFile`] is the polynomial-system JSON contract of DESIGN.md
+//! (`x' = f(x) + g(x) u`, `J = 1/2 ∫ (x'Qx + u'Ru) dt`, plus optional `cross` and `l`);
+//! [`Law`] is the law JSON contract `{"degree", "feedback", "value"}`.
+//!
+//! ```
+//! use nalgebra::dmatrix;
+//! use pamkit_hjb::{synthesise, PolySystem};
+//! use pamkit_poly::Poly;
+//!
+//! // x' = x² + u (in the variables (x, u)), J = 1/2 ∫ x² + u² dt:
+//! // V'(x) = x² + x sqrt(x² + 1), so u = -V' = -x - x² - x³/2 + …
+//! let (x, u) = (Poly::variable(2, 0), Poly::variable(2, 1));
+//! let sys = PolySystem::new(1, vec![&(&x * &x) + &u], dmatrix![1.0], dmatrix![1.0], None, None)
+//!     .unwrap();
+//! let law = synthesise(&sys, 3).unwrap().law;
+//! for (e, c) in [(1, -1.0), (2, -1.0), (3, -0.5)] {
+//!     assert!((law.feedback[0].coefficient(&[e]) - c).abs() < 1e-12);
+//! }
+//! ```
 //!
 //! # Cost and equation convention
 //!
@@ -77,10 +133,18 @@
 #![warn(missing_docs)]
 
 mod error;
+mod hjb_error;
+mod lukes;
 mod lyapunov;
 mod riccati;
+mod table;
 mod util;
 
 pub use error::RiccatiError;
+pub use hjb_error::HjbError;
+pub use lukes::{
+    hjb_residual, residual_check, synthesise, Law, PolySystem, ResidualCheck, Synthesis, SystemFile,
+};
 pub use lyapunov::lyapunov;
 pub use riccati::{care, care_newton_kleinman, care_sign_function, CareMethod, CareSolution};
+pub use table::{GridAxis, ScheduledTable};

@@ -81,3 +81,40 @@ pub fn controllability_rcond(a: &DMatrix<f64>, b: &DMatrix<f64>) -> f64 {
     let sv = ctrb.singular_values();
     sv.min() / sv.max()
 }
+
+pub mod series;
+
+/// `P` with `V₂ = 1/2 x'P x` read off a value polynomial's quadratic coefficients.
+pub fn quadratic_matrix(value: &pamkit_poly::Poly, n: usize) -> DMatrix<f64> {
+    DMatrix::from_fn(n, n, |i, j| {
+        let mut e = vec![0u32; n];
+        e[i] += 1;
+        e[j] += 1;
+        let c = value.coefficient(&e);
+        if i == j {
+            2.0 * c
+        } else {
+            c
+        }
+    })
+}
+
+/// `K` with `u₁ = -K x` read off the feedback's linear coefficients.
+pub fn linear_gain(feedback: &[pamkit_poly::Poly], n: usize) -> DMatrix<f64> {
+    DMatrix::from_fn(feedback.len(), n, |j, i| {
+        let mut e = vec![0u32; n];
+        e[i] = 1;
+        -feedback[j].coefficient(&e)
+    })
+}
+
+/// `max |p_a - q_a| / max(1, |q_a|)` over the union of both polynomials' terms.
+pub fn coefficient_error(p: &pamkit_poly::Poly, q: &pamkit_poly::Poly) -> f64 {
+    p.terms()
+        .chain(q.terms())
+        .map(|(e, _)| {
+            let (a, b) = (p.coefficient(e), q.coefficient(e));
+            (a - b).abs() / b.abs().max(1.0)
+        })
+        .fold(0.0, f64::max)
+}
