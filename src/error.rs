@@ -78,6 +78,9 @@ pub enum Error {
     /// A fit failed.
     #[error(transparent)]
     Fit(#[from] pamkit_identification::FitError),
+    /// An HJB synthesis, law or scheduled table was rejected.
+    #[error(transparent)]
+    Hjb(#[from] pamkit_hjb::HjbError),
 }
 
 impl Error {

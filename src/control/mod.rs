@@ -4,3 +4,4 @@
 pub mod linear_axis_nmpc;
 pub mod open_peer;
 pub mod plant_dynamics;
+pub mod pressure_loop;
