@@ -303,3 +303,92 @@ impl Figure for Histogram<'_> {
         Ok(())
     }
 }
+
+/// A family of labelled curves `y(x)` in one panel, into `path` (.png or .svg).
+pub fn plot_curves(
+    curves: &[(String, Vec<(f64, f64)>)],
+    axis_labels: (&str, &str),
+    path: &Path,
+    title: &str,
+) -> Result<(), Error> {
+    let points = curves.iter().flat_map(|(_, c)| c.iter());
+    let (mut x0, mut x1, mut y0, mut y1) = (
+        f64::INFINITY,
+        f64::NEG_INFINITY,
+        f64::INFINITY,
+        f64::NEG_INFINITY,
+    );
+    for &(x, y) in points {
+        x0 = x0.min(x);
+        x1 = x1.max(x);
+        y0 = y0.min(y);
+        y1 = y1.max(y);
+    }
+    if !(x1 > x0 && y0.is_finite() && y1.is_finite()) {
+        return Err(Error::Plot {
+            path: path.to_path_buf(),
+            message: "no finite curve with two distinct abscissae to plot".into(),
+        });
+    }
+    let pad = if y1 > y0 {
+        0.05 * (y1 - y0)
+    } else {
+        0.5 * y0.abs().max(1e-9)
+    };
+    render(
+        &Curves {
+            curves,
+            axis_labels,
+            range: (x0, x1, y0 - pad, y1 + pad),
+            title,
+        },
+        path,
+    )
+}
+
+struct Curves<'a> {
+    curves: &'a [(String, Vec<(f64, f64)>)],
+    axis_labels: (&'a str, &'a str),
+    range: (f64, f64, f64, f64),
+    title: &'a str,
+}
+
+impl Figure for Curves<'_> {
+    fn size(&self) -> (u32, u32) {
+        (900, 600)
+    }
+    fn draw<DB: DrawingBackend>(&self, root: &DrawingArea<DB, Shift>) -> Result<(), String> {
+        let e = |err: DrawingAreaErrorKind<DB::ErrorType>| err.to_string();
+        root.fill(&WHITE).map_err(e)?;
+        let root = root.titled(self.title, (FONT, 22).into_font()).map_err(e)?;
+        let (x0, x1, y0, y1) = self.range;
+        let mut chart = ChartBuilder::on(&root)
+            .margin(12)
+            .x_label_area_size(40)
+            .y_label_area_size(80)
+            .build_cartesian_2d(x0..x1, y0..y1)
+            .map_err(e)?;
+        chart
+            .configure_mesh()
+            .x_desc(self.axis_labels.0)
+            .y_desc(self.axis_labels.1)
+            .label_style((FONT, 13).into_font())
+            .axis_desc_style((FONT, 14).into_font())
+            .draw()
+            .map_err(e)?;
+        for (i, (name, points)) in self.curves.iter().enumerate() {
+            let color = Palette99::pick(i).to_rgba();
+            chart
+                .draw_series(LineSeries::new(
+                    points.iter().copied(),
+                    color.stroke_width(2),
+                ))
+                .map_err(e)?
+                .label(name.clone())
+                .legend(move |(x, y)| {
+                    PathElement::new(vec![(x, y), (x + 18, y)], color.stroke_width(2))
+                });
+        }
+        draw_legend(&mut chart)
+    }
+}

@@ -2,7 +2,9 @@
 //! pressure dynamics, its LQ part against the scalar Riccati closed form, and the table
 //! against direct synthesis.
 
-use pamkit::control::pressure_loop::{PressureLoop, PressureLoopSettings, PressureLoopTable, BAR_PA};
+use pamkit::control::pressure_loop::{
+    PressureLoop, PressureLoopSettings, PressureLoopTable, BAR_PA,
+};
 use pamkit::plant::linear_axis::LinearAxisParams;
 use pamkit::plant::pressure::pressure_rate;
 use pamkit_hjb::{residual_check, synthesise};
@@ -24,7 +26,11 @@ fn setup() -> (LinearAxisParams, PressureLoop) {
 fn default_rig_has_a_linear_pressure_loop() {
     // The braided volume does not depend on pressure: eq. 13 is affine in p and u, so the
     // series stops at degree 1 (terms of degree 2 and 3 vanish to rounding).
-    let pl = PressureLoop::new(&LinearAxisParams::default(), PressureLoopSettings::default()).unwrap();
+    let pl = PressureLoop::new(
+        &LinearAxisParams::default(),
+        PressureLoopSettings::default(),
+    )
+    .unwrap();
     let law = synthesise(&pl.problem(0.1, 0.1).unwrap(), 3).unwrap().law;
     let c1 = law.feedback[0].coefficient(&[1]).abs();
     for j in [2u32, 3] {
@@ -43,7 +49,15 @@ fn taylor_model_matches_the_rig_pressure_dynamics_to_sixth_order() {
     let rt = drive.gas.rt();
     let exact = |xi: f64, nu: f64, hold_w: f64| {
         let mdot = (hold_w + nu * pl.input_scale_w()) / rt;
-        pressure_rate(&drive.gas, &drive.muscle, 1.0, x_s, v_s, p0 + xi * BAR_PA, mdot) / BAR_PA
+        pressure_rate(
+            &drive.gas,
+            &drive.muscle,
+            1.0,
+            x_s,
+            v_s,
+            p0 + xi * BAR_PA,
+            mdot,
+        ) / BAR_PA
     };
     // The holding input u0 makes p0 an equilibrium of the rig model: find it from the rig.
     let a: f64 = pressure_rate(&drive.gas, &drive.muscle, 1.0, x_s, v_s, p0, 0.0);

@@ -14,6 +14,7 @@ macro_rules! say {
 mod bench;
 mod rigs;
 mod sim;
+mod synth;
 
 use clap::{Parser, Subcommand};
 use std::process::ExitCode;
@@ -42,6 +43,13 @@ enum Command {
         #[command(subcommand)]
         action: bench::BenchAction,
     },
+    /// Synthesise controllers offline (HJB power series, scheduled tables).
+    Synth {
+        #[command(subcommand)]
+        action: synth::SynthAction,
+    },
+    /// Evaluate a law file (from `pamkit synth hjb`) at a state: prints u and V.
+    Eval(synth::EvalArgs),
 }
 
 /// Runs the command line; returns the process exit code.
@@ -52,6 +60,8 @@ pub fn main() -> ExitCode {
         Command::Rig { action } => rigs::run(action),
         Command::Sim(args) => sim::run(args),
         Command::Bench { action } => bench::run(action),
+        Command::Synth { action } => synth::run(action),
+        Command::Eval(args) => synth::run_eval(args),
     };
     match result {
         Ok(()) => ExitCode::SUCCESS,

@@ -163,7 +163,10 @@ impl PressureLoop {
             Poly::constant(2, dl),
             &Poly::constant(2, p0 - P_ATM_PA) + &xi.scale(BAR_PA),
         ];
-        let at = |p: &Poly| p.compose_truncated(&subs, deg).map_err(|e| HjbError::invalid("volume_m3", e.to_string()));
+        let at = |p: &Poly| {
+            p.compose_truncated(&subs, deg)
+                .map_err(|e| HjbError::invalid("volume_m3", e.to_string()))
+        };
         let v = at(&self.volume)?;
         let v_dl = at(&self.volume.derivative(0))?;
         let v_p = at(&self.volume.derivative(1))?;
@@ -220,7 +223,8 @@ impl PressureLoop {
             input_scale_w: self.input_scale_w,
             settings: s.clone(),
         };
-        table.metadata = serde_json::to_value(&meta).map_err(|e| Error::invalid("metadata", e.to_string()))?;
+        table.metadata =
+            serde_json::to_value(&meta).map_err(|e| Error::invalid("metadata", e.to_string()))?;
         Ok(PressureLoopTable { table, meta })
     }
 }
