@@ -48,6 +48,9 @@
 //!   `k = d` is exact to degree `d`. It is characterised by
 //!   `truncate(p · reciprocal_truncated(p, d), d) = 1`.
 //!
+//! [`Poly::linear_substitution`] is the linear case `q(z) = p(M z)`, done one variable at a
+//! time in dense arrays (used by HJB synthesis for its Schur changes of variables).
+//!
 //! # Evaluation
 //!
 //! [`Poly::eval`] works on any [`Scalar`]: `f64` and num-dual's `Copy` dual numbers
@@ -109,6 +112,7 @@ mod compose;
 mod display;
 mod error;
 mod json;
+mod linear_map;
 mod monomial;
 mod poly;
 

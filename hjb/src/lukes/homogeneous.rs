@@ -35,10 +35,10 @@ use crate::HjbError;
 #[derive(Clone, Debug)]
 pub(crate) struct KroneckerSumSolver {
     n: usize,
-    /// `x = U z`: the substitution taking polynomials in `x` to `z`.
-    to_schur: Vec<Poly>,
-    /// `z = U' x`: back.
-    from_schur: Vec<Poly>,
+    /// `U` row-major: `x = U z` takes polynomials in `x` to `z`.
+    to_schur: Vec<f64>,
+    /// `U'` row-major: `z = U' x`, back.
+    from_schur: Vec<f64>,
     s: DMatrix<f64>,
     /// Schur block index of each variable.
     block: Vec<usize>,
@@ -74,25 +74,11 @@ impl KroneckerSumSolver {
                 }
             }
         }
-        let linear = |m: &DMatrix<f64>| -> Vec<Poly> {
-            (0..n)
-                .map(|i| {
-                    Poly::from_terms(
-                        n,
-                        (0..n).map(|j| {
-                            let mut e = vec![0u32; n];
-                            e[j] = 1;
-                            (e, m[(i, j)])
-                        }),
-                    )
-                    .expect("n exponents of n variables")
-                })
-                .collect()
-        };
+        let row_major = |m: &DMatrix<f64>| -> Vec<f64> { m.transpose().as_slice().to_vec() };
         KroneckerSumSolver {
             n,
-            to_schur: linear(&u),
-            from_schur: linear(&u.transpose()),
+            to_schur: row_major(&u),
+            from_schur: row_major(&u.transpose()),
             s,
             block,
         }
@@ -107,8 +93,8 @@ impl KroneckerSumSolver {
             return Ok(Poly::zero(n));
         }
         let h_z = h
-            .compose(&self.to_schur)
-            .expect("n substitutions of n variables");
+            .linear_substitution(&self.to_schur)
+            .expect("an n×n finite matrix");
         let basis = monomial_basis(n, degree, degree);
         let index: HashMap<&[u32], usize> = basis
             .iter()
@@ -165,8 +151,8 @@ impl KroneckerSumSolver {
         }
         let w_z = Poly::from_terms(n, basis.into_iter().zip(coef)).expect("basis exponents");
         Ok(w_z
-            .compose(&self.from_schur)
-            .expect("n substitutions of n variables")
+            .linear_substitution(&self.from_schur)
+            .expect("an n×n finite matrix")
             .homogeneous_part(degree))
     }
 

@@ -59,7 +59,7 @@ pub fn synthesise(system: &PolySystem, degree: u32) -> Result<Synthesis, HjbErro
         let mut h = cost.compose_truncated(&subs, d + 1).map_err(internal)?;
         for (gi, fi) in grad.iter().zip(system.dynamics()) {
             let fc = fi.compose_truncated(&subs, d).map_err(internal)?;
-            h = &h + &gi.mul_truncated(&fc, d + 1);
+            h = &h + &product_part(gi, &fc, d + 1);
         }
         let w = solver.solve(&(-h.homogeneous_part(d + 1)), d + 1)?;
         value = &value + &w;
@@ -70,7 +70,7 @@ pub fn synthesise(system: &PolySystem, degree: u32) -> Result<Synthesis, HjbErro
             let mut s = cost_du[j].compose_truncated(&subs, d).map_err(internal)?;
             for (gi, row) in grad.iter().zip(&dyn_du) {
                 let fu = row[j].compose_truncated(&subs, d - 1).map_err(internal)?;
-                s = &s + &gi.mul_truncated(&fu, d);
+                s = &s + &product_part(gi, &fu, d);
             }
             hu.push(s.homogeneous_part(d));
         }
@@ -84,6 +84,24 @@ pub fn synthesise(system: &PolySystem, degree: u32) -> Result<Synthesis, HjbErro
         closed_loop_spectral_abscissa: riccati.closed_loop_spectral_abscissa,
         riccati,
     })
+}
+
+/// `[a b]_degree`, the homogeneous part of degree `degree` of `a b`, from the products of
+/// homogeneous parts only (the lower degrees of the Hamiltonian are known to vanish, so
+/// forming them would be wasted work).
+fn product_part(a: &Poly, b: &Poly, degree: u32) -> Poly {
+    let mut out = Poly::zero(a.nvars());
+    for j in 0..=degree {
+        let aj = a.homogeneous_part(j);
+        if aj.is_empty() {
+            continue;
+        }
+        let bj = b.homogeneous_part(degree - j);
+        if !bj.is_empty() {
+            out = &out + &(&aj * &bj);
+        }
+    }
+    out
 }
 
 /// `R⁻¹ h` for a vector of polynomials `h` (coefficientwise).
