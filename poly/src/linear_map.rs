@@ -186,7 +186,7 @@ impl Ranker {
         for s in 0..=size {
             binom[s][0] = 1;
             for t in 1..=s {
-                binom[s][t] = binom[s - 1][t - 1] + if t <= s - 1 { binom[s - 1][t] } else { 0 };
+                binom[s][t] = binom[s - 1][t - 1] + if t < s { binom[s - 1][t] } else { 0 };
             }
         }
         Ranker { n, binom }

@@ -172,7 +172,8 @@ impl PressureLoop {
         let v_p = at(&self.volume.derivative(1))?;
         let p = &Poly::constant(2, p0) + &xi.scale(BAR_PA);
         let denominator = &v + &p.mul_truncated(&v_p, deg).scale(n);
-        if !(denominator.constant_term() > 0.0) {
+        let effective_volume = denominator.constant_term();
+        if effective_volume.is_nan() || effective_volume <= 0.0 {
             return Err(HjbError::invalid(
                 "volume_m3",
                 format!(
