@@ -76,29 +76,33 @@ fn synth_hjb_rejects_bad_systems_naming_file_and_field() {
     let dir = tempfile::tempdir().unwrap();
     let out = dir.path().join("law.json");
     let out = out.to_str().unwrap();
-    let bad_r = write(
-        dir.path(),
-        "r.json",
-        &SCALAR.replace(r#""r": [[1.0]]"#, r#""r": [[0.0]]"#),
-    );
-    let o = pamkit(&[
-        "synth", "hjb", "--system", &bad_r, "--degree", "2", "--out", out,
-    ]);
-    assert_clean_failure(&o, &["r.json", "not positive definite"]);
-    let bad_q = write(
-        dir.path(),
-        "q.json",
-        &SCALAR.replace(r#""q": [[1.0]]"#, r#""q": [[1.0, 0.0]]"#),
-    );
-    let o = pamkit(&[
-        "synth", "hjb", "--system", &bad_q, "--degree", "2", "--out", out,
-    ]);
-    assert_clean_failure(&o, &["q.json", "q[0]"]);
-    let typo = write(dir.path(), "t.json", &SCALAR.replace(r#""q":"#, r#""Q":"#));
-    let o = pamkit(&[
-        "synth", "hjb", "--system", &typo, "--degree", "2", "--out", out,
-    ]);
-    assert_clean_failure(&o, &["t.json", "line", "unknown field `Q`"]);
+    let cases: [(&str, &str, &str, &[&str]); 3] = [
+        (
+            "r.json",
+            r#""r": [[1.0]]"#,
+            r#""r": [[0.0]]"#,
+            &["r.json", "not positive definite"],
+        ),
+        (
+            "q.json",
+            r#""q": [[1.0]]"#,
+            r#""q": [[1.0, 0.0]]"#,
+            &["q.json", "q[0]"],
+        ),
+        (
+            "t.json",
+            r#""q":"#,
+            r#""Q":"#,
+            &["t.json", "line", "unknown field `Q`"],
+        ),
+    ];
+    for (name, from, to, needles) in cases {
+        let sys = write(dir.path(), name, &SCALAR.replace(from, to));
+        let o = pamkit(&[
+            "synth", "hjb", "--system", &sys, "--degree", "2", "--out", out,
+        ]);
+        assert_clean_failure(&o, needles);
+    }
     assert!(!Path::new(out).exists(), "no output on failure");
 }
 

@@ -239,7 +239,15 @@ fn plot_law(table: &PressureLoopTable, path: &Path) -> Result<(), Error> {
                     (p_bar, table.feedback_w(x_s, velocity, p_bar * BAR_PA))
                 })
                 .collect();
-            (format!("x_s = {x_s:.3} m"), points)
+            // The local gain at p0 tells curves apart that the plot draws on top of each other.
+            let p0 = s.expansion_pressure_bar * BAR_PA;
+            let slope = (table.feedback_w(x_s, velocity, p0 + 0.01 * BAR_PA)
+                - table.feedback_w(x_s, velocity, p0 - 0.01 * BAR_PA))
+                / 0.02;
+            (
+                format!("x_s = {x_s:.3} m, du/dp(p0) = {slope:.1} W/bar"),
+                points,
+            )
         })
         .collect();
     plot_curves(
