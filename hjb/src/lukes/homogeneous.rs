@@ -189,3 +189,60 @@ fn shifted(a: &[u32], i: usize, j: usize, out: &mut [u32]) {
     out[i] -= 1;
     out[j] += 1;
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// `∇W · A x` computed directly with polynomial arithmetic.
+    fn apply(a: &DMatrix<f64>, w: &Poly) -> Poly {
+        let n = a.nrows();
+        let grad = w.gradient();
+        let mut out = Poly::zero(n);
+        for (i, g) in grad.iter().enumerate() {
+            for j in 0..n {
+                out = &out + &(g * &Poly::variable(n, j)).scale(a[(i, j)]);
+            }
+        }
+        out
+    }
+
+    #[test]
+    fn solves_with_real_and_complex_schur_blocks() {
+        // Eigenvalues -1 ± 2i, -0.5 ± 0.3i, -2 (two 2×2 blocks, one 1×1), mixed by a
+        // non-orthogonal similarity.
+        let d = DMatrix::from_row_slice(
+            5,
+            5,
+            &[
+                -1.0, 2.0, 0.0, 0.0, 0.0, -2.0, -1.0, 0.0, 0.0, 0.0, 0.0, 0.0, -0.5, 0.3, 0.0, 0.0,
+                0.0, -0.3, -0.5, 0.0, 0.0, 0.0, 0.0, 0.0, -2.0,
+            ],
+        );
+        let t = DMatrix::from_fn(5, 5, |i, j| {
+            if i == j {
+                1.0
+            } else {
+                0.1 * ((i * 7 + j * 3) % 5) as f64 - 0.2
+            }
+        });
+        let a = &t * d * t.clone().try_inverse().unwrap();
+        let solver = KroneckerSumSolver::new(&a);
+        for degree in [2u32, 3, 4] {
+            let h = Poly::from_terms(
+                5,
+                monomial_basis(5, degree, degree)
+                    .into_iter()
+                    .enumerate()
+                    .map(|(k, e)| (e, ((k * 13 % 7) as f64 - 3.0) / 2.0)),
+            )
+            .unwrap();
+            let w = solver.solve(&h, degree).unwrap();
+            let back = apply(&a, &w);
+            for (e, c) in h.terms().chain(back.terms()) {
+                let diff = (back.coefficient(e) - h.coefficient(e)).abs();
+                assert!(diff < 1e-10, "degree {degree} {e:?}: {c} off by {diff}");
+            }
+        }
+    }
+}
