@@ -16,6 +16,7 @@ mod reference;
 mod rigs;
 mod scenario_run;
 mod sim;
+mod synth;
 
 use clap::{Parser, Subcommand};
 use std::process::ExitCode;
@@ -46,6 +47,13 @@ enum Command {
         #[command(subcommand)]
         action: bench::BenchAction,
     },
+    /// Synthesise controllers offline (HJB power series, scheduled tables).
+    Synth {
+        #[command(subcommand)]
+        action: synth::SynthAction,
+    },
+    /// Evaluate a law file (from `pamkit synth hjb`) at a state: prints u and V.
+    Eval(synth::EvalArgs),
 }
 
 /// Runs the command line; returns the process exit code.
@@ -57,6 +65,8 @@ pub fn main() -> ExitCode {
         Command::Sim(args) => sim::run(args),
         Command::Reference(args) => reference::run(args),
         Command::Bench { action } => bench::run(action),
+        Command::Synth { action } => synth::run(action),
+        Command::Eval(args) => synth::run_eval(args),
     };
     match result {
         Ok(()) => ExitCode::SUCCESS,

@@ -7,3 +7,4 @@ pub mod linear_axis_nmpc;
 pub mod open_peer;
 pub mod plant_dynamics;
 pub mod pma_inverse;
+pub mod pressure_loop;
