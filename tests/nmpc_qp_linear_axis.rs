@@ -49,14 +49,17 @@ fn pressure_range(run: &OuterLoopRun) -> (f64, f64) {
 }
 
 #[test]
-fn hard_bounds_hold_at_every_sample_where_the_penalty_lets_the_pressure_past_them() {
+fn hard_bounds_hold_at_every_sample_where_the_penalty_version_stalls_at_them() {
     // At 6.5 bar mean pressure, holding x = 0.03 m needs a right-muscle pressure above 7 bar
     // (see nmpc_linear_axis.rs: without the penalty the Newton NMPC commands > 7.2 bar).
     let params = LinearAxisParams::default();
     let s = schedule(&[(0.0, 0.0, 0.155, 4.0), (0.1, 1.5, 0.03, 6.5)]);
     let penalty = run_outer_loop(&params, &s, 15, 600, OuterSolver::Newton).unwrap();
     let (p_lo, p_hi) = pressure_range(&penalty);
-    println!("penalty Newton NMPC: pressures in [{p_lo:.4}, {p_hi:.4}] bar");
+    println!(
+        "penalty Newton NMPC: pressures in [{p_lo:.4}, {p_hi:.10}] bar, {} failed samples",
+        penalty.failures
+    );
     for solver in [OuterSolver::QpBox, OuterSolver::QpClarabel] {
         let run = run_outer_loop(&params, &s, 15, 600, solver).unwrap();
         assert_eq!(run.failures, 0, "{solver:?}");
@@ -85,8 +88,15 @@ fn hard_bounds_hold_at_every_sample_where_the_penalty_lets_the_pressure_past_the
         );
         assert!(run.mean_active_bounds > 0.5, "{solver:?}");
     }
-    // The penalty version goes past the bound on the same run (the soft constraint's slack).
-    assert!(p_hi > 7.0 + 1e-6, "penalty peak {p_hi} bar");
+    // The penalty version reaches the bound on the same run but cannot hold the target with
+    // it: its line search fails and it falls back on most samples (423 of 600 with the C^3
+    // schedule; with the earlier C^2 schedule it also overshot the bound by 8e-6 bar).
+    assert!(p_hi > 7.0 - 1e-6, "penalty peak {p_hi} bar");
+    assert!(
+        penalty.failures > 300,
+        "penalty failures {}",
+        penalty.failures
+    );
 }
 
 /// `||x - clamp(x - (H x + g))||_inf`: zero exactly at the optimum of a box QP.
