@@ -3,7 +3,9 @@
 //! their limits by the penalty, and bad measurements handled by the fallback.
 
 use nalgebra::SVector;
-use pamkit::cascade::outer_loop::{run_outer_loop, schedule_target, OuterSolver};
+use pamkit::cascade::outer_loop::{
+    run_outer_loop, run_outer_loop_warm_started, run_outer_loop_with, schedule_target, OuterSolver,
+};
 use pamkit::cascade::setpoints::{Move, Schedule};
 use pamkit::control::linear_axis_nmpc::{
     linear_axis_nmpc, outer_loop_settings, outer_target, pressure_bounds,
@@ -136,4 +138,53 @@ fn open_peer_solves_the_same_problem_to_the_same_tracking() {
         .map(|(p, q)| (p - q).abs())
         .fold(0.0, f64::max);
     assert!(worst < 1e-4, "trajectories differ by {worst} m");
+}
+
+#[test]
+fn the_inverse_model_warm_start_is_accepted_and_tracks_the_seed001_moves() {
+    // Seed 001 modification 2 (eq. 41-43): every solve starts from the inverse dynamics along
+    // the reference instead of the shifted sequence. On this nominal loop (plant = model) the
+    // shifted sequence is already near-optimal, so the warm start does not improve tracking
+    // (0.163 mm against 0.131 mm over these 20 s); it must be accepted every sample (a refused
+    // guess would leave the run identical to the shifted one) and keep the loop on track.
+    let params = LinearAxisParams::default();
+    let schedule = Schedule::seed001_experiment();
+    let steps = 4000; // 20 s: the 4 bar moves and the rise to 5 bar
+    let settings = pamkit::control::linear_axis_nmpc::outer_loop_settings(&params, 15);
+    let shifted = run_outer_loop_with(
+        &params,
+        &schedule,
+        settings.clone(),
+        steps,
+        OuterSolver::Newton,
+    )
+    .unwrap();
+    let warm = run_outer_loop_warm_started(&params, &schedule, settings, steps).unwrap();
+    println!(
+        "max position error: shifted {:.3} mm, inverse-model warm start {:.3} mm; \
+         mean pressure {:.2e} / {:.2e} bar",
+        shifted.position_max_abs_m * 1e3,
+        warm.position_max_abs_m * 1e3,
+        shifted.mean_pressure_max_abs_bar,
+        warm.mean_pressure_max_abs_bar
+    );
+    let rms = |r: &pamkit::cascade::outer_loop::OuterLoopRun| {
+        let (x, xr) = (
+            r.log.column("x_m").unwrap(),
+            r.log.column("x_ref_m").unwrap(),
+        );
+        (x.iter().zip(&xr).map(|(a, b)| (a - b).powi(2)).sum::<f64>() / x.len() as f64).sqrt()
+    };
+    println!(
+        "rms position error: shifted {:.4e} m, warm start {:.4e} m",
+        rms(&shifted),
+        rms(&warm)
+    );
+    assert_eq!(warm.failures, 0);
+    assert!(
+        warm.position_max_abs_m < 3e-4,
+        "{}",
+        warm.position_max_abs_m
+    );
+    assert_ne!(warm.position_max_abs_m, shifted.position_max_abs_m);
 }

@@ -11,6 +11,7 @@
 //! scaled sequence with the pressure bounds as a box, warm-started by the same shift.
 
 use crate::cascade::setpoints::Schedule;
+use crate::control::flat_guess::{FlatGuess, MechanicsInverse};
 use crate::control::linear_axis_nmpc::{
     linear_axis_nmpc, linear_axis_qp_nmpc, outer_loop_qp_settings, outer_loop_settings,
     outer_target, pressure_bounds, LinearAxisMechanics, LinearAxisNmpc, LinearAxisQpNmpc,
@@ -127,8 +128,28 @@ pub fn run_outer_loop_with(
     };
     match qp {
         Some(q) => run_outer_loop_qp(params, schedule, settings, q, steps),
-        None => run_loop(params, schedule, settings, steps, solver, None),
+        None => run_loop(params, schedule, settings, steps, solver, None, false),
     }
+}
+
+/// Runs `steps` samples of the Newton-Raphson NMPC along `schedule` with the inverse-model
+/// warm start (seed 001 modification 2, eq. 41-43): every sample starts from the inverse
+/// dynamics' pressures along the reference ([`FlatGuess`]) instead of the shifted sequence.
+pub fn run_outer_loop_warm_started(
+    params: &LinearAxisParams,
+    schedule: &Schedule,
+    settings: NmpcSettings<2, 2>,
+    steps: usize,
+) -> Result<OuterLoopRun, Error> {
+    run_loop(
+        params,
+        schedule,
+        settings,
+        steps,
+        OuterSolver::Newton,
+        None,
+        true,
+    )
 }
 
 /// Runs `steps` outer-loop samples along `schedule` with the constrained QP NMPC, the given
@@ -147,10 +168,12 @@ pub fn run_outer_loop_qp(
         steps,
         OuterSolver::Newton,
         Some(qp_settings),
+        false,
     )
 }
 
-/// The loop; `qp` replaces the Newton solver by the QP variant.
+/// The loop; `qp` replaces the Newton solver by the QP variant; `warm_start` starts every
+/// Newton solve from the inverse model along the reference.
 fn run_loop(
     params: &LinearAxisParams,
     schedule: &Schedule,
@@ -158,8 +181,13 @@ fn run_loop(
     steps: usize,
     solver: OuterSolver,
     qp: Option<QpSettings>,
+    warm_start: bool,
 ) -> Result<OuterLoopRun, Error> {
     let start = schedule.at(0.0);
+    let guess: FlatGuess<_, 2, 2> = FlatGuess {
+        system: MechanicsInverse::new(params)?,
+        reference: schedule.move_list(),
+    };
     // The Newton NMPC also builds every sample's target (its model's inverse pressures).
     let mut nmpc = linear_axis_nmpc(params, settings.clone(), start.x_m, start.p_mean_pa)?;
     let plant = LinearAxisMechanics::new(params)?;
@@ -223,6 +251,9 @@ fn run_loop(
                 (u, !info.status.is_fallback(), info.iterations > 0)
             }
             (None, None) => {
+                if warm_start {
+                    nmpc.warm_start(&guess, t, ts);
+                }
                 let (u, info): (SVector<f64, 2>, SolveInfo) = nmpc
                     .solve(&x, &target)
                     .map_err(|e| Error::invalid("target", e.to_string()))?;

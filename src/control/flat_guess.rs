@@ -124,4 +124,37 @@ mod tests {
             assert!((y[0] - r.x_m).abs() < 1e-15 && (y[1] - r.p_mean_pa).abs() < 1e-6);
         }
     }
+
+    #[test]
+    fn the_guessed_sequence_lands_on_the_reference_within_the_euler_error() {
+        // Euler prediction (eq. 45) from the reference state with the guess ends within
+        // Euler's global error bound t_s T max|a| of the reference at the end of the horizon
+        // T = M t_s (the continuous-time inverse is exact only as t_s -> 0).
+        let params = LinearAxisParams::default();
+        let schedule = Schedule::seed001_experiment();
+        let mechanics = LinearAxisMechanics::new(&params).unwrap();
+        let guess: FlatGuess<_, 2, 2> = FlatGuess {
+            system: MechanicsInverse::new(&params).unwrap(),
+            reference: schedule.move_list(),
+        };
+        let (ts, m) = (5e-3, 15);
+        let a_max = (0..16_000)
+            .map(|k| schedule.at(k as f64 * ts).a_mps2.abs())
+            .fold(0.0, f64::max);
+        let euler_bound = ts * m as f64 * ts * a_max;
+        for t0 in [2.3, 2.8, 7.5, 22.1] {
+            let mut seq = vec![SVector::<f64, 2>::zeros(); m];
+            guess.fill(t0, ts, &mut seq);
+            let r = schedule.at(t0);
+            let mut x = SVector::from([r.x_m, r.v_mps]);
+            for u in &seq {
+                x += mechanics.derivative(&x, u, 0.0) * ts;
+            }
+            let error = (x[0] - schedule.at(t0 + m as f64 * ts).x_m).abs();
+            assert!(
+                error < euler_bound,
+                "t0 = {t0}: {error} m >= {euler_bound} m"
+            );
+        }
+    }
 }
