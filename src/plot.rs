@@ -303,3 +303,118 @@ impl Figure for Histogram<'_> {
         Ok(())
     }
 }
+
+/// How an [`XySeries`] is drawn.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum XyStyle {
+    /// A polyline through the points in order (a hysteresis loop, a time series).
+    Line,
+    /// Small dots (measured against predicted).
+    Points,
+}
+
+/// One series of an x-y chart.
+#[derive(Clone, Debug)]
+pub struct XySeries {
+    /// Legend label.
+    pub label: String,
+    /// Points in drawing order.
+    pub points: Vec<(f64, f64)>,
+    /// Line or dots.
+    pub style: XyStyle,
+}
+
+struct XyChart<'a> {
+    series: &'a [XySeries],
+    labels: (&'a str, &'a str),
+    title: &'a str,
+}
+
+impl Figure for XyChart<'_> {
+    fn size(&self) -> (u32, u32) {
+        (800, 560)
+    }
+    fn draw<DB: DrawingBackend>(&self, root: &DrawingArea<DB, Shift>) -> Result<(), String> {
+        let e = |err: DrawingAreaErrorKind<DB::ErrorType>| err.to_string();
+        let all = self.series.iter().flat_map(|s| s.points.iter());
+        let (mut x0, mut x1, mut y0, mut y1) = (
+            f64::INFINITY,
+            f64::NEG_INFINITY,
+            f64::INFINITY,
+            f64::NEG_INFINITY,
+        );
+        for &(x, y) in all {
+            x0 = x0.min(x);
+            x1 = x1.max(x);
+            y0 = y0.min(y);
+            y1 = y1.max(y);
+        }
+        let pad = |lo: f64, hi: f64| {
+            let d = if hi > lo {
+                0.04 * (hi - lo)
+            } else {
+                0.5 * lo.abs().max(1e-9)
+            };
+            (lo - d)..(hi + d)
+        };
+        root.fill(&WHITE).map_err(e)?;
+        let mut chart = ChartBuilder::on(root)
+            .caption(self.title, (FONT, 20).into_font())
+            .margin(12)
+            .x_label_area_size(40)
+            .y_label_area_size(70)
+            .build_cartesian_2d(pad(x0, x1), pad(y0, y1))
+            .map_err(e)?;
+        chart
+            .configure_mesh()
+            .x_desc(self.labels.0)
+            .y_desc(self.labels.1)
+            .label_style((FONT, 13).into_font())
+            .axis_desc_style((FONT, 14).into_font())
+            .draw()
+            .map_err(e)?;
+        for (i, s) in self.series.iter().enumerate() {
+            let color = Palette99::pick(i).to_rgba();
+            let anno = match s.style {
+                XyStyle::Line => chart
+                    .draw_series(LineSeries::new(
+                        s.points.iter().copied(),
+                        color.stroke_width(2),
+                    ))
+                    .map_err(e)?,
+                XyStyle::Points => chart
+                    .draw_series(s.points.iter().map(|&p| Circle::new(p, 2, color.filled())))
+                    .map_err(e)?,
+            };
+            anno.label(s.label.as_str()).legend(move |(x, y)| {
+                PathElement::new(vec![(x, y), (x + 18, y)], color.stroke_width(2))
+            });
+        }
+        draw_legend(&mut chart)
+    }
+}
+
+/// An x-y chart of `series` into `path` (.png or .svg): measured against model, hysteresis
+/// loops.
+pub fn plot_xy(
+    series: &[XySeries],
+    path: &Path,
+    title: &str,
+    x_label: &str,
+    y_label: &str,
+) -> Result<(), Error> {
+    if series.iter().all(|s| s.points.len() < 2) {
+        return Err(Error::Plot {
+            path: path.to_path_buf(),
+            message: "fewer than two points to plot".into(),
+        });
+    }
+    render(
+        &XyChart {
+            series,
+            labels: (x_label, y_label),
+            title,
+        },
+        path,
+    )
+}

@@ -1,106 +1,159 @@
-//! Linear least squares by a column-scaled thin SVD, and polynomial fits on monomial bases.
+//! Linear least squares `min ||W^(1/2) (y - Phi theta)||^2 + lambda ||S theta||^2` by a
+//! Householder QR (default) or a thin SVD of the column-scaled design (faer), never through
+//! the normal equations.
+//!
+//! The columns of `W^(1/2) Phi` are scaled to unit Euclidean norm (`S = diag(norms)`), so the
+//! badly scaled columns of physical units (metres against pascals, `x^5` against `x^0`) do not
+//! spoil the factorisation; the scaling is undone in the returned coefficients. The ridge
+//! `lambda` (dimensionless, default 0) acts on the scaled coefficients, i.e. relative to
+//! unit-norm columns, and enters as `p` extra rows `sqrt(lambda) I`.
+//!
+//! Covariance: with `A = (Phi_s^T Phi_s + lambda I)^-1` from the triangular factor (`R^-1 R^-T`)
+//! or the SVD (`V diag(1/s^2) V^T`), `Cov(theta_s) = sigma^2 (A - lambda A^2)` (the sandwich
+//! `A Phi_s^T Phi_s A`, exact also with ridge), `sigma^2 = ||W^(1/2) r||^2 / (N - p)`.
 
-use crate::metrics::{FitMetrics, MetricsError};
-use nalgebra::{DMatrix, DVector};
-use pamkit_poly::{Poly, PolyError};
+use crate::error::FitError;
+use faer::linalg::solvers::SolveLstsq;
+use faer::{Mat, MatRef};
+use serde::{Deserialize, Serialize};
 
-/// Why a fit failed.
-#[derive(Debug, thiserror::Error, Clone, PartialEq)]
-pub enum FitError {
-    /// Fewer samples than unknowns.
-    #[error("{samples} samples cannot determine {unknowns} coefficients")]
-    TooFewSamples {
-        /// Number of samples.
-        samples: usize,
-        /// Number of coefficients.
-        unknowns: usize,
-    },
-    /// A sample is NaN or infinite.
-    #[error("sample {index} is not finite")]
-    NonFinite {
-        /// Index of the offending sample.
-        index: usize,
-    },
-    /// A sample has the wrong number of regressor values.
-    #[error("sample {index} has {found} regressors, expected {expected}")]
-    WrongArity {
-        /// Index of the offending sample.
-        index: usize,
-        /// Expected number of regressors.
-        expected: usize,
-        /// Found number of regressors.
-        found: usize,
-    },
-    /// The design matrix is rank deficient: the data do not excite every basis function.
-    #[error("design matrix is rank deficient (rank {rank} of {unknowns}; condition number {condition:.3e})")]
-    RankDeficient {
-        /// Numerical rank.
-        rank: usize,
-        /// Number of coefficients.
-        unknowns: usize,
-        /// Ratio of largest to smallest singular value of the scaled design.
-        condition: f64,
-    },
-    /// A column of the design matrix is identically zero.
-    #[error("basis function {column} is zero on every sample")]
-    ZeroColumn {
-        /// Index of the zero column.
-        column: usize,
-    },
-    /// Metric computation failed.
-    #[error(transparent)]
-    Metrics(#[from] MetricsError),
-    /// Building the fitted polynomial failed.
-    #[error(transparent)]
-    Poly(#[from] PolyError),
+/// The factorisation that solves the least-squares problem.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum Factorization {
+    /// Householder QR of the scaled design (faster; the default).
+    #[default]
+    Qr,
+    /// Thin SVD of the scaled design (the reference; a little slower).
+    Svd,
 }
 
-/// The solution of `min ||y - Phi theta||`.
+/// Settings of [`least_squares`].
+#[derive(Clone, Debug, Default, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields, default)]
+pub struct LsSettings {
+    /// QR (default) or SVD.
+    pub factorization: Factorization,
+    /// Ridge `lambda >= 0` on the column-scaled coefficients; 0 (default) is plain least squares.
+    pub ridge: f64,
+    /// Singular values of the scaled design below `rank_tolerance * s_max` count as zero; `None`
+    /// (default) uses `max(N, p) eps`, the LAPACK convention for numerical rank.
+    pub rank_tolerance: Option<f64>,
+}
+
+/// The solution of a least-squares problem with its uncertainty.
 #[derive(Clone, Debug)]
 pub struct LeastSquares {
     /// Estimated coefficients.
-    pub theta: DVector<f64>,
-    /// Standard errors of the coefficients (`NaN`-free; zero when `N == p`).
-    pub std_errors: DVector<f64>,
+    pub theta: Vec<f64>,
+    /// Standard errors of the coefficients (zero when `N == p`).
+    pub std_errors: Vec<f64>,
+    /// Parameter covariance `p x p`.
+    pub covariance: Mat<f64>,
     /// Fitted values `Phi theta`.
-    pub fitted: DVector<f64>,
-    /// Condition number of the column-scaled design matrix.
+    pub fitted: Vec<f64>,
+    /// Residuals `y - Phi theta` (unweighted).
+    pub residuals: Vec<f64>,
+    /// Condition number of the column-scaled (weighted) design.
     pub condition: f64,
+    /// Numerical rank of the scaled design (equal to `p` on success).
+    pub rank: usize,
+    /// Residual degrees of freedom `N - p`.
+    pub dof: usize,
+    /// Residual standard deviation `sigma` (weighted).
+    pub sigma: f64,
 }
 
-/// Solves the linear least-squares problem `min ||y - phi theta||_2`.
-///
-/// Columns are scaled to unit Euclidean norm before a thin SVD; a singular value below
-/// `max(N, p) * eps * sigma_max` is treated as zero and reported as [`FitError::RankDeficient`]
-/// rather than silently regularised.
-pub fn least_squares(phi: &DMatrix<f64>, y: &DVector<f64>) -> Result<LeastSquares, FitError> {
-    let (n, p) = phi.shape();
-    if n < p || n == 0 {
+/// Checks shapes and finiteness of a problem; returns the number of samples.
+fn validate(phi: MatRef<'_, f64>, y: &[f64], weights: Option<&[f64]>) -> Result<(), FitError> {
+    let (n, p) = (phi.nrows(), phi.ncols());
+    if y.len() != n {
+        return Err(FitError::LengthMismatch {
+            what: "outputs",
+            expected: n,
+            found: y.len(),
+        });
+    }
+    if n < p || n == 0 || p == 0 {
         return Err(FitError::TooFewSamples {
             samples: n,
             unknowns: p,
         });
     }
     if let Some(index) =
-        (0..n).find(|&i| !y[i].is_finite() || phi.row(i).iter().any(|v| !v.is_finite()))
+        (0..n).find(|&i| !y[i].is_finite() || (0..p).any(|j| !phi[(i, j)].is_finite()))
     {
         return Err(FitError::NonFinite { index });
     }
-    let scales: Vec<f64> = (0..p).map(|j| phi.column(j).norm()).collect();
+    if let Some(w) = weights {
+        if w.len() != n {
+            return Err(FitError::LengthMismatch {
+                what: "weights",
+                expected: n,
+                found: w.len(),
+            });
+        }
+        if let Some(index) = w.iter().position(|v| !(v.is_finite() && *v >= 0.0)) {
+            return Err(FitError::BadWeight { index });
+        }
+    }
+    Ok(())
+}
+
+/// Solves the weighted, optionally ridge-regularised least-squares problem (module docs).
+///
+/// A numerically rank-deficient scaled design is reported as [`FitError::RankDeficient`]
+/// (with the rank and condition number) rather than silently regularised; pass a ridge to
+/// regularise on purpose.
+pub fn least_squares(
+    phi: MatRef<'_, f64>,
+    y: &[f64],
+    weights: Option<&[f64]>,
+    settings: &LsSettings,
+) -> Result<LeastSquares, FitError> {
+    validate(phi, y, weights)?;
+    if !(settings.ridge.is_finite() && settings.ridge >= 0.0) {
+        return Err(FitError::InvalidSetting {
+            field: "ridge",
+            reason: format!("must be finite and >= 0, got {}", settings.ridge),
+        });
+    }
+    let (n, p) = (phi.nrows(), phi.ncols());
+    let sqrt_w = |i: usize| weights.map_or(1.0, |w| w[i].sqrt());
+    let mut scales = vec![0.0; p];
+    for (j, s) in scales.iter_mut().enumerate() {
+        *s = (0..n)
+            .map(|i| (sqrt_w(i) * phi[(i, j)]).powi(2))
+            .sum::<f64>()
+            .sqrt();
+    }
     if let Some(column) = scales.iter().position(|&s| s == 0.0) {
         return Err(FitError::ZeroColumn { column });
     }
-    let mut scaled = phi.clone();
-    for (j, s) in scales.iter().enumerate() {
-        scaled.column_mut(j).scale_mut(1.0 / s);
-    }
-    let svd = scaled.svd(true, true);
-    let sigma = &svd.singular_values;
-    let smax = sigma.max();
-    let smin = sigma.min();
+    let lambda = settings.ridge;
+    let extra = if lambda > 0.0 { p } else { 0 };
+    let rows = n + extra;
+    let scaled = Mat::<f64>::from_fn(rows, p, |i, j| {
+        if i < n {
+            sqrt_w(i) * phi[(i, j)] / scales[j]
+        } else if i - n == j {
+            lambda.sqrt()
+        } else {
+            0.0
+        }
+    });
+    let rhs = Mat::<f64>::from_fn(rows, 1, |i, _| if i < n { sqrt_w(i) * y[i] } else { 0.0 });
+    let tol_factor = settings
+        .rank_tolerance
+        .unwrap_or((rows.max(p) as f64) * f64::EPSILON);
+    let (theta_s, a_inv, sigma) = match settings.factorization {
+        Factorization::Qr => solve_qr(scaled.as_ref(), rhs.as_ref()),
+        Factorization::Svd => solve_svd(scaled.as_ref(), rhs.as_ref())?,
+    };
+    let smax = sigma.iter().copied().fold(0.0, f64::max);
+    let smin = sigma.iter().copied().fold(f64::INFINITY, f64::min);
     let condition = smax / smin;
-    let tol = (n.max(p) as f64) * f64::EPSILON * smax;
-    let rank = sigma.iter().filter(|&&s| s > tol).count();
+    let rank = sigma.iter().filter(|&&s| s > tol_factor * smax).count();
     if rank < p {
         return Err(FitError::RankDeficient {
             rank,
@@ -108,90 +161,84 @@ pub fn least_squares(phi: &DMatrix<f64>, y: &DVector<f64>) -> Result<LeastSquare
             condition,
         });
     }
-    let (Some(u), Some(v_t)) = (svd.u.as_ref(), svd.v_t.as_ref()) else {
-        unreachable!("SVD was asked for U and V^T");
-    };
-    // theta_scaled = V diag(1/sigma) U^T y
-    let uty = u.transpose() * y;
-    let w = DVector::from_iterator(p, uty.iter().zip(sigma.iter()).map(|(a, s)| a / s));
-    let theta_scaled = v_t.transpose() * w;
-    let theta = DVector::from_iterator(p, theta_scaled.iter().zip(&scales).map(|(t, s)| t / s));
-    let fitted = phi * &theta;
-    let sse = (y - &fitted).norm_squared();
+    let theta: Vec<f64> = theta_s.iter().zip(&scales).map(|(t, s)| t / s).collect();
+    let mut fitted = vec![0.0; n];
+    for (j, &t) in theta.iter().enumerate() {
+        for (i, f) in fitted.iter_mut().enumerate() {
+            *f += phi[(i, j)] * t;
+        }
+    }
+    let residuals: Vec<f64> = y.iter().zip(&fitted).map(|(a, b)| a - b).collect();
+    let sse: f64 = residuals
+        .iter()
+        .enumerate()
+        .map(|(i, r)| (sqrt_w(i) * r).powi(2))
+        .sum();
     let dof = n - p;
     let sigma2 = if dof > 0 { sse / dof as f64 } else { 0.0 };
-    // Cov(theta_scaled) = sigma^2 V diag(1/sigma^2) V^T; diagonal only.
-    let std_errors = DVector::from_iterator(
-        p,
-        (0..p).map(|j| {
-            let var: f64 = (0..p).map(|k| (v_t[(k, j)] / sigma[k]).powi(2)).sum();
-            (sigma2 * var).sqrt() / scales[j]
-        }),
-    );
+    // Cov(theta_s) = sigma^2 (A - lambda A^2); unscale to Cov(theta).
+    let a2 = if lambda > 0.0 {
+        &a_inv * &a_inv
+    } else {
+        Mat::zeros(p, p)
+    };
+    let covariance = Mat::<f64>::from_fn(p, p, |i, j| {
+        sigma2 * (a_inv[(i, j)] - lambda * a2[(i, j)]) / (scales[i] * scales[j])
+    });
+    let std_errors = (0..p).map(|j| covariance[(j, j)].max(0.0).sqrt()).collect();
     Ok(LeastSquares {
         theta,
         std_errors,
+        covariance,
         fitted,
+        residuals,
         condition,
+        rank,
+        dof,
+        sigma: sigma2.sqrt(),
     })
 }
 
-/// A polynomial fitted to samples, with its metrics on the fitting data.
-#[derive(Clone, Debug)]
-pub struct PolynomialFit {
-    /// The fitted polynomial.
-    pub poly: Poly,
-    /// Coefficients in the order of the basis that was asked for.
-    pub coefficients: Vec<f64>,
-    /// Standard errors, same order.
-    pub std_errors: Vec<f64>,
-    /// Metrics on the fitting samples.
-    pub metrics: FitMetrics,
-    /// Condition number of the column-scaled design matrix.
-    pub condition: f64,
+/// QR path: scaled coefficients, `(R^T R)^-1`, and the singular values of `R` (those of the
+/// scaled design) for the rank and condition number.
+fn solve_qr(scaled: MatRef<'_, f64>, rhs: MatRef<'_, f64>) -> (Vec<f64>, Mat<f64>, Vec<f64>) {
+    let p = scaled.ncols();
+    let qr = scaled.qr();
+    let theta = qr.solve_lstsq(rhs);
+    let r = qr.thin_R().to_owned();
+    let sigma = r
+        .as_ref()
+        .singular_values()
+        .unwrap_or_else(|_| vec![0.0; p]);
+    // R^-1 by back substitution against the identity; A = R^-1 R^-T.
+    let mut r_inv = Mat::<f64>::identity(p, p);
+    r.as_ref().solve_upper_triangular_in_place(r_inv.as_mut());
+    let a = &r_inv * r_inv.transpose();
+    ((0..p).map(|j| theta[(j, 0)]).collect(), a, sigma)
 }
 
-/// Fits `y = sum_j c_j x^{basis_j}` to samples `(x_i, y_i)` by least squares.
-///
-/// `basis` lists exponent vectors (each of length `x_i.len()`), for example from
-/// [`pamkit_poly::monomial_basis`] or a structured subset of it.
-pub fn fit_polynomial(
-    inputs: &[Vec<f64>],
-    outputs: &[f64],
-    basis: &[Vec<u32>],
-) -> Result<PolynomialFit, FitError> {
-    let nvars = basis.first().map_or(0, Vec::len);
-    if inputs.len() != outputs.len() {
-        return Err(FitError::Metrics(MetricsError::LengthMismatch {
-            measured: outputs.len(),
-            predicted: inputs.len(),
-        }));
-    }
-    if let Some((index, x)) = inputs.iter().enumerate().find(|(_, x)| x.len() != nvars) {
-        return Err(FitError::WrongArity {
-            index,
-            expected: nvars,
-            found: x.len(),
-        });
-    }
-    let phi = DMatrix::from_fn(inputs.len(), basis.len(), |i, j| {
-        inputs[i]
-            .iter()
-            .zip(&basis[j])
-            .map(|(x, &e)| x.powi(e as i32))
-            .product()
+/// SVD path: `theta_s = V diag(1/s) U^T y`, `A = V diag(1/s^2) V^T`.
+fn solve_svd(
+    scaled: MatRef<'_, f64>,
+    rhs: MatRef<'_, f64>,
+) -> Result<(Vec<f64>, Mat<f64>, Vec<f64>), FitError> {
+    let p = scaled.ncols();
+    let svd = scaled
+        .thin_svd()
+        .map_err(|_| FitError::NoConvergence { what: "thin SVD" })?;
+    let (u, v) = (svd.U(), svd.V());
+    let s: Vec<f64> = (0..p).map(|k| svd.S()[k]).collect();
+    let uty = u.transpose() * rhs;
+    let inv = |k: usize| if s[k] > 0.0 { 1.0 / s[k] } else { 0.0 };
+    let theta = (0..p)
+        .map(|j| (0..p).map(|k| v[(j, k)] * uty[(k, 0)] * inv(k)).sum())
+        .collect();
+    let a = Mat::<f64>::from_fn(p, p, |i, j| {
+        (0..p)
+            .map(|k| v[(i, k)] * v[(j, k)] * inv(k) * inv(k))
+            .sum()
     });
-    let y = DVector::from_column_slice(outputs);
-    let ls = least_squares(&phi, &y)?;
-    let poly = Poly::from_terms(nvars, basis.iter().cloned().zip(ls.theta.iter().copied()))?;
-    let metrics = FitMetrics::compute(outputs, ls.fitted.as_slice())?;
-    Ok(PolynomialFit {
-        poly,
-        coefficients: ls.theta.iter().copied().collect(),
-        std_errors: ls.std_errors.iter().copied().collect(),
-        metrics,
-        condition: ls.condition,
-    })
+    Ok((theta, a, s))
 }
 
 #[cfg(test)]
@@ -199,39 +246,15 @@ mod tests {
     use super::*;
     use approx::assert_relative_eq;
 
-    #[test]
-    fn recovers_an_exact_polynomial_with_badly_scaled_columns() {
-        // y = 3 - 2e-5 p + 40 dl p*1e-5 on dl in metres, p in pascals: exact data.
-        let mut xs = Vec::new();
-        let mut ys = Vec::new();
-        for i in 0..7 {
-            for j in 0..5 {
-                let dl = 0.01 * i as f64;
-                let p = 1e5 * j as f64;
-                xs.push(vec![dl, p]);
-                ys.push(3.0 - 2e-5 * p + 4e-4 * dl * p);
-            }
-        }
-        let basis = vec![vec![0, 0], vec![0, 1], vec![1, 1]];
-        let fit = fit_polynomial(&xs, &ys, &basis).unwrap();
-        assert_relative_eq!(fit.coefficients[0], 3.0, max_relative = 1e-10);
-        assert_relative_eq!(fit.coefficients[1], -2e-5, max_relative = 1e-10);
-        assert_relative_eq!(fit.coefficients[2], 4e-4, max_relative = 1e-10);
-        assert!(fit.metrics.nrmse < 1e-12);
-        assert_relative_eq!(
-            fit.poly.eval(&[0.02, 3e5]),
-            3.0 - 6.0 + 2.4,
-            max_relative = 1e-10
-        );
+    fn line(x: &[f64]) -> Mat<f64> {
+        Mat::from_fn(x.len(), 2, |i, j| if j == 0 { 1.0 } else { x[i] })
     }
 
     #[test]
     fn straight_line_standard_errors_match_the_textbook_formula() {
-        // Simple regression: se(slope) = sigma / sqrt(Sxx).
+        // Simple regression: se(slope) = sigma / sqrt(Sxx), both factorisations.
         let x = [0.0, 1.0, 2.0, 3.0, 4.0, 5.0];
         let y = [0.1, 0.9, 2.2, 2.8, 4.1, 5.0];
-        let phi = DMatrix::from_fn(6, 2, |i, j| if j == 0 { 1.0 } else { x[i] });
-        let ls = least_squares(&phi, &DVector::from_column_slice(&y)).unwrap();
         let xm = x.iter().sum::<f64>() / 6.0;
         let ym = y.iter().sum::<f64>() / 6.0;
         let sxx: f64 = x.iter().map(|v| (v - xm).powi(2)).sum();
@@ -244,31 +267,69 @@ mod tests {
             .map(|(a, b)| (b - intercept - slope * a).powi(2))
             .sum();
         let sigma = (sse / 4.0).sqrt();
-        assert_relative_eq!(ls.theta[1], slope, max_relative = 1e-12);
-        assert_relative_eq!(ls.theta[0], intercept, max_relative = 1e-12);
-        assert_relative_eq!(ls.std_errors[1], sigma / sxx.sqrt(), max_relative = 1e-10);
-        let se0 = sigma * (1.0 / 6.0 + xm * xm / sxx).sqrt();
-        assert_relative_eq!(ls.std_errors[0], se0, max_relative = 1e-10);
+        for factorization in [Factorization::Qr, Factorization::Svd] {
+            let settings = LsSettings {
+                factorization,
+                ..LsSettings::default()
+            };
+            let ls = least_squares(line(&x).as_ref(), &y, None, &settings).unwrap();
+            assert_relative_eq!(ls.theta[1], slope, max_relative = 1e-12);
+            assert_relative_eq!(ls.theta[0], intercept, max_relative = 1e-12);
+            assert_relative_eq!(ls.std_errors[1], sigma / sxx.sqrt(), max_relative = 1e-10);
+            let se0 = sigma * (1.0 / 6.0 + xm * xm / sxx).sqrt();
+            assert_relative_eq!(ls.std_errors[0], se0, max_relative = 1e-10);
+            assert_eq!(ls.dof, 4);
+        }
+    }
+
+    #[test]
+    fn weights_equal_repeated_samples_and_ridge_matches_its_closed_form() {
+        // Weight 2 on a sample = that sample twice (same estimate).
+        let x = [0.0, 1.0, 2.0, 3.0];
+        let y = [0.3, 1.1, 1.9, 3.4];
+        let w = [1.0, 2.0, 1.0, 1.0];
+        let s = LsSettings::default();
+        let weighted = least_squares(line(&x).as_ref(), &y, Some(&w), &s).unwrap();
+        let xr = [0.0, 1.0, 1.0, 2.0, 3.0];
+        let yr = [0.3, 1.1, 1.1, 1.9, 3.4];
+        let repeated = least_squares(line(&xr).as_ref(), &yr, None, &s).unwrap();
+        for j in 0..2 {
+            assert_relative_eq!(weighted.theta[j], repeated.theta[j], max_relative = 1e-12);
+        }
+        // Ridge on one unit-norm column: theta_s = (c^T y) / (1 + lambda).
+        let phi = Mat::from_fn(4, 1, |i, _| x[i] + 1.0);
+        let norm = (1.0f64 + 4.0 + 9.0 + 16.0).sqrt();
+        let cty: f64 = (0..4).map(|i| (x[i] + 1.0) / norm * y[i]).sum();
+        let ridge = LsSettings {
+            ridge: 0.5,
+            ..LsSettings::default()
+        };
+        let ls = least_squares(phi.as_ref(), &y, None, &ridge).unwrap();
+        assert_relative_eq!(ls.theta[0], cty / 1.5 / norm, max_relative = 1e-12);
     }
 
     #[test]
     fn rank_deficiency_and_bad_samples_are_reported() {
-        let phi = DMatrix::from_fn(4, 2, |i, _| i as f64 + 1.0);
-        let y = DVector::from_element(4, 1.0);
+        let phi = Mat::from_fn(4, 2, |i, _| i as f64 + 1.0);
+        let y = [1.0; 4];
+        let s = LsSettings::default();
         assert!(matches!(
-            least_squares(&phi, &y),
+            least_squares(phi.as_ref(), &y, None, &s),
             Err(FitError::RankDeficient { rank: 1, .. })
         ));
-        let mut y_nan = y.clone();
-        y_nan[2] = f64::NAN;
-        let phi_ok = DMatrix::from_fn(4, 2, |i, j| (i as f64).powi(j as i32));
+        let phi_ok = Mat::from_fn(4, 2, |i, j| (i as f64).powi(j as i32));
+        let y_nan = [1.0, 1.0, f64::NAN, 1.0];
         assert_eq!(
-            least_squares(&phi_ok, &y_nan).unwrap_err(),
+            least_squares(phi_ok.as_ref(), &y_nan, None, &s).unwrap_err(),
             FitError::NonFinite { index: 2 }
         );
         assert!(matches!(
-            least_squares(&DMatrix::zeros(1, 2), &DVector::zeros(1)),
+            least_squares(Mat::<f64>::zeros(1, 2).as_ref(), &[0.0], None, &s),
             Err(FitError::TooFewSamples { .. })
         ));
+        assert_eq!(
+            least_squares(phi_ok.as_ref(), &y, Some(&[1.0, -1.0, 1.0, 1.0]), &s).unwrap_err(),
+            FitError::BadWeight { index: 1 }
+        );
     }
 }

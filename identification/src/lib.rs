@@ -1,21 +1,48 @@
 //! # pamkit-identification
 //!
-//! Least squares on polynomial bases and the fit metrics every pamkit fit reports.
+//! Fits the models of the seeds to measurements, by numerically sound least squares, with
+//! uncertainties and metrics. Solver-side only: nothing here knows a rig.
 //!
-//! A model `y = sum_j theta_j phi_j(x)` with monomial basis functions `phi_j(x) = x^alpha_j`
-//! (the graded basis of [`pamkit_poly`]) is fitted by minimising `||y - Phi theta||_2`.
-//! The design matrix `Phi` is column-scaled to unit norm and solved by a thin SVD, so the
-//! badly scaled columns of physical units (metres against pascals) do not spoil the
-//! conditioning; the scaling is undone in the returned coefficients. Standard errors follow
-//! from `sigma^2 (Phi^T Phi)^{-1}` with `sigma^2 = ||r||^2 / (N - p)`.
+//! **Least squares** ([`least_squares`]): `min ||W^(1/2)(y - Phi theta)||^2 + lambda ||S theta||^2`
+//! by a Householder QR (or a thin SVD) of the column-scaled design (faer), never the normal
+//! equations; rank deficiency reported, covariance `sigma^2 (Phi^T W Phi)^-1` (ridge: the
+//! sandwich), `sigma^2 = ||r||_W^2 / (N - p)`. **Sign constraints** ([`nnls`]): Clarabel in
+//! residual form `x = [w; e]`, `Phi w - e = y` (after an exact QR compression), KKT-checked.
+//!
+//! **Models**:
+//! - force `F(dl, p) = F1(dl) p - F2(dl)` (seed 001 eq. 4) and the double sum of seed 003 eq. 4,
+//!   on the samples with `F > 0` ([`force`]);
+//! - volume `V = (sum_j a_j dl^j)(sum_k b_k p^k)` (seed 001 eq. 2) by Gauss-Newton, and the
+//!   general bivariate polynomial ([`volume`]);
+//! - Prandtl-Ishlinskii hysteresis with its exact inverse ([`hysteresis`]) and the asymmetric
+//!   shifted PI model of seed 003 eq. 6-10 ([`aspi`]), on the play and shift operators of
+//!   [`operators`];
+//! - the PMA spring and damper `K(x)`, `B(x')` per inflation/deflation mode of seed 000 eq. 1-3
+//!   from motion logs with Savitzky-Golay derivatives ([`pma`], [`savgol`]);
+//! - the polytropic exponent of seed 001 eq. 3 from pressure logs ([`pressure`]).
 //!
 //! Metrics (the pamkit fit-report contract, DESIGN.md):
 //! - NRMSE = RMSE / (max y - min y);
 //! - fit% = 100 (1 - ||y - yhat|| / ||y - mean y||);
-//! - R^2 = 1 - ||y - yhat||^2 / ||y - mean y||^2.
+//! - R^2 = 1 - ||y - yhat||^2 / ||y - mean y||^2;
+//! - residual autocorrelation `rho_k` ([`residual_autocorrelation`]).
 
+pub mod aspi;
+mod error;
+pub mod force;
+pub mod hysteresis;
 mod least_squares;
 mod metrics;
+mod nnls;
+pub mod operators;
+pub mod pma;
+mod polynomial;
+pub mod pressure;
+pub mod savgol;
+pub mod volume;
 
-pub use least_squares::{fit_polynomial, least_squares, FitError, LeastSquares, PolynomialFit};
-pub use metrics::{FitMetrics, MetricsError};
+pub use error::FitError;
+pub use least_squares::{least_squares, Factorization, LeastSquares, LsSettings};
+pub use metrics::{residual_autocorrelation, train_count, FitMetrics, MetricsError};
+pub use nnls::{kkt, nnls, Kkt, Nnls, NnlsSettings, NnlsStatus};
+pub use polynomial::{check_columns, design_matrix, fit_polynomial, PolynomialFit};

@@ -97,6 +97,40 @@ impl FitMetrics {
     }
 }
 
+/// Normalised residual autocorrelation `rho_k = sum_t e_t e_(t+k) / sum_t e_t^2` for lags
+/// `k = 1..=max_lag` (mean removed first). White residuals give `|rho_k| < 1.96 / sqrt(N)` at
+/// 95 %; a larger value says the model leaves structure (dynamics, hysteresis) unexplained.
+pub fn residual_autocorrelation(residuals: &[f64], max_lag: usize) -> Vec<f64> {
+    let n = residuals.len();
+    if n == 0 {
+        return Vec::new();
+    }
+    let mean = residuals.iter().sum::<f64>() / n as f64;
+    let e: Vec<f64> = residuals.iter().map(|r| r - mean).collect();
+    let c0: f64 = e.iter().map(|v| v * v).sum();
+    (1..=max_lag.min(n.saturating_sub(1)))
+        .map(|k| {
+            if c0 > 0.0 {
+                e[..n - k]
+                    .iter()
+                    .zip(&e[k..])
+                    .map(|(a, b)| a * b)
+                    .sum::<f64>()
+                    / c0
+            } else {
+                0.0
+            }
+        })
+        .collect()
+}
+
+/// Splits `n` samples into a leading training part of `fraction` of them and the trailing
+/// rest for validation (contiguous, since hysteresis and dynamics need their history);
+/// returns the number of training samples.
+pub fn train_count(n: usize, fraction: f64) -> usize {
+    ((n as f64) * fraction.clamp(0.0, 1.0)).round() as usize
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -110,6 +144,16 @@ mod tests {
         assert_relative_eq!(m.nrmse, 0.5 / 3.0);
         assert_relative_eq!(m.fit_percent, 100.0 * (1.0 - 1.0 / 5f64.sqrt()));
         assert_relative_eq!(m.r2, 0.8);
+    }
+
+    #[test]
+    fn autocorrelation_of_an_alternating_and_a_constant_series() {
+        // e = +1, -1, +1, -1: rho_1 = -3/4, rho_2 = 2/4.
+        let r = residual_autocorrelation(&[1.0, -1.0, 1.0, -1.0], 2);
+        assert_relative_eq!(r[0], -0.75);
+        assert_relative_eq!(r[1], 0.5);
+        assert_eq!(residual_autocorrelation(&[2.0; 5], 3), vec![0.0; 3]);
+        assert_eq!(train_count(10, 0.75), 8);
     }
 
     #[test]

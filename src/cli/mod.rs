@@ -12,6 +12,9 @@ macro_rules! say {
 }
 
 mod bench;
+mod fit;
+mod fit_kinds;
+mod fit_merge;
 mod rigs;
 mod sim;
 
@@ -37,6 +40,11 @@ enum Command {
     },
     /// Simulate a rig open loop and write a CSV log (and a plot).
     Sim(sim::SimArgs),
+    /// Fit a model class of the seeds to a log (model JSON, report JSON, plot).
+    Fit {
+        #[command(subcommand)]
+        action: fit::FitAction,
+    },
     /// Measure controller solve times against the sampling budget.
     Bench {
         #[command(subcommand)]
@@ -52,6 +60,7 @@ pub fn main() -> ExitCode {
         Command::Rig { action } => rigs::run(action),
         Command::Sim(args) => sim::run(args),
         Command::Bench { action } => bench::run(action),
+        Command::Fit { action } => fit::run(action),
     };
     match result {
         Ok(()) => ExitCode::SUCCESS,

@@ -31,7 +31,7 @@ use crate::error::{require_finite, require_positive, Error};
 use crate::plant::disturbance::DisturbanceParams;
 use crate::plant::model::ContinuousModel;
 use nalgebra::{SMatrix, SVector};
-use pamkit_identification::fit_polynomial;
+use pamkit_identification::{fit_polynomial, LsSettings};
 use pamkit_poly::Scalar;
 use serde::{Deserialize, Serialize};
 
@@ -131,20 +131,18 @@ fn serres(table: &[SerresRow], quantity: &str, p_kpa: f64) -> f64 {
 /// coefficients in N/m, N/m^2, N/m^3.
 pub fn serres_spring_polynomial() -> Result<[f64; 3], Error> {
     let table = serres_table();
-    let (xs, ks): (Vec<Vec<f64>>, Vec<f64>) = (0..=40)
+    let (xs, ks): (Vec<f64>, Vec<f64>) = (0..=40)
         .map(|i| {
             let p = 150.0 + 10.0 * i as f64;
             let k = serres(&table, "spring_k", p);
             let f_ce = serres(&table, "contractile_force_fce", p);
-            (vec![f_ce / k * 1e-3], k * 1e3)
+            (f_ce / k * 1e-3, k * 1e3)
         })
         .unzip();
-    let fit = fit_polynomial(&xs, &ks, &[vec![0], vec![1], vec![2]])?;
-    Ok([
-        fit.coefficients[0],
-        fit.coefficients[1],
-        fit.coefficients[2],
-    ])
+    let basis = [vec![0], vec![1], vec![2]];
+    let fit = fit_polynomial(&[&xs], &ks, &basis, &LsSettings::default())?;
+    let c = fit.coefficients();
+    Ok([c[0], c[1], c[2]])
 }
 
 /// Serres' damping in contraction and relaxation at low pressure (150 kPa), N s/m.

@@ -22,7 +22,8 @@
 
 use crate::error::Error;
 use crate::plant::muscle::MuscleParams;
-use pamkit_identification::{fit_polynomial, FitMetrics};
+use pamkit_identification::force::{fit_force, ForceForm};
+use pamkit_identification::{FitMetrics, LsSettings};
 use pamkit_poly::Poly;
 
 /// The embedded datasheet table.
@@ -71,17 +72,15 @@ pub fn datasheet_points() -> Vec<DatasheetPoint> {
 /// metrics on the datasheet points.
 pub fn fit_datasheet_force(l0_m: f64) -> Result<(Poly, FitMetrics), Error> {
     let points = datasheet_points();
-    let inputs: Vec<Vec<f64>> = points
-        .iter()
-        .map(|p| vec![p.contraction * l0_m, p.p_gauge_pa])
-        .collect();
-    let outputs: Vec<f64> = points.iter().map(|p| p.force_n).collect();
-    // F1(dl) p - F2(dl): exponents (i, 1) for i = 0..=3 and (i, 0) for i = 0..=5.
-    let basis: Vec<Vec<u32>> = (0..=3u32)
-        .map(|i| vec![i, 1])
-        .chain((0..=5u32).map(|i| vec![i, 0]))
-        .collect();
-    let fit = fit_polynomial(&inputs, &outputs, &basis)?;
+    let dl: Vec<f64> = points.iter().map(|p| p.contraction * l0_m).collect();
+    let p: Vec<f64> = points.iter().map(|p| p.p_gauge_pa).collect();
+    let f: Vec<f64> = points.iter().map(|p| p.force_n).collect();
+    // F1(dl) p - F2(dl), cubic F1 and quintic F2 (the module docs say why).
+    let form = ForceForm::Separable {
+        f1_degree: 3,
+        f2_degree: 5,
+    };
+    let fit = fit_force(&dl, &p, &f, form, &LsSettings::default())?;
     Ok((fit.poly, fit.metrics))
 }
 

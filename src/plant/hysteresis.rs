@@ -12,9 +12,12 @@
 //! with `g(z) = g_1 z` (the seed's Lipschitz function, here linear). Inside a continuous-time
 //! plant the operators' memory `y_j(k-1)`, `W_l(k-1)` is held over one sample and the output is
 //! the piecewise-linear function of the current input above; [`Aspi::commit`] advances the
-//! memory at the end of each sample (exact for inputs monotone within a sample).
+//! memory at the end of each sample (exact for inputs monotone within a sample). The operators
+//! themselves are `pamkit_identification::operators` (one implementation for the fits and the
+//! plant); `pamkit fit aspi` identifies these parameters (`pamkit fit merge` writes them here).
 
 use crate::error::{require_finite, require_non_negative, require_positive, Error};
+use pamkit_identification::operators::{play, shift};
 use pamkit_poly::Scalar;
 use serde::{Deserialize, Serialize};
 
@@ -47,16 +50,6 @@ pub struct AspiState {
 #[derive(Clone, Debug, PartialEq)]
 pub struct Aspi {
     params: AspiParams,
-}
-
-#[inline]
-fn play_value(z: f64, r: f64, prev: f64) -> f64 {
-    (z - r).max((z + r).min(prev))
-}
-
-#[inline]
-fn shift_value(z: f64, c: f64, prev: f64) -> f64 {
-    (c * z).max(z.min(prev))
 }
 
 impl Aspi {
@@ -112,7 +105,7 @@ impl Aspi {
                 .params
                 .shift_factors
                 .iter()
-                .map(|&c| shift_value(z0, c, z0))
+                .map(|&c| shift(z0, c, z0))
                 .collect(),
         }
     }
@@ -128,16 +121,7 @@ impl Aspi {
             .zip(&p.play_weights)
             .zip(&state.play)
         {
-            let zr = z.re();
-            // Piecewise: follows z - r, z + r, or holds prev.
-            let y = if zr - r > (zr + r).min(prev) {
-                z - r
-            } else if zr + r < prev {
-                z + r
-            } else {
-                T::from(prev)
-            };
-            f += y * w;
+            f += play(z, r, prev) * w;
         }
         for ((&c, &v), &prev) in p
             .shift_factors
@@ -145,15 +129,7 @@ impl Aspi {
             .zip(&p.shift_weights)
             .zip(&state.shift)
         {
-            let zr = z.re();
-            let y = if c * zr > zr.min(prev) {
-                z * c
-            } else if zr < prev {
-                z
-            } else {
-                T::from(prev)
-            };
-            f += y * v;
+            f += shift(z, c, prev) * v;
         }
         f
     }
@@ -169,10 +145,10 @@ impl Aspi {
     pub fn commit(&self, state: &mut AspiState, z: f64) {
         let p = &self.params;
         for (y, &r) in state.play.iter_mut().zip(&p.play_thresholds) {
-            *y = play_value(z, r, *y);
+            *y = play(z, r, *y);
         }
         for (w, &c) in state.shift.iter_mut().zip(&p.shift_factors) {
-            *w = shift_value(z, c, *w);
+            *w = shift(z, c, *w);
         }
     }
 }

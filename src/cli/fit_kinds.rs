@@ -1,0 +1,586 @@
+//! The model classes behind `pamkit fit KIND`: unit conversion at the edge, the fit, the
+//! validation score, the model file and the plot of each kind.
+
+use crate::cli::fit::LogData;
+use crate::error::Error;
+use crate::plant::muscle::{Muscle, P_ATM_PA};
+use crate::plant::{RigName, RigParams};
+use crate::plot::{unit_of, XySeries, XyStyle};
+use clap::Args;
+use pamkit_identification::aspi::{fit_aspi, AspiSettings};
+use pamkit_identification::force::{fit_force, ForceForm};
+use pamkit_identification::hysteresis::{fit_pi, HysteresisFit, PiSettings};
+use pamkit_identification::pma::{fit_pma, PmaSettings};
+use pamkit_identification::pressure::{fit_polytropic, VolumeSample};
+use pamkit_identification::savgol::SavGolSettings;
+use pamkit_identification::volume::{fit_volume_bivariate, fit_volume_product};
+use pamkit_identification::{FitMetrics, LsSettings, PolynomialFit};
+use serde_json::{json, Value};
+use std::path::PathBuf;
+
+/// Options of the individual kinds (each kind reads its own).
+#[derive(Args, Debug)]
+pub(crate) struct KindArgs {
+    /// force/volume: the pressure column is `gauge` or `absolute` (rig logs: absolute bar).
+    #[arg(long, default_value = "absolute", value_name = "gauge|absolute")]
+    pressure_reference: String,
+    /// force/volume: the contraction column is relative (shortening / nominal length);
+    /// multiply by this nominal length, m (needed when the column's unit is not `_m`).
+    #[arg(long, value_name = "M")]
+    nominal_length_m: Option<f64>,
+    /// force: `separable` (seed 001 eq. 4) or `double-sum` (seed 003 eq. 4); volume: `product`
+    /// (seed 001 eq. 2) or `bivariate`.
+    #[arg(long)]
+    form: Option<String>,
+    /// force separable: degree of F1.
+    #[arg(long, default_value_t = 3)]
+    f1_degree: u32,
+    /// force separable: degree of F2.
+    #[arg(long, default_value_t = 5)]
+    f2_degree: u32,
+    /// force double-sum: highest pressure power; volume: degree in p.
+    #[arg(long)]
+    p_degree: Option<u32>,
+    /// force double-sum: highest contraction power; volume: degree in dl.
+    #[arg(long)]
+    dl_degree: Option<u32>,
+    /// hysteresis: number of plays (default 10); aspi: number of plays (default 4).
+    #[arg(long)]
+    operators: Option<usize>,
+    /// hysteresis/aspi: explicit play thresholds, comma separated (input units).
+    #[arg(long, value_delimiter = ',')]
+    thresholds: Option<Vec<f64>>,
+    /// hysteresis: no constant offset.
+    #[arg(long)]
+    no_offset: bool,
+    /// aspi: shift factors, comma separated (default 0.5,0.7,0.9).
+    #[arg(long, value_delimiter = ',')]
+    shift_factors: Option<Vec<f64>>,
+    /// aspi: degree of g(z) (default 3).
+    #[arg(long)]
+    g_degree: Option<usize>,
+    /// pma: known driven mass, kg (default: estimated).
+    #[arg(long)]
+    mass_kg: Option<f64>,
+    /// pma: leave out samples slower than this, m/s (default 0.005).
+    #[arg(long)]
+    min_speed_mps: Option<f64>,
+    /// pma/pressure: Savitzky-Golay half window, samples (default 10).
+    #[arg(long)]
+    half_window: Option<usize>,
+    /// pressure: rig whose muscle volume and gas temperature the pressure log belongs to.
+    #[arg(long, default_value = "linear-axis")]
+    rig: String,
+    /// pressure: that rig's parameter file (default: embedded).
+    #[arg(long, value_name = "FILE")]
+    rig_file: Option<PathBuf>,
+}
+
+/// What to plot.
+pub(crate) struct PlotSpec {
+    pub series: Vec<XySeries>,
+    pub title: String,
+    pub x_label: String,
+    pub y_label: String,
+}
+
+/// Everything a fit hands to the report, model file and plot.
+pub(crate) struct FitOutcome {
+    pub model: Value,
+    pub metrics: FitMetrics,
+    pub validation: Option<FitMetrics>,
+    pub names: Vec<String>,
+    pub coefficients: Vec<f64>,
+    pub std_errors: Vec<f64>,
+    pub condition: f64,
+    pub residuals: Vec<f64>,
+    pub solver: Value,
+    pub warnings: Vec<String>,
+    pub plot: PlotSpec,
+}
+
+fn pairs(x: &[f64], y: &[f64]) -> Vec<(f64, f64)> {
+    x.iter().copied().zip(y.iter().copied()).collect()
+}
+
+/// Gauge pressure in Pa from a column whose unit is its name's suffix.
+fn gauge_pa(log: &LogData, j: usize, reference: &str) -> Result<Vec<f64>, Error> {
+    let name = &log.names[j];
+    let scale = match unit_of(name) {
+        "bar" => 1e5,
+        "kpa" => 1e3,
+        "pa" => 1.0,
+        _ => return Err(log.error_at(
+            Some(0),
+            format!(
+                "cannot tell the unit of pressure column `{name}`: name it *_bar, *_kpa or *_pa"
+            ),
+        )),
+    };
+    let offset = match reference {
+        "gauge" => 0.0,
+        "absolute" => P_ATM_PA,
+        other => {
+            return Err(Error::UnknownName {
+                what: "pressure reference",
+                name: other.into(),
+                valid: "gauge, absolute".into(),
+            })
+        }
+    };
+    Ok(log.col(j).iter().map(|v| v * scale - offset).collect())
+}
+
+/// Contraction in m: as is for `_m` columns, else relative times `--nominal-length-m`.
+fn contraction_m(log: &LogData, j: usize, args: &KindArgs) -> Result<Vec<f64>, Error> {
+    let name = &log.names[j];
+    match (unit_of(name), args.nominal_length_m) {
+        ("m", _) => Ok(log.col(j).to_vec()),
+        (_, Some(l0)) if l0 > 0.0 && l0.is_finite() => Ok(log.col(j).iter().map(|c| c * l0).collect()),
+        _ => Err(log.error_at(
+            Some(0),
+            format!("contraction column `{name}` is not in m (*_m): give --nominal-length-m for a relative contraction"),
+        )),
+    }
+}
+
+/// Runs the fit of `kind` on `train`, scores `validation`.
+pub(crate) fn fit_kind(
+    kind: &str,
+    args: &KindArgs,
+    train: &LogData,
+    validation: Option<&LogData>,
+) -> Result<FitOutcome, Error> {
+    match kind {
+        "force" | "volume" => fit_static(kind, args, train, validation),
+        "hysteresis" | "aspi" => fit_hysteresis(kind, args, train, validation),
+        "pma" => fit_pma_kind(args, train, validation),
+        _ => fit_pressure_kind(args, train, validation),
+    }
+}
+
+fn fit_static(
+    kind: &str,
+    args: &KindArgs,
+    train: &LogData,
+    validation: Option<&LogData>,
+) -> Result<FitOutcome, Error> {
+    let inputs = |log: &LogData| -> Result<(Vec<f64>, Vec<f64>, Vec<f64>), Error> {
+        Ok((
+            contraction_m(log, 0, args)?,
+            gauge_pa(log, 1, &args.pressure_reference)?,
+            log.col(2).to_vec(),
+        ))
+    };
+    let (dl, p, y) = inputs(train)?;
+    let form = args.form.as_deref();
+    let mut solver = json!({"factorization": "qr", "pressure_variable": "gauge_pa", "contraction_variable": "dl_m"});
+    let (poly, fit, names): (pamkit_poly::Poly, PolynomialFit, Vec<String>) = if kind == "force" {
+        let form = match form.unwrap_or("separable") {
+            "separable" => ForceForm::Separable {
+                f1_degree: args.f1_degree,
+                f2_degree: args.f2_degree,
+            },
+            "double-sum" => ForceForm::DoubleSum {
+                pressure_degree: args.p_degree.unwrap_or(3),
+                contraction_degree: args.dl_degree.unwrap_or(4),
+            },
+            other => {
+                return Err(Error::UnknownName {
+                    what: "force form",
+                    name: other.into(),
+                    valid: "separable, double-sum".into(),
+                })
+            }
+        };
+        let fit =
+            fit_force(&dl, &p, &y, form, &LsSettings::default()).map_err(|e| train.fit_error(e))?;
+        solver["form"] = serde_json::to_value(form).expect("serialises");
+        (fit.poly.clone(), fit, form.names())
+    } else {
+        let (jd, kd) = (args.dl_degree.unwrap_or(3), args.p_degree.unwrap_or(1));
+        match form.unwrap_or("product") {
+            "product" => {
+                let f = fit_volume_product(&dl, &p, &y, jd, kd).map_err(|e| train.fit_error(e))?;
+                solver["gauss_newton"] = json!({"status": f.status, "iterations": f.iterations});
+                let names = (0..=jd)
+                    .map(|j| format!("a_{j}"))
+                    .chain((1..=kd).map(|k| format!("b_{k}")))
+                    .collect();
+                let fit = PolynomialFit {
+                    poly: f.poly.clone(),
+                    basis: Vec::new(),
+                    ls: f.ls,
+                    metrics: f.metrics,
+                };
+                (f.poly, fit, names)
+            }
+            "bivariate" => {
+                let fit =
+                    fit_volume_bivariate(&dl, &p, &y, jd, kd).map_err(|e| train.fit_error(e))?;
+                let names = fit
+                    .basis
+                    .iter()
+                    .map(|e| format!("dl^{} p^{}", e[0], e[1]))
+                    .collect();
+                (fit.poly.clone(), fit, names)
+            }
+            other => {
+                return Err(Error::UnknownName {
+                    what: "volume form",
+                    name: other.into(),
+                    valid: "product, bivariate".into(),
+                })
+            }
+        }
+    };
+    let predict = |dl: &[f64], p: &[f64]| -> Vec<f64> {
+        dl.iter()
+            .zip(p)
+            .map(|(a, b)| poly.eval(&[*a, *b]))
+            .collect()
+    };
+    // Force is scored where the muscle pulls (F > 0), as it is fitted.
+    let keep = |y: &[f64]| -> Vec<usize> {
+        (0..y.len())
+            .filter(|&i| kind != "force" || y[i] > 0.0)
+            .collect()
+    };
+    let score = |log: &LogData| -> Result<(Vec<f64>, Vec<f64>), Error> {
+        let (dl, p, y) = inputs(log)?;
+        let idx = keep(&y);
+        let pick = |v: &[f64]| idx.iter().map(|&i| v[i]).collect::<Vec<f64>>();
+        let yhat = predict(&pick(&dl), &pick(&p));
+        Ok((pick(&y), yhat))
+    };
+    let (ym, yhat) = score(train)?;
+    let val = validation.map(score).transpose()?;
+    let vmetrics = val
+        .as_ref()
+        .map(|(a, b)| FitMetrics::compute(a, b))
+        .transpose()
+        .map_err(|e| Error::Fit(e.into()))?;
+    let field = if kind == "force" {
+        "force_n"
+    } else {
+        "volume_m3"
+    };
+    let unit = if kind == "force" { "N" } else { "m^3" };
+    let lo = ym.iter().copied().fold(f64::INFINITY, f64::min);
+    let hi = ym.iter().copied().fold(f64::NEG_INFINITY, f64::max);
+    let mut series = vec![XySeries {
+        label: "fitting samples".into(),
+        points: pairs(&ym, &yhat),
+        style: XyStyle::Points,
+    }];
+    if let Some((a, b)) = &val {
+        series.push(XySeries {
+            label: "validation samples".into(),
+            points: pairs(a, b),
+            style: XyStyle::Points,
+        });
+    }
+    series.push(XySeries {
+        label: "model = measured".into(),
+        points: vec![(lo, lo), (hi, hi)],
+        style: XyStyle::Line,
+    });
+    Ok(FitOutcome {
+        model: json!({"kind": kind, field: poly}),
+        metrics: fit.metrics,
+        validation: vmetrics,
+        names,
+        coefficients: fit.ls.theta.clone(),
+        std_errors: fit.ls.std_errors.clone(),
+        condition: fit.ls.condition,
+        residuals: fit.ls.residuals.clone(),
+        solver,
+        warnings: Vec::new(),
+        plot: PlotSpec {
+            series,
+            title: format!("{kind} fit: model against measured"),
+            x_label: format!("measured {field}, {unit}"),
+            y_label: format!("model {field}, {unit}"),
+        },
+    })
+}
+
+fn hysteresis_solver<M>(fit: &HysteresisFit<M>) -> Value {
+    let s = &fit.solution;
+    json!({"method": "nnls (clarabel, residual form)", "status": s.status, "iterations": s.iterations,
+           "kkt": s.kkt, "at_bound": s.at_bound})
+}
+
+fn fit_hysteresis(
+    kind: &str,
+    args: &KindArgs,
+    train: &LogData,
+    validation: Option<&LogData>,
+) -> Result<FitOutcome, Error> {
+    let (z, y) = (train.col(0), train.col(1));
+    let (model, yhat, vhat, names, solver, sol, metrics, condition, mut warnings) = if kind
+        == "hysteresis"
+    {
+        let settings = PiSettings {
+            operators: args.operators.unwrap_or(10),
+            thresholds: args.thresholds.clone(),
+            offset: !args.no_offset,
+            ..PiSettings::default()
+        };
+        let fit = fit_pi(z, y, &settings).map_err(|e| train.fit_error(e))?;
+        let mut warnings = Vec::new();
+        let inverse = match fit.model.inverse() {
+            Ok(inv) => serde_json::to_value(inv).expect("serialises"),
+            Err(e) => {
+                warnings.push(format!("no inverse: {e}"));
+                Value::Null
+            }
+        };
+        let vhat = validation.map(|v| fit.model.simulate(v.col(0)));
+        let model = json!({"kind": kind, "input_column": train.names[0], "output_column": train.names[1],
+                           "pi": fit.model, "inverse": inverse});
+        (
+            model,
+            fit.model.simulate(z),
+            vhat,
+            fit.names.clone(),
+            hysteresis_solver(&fit),
+            fit.solution,
+            fit.metrics,
+            fit.condition,
+            warnings,
+        )
+    } else {
+        let mut settings = AspiSettings {
+            plays: args.operators.unwrap_or(4),
+            thresholds: args.thresholds.clone(),
+            ..AspiSettings::default()
+        };
+        if let Some(c) = &args.shift_factors {
+            settings.shift_factors.clone_from(c);
+        }
+        if let Some(d) = args.g_degree {
+            settings.g_degree = d;
+        }
+        let fit = fit_aspi(z, y, &settings).map_err(|e| train.fit_error(e))?;
+        let vhat = validation.map(|v| fit.model.simulate(v.col(0)));
+        let model = json!({"kind": kind, "input_column": train.names[0], "output_column": train.names[1], "aspi": fit.model});
+        (
+            model,
+            fit.model.simulate(z),
+            vhat,
+            fit.names.clone(),
+            hysteresis_solver(&fit),
+            fit.solution,
+            fit.metrics,
+            fit.condition,
+            Vec::new(),
+        )
+    };
+    if !sol.kkt.satisfied(1e-6) {
+        warnings.push(format!("KKT residuals above 1e-6: {:?}", sol.kkt));
+    }
+    let vmetrics = match (validation, &vhat) {
+        (Some(v), Some(h)) => {
+            Some(FitMetrics::compute(v.col(1), h).map_err(|e| Error::Fit(e.into()))?)
+        }
+        _ => None,
+    };
+    let mut series = vec![
+        XySeries {
+            label: "measured".into(),
+            points: pairs(z, y),
+            style: XyStyle::Line,
+        },
+        XySeries {
+            label: format!("{kind} model"),
+            points: pairs(z, &yhat),
+            style: XyStyle::Line,
+        },
+    ];
+    if let (Some(v), Some(h)) = (validation, &vhat) {
+        series.push(XySeries {
+            label: "validation measured".into(),
+            points: pairs(v.col(0), v.col(1)),
+            style: XyStyle::Line,
+        });
+        series.push(XySeries {
+            label: "validation model".into(),
+            points: pairs(v.col(0), h),
+            style: XyStyle::Line,
+        });
+    }
+    Ok(FitOutcome {
+        model,
+        metrics,
+        validation: vmetrics,
+        names,
+        coefficients: sol.theta.clone(),
+        std_errors: sol.std_errors.clone(),
+        condition,
+        residuals: sol.residuals.clone(),
+        solver,
+        warnings: std::mem::take(&mut warnings),
+        plot: PlotSpec {
+            series,
+            title: format!("{kind} loop: {} against {}", train.names[1], train.names[0]),
+            x_label: train.names[0].clone(),
+            y_label: train.names[1].clone(),
+        },
+    })
+}
+
+fn savgol(args: &KindArgs) -> SavGolSettings {
+    SavGolSettings {
+        half_window: args.half_window.unwrap_or(10),
+        ..SavGolSettings::default()
+    }
+}
+
+fn fit_pma_kind(
+    args: &KindArgs,
+    train: &LogData,
+    validation: Option<&LogData>,
+) -> Result<FitOutcome, Error> {
+    let mut settings = PmaSettings {
+        mass_kg: args.mass_kg,
+        savgol: savgol(args),
+        ..PmaSettings::default()
+    };
+    if let Some(v) = args.min_speed_mps {
+        settings.min_speed_mps = v;
+    }
+    let dt = train.dt.expect("pma logs have a time column");
+    let fit = fit_pma(train.col(1), train.col(2), dt, &settings).map_err(|e| train.fit_error(e))?;
+    let score = |log: &LogData| -> Result<(Vec<f64>, Vec<f64>, Vec<f64>), Error> {
+        let (used, uhat) = fit
+            .predict(log.col(1), log.dt.expect("time column"), &settings)
+            .map_err(|e| log.fit_error(e))?;
+        Ok((
+            used.iter().map(|&k| log.col(0)[k]).collect(),
+            used.iter().map(|&k| log.col(2)[k]).collect(),
+            uhat,
+        ))
+    };
+    let (t, u, uhat) = score(train)?;
+    let val = validation.map(score).transpose()?;
+    let vmetrics = val
+        .as_ref()
+        .map(|(_, a, b)| FitMetrics::compute(a, b))
+        .transpose()
+        .map_err(|e| Error::Fit(e.into()))?;
+    let model = json!({"kind": "pma", "mass_kg": fit.mass_kg, "spring_inflation": fit.spring_inflation,
+        "spring_deflation": fit.spring_deflation, "damping_inflation": fit.damping_inflation,
+        "damping_deflation": fit.damping_deflation});
+    Ok(FitOutcome {
+        model,
+        metrics: fit.metrics,
+        validation: vmetrics,
+        names: fit.names.clone(),
+        coefficients: fit.ls.theta.clone(),
+        std_errors: fit.ls.std_errors.clone(),
+        condition: fit.ls.condition,
+        residuals: fit.ls.residuals.clone(),
+        solver: json!({"factorization": "qr", "savgol": settings.savgol, "min_speed_mps": settings.min_speed_mps,
+                       "samples_left_out": train.col(0).len() - fit.used.len()}),
+        warnings: Vec::new(),
+        plot: PlotSpec {
+            series: vec![
+                XySeries {
+                    label: "measured u".into(),
+                    points: pairs(&t, &u),
+                    style: XyStyle::Points,
+                },
+                XySeries {
+                    label: "model u".into(),
+                    points: pairs(&t, &uhat),
+                    style: XyStyle::Points,
+                },
+            ],
+            title: "pma fit: input force, measured and model".into(),
+            x_label: "t, s".into(),
+            y_label: "u, N".into(),
+        },
+    })
+}
+
+fn fit_pressure_kind(
+    args: &KindArgs,
+    train: &LogData,
+    validation: Option<&LogData>,
+) -> Result<FitOutcome, Error> {
+    let rig: RigName = args.rig.parse()?;
+    let params = match &args.rig_file {
+        Some(path) => RigParams::from_file(rig, path)?,
+        None => RigParams::default_for(rig),
+    };
+    let (muscle, gas) = match &params {
+        RigParams::LinearAxis(p) => (&p.muscle, p.gas),
+        RigParams::HighSpeedAxis(p) => (&p.muscle, p.gas),
+        RigParams::IkerlanArm(p) => (&p.muscle, p.gas),
+        RigParams::CarbonellPma(_) => {
+            return Err(Error::invalid(
+                "--rig",
+                "carbonell-pma has no pressure dynamics; use a muscle rig",
+            ))
+        }
+    };
+    let muscle = Muscle::new(muscle.clone())?;
+    let p_abs: Vec<f64> = gauge_pa(train, 1, &args.pressure_reference)?
+        .iter()
+        .map(|p| p + P_ATM_PA)
+        .collect();
+    let dl = contraction_m(train, 2, args)?;
+    let volume: Vec<VolumeSample> = dl
+        .iter()
+        .zip(&p_abs)
+        .map(|(&d, &p)| {
+            let v = muscle.volume_partials(d, p);
+            VolumeSample {
+                v: v.v,
+                v_dl: v.v_dl,
+                v_p: v.v_p,
+            }
+        })
+        .collect();
+    let dt = train.dt.expect("pressure logs have a time column");
+    let fit = fit_polytropic(
+        &p_abs,
+        &dl,
+        train.col(3),
+        &volume,
+        gas.rt(),
+        dt,
+        savgol(args),
+    )
+    .map_err(|e| train.fit_error(e))?;
+    let mut warnings = Vec::new();
+    if validation.is_some() {
+        warnings.push(
+            "pressure: validation scoring is not implemented; `validation` is null".to_string(),
+        );
+    }
+    let t = train.col(0);
+    Ok(FitOutcome {
+        model: json!({"kind": "pressure", "polytropic_exponent": fit.exponent}),
+        metrics: fit.metrics,
+        validation: None,
+        names: vec!["polytropic_exponent".into()],
+        coefficients: fit.ls.theta.clone(),
+        std_errors: fit.ls.std_errors.clone(),
+        condition: fit.ls.condition,
+        residuals: fit.ls.residuals.clone(),
+        solver: json!({"factorization": "qr", "rig": rig.as_str(), "rt_j_per_kg": gas.rt()}),
+        warnings,
+        plot: PlotSpec {
+            series: vec![XySeries {
+                label: "p_bar".into(),
+                points: pairs(t, &p_abs.iter().map(|p| p * 1e-5).collect::<Vec<_>>()),
+                style: XyStyle::Line,
+            }],
+            title: format!("pressure log, fitted n = {:.4}", fit.exponent),
+            x_label: "t, s".into(),
+            y_label: "p, bar (abs)".into(),
+        },
+    })
+}
