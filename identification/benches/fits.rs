@@ -9,7 +9,11 @@ use std::hint::black_box;
 
 fn force_samples(n: usize) -> (Vec<f64>, Vec<f64>, Vec<f64>) {
     // Deterministic quasi-random samples (golden-ratio sequences) over the DMSP-20 range.
-    let (mut dl, mut p, mut f) = (Vec::with_capacity(n), Vec::with_capacity(n), Vec::with_capacity(n));
+    let (mut dl, mut p, mut f) = (
+        Vec::with_capacity(n),
+        Vec::with_capacity(n),
+        Vec::with_capacity(n),
+    );
     for i in 0..n {
         let a = (i as f64 * 0.618_033_988_75).fract();
         let b = (i as f64 * 0.754_877_666_25).fract();
@@ -33,7 +37,11 @@ fn bench(c: &mut Criterion) {
             300.0 * (1.0 - 0.5 * t) * (1.0 - (2.0 * std::f64::consts::PI * 5.0 * t).cos())
         })
         .collect();
-    let y: Vec<f64> = z.iter().enumerate().map(|(k, v)| 0.8 * v + (k % 5) as f64).collect();
+    let y: Vec<f64> = z
+        .iter()
+        .enumerate()
+        .map(|(k, v)| 0.8 * v + (k % 5) as f64)
+        .collect();
     c.bench_function("pi_fit_10_operators_30000_samples", |b| {
         b.iter(|| fit_pi(black_box(&z), &y, &PiSettings::default()).unwrap())
     });

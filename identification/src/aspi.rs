@@ -5,7 +5,7 @@
 //! ```
 //!
 //! with plays `y_j` (eq. 6-7) and shifts `W_l` (eq. 8-9), and its fit with `w_j, v_l >= 0`
-//! (monotone operators, as for the PI model) and `g` free, by [`nnls`].
+//! (monotone operators, as for the PI model; optionally free) and `g` free, by [`nnls`].
 //!
 //! Defaults: `N = 4` plays and `M = 3` shifts (seed 003 section 3); plays at
 //! `r_j = j/(N+1) max|z|`, `j = 1..N` (no `r = 0` play: `g`'s linear term is that identity,
@@ -53,6 +53,8 @@ pub struct AspiSettings {
     pub shift_factors: Vec<f64>,
     /// Degree `d` of `g` (3).
     pub g_degree: usize,
+    /// Constrain the operator weights to `>= 0` (default true); false is plain least squares.
+    pub nonnegative: bool,
     /// The NNLS solver.
     pub nnls: NnlsSettings,
 }
@@ -64,6 +66,7 @@ impl Default for AspiSettings {
             thresholds: None,
             shift_factors: vec![0.5, 0.7, 0.9],
             g_degree: 3,
+            nonnegative: true,
             nnls: NnlsSettings::default(),
         }
     }
@@ -182,7 +185,9 @@ pub fn fit_aspi(
             input[i].powi((j - n_ops) as i32)
         }
     });
-    let mask: Vec<bool> = (0..unknowns).map(|j| j < n_ops).collect();
+    let mask: Vec<bool> = (0..unknowns)
+        .map(|j| settings.nonnegative && j < n_ops)
+        .collect();
     let solution = nnls(phi.as_ref(), output, &mask, &settings.nnls)?;
     let n_plays = model.play_thresholds.len();
     model.play_weights = solution.theta[..n_plays].to_vec();

@@ -65,6 +65,9 @@ pub struct PiSettings {
     /// Fit a constant offset `c` (default true: a muscle's force at zero gauge pressure is not
     /// zero).
     pub offset: bool,
+    /// Constrain the play weights to `w_j >= 0` (default true: monotone, invertible models);
+    /// false gives plain least squares (the data README's baselines).
+    pub nonnegative: bool,
     /// The NNLS solver.
     pub nnls: NnlsSettings,
 }
@@ -75,6 +78,7 @@ impl Default for PiSettings {
             operators: 10,
             thresholds: None,
             offset: true,
+            nonnegative: true,
             nnls: NnlsSettings::default(),
         }
     }
@@ -185,13 +189,13 @@ impl PiModel {
         if r.first() != Some(&0.0) {
             return Err(not("the first threshold must be 0 (the linear part)".into()));
         }
-        if !(w[0] > 0.0) {
+        if w[0].is_nan() || w[0] <= 0.0 {
             return Err(not(format!(
                 "the weight of the r = 0 play must be > 0, got {}",
                 w[0]
             )));
         }
-        if let Some(j) = w.iter().position(|v| !(*v >= 0.0)) {
+        if let Some(j) = w.iter().position(|v| v.is_nan() || *v < 0.0) {
             return Err(not(format!("weight {j} must be >= 0, got {}", w[j])));
         }
         let n = r.len();
@@ -250,7 +254,9 @@ pub fn fit_pi(
             1.0
         }
     });
-    let mask: Vec<bool> = (0..unknowns).map(|j| j < n_ops).collect();
+    let mask: Vec<bool> = (0..unknowns)
+        .map(|j| settings.nonnegative && j < n_ops)
+        .collect();
     let solution = nnls(phi.as_ref(), output, &mask, &settings.nnls)?;
     let mut names: Vec<String> = thresholds
         .iter()

@@ -64,7 +64,15 @@ pub struct LeastSquares {
     pub sigma: f64,
 }
 
-/// Checks shapes and finiteness of a problem; returns the number of samples.
+/// Column `j` of a column-major matrix as a slice.
+pub(crate) fn column(phi: MatRef<'_, f64>, j: usize) -> &[f64] {
+    phi.col(j)
+        .try_as_col_major()
+        .expect("the caller made the matrix column-major")
+        .as_slice()
+}
+
+/// Checks shapes and finiteness of a problem.
 fn validate(phi: MatRef<'_, f64>, y: &[f64], weights: Option<&[f64]>) -> Result<(), FitError> {
     let (n, p) = (phi.nrows(), phi.ncols());
     if y.len() != n {
@@ -80,9 +88,12 @@ fn validate(phi: MatRef<'_, f64>, y: &[f64], weights: Option<&[f64]>) -> Result<
             unknowns: p,
         });
     }
-    if let Some(index) =
-        (0..n).find(|&i| !y[i].is_finite() || (0..p).any(|j| !phi[(i, j)].is_finite()))
-    {
+    // Column by column: the matrix is column-major, so this streams through memory.
+    let first_bad = (0..p)
+        .filter_map(|j| column(phi, j).iter().position(|v| !v.is_finite()))
+        .chain((0..n).find(|&i| !y[i].is_finite()))
+        .min();
+    if let Some(index) = first_bad {
         return Err(FitError::NonFinite { index });
     }
     if let Some(w) = weights {
@@ -111,6 +122,14 @@ pub fn least_squares(
     weights: Option<&[f64]>,
     settings: &LsSettings,
 ) -> Result<LeastSquares, FitError> {
+    // Work on a column-major matrix (a copy only for strided views).
+    let owned: Mat<f64>;
+    let phi = if phi.row_stride() == 1 || phi.nrows() <= 1 {
+        phi
+    } else {
+        owned = phi.to_owned();
+        owned.as_ref()
+    };
     validate(phi, y, weights)?;
     if !(settings.ridge.is_finite() && settings.ridge >= 0.0) {
         return Err(FitError::InvalidSetting {
@@ -120,12 +139,15 @@ pub fn least_squares(
     }
     let (n, p) = (phi.nrows(), phi.ncols());
     let sqrt_w = |i: usize| weights.map_or(1.0, |w| w[i].sqrt());
+    let root_w: Option<Vec<f64>> = weights.map(|w| w.iter().map(|v| v.sqrt()).collect());
     let mut scales = vec![0.0; p];
     for (j, s) in scales.iter_mut().enumerate() {
-        *s = (0..n)
-            .map(|i| (sqrt_w(i) * phi[(i, j)]).powi(2))
-            .sum::<f64>()
-            .sqrt();
+        let c = column(phi, j);
+        *s = match &root_w {
+            Some(w) => c.iter().zip(w).map(|(a, b)| (a * b).powi(2)).sum::<f64>(),
+            None => c.iter().map(|a| a * a).sum::<f64>(),
+        }
+        .sqrt();
     }
     if let Some(column) = scales.iter().position(|&s| s == 0.0) {
         return Err(FitError::ZeroColumn { column });
@@ -133,15 +155,30 @@ pub fn least_squares(
     let lambda = settings.ridge;
     let extra = if lambda > 0.0 { p } else { 0 };
     let rows = n + extra;
-    let scaled = Mat::<f64>::from_fn(rows, p, |i, j| {
-        if i < n {
-            sqrt_w(i) * phi[(i, j)] / scales[j]
-        } else if i - n == j {
-            lambda.sqrt()
-        } else {
-            0.0
+    let mut scaled = Mat::<f64>::zeros(rows, p);
+    for j in 0..p {
+        let dst = scaled
+            .col_mut(j)
+            .try_as_col_major_mut()
+            .expect("owned matrices are column-major")
+            .as_slice_mut();
+        let inv = 1.0 / scales[j];
+        match &root_w {
+            Some(w) => {
+                for ((d, a), b) in dst.iter_mut().zip(column(phi, j)).zip(w) {
+                    *d = a * b * inv;
+                }
+            }
+            None => {
+                for (d, a) in dst.iter_mut().zip(column(phi, j)) {
+                    *d = a * inv;
+                }
+            }
         }
-    });
+        if extra > 0 {
+            dst[n + j] = lambda.sqrt();
+        }
+    }
     let rhs = Mat::<f64>::from_fn(rows, 1, |i, _| if i < n { sqrt_w(i) * y[i] } else { 0.0 });
     let tol_factor = settings
         .rank_tolerance
@@ -164,8 +201,8 @@ pub fn least_squares(
     let theta: Vec<f64> = theta_s.iter().zip(&scales).map(|(t, s)| t / s).collect();
     let mut fitted = vec![0.0; n];
     for (j, &t) in theta.iter().enumerate() {
-        for (i, f) in fitted.iter_mut().enumerate() {
-            *f += phi[(i, j)] * t;
+        for (f, a) in fitted.iter_mut().zip(column(phi, j)) {
+            *f += a * t;
         }
     }
     let residuals: Vec<f64> = y.iter().zip(&fitted).map(|(a, b)| a - b).collect();
@@ -199,9 +236,12 @@ pub fn least_squares(
     })
 }
 
+/// Scaled coefficients, `A = (Phi_s^T Phi_s + lambda I)^-1`, singular values of the design.
+type Solved = (Vec<f64>, Mat<f64>, Vec<f64>);
+
 /// QR path: scaled coefficients, `(R^T R)^-1`, and the singular values of `R` (those of the
 /// scaled design) for the rank and condition number.
-fn solve_qr(scaled: MatRef<'_, f64>, rhs: MatRef<'_, f64>) -> (Vec<f64>, Mat<f64>, Vec<f64>) {
+fn solve_qr(scaled: MatRef<'_, f64>, rhs: MatRef<'_, f64>) -> Solved {
     let p = scaled.ncols();
     let qr = scaled.qr();
     let theta = qr.solve_lstsq(rhs);
@@ -218,10 +258,7 @@ fn solve_qr(scaled: MatRef<'_, f64>, rhs: MatRef<'_, f64>) -> (Vec<f64>, Mat<f64
 }
 
 /// SVD path: `theta_s = V diag(1/s) U^T y`, `A = V diag(1/s^2) V^T`.
-fn solve_svd(
-    scaled: MatRef<'_, f64>,
-    rhs: MatRef<'_, f64>,
-) -> Result<(Vec<f64>, Mat<f64>, Vec<f64>), FitError> {
+fn solve_svd(scaled: MatRef<'_, f64>, rhs: MatRef<'_, f64>) -> Result<Solved, FitError> {
     let p = scaled.ncols();
     let svd = scaled
         .thin_svd()

@@ -10,6 +10,11 @@
 //! `u = M x'' + sum_mode 1_mode (sum_i a_i x^(i+1) + sum_i b_i x'^(i+1))` is solved by
 //! [`least_squares`]; `d` is the residual. With `mass_kg` given, `M x''` moves to the left.
 //!
+//! With `input_hold` (default), the input is taken as held over each sample (zero-order hold,
+//! as digital rig controllers and `pamkit sim` apply it): the motion answers to `u_k` over
+//! `[t_k, t_k+1)`, so `x`, `x'`, `x''` are evaluated at its middle, `t_k + dt/2` (otherwise the
+//! half-sample lag, about `B dt/2`, shows up as extra mass).
+//!
 //! Samples with `|x'| < min_speed` are left out: there the mode is ambiguous (seed 000 blends
 //! the two modes smoothly across `x' = 0`, eq. 18).
 
@@ -32,6 +37,8 @@ pub struct PmaSettings {
     pub min_speed_mps: f64,
     /// The differentiating filter.
     pub savgol: SavGolSettings,
+    /// The input is held over each sample (module docs): true.
+    pub input_hold: bool,
 }
 
 impl Default for PmaSettings {
@@ -40,6 +47,7 @@ impl Default for PmaSettings {
             mass_kg: None,
             min_speed_mps: 0.005,
             savgol: SavGolSettings::default(),
+            input_hold: true,
         }
     }
 }
@@ -67,6 +75,13 @@ pub struct PmaFit {
     pub used: Vec<usize>,
 }
 
+/// `x`, `x'`, `x''` at the instants the input acts on (module docs).
+fn motion(x_m: &[f64], dt: f64, settings: &PmaSettings) -> Result<[Vec<f64>; 3], FitError> {
+    let shift = if settings.input_hold { 0.5 } else { 0.0 };
+    let d = |order| SavGol::shifted(settings.savgol, order, shift)?.apply(x_m, dt);
+    Ok([d(0)?, d(1)?, d(2)?])
+}
+
 /// Fits `M`, `K` and `B` per mode to `x(t)`, `u(t)` sampled every `dt` seconds.
 pub fn fit_pma(
     x_m: &[f64],
@@ -87,8 +102,7 @@ pub fn fit_pma(
             reason: format!("sample time must be > 0, got {dt}"),
         });
     }
-    let v = SavGol::new(settings.savgol, 1)?.apply(x_m, dt)?;
-    let a = SavGol::new(settings.savgol, 2)?.apply(x_m, dt)?;
+    let [x_m, v, a] = motion(x_m, dt, settings)?;
     let used: Vec<usize> = (0..x_m.len())
         .filter(|&i| v[i].abs() >= settings.min_speed_mps)
         .collect();
@@ -161,8 +175,7 @@ impl PmaFit {
         dt: f64,
         settings: &PmaSettings,
     ) -> Result<(Vec<usize>, Vec<f64>), FitError> {
-        let v = SavGol::new(settings.savgol, 1)?.apply(x_m, dt)?;
-        let a = SavGol::new(settings.savgol, 2)?.apply(x_m, dt)?;
+        let [x_m, v, a] = motion(x_m, dt, settings)?;
         let poly = |c: &[f64; 3], z: f64| c[0] + c[1] * z + c[2] * z * z;
         let used: Vec<usize> = (0..x_m.len())
             .filter(|&i| v[i].abs() >= settings.min_speed_mps)

@@ -64,13 +64,18 @@ pub fn design_matrix(columns: &[&[f64]], basis: &[Vec<u32>]) -> Result<Mat<f64>,
     }
     let mut phi = Mat::<f64>::zeros(n, basis.len());
     for (j, exps) in basis.iter().enumerate() {
-        let mut col = phi.col_mut(j);
-        for i in 0..n {
-            col[i] = columns
-                .iter()
-                .zip(exps)
-                .map(|(c, &e)| c[i].powi(e as i32))
-                .product();
+        let col = phi
+            .col_mut(j)
+            .try_as_col_major_mut()
+            .expect("owned matrices are column-major")
+            .as_slice_mut();
+        col.fill(1.0);
+        for (c, &e) in columns.iter().zip(exps) {
+            if e > 0 {
+                for (d, x) in col.iter_mut().zip(c.iter()) {
+                    *d *= x.powi(e as i32);
+                }
+            }
         }
     }
     Ok(phi)

@@ -41,9 +41,15 @@ pub struct SavGol {
 impl SavGol {
     /// Coefficients for the `order`-th derivative (0 = smoothing).
     pub fn new(settings: SavGolSettings, order: u32) -> Result<SavGol, FitError> {
+        SavGol::shifted(settings, order, 0.0)
+    }
+
+    /// As [`SavGol::new`], evaluated `shift` samples after each sample (e.g. 0.5: midway to the
+    /// next one).
+    pub fn shifted(settings: SavGolSettings, order: u32, shift: f64) -> Result<SavGol, FitError> {
         let m = settings.half_window;
         let q = settings.degree;
-        if m == 0 || q >= 2 * m + 1 || order as usize > q {
+        if m == 0 || q > 2 * m || order as usize > q {
             return Err(FitError::InvalidSetting {
                 field: "savgol",
                 reason: format!(
@@ -62,7 +68,7 @@ impl SavGol {
         let d = order as usize;
         let coef = (0..w)
             .map(|t| {
-                let tau = s(t);
+                let tau = s(t) + shift / m as f64;
                 (0..w)
                     .map(|i| {
                         (d..=q)
@@ -127,5 +133,13 @@ mod tests {
             assert_relative_eq!(d2[k], -60.0 + 2400.0 * t, epsilon = 1e-5);
             assert_relative_eq!(sm[k], y[k], epsilon = 1e-12);
         }
+        // Half a sample later: the cubic's value between samples.
+        let half = SavGol::shifted(s, 0, 0.5).unwrap().apply(&y, dt).unwrap();
+        let t = 3.5 * dt;
+        assert_relative_eq!(
+            half[3],
+            1.0 + 2.0 * t - 30.0 * t * t + 400.0 * t * t * t,
+            epsilon = 1e-12
+        );
     }
 }

@@ -12,7 +12,8 @@ fn excitation(noise: &mut Noise, n: usize) -> Vec<f64> {
     (0..n)
         .map(|k| {
             let t = k as f64 / n as f64;
-            5.0 * (1.0 - 0.7 * t) * (2.0 * std::f64::consts::PI * 6.0 * t).sin() + 0.3 * noise.normal()
+            5.0 * (1.0 - 0.7 * t) * (2.0 * std::f64::consts::PI * 6.0 * t).sin()
+                + 0.3 * noise.normal()
         })
         .collect()
 }
@@ -29,7 +30,11 @@ fn pi_then_inverse_pi_returns_the_input() {
     let inverse = model.inverse().unwrap();
     let z = excitation(&mut noise, 5000);
     let back = inverse.simulate(&model.simulate(&z));
-    let worst = z.iter().zip(&back).map(|(a, b)| (a - b).abs()).fold(0.0, f64::max);
+    let worst = z
+        .iter()
+        .zip(&back)
+        .map(|(a, b)| (a - b).abs())
+        .fold(0.0, f64::max);
     assert!(worst < 1e-9, "largest round-trip error {worst:e}");
 }
 
@@ -37,7 +42,10 @@ fn pi_then_inverse_pi_returns_the_input() {
 fn pi_fit_recovers_the_weights_of_a_simulated_loop() {
     let mut noise = Noise::new(5);
     let z = excitation(&mut noise, 20000);
-    let settings = PiSettings { operators: 5, ..PiSettings::default() };
+    let settings = PiSettings {
+        operators: 5,
+        ..PiSettings::default()
+    };
     let thresholds: Vec<f64> = {
         let amax = z.iter().fold(0.0f64, |a, v| a.max(v.abs()));
         (0..5).map(|j| j as f64 / 5.0 * amax).collect()
@@ -48,7 +56,11 @@ fn pi_fit_recovers_the_weights_of_a_simulated_loop() {
         offset: 3.0,
         thresholds,
     };
-    let y: Vec<f64> = truth.simulate(&z).iter().map(|v| v + 0.01 * noise.normal()).collect();
+    let y: Vec<f64> = truth
+        .simulate(&z)
+        .iter()
+        .map(|v| v + 0.01 * noise.normal())
+        .collect();
     let fit = fit_pi(&z, &y, &settings).unwrap();
     assert!(fit.solution.kkt.satisfied(1e-8), "{:?}", fit.solution.kkt);
     for (j, (&w, &t)) in fit.model.weights.iter().zip(&truth.weights).enumerate() {
@@ -56,13 +68,20 @@ fn pi_fit_recovers_the_weights_of_a_simulated_loop() {
         let tol = if se.is_nan() { 1e-3 } else { 4.0 * se + 1e-9 };
         assert!((w - t).abs() <= tol, "weight {j}: {w} vs {t} (se {se})");
     }
-    assert!(fit.metrics.fit_percent > 99.5, "{}", fit.metrics.fit_percent);
+    assert!(
+        fit.metrics.fit_percent > 99.5,
+        "{}",
+        fit.metrics.fit_percent
+    );
 }
 
 #[test]
 fn aspi_fit_reproduces_a_simulated_asymmetric_loop() {
     let mut noise = Noise::new(9);
-    let z: Vec<f64> = excitation(&mut noise, 20000).iter().map(|v| v + 6.0).collect();
+    let z: Vec<f64> = excitation(&mut noise, 20000)
+        .iter()
+        .map(|v| v + 6.0)
+        .collect();
     let settings = AspiSettings::default();
     let amax = z.iter().fold(0.0f64, |a, v| a.max(v.abs()));
     let truth = AspiModel {
@@ -77,6 +96,10 @@ fn aspi_fit_reproduces_a_simulated_asymmetric_loop() {
     let fit = fit_aspi(&z, &y, &settings).unwrap();
     assert!(fit.solution.kkt.satisfied(1e-8), "{:?}", fit.solution.kkt);
     let yhat = fit.model.simulate(&z);
-    let worst = y.iter().zip(&yhat).map(|(a, b)| (a - b).abs()).fold(0.0, f64::max);
+    let worst = y
+        .iter()
+        .zip(&yhat)
+        .map(|(a, b)| (a - b).abs())
+        .fold(0.0, f64::max);
     assert!(worst < 1e-6, "noise-free loop reproduced to {worst:e}");
 }

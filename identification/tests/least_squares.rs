@@ -11,7 +11,9 @@ use pamkit_identification::{least_squares, Factorization, LsSettings};
 
 /// A degree-`d` monomial basis on unscaled x in [0, 10]: columns from 1 to 1e`d`.
 fn vandermonde(n: usize, d: usize) -> Mat<f64> {
-    Mat::from_fn(n, d + 1, |i, j| (10.0 * i as f64 / (n - 1) as f64).powi(j as i32))
+    Mat::from_fn(n, d + 1, |i, j| {
+        (10.0 * i as f64 / (n - 1) as f64).powi(j as i32)
+    })
 }
 
 /// Normal equations by a Cholesky of Phi^T Phi (nalgebra), the method not to use.
@@ -29,12 +31,17 @@ fn qr_equals_svd_on_ill_conditioned_bases_where_normal_equations_fail() {
     let d = 9;
     let phi = vandermonde(n, d);
     // Exact data from known coefficients, so every correct solver must return them.
-    let truth: Vec<f64> = (0..=d).map(|j| (-1.0f64).powi(j as i32) / (j as f64 + 1.0)).collect();
+    let truth: Vec<f64> = (0..=d)
+        .map(|j| (-1.0f64).powi(j as i32) / (j as f64 + 1.0))
+        .collect();
     let y: Vec<f64> = (0..n)
         .map(|i| (0..=d).map(|j| phi[(i, j)] * truth[j]).sum())
         .collect();
     let solve = |factorization| {
-        let s = LsSettings { factorization, ..LsSettings::default() };
+        let s = LsSettings {
+            factorization,
+            ..LsSettings::default()
+        };
         least_squares(phi.as_ref(), &y, None, &s).unwrap()
     };
     let qr = solve(Factorization::Qr);
@@ -48,10 +55,20 @@ fn qr_equals_svd_on_ill_conditioned_bases_where_normal_equations_fail() {
     for j in 0..=d {
         let scale = phi.col(j).norm_l2();
         // Agreement in the scaled coordinates (each column's contribution to the fit).
-        assert!(((qr.theta[j] - svd.theta[j]) * scale).abs() < 1e-10 * y.iter().map(|v| v * v).sum::<f64>().sqrt(),
-            "coefficient {j}: qr {} svd {}", qr.theta[j], svd.theta[j]);
+        assert!(
+            ((qr.theta[j] - svd.theta[j]) * scale).abs()
+                < 1e-10 * y.iter().map(|v| v * v).sum::<f64>().sqrt(),
+            "coefficient {j}: qr {} svd {}",
+            qr.theta[j],
+            svd.theta[j]
+        );
     }
-    let qr_worst = qr.theta.iter().zip(&truth).map(|(a, b)| (a - b).abs()).fold(0.0, f64::max);
+    let qr_worst = qr
+        .theta
+        .iter()
+        .zip(&truth)
+        .map(|(a, b)| (a - b).abs())
+        .fold(0.0, f64::max);
     assert!(qr_worst < 1e-3, "QR coefficient error {qr_worst:e}");
     let qr_err = qr.residuals.iter().map(|r| r.abs()).fold(0.0, f64::max);
     let ymax = y.iter().fold(0.0f64, |a, v| a.max(v.abs()));
@@ -61,8 +78,15 @@ fn qr_equals_svd_on_ill_conditioned_bases_where_normal_equations_fail() {
     match normal_equations(&phi, &y) {
         None => {}
         Some(theta) => {
-            let worst = theta.iter().zip(&truth).map(|(a, b)| (a - b).abs()).fold(0.0, f64::max);
-            assert!(worst > 100.0 * qr_worst, "normal equations {worst:e} vs QR {qr_worst:e}");
+            let worst = theta
+                .iter()
+                .zip(&truth)
+                .map(|(a, b)| (a - b).abs())
+                .fold(0.0, f64::max);
+            assert!(
+                worst > 100.0 * qr_worst,
+                "normal equations {worst:e} vs QR {qr_worst:e}"
+            );
         }
     }
 }
@@ -71,12 +95,15 @@ fn qr_equals_svd_on_ill_conditioned_bases_where_normal_equations_fail() {
 fn force_round_trip_is_within_three_standard_errors_and_errors_match_the_scatter() {
     // A seed 001 eq. 4 characteristic F = (a0 + a1 dl) p - (b0 + b1 dl), noise 5 N.
     let truth = [2.0e-3, -6.0e-3, -50.0, 2.0e3];
-    let form = ForceForm::Separable { f1_degree: 1, f2_degree: 1 };
+    let form = ForceForm::Separable {
+        f1_degree: 1,
+        f2_degree: 1,
+    };
     let sigma = 5.0;
     let draws = 200;
     let mut noise = Noise::new(7);
     let mut estimates = vec![Vec::new(); 4];
-    let mut reported = vec![0.0; 4];
+    let mut reported = [0.0; 4];
     let mut outside = 0;
     for _ in 0..draws {
         let (mut dl, mut p, mut f) = (Vec::new(), Vec::new(), Vec::new());
@@ -98,13 +125,25 @@ fn force_round_trip_is_within_three_standard_errors_and_errors_match_the_scatter
         }
     }
     // 3 sigma: 0.27 % of 800 coefficient draws, about 2; allow 8.
-    assert!(outside <= 8, "{outside} estimates outside 3 standard errors");
+    assert!(
+        outside <= 8,
+        "{outside} estimates outside 3 standard errors"
+    );
     for j in 0..4 {
         let mean = estimates[j].iter().sum::<f64>() / draws as f64;
-        let sd = (estimates[j].iter().map(|e| (e - mean).powi(2)).sum::<f64>() / (draws - 1) as f64).sqrt();
+        let sd = (estimates[j].iter().map(|e| (e - mean).powi(2)).sum::<f64>()
+            / (draws - 1) as f64)
+            .sqrt();
         // The sample sd of 200 draws is within about 10 % of the truth (2 sigma: 2/sqrt(400)).
         let ratio = reported[j] / sd;
-        assert!((0.85..1.15).contains(&ratio), "coefficient {j}: reported {} vs scatter {sd} ({ratio})", reported[j]);
-        assert!((mean - truth[j]).abs() < 4.0 * sd / (draws as f64).sqrt(), "coefficient {j} biased");
+        assert!(
+            (0.85..1.15).contains(&ratio),
+            "coefficient {j}: reported {} vs scatter {sd} ({ratio})",
+            reported[j]
+        );
+        assert!(
+            (mean - truth[j]).abs() < 4.0 * sd / (draws as f64).sqrt(),
+            "coefficient {j} biased"
+        );
     }
 }

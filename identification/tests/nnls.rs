@@ -9,7 +9,13 @@ use pamkit_identification::{kkt, least_squares, nnls, LsSettings, NnlsSettings};
 
 fn sse(phi: &Mat<f64>, y: &[f64], theta: &[f64]) -> f64 {
     (0..phi.nrows())
-        .map(|i| (y[i] - (0..phi.ncols()).map(|j| phi[(i, j)] * theta[j]).sum::<f64>()).powi(2))
+        .map(|i| {
+            (y[i]
+                - (0..phi.ncols())
+                    .map(|j| phi[(i, j)] * theta[j])
+                    .sum::<f64>())
+            .powi(2)
+        })
         .sum()
 }
 
@@ -18,13 +24,21 @@ fn brute_force(phi: &Mat<f64>, y: &[f64], mask: &[bool]) -> f64 {
     let p = phi.ncols();
     let mut best = f64::INFINITY;
     for subset in 0..(1u32 << p) {
-        let keep: Vec<usize> = (0..p).filter(|&j| !mask[j] || subset & (1 << j) != 0).collect();
+        let keep: Vec<usize> = (0..p)
+            .filter(|&j| !mask[j] || subset & (1 << j) != 0)
+            .collect();
         if keep.is_empty() {
             continue;
         }
         let sub = Mat::from_fn(phi.nrows(), keep.len(), |i, c| phi[(i, keep[c])]);
-        let Ok(ls) = least_squares(sub.as_ref(), y, None, &LsSettings::default()) else { continue };
-        if keep.iter().zip(&ls.theta).any(|(&j, t)| mask[j] && *t < 0.0) {
+        let Ok(ls) = least_squares(sub.as_ref(), y, None, &LsSettings::default()) else {
+            continue;
+        };
+        if keep
+            .iter()
+            .zip(&ls.theta)
+            .any(|(&j, t)| mask[j] && *t < 0.0)
+        {
             continue;
         }
         let mut theta = vec![0.0; p];
@@ -43,18 +57,28 @@ fn random_problems_satisfy_kkt_and_match_brute_force() {
         let (n, p) = (60, 6);
         // Badly scaled columns (1e-3 .. 1e3) to exercise the scaling.
         let phi = Mat::from_fn(n, p, |_, j| 10f64.powi(j as i32 - 3) * noise.normal());
-        let truth: Vec<f64> = (0..p).map(|j| if j % 2 == 0 { -1.0 } else { 1.0 } * 10f64.powi(3 - j as i32)).collect();
-        let y: Vec<f64> = (0..n).map(|i| (0..p).map(|j| phi[(i, j)] * truth[j]).sum::<f64>() + 0.1 * noise.normal()).collect();
+        let truth: Vec<f64> = (0..p)
+            .map(|j| if j % 2 == 0 { -1.0 } else { 1.0 } * 10f64.powi(3 - j as i32))
+            .collect();
+        let y: Vec<f64> = (0..n)
+            .map(|i| (0..p).map(|j| phi[(i, j)] * truth[j]).sum::<f64>() + 0.1 * noise.normal())
+            .collect();
         let mask: Vec<bool> = (0..p).map(|j| j != 5).collect();
         let sol = nnls(phi.as_ref(), &y, &mask, &NnlsSettings::default()).unwrap();
         assert!(sol.kkt.satisfied(1e-8), "case {case}: {:?}", sol.kkt);
-        assert!(sol.at_bound.iter().any(|&b| b), "case {case}: negative truths must hit bounds");
+        assert!(
+            sol.at_bound.iter().any(|&b| b),
+            "case {case}: negative truths must hit bounds"
+        );
         // The KKT residual computed independently agrees.
         let scales: Vec<f64> = (0..p).map(|j| phi.col(j).norm_l2()).collect();
         assert_eq!(kkt(phi.as_ref(), &y, &sol.theta, &mask, &scales), sol.kkt);
         let best = brute_force(&phi, &y, &mask);
         let got = sse(&phi, &y, &sol.theta);
-        assert!((got - best).abs() <= 1e-9 * best.max(1e-12), "case {case}: {got} vs {best}");
+        assert!(
+            (got - best).abs() <= 1e-9 * best.max(1e-12),
+            "case {case}: {got} vs {best}"
+        );
     }
 }
 

@@ -15,23 +15,23 @@ use std::path::{Path, PathBuf};
 pub(crate) enum FitAction {
     /// Muscle force F(dl, p) = F1(dl) p - F2(dl) (seed 001 eq. 4) or the double sum of seed 003
     /// eq. 4, on the samples with F > 0. Columns: dl_m, p_bar, force_n.
-    Force(FitArgs),
+    Force(Box<FitArgs>),
     /// Muscle volume V(dl, p): product form of seed 001 eq. 2 or a general bivariate
     /// polynomial. Columns: dl_m, p_bar, volume_m3.
-    Volume(FitArgs),
+    Volume(Box<FitArgs>),
     /// Prandtl-Ishlinskii hysteresis (plays, weights >= 0) with its inverse. Columns: input,
     /// output.
-    Hysteresis(FitArgs),
+    Hysteresis(Box<FitArgs>),
     /// Asymmetric shifted PI hysteresis (seed 003 eq. 6-10). Columns: input, output.
-    Aspi(FitArgs),
+    Aspi(Box<FitArgs>),
     /// Single-muscle M, K(x), B(x') per inflation/deflation mode (seed 000 eq. 1-3).
     /// Columns: t_s, x_m, u_n.
-    Pma(FitArgs),
+    Pma(Box<FitArgs>),
     /// Polytropic exponent of the pressure dynamics (seed 001 eq. 3). Columns: t_s, p_bar,
     /// dl_m, mdot_kgps.
-    Pressure(FitArgs),
+    Pressure(Box<FitArgs>),
     /// Write a fitted model into a rig's parameters (for `pamkit sim --rig-file`).
-    Merge(crate::cli::fit_merge::MergeArgs),
+    Merge(Box<crate::cli::fit_merge::MergeArgs>),
 }
 
 /// The arguments every fit shares.
@@ -217,7 +217,7 @@ pub(crate) fn run(action: FitAction) -> Result<(), Error> {
         FitAction::Aspi(a) => ("aspi", a),
         FitAction::Pma(a) => ("pma", a),
         FitAction::Pressure(a) => ("pressure", a),
-        FitAction::Merge(m) => return crate::cli::fit_merge::run(m),
+        FitAction::Merge(m) => return crate::cli::fit_merge::run(*m),
     };
     let full = read_log(&args.log, kind, &args.columns)?;
     let (train, validation) = match (&args.validate, args.split) {

@@ -50,12 +50,18 @@ pub(crate) struct KindArgs {
     /// hysteresis/aspi: explicit play thresholds, comma separated (input units).
     #[arg(long, value_delimiter = ',')]
     thresholds: Option<Vec<f64>>,
+    /// hysteresis/aspi: operator weights of either sign (plain least squares) instead of >= 0.
+    #[arg(long)]
+    free_weights: bool,
     /// hysteresis: no constant offset.
     #[arg(long)]
     no_offset: bool,
     /// aspi: shift factors, comma separated (default 0.5,0.7,0.9).
     #[arg(long, value_delimiter = ',')]
     shift_factors: Option<Vec<f64>>,
+    /// aspi: no shift operators (with `--operators 0`: the static polynomial g alone).
+    #[arg(long, conflicts_with = "shift_factors")]
+    no_shifts: bool,
     /// aspi: degree of g(z) (default 3).
     #[arg(long)]
     g_degree: Option<usize>,
@@ -99,6 +105,9 @@ pub(crate) struct FitOutcome {
     pub plot: PlotSpec,
 }
 
+/// Three sample series (inputs and output, or time, measured and model).
+type Series3 = (Vec<f64>, Vec<f64>, Vec<f64>);
+
 fn pairs(x: &[f64], y: &[f64]) -> Vec<(f64, f64)> {
     x.iter().copied().zip(y.iter().copied()).collect()
 }
@@ -110,12 +119,14 @@ fn gauge_pa(log: &LogData, j: usize, reference: &str) -> Result<Vec<f64>, Error>
         "bar" => 1e5,
         "kpa" => 1e3,
         "pa" => 1.0,
-        _ => return Err(log.error_at(
-            Some(0),
-            format!(
+        _ => {
+            return Err(log.error_at(
+                Some(0),
+                format!(
                 "cannot tell the unit of pressure column `{name}`: name it *_bar, *_kpa or *_pa"
             ),
-        )),
+            ))
+        }
     };
     let offset = match reference {
         "gauge" => 0.0,
@@ -165,7 +176,7 @@ fn fit_static(
     train: &LogData,
     validation: Option<&LogData>,
 ) -> Result<FitOutcome, Error> {
-    let inputs = |log: &LogData| -> Result<(Vec<f64>, Vec<f64>, Vec<f64>), Error> {
+    let inputs = |log: &LogData| -> Result<Series3, Error> {
         Ok((
             contraction_m(log, 0, args)?,
             gauge_pa(log, 1, &args.pressure_reference)?,
@@ -325,6 +336,7 @@ fn fit_hysteresis(
             operators: args.operators.unwrap_or(10),
             thresholds: args.thresholds.clone(),
             offset: !args.no_offset,
+            nonnegative: !args.free_weights,
             ..PiSettings::default()
         };
         let fit = fit_pi(z, y, &settings).map_err(|e| train.fit_error(e))?;
@@ -358,6 +370,9 @@ fn fit_hysteresis(
         };
         if let Some(c) = &args.shift_factors {
             settings.shift_factors.clone_from(c);
+        }
+        if args.no_shifts {
+            settings.shift_factors.clear();
         }
         if let Some(d) = args.g_degree {
             settings.g_degree = d;
@@ -452,7 +467,7 @@ fn fit_pma_kind(
     }
     let dt = train.dt.expect("pma logs have a time column");
     let fit = fit_pma(train.col(1), train.col(2), dt, &settings).map_err(|e| train.fit_error(e))?;
-    let score = |log: &LogData| -> Result<(Vec<f64>, Vec<f64>, Vec<f64>), Error> {
+    let score = |log: &LogData| -> Result<Series3, Error> {
         let (used, uhat) = fit
             .predict(log.col(1), log.dt.expect("time column"), &settings)
             .map_err(|e| log.fit_error(e))?;

@@ -6,7 +6,8 @@
 //! eq. 4, `F = F1(dl) p - F2(dl)`, after scaling the relative contraction by the muscle's
 //! nominal length (`dl = kappa L0`); the fit is the same for every length, since the
 //! datasheet's force depends on the relative contraction only. `F1` is cubic and `F2` quintic
-//! (10 coefficients): on the 47 datasheet points this gives NRMSE 0.0042 and fit 98.3 %
+//! (10 coefficients), fitted on the 46 datasheet points with `F > 0` (seed 001 eq. 4 defines the
+//! polynomial where the muscle pulls; the slack row `0,0,0` is left out): NRMSE 0.0042, fit 98.3 %
 //! (largest error 18 N). Lower degrees of `F2` cannot follow the steep pre-stretch force at low
 //! pressure (cubic: NRMSE 0.020), and a quartic `F2` (seed 003 eq. 4's degrees) bends the force
 //! back up beyond 20 % contraction at 6 bar, outside the data; the quintic falls monotonically
@@ -126,10 +127,13 @@ mod tests {
     #[test]
     fn datasheet_fit_is_accurate() {
         let (force, m) = fit_datasheet_force(1.0).unwrap();
-        assert_eq!(m.samples, 47);
+        assert_eq!(m.samples, 46);
         // The figures in the module docs (NRMSE 0.0042, fit 98.3 %), checked independently
         // of the fit by re-scoring the polynomial on the raw table.
-        let pts = datasheet_points();
+        let pts: Vec<DatasheetPoint> = datasheet_points()
+            .into_iter()
+            .filter(|p| p.force_n > 0.0)
+            .collect();
         let predicted: Vec<f64> = pts
             .iter()
             .map(|p| force.eval(&[p.contraction, p.p_gauge_pa]))

@@ -4,8 +4,10 @@ use rand::{RngExt, SeedableRng};
 use rand_xorshift::XorShiftRng;
 
 /// A seeded source of standard normal samples (Box-Muller).
+#[allow(dead_code)] // each test file uses part of it
 pub struct Noise(XorShiftRng);
 
+#[allow(dead_code)]
 impl Noise {
     /// The generator for `seed`.
     pub fn new(seed: u64) -> Noise {

@@ -1,0 +1,327 @@
+//! `pamkit fit` as a user runs it: the datasheet force fit and its merge into a rig file, a
+//! round trip through a simulated `carbonell-pma` log with seeded measurement noise, PI/ASPI
+//! on a real bench file with a split and a loop plot, and clear errors on bad logs.
+
+use serde_json::Value;
+use std::path::{Path, PathBuf};
+use std::process::{Command, Output};
+
+fn pamkit(args: &[&str]) -> Output {
+    Command::new(env!("CARGO_BIN_EXE_pamkit"))
+        .args(args)
+        .output()
+        .expect("pamkit runs")
+}
+
+fn stderr(o: &Output) -> String {
+    String::from_utf8_lossy(&o.stderr).into_owned()
+}
+
+fn ok(o: Output) -> Output {
+    assert!(o.status.success(), "{}", stderr(&o));
+    o
+}
+
+fn assert_clean_failure(o: &Output, needles: &[&str]) {
+    let err = stderr(o);
+    assert_eq!(o.status.code(), Some(1), "exit code; stderr: {err}");
+    assert!(!err.contains("panicked"), "panic: {err}");
+    for n in needles {
+        assert!(err.contains(n), "stderr lacks `{n}`: {err}");
+    }
+}
+
+fn json(path: &Path) -> Value {
+    serde_json::from_str(&std::fs::read_to_string(path).unwrap()).unwrap()
+}
+
+fn data(file: &str) -> PathBuf {
+    Path::new(env!("CARGO_MANIFEST_DIR"))
+        .join("../shared/data")
+        .join(file)
+}
+
+fn s(p: &Path) -> &str {
+    p.to_str().unwrap()
+}
+
+#[test]
+fn datasheet_force_fit_follows_the_report_contract_and_merges_into_a_rig() {
+    let dir = tempfile::tempdir().unwrap();
+    let (model, report) = (
+        dir.path().join("force.json"),
+        dir.path().join("report.json"),
+    );
+    let plot = dir.path().join("force.png");
+    ok(pamkit(&[
+        "fit",
+        "force",
+        "--log",
+        s(&data("festo-dmsp20-datasheet-force.csv")),
+        "--column",
+        "p=pressure_kpa",
+        "--column",
+        "dl=contraction",
+        "--pressure-reference",
+        "gauge",
+        "--nominal-length-m",
+        "1.5",
+        "--out",
+        s(&model),
+        "--report",
+        s(&report),
+        "--plot",
+        s(&plot),
+    ]));
+    let r = json(&report);
+    for key in [
+        "kind",
+        "samples",
+        "nrmse",
+        "fit_percent",
+        "r2",
+        "coefficients",
+        "std_errors",
+        "validation",
+    ] {
+        assert!(r.get(key).is_some(), "report lacks {key}");
+    }
+    // 46 of the 47 datasheet rows have F > 0 (the 0 kPa, 0 % row is slack).
+    assert_eq!(r["samples"], 46);
+    assert!(r["fit_percent"].as_f64().unwrap() > 98.0, "{r}");
+    assert_eq!(r["coefficients"].as_array().unwrap().len(), 10);
+    assert!(std::fs::metadata(&plot).unwrap().len() > 1000);
+    let rig = dir.path().join("rig.json");
+    ok(pamkit(&[
+        "fit",
+        "merge",
+        "--rig",
+        "linear-axis",
+        "--model",
+        s(&model),
+        "--out",
+        s(&rig),
+    ]));
+    let shown = ok(pamkit(&[
+        "rig",
+        "show",
+        "linear-axis",
+        "--rig-file",
+        s(&rig),
+    ]));
+    let params: Value = serde_json::from_slice(&shown.stdout).unwrap();
+    assert_eq!(params["muscle"]["force_n"], json(&model)["force_n"]);
+}
+
+/// Seeded N(0, 1) samples (64-bit LCG and Box-Muller).
+struct Lcg(u64);
+impl Lcg {
+    fn uniform(&mut self) -> f64 {
+        self.0 = self
+            .0
+            .wrapping_mul(6364136223846793005)
+            .wrapping_add(1442695040888963407);
+        ((self.0 >> 11) as f64 + 0.5) / (1u64 << 53) as f64
+    }
+    fn normal(&mut self) -> f64 {
+        let (a, b) = (self.uniform(), self.uniform());
+        (-2.0 * a.ln()).sqrt() * (2.0 * std::f64::consts::PI * b).cos()
+    }
+}
+
+#[test]
+fn pma_round_trip_recovers_the_rig_coefficients_within_three_standard_errors() {
+    let dir = tempfile::tempdir().unwrap();
+    let sim = dir.path().join("sim.csv");
+    ok(pamkit(&[
+        "sim",
+        "--rig",
+        "carbonell-pma",
+        "--input",
+        "sine",
+        "--amplitude",
+        "500",
+        "--frequency-hz",
+        "1",
+        "--duration",
+        "10",
+        "--log",
+        s(&sim),
+    ]));
+    // 5 N of white measurement noise on the input (seeded): it dominates the rig's own
+    // 0.1 N disturbance, so the residual is close to white and the standard errors apply.
+    let text = std::fs::read_to_string(&sim).unwrap();
+    let mut lines = text.lines();
+    let header = lines.next().unwrap();
+    let u_col = header.split(',').position(|c| c == "u_n").unwrap();
+    let mut rng = Lcg(42);
+    let mut noisy = format!("{header}\n");
+    for line in lines {
+        let mut cells: Vec<String> = line.split(',').map(String::from).collect();
+        let u: f64 = cells[u_col].parse().unwrap();
+        cells[u_col] = format!("{}", u + 5.0 * rng.normal());
+        noisy.push_str(&cells.join(","));
+        noisy.push('\n');
+    }
+    let log = dir.path().join("noisy.csv");
+    std::fs::write(&log, noisy).unwrap();
+    let (model, report) = (
+        dir.path().join("pma.json"),
+        dir.path().join("pma-report.json"),
+    );
+    ok(pamkit(&[
+        "fit",
+        "pma",
+        "--log",
+        s(&log),
+        "--out",
+        s(&model),
+        "--report",
+        s(&report),
+    ]));
+    let truth: Value =
+        serde_json::from_slice(&ok(pamkit(&["rig", "show", "carbonell-pma"])).stdout).unwrap();
+    let r = json(&report);
+    let names = r["coefficient_names"].as_array().unwrap();
+    for (j, name) in names.iter().enumerate() {
+        let name = name.as_str().unwrap();
+        let (field, index) = match name.split_once('[') {
+            Some((f, i)) => (f, Some(i.trim_end_matches(']').parse::<usize>().unwrap())),
+            None => (name, None),
+        };
+        let expected = match index {
+            Some(i) => truth[field][i].as_f64().unwrap(),
+            None => truth[field].as_f64().unwrap(),
+        };
+        let (got, se) = (
+            r["coefficients"][j].as_f64().unwrap(),
+            r["std_errors"][j].as_f64().unwrap(),
+        );
+        assert!(
+            (got - expected).abs() <= 3.0 * se,
+            "{name}: {got} vs {expected} (se {se})"
+        );
+    }
+    // The fitted model plugs into the rig.
+    let rig = dir.path().join("rig.json");
+    ok(pamkit(&[
+        "fit",
+        "merge",
+        "--rig",
+        "carbonell-pma",
+        "--model",
+        s(&model),
+        "--out",
+        s(&rig),
+    ]));
+    ok(pamkit(&[
+        "rig",
+        "show",
+        "carbonell-pma",
+        "--rig-file",
+        s(&rig),
+    ]));
+}
+
+#[test]
+fn hysteresis_and_aspi_fit_a_real_bench_file_with_a_split_and_a_loop_plot() {
+    let dir = tempfile::tempdir().unwrap();
+    let log = data("festo-dmsp20-static/dmsp20_30cm_isometric_test10.csv");
+    for kind in ["hysteresis", "aspi"] {
+        let (model, report) = (
+            dir.path().join(format!("{kind}.json")),
+            dir.path().join(format!("{kind}-r.json")),
+        );
+        let plot = dir.path().join(format!("{kind}.png"));
+        ok(pamkit(&[
+            "fit",
+            kind,
+            "--log",
+            s(&log),
+            "--column",
+            "input=pressure_kpa",
+            "--column",
+            "output=force_n",
+            "--split",
+            "0.7",
+            "--out",
+            s(&model),
+            "--report",
+            s(&report),
+            "--plot",
+            s(&plot),
+        ]));
+        let r = json(&report);
+        assert_eq!(r["samples"], 20300);
+        assert_eq!(r["validation"]["samples"], 8700);
+        assert!(r["fit_percent"].as_f64().unwrap() > 95.0, "{kind}: {r}");
+        let kkt = &r["solver"]["kkt"];
+        assert!(kkt["dual"].as_f64().unwrap() < 1e-6, "{kind}: {kkt}");
+        assert!(std::fs::metadata(&plot).unwrap().len() > 1000);
+        // The rig's hysteresis is driven by contraction, not pressure: merging says so.
+        let out = dir.path().join("rig.json");
+        let o = pamkit(&[
+            "fit",
+            "merge",
+            "--rig",
+            "high-speed-axis",
+            "--model",
+            s(&model),
+            "--out",
+            s(&out),
+        ]);
+        assert_clean_failure(&o, &["contraction in m", "pressure_kpa"]);
+        assert!(!out.exists());
+    }
+    let inverse = &json(&dir.path().join("hysteresis.json"))["inverse"];
+    assert!(
+        inverse["thresholds"].is_array(),
+        "PI model has an inverse: {inverse}"
+    );
+}
+
+fn fit_log(dir: &Path, kind: &str, text: &str) -> Output {
+    let log = dir.join("bad.csv");
+    std::fs::write(&log, text).unwrap();
+    pamkit(&[
+        "fit",
+        kind,
+        "--log",
+        s(&log),
+        "--out",
+        s(&dir.join("m.json")),
+        "--report",
+        s(&dir.join("r.json")),
+    ])
+}
+
+#[test]
+fn bad_logs_are_clear_errors_with_file_and_line() {
+    let dir = tempfile::tempdir().unwrap();
+    let d = dir.path();
+    let o = fit_log(d, "force", "dl_m,p_bar,f_n\n0,1,2\n");
+    assert_clean_failure(&o, &["bad.csv", "line 1", "missing column `force_n`"]);
+    let o = fit_log(d, "pma", "t_s,x_m,u_n\n0,0,0\n0.001,NaN,0\n");
+    assert_clean_failure(&o, &["bad.csv", "line 3", "not finite"]);
+    let o = fit_log(d, "pma", "t_s,x_m,u_n\n0,0,0\n0.002,0,0\n0.001,0,0\n");
+    assert_clean_failure(&o, &["bad.csv", "line 4", "time goes backwards"]);
+    let o = fit_log(d, "force", "dl_m,p_bar,force_n\n0,2,10\n0.01,3,20\n");
+    assert_clean_failure(
+        &o,
+        &["bad.csv", "line 3", "cannot determine 10 coefficients"],
+    );
+    // Repeated timestamps are a counted warning, not an error.
+    let mut text = String::from("t_s,x_m,u_n\n");
+    for k in 0..200 {
+        let t = if k == 50 { 49.0 } else { k as f64 } * 1e-3;
+        let x = 0.01 * (6.0 * t).sin();
+        text.push_str(&format!("{t},{x},{}\n", 100.0 * x));
+    }
+    let o = fit_log(d, "pma", &text);
+    assert!(
+        stderr(&o).contains("1 repeated timestamps"),
+        "{}",
+        stderr(&o)
+    );
+    assert!(!stderr(&o).contains("panicked"));
+}
