@@ -325,3 +325,77 @@ fn bad_logs_are_clear_errors_with_file_and_line() {
     );
     assert!(!stderr(&o).contains("panicked"));
 }
+
+#[test]
+fn pressure_fit_recovers_the_polytropic_exponent_of_a_simulated_linear_axis() {
+    let dir = tempfile::tempdir().unwrap();
+    let sim = dir.path().join("sim.csv");
+    ok(pamkit(&[
+        "sim",
+        "--rig",
+        "linear-axis",
+        "--input",
+        "sine",
+        "--duration",
+        "5",
+        "--log",
+        s(&sim),
+    ]));
+    // The left muscle's contraction is the carriage position (seed 001: dl_l = x).
+    let text = std::fs::read_to_string(&sim).unwrap();
+    let mut lines = text.lines();
+    let header: Vec<&str> = lines.next().unwrap().split(',').collect();
+    let col = |name: &str| header.iter().position(|c| *c == name).unwrap();
+    let picks = [col("t_s"), col("p_l_bar"), col("x_m"), col("mdot_l_kgps")];
+    let mut out = String::from("t_s,p_bar,dl_m,mdot_kgps\n");
+    for line in lines {
+        let cells: Vec<&str> = line.split(',').collect();
+        out.push_str(
+            &picks
+                .iter()
+                .map(|&j| cells[j])
+                .collect::<Vec<_>>()
+                .join(","),
+        );
+        out.push('\n');
+    }
+    let log = dir.path().join("pressure.csv");
+    std::fs::write(&log, out).unwrap();
+    let (model, report) = (dir.path().join("n.json"), dir.path().join("n-report.json"));
+    ok(pamkit(&[
+        "fit",
+        "pressure",
+        "--log",
+        s(&log),
+        "--out",
+        s(&model),
+        "--report",
+        s(&report),
+    ]));
+    let n = json(&model)["polytropic_exponent"].as_f64().unwrap();
+    // The rig simulates n = 1.26 (seed 001 section 2.1); differentiation bias stays below 1e-3.
+    assert!((n - 1.26).abs() < 1e-3, "n = {n}");
+    let rig = dir.path().join("rig.json");
+    ok(pamkit(&[
+        "fit",
+        "merge",
+        "--rig",
+        "linear-axis",
+        "--model",
+        s(&model),
+        "--out",
+        s(&rig),
+    ]));
+    let shown: Value = serde_json::from_slice(
+        &ok(pamkit(&[
+            "rig",
+            "show",
+            "linear-axis",
+            "--rig-file",
+            s(&rig),
+        ]))
+        .stdout,
+    )
+    .unwrap();
+    assert_eq!(shown["gas"]["polytropic_exponent"].as_f64().unwrap(), n);
+}

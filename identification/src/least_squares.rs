@@ -13,7 +13,6 @@
 //! `A Phi_s^T Phi_s A`, exact also with ridge), `sigma^2 = ||W^(1/2) r||^2 / (N - p)`.
 
 use crate::error::FitError;
-use faer::linalg::solvers::SolveLstsq;
 use faer::{Mat, MatRef};
 use serde::{Deserialize, Serialize};
 
@@ -155,7 +154,18 @@ pub fn least_squares(
     let lambda = settings.ridge;
     let extra = if lambda > 0.0 { p } else { 0 };
     let rows = n + extra;
-    let mut scaled = Mat::<f64>::zeros(rows, p);
+    // [Phi_s | W^(1/2) y]: the QR of the augmented matrix gives R and Q^T y in one pass.
+    let mut scaled = Mat::<f64>::zeros(rows, p + 1);
+    {
+        let dst = scaled
+            .col_mut(p)
+            .try_as_col_major_mut()
+            .expect("owned matrices are column-major")
+            .as_slice_mut();
+        for (i, d) in dst.iter_mut().take(n).enumerate() {
+            *d = sqrt_w(i) * y[i];
+        }
+    }
     for j in 0..p {
         let dst = scaled
             .col_mut(j)
@@ -179,13 +189,12 @@ pub fn least_squares(
             dst[n + j] = lambda.sqrt();
         }
     }
-    let rhs = Mat::<f64>::from_fn(rows, 1, |i, _| if i < n { sqrt_w(i) * y[i] } else { 0.0 });
     let tol_factor = settings
         .rank_tolerance
         .unwrap_or((rows.max(p) as f64) * f64::EPSILON);
     let (theta_s, a_inv, sigma) = match settings.factorization {
-        Factorization::Qr => solve_qr(scaled.as_ref(), rhs.as_ref()),
-        Factorization::Svd => solve_svd(scaled.as_ref(), rhs.as_ref())?,
+        Factorization::Qr => solve_qr(scaled, p),
+        Factorization::Svd => solve_svd(scaled.get(.., ..p), scaled.get(.., p..))?,
     };
     let smax = sigma.iter().copied().fold(0.0, f64::max);
     let smin = sigma.iter().copied().fold(f64::INFINITY, f64::min);
@@ -239,17 +248,39 @@ pub fn least_squares(
 /// Scaled coefficients, `A = (Phi_s^T Phi_s + lambda I)^-1`, singular values of the design.
 type Solved = (Vec<f64>, Mat<f64>, Vec<f64>);
 
-/// QR path: scaled coefficients, `(R^T R)^-1`, and the singular values of `R` (those of the
+/// QR path on `[Phi_s | y_s]` (factorised in place, no copy): scaled coefficients from
+/// `R theta_s = (Q^T y)_(1..p)`, `(R^T R)^-1`, and the singular values of `R` (those of the
 /// scaled design) for the rank and condition number.
-fn solve_qr(scaled: MatRef<'_, f64>, rhs: MatRef<'_, f64>) -> Solved {
-    let p = scaled.ncols();
-    let qr = scaled.qr();
-    let theta = qr.solve_lstsq(rhs);
-    let r = qr.thin_R().to_owned();
+fn solve_qr(mut aug: Mat<f64>, p: usize) -> Solved {
+    use faer::dyn_stack::{MemBuffer, MemStack};
+    use faer::linalg::qr::no_pivoting::factor::{
+        qr_in_place, qr_in_place_scratch, recommended_block_size,
+    };
+    let (m, k) = (aug.nrows(), aug.ncols());
+    let size = m.min(k);
+    let block = recommended_block_size::<f64>(m, k);
+    let mut coeff = Mat::<f64>::zeros(block, size);
+    let mut buf = MemBuffer::new(qr_in_place_scratch::<f64>(
+        m,
+        k,
+        block,
+        faer::Par::Seq,
+        Default::default(),
+    ));
+    qr_in_place(
+        aug.as_mut(),
+        coeff.as_mut(),
+        faer::Par::Seq,
+        MemStack::new(&mut buf),
+        Default::default(),
+    );
+    let r = Mat::<f64>::from_fn(p, p, |i, j| if j >= i { aug[(i, j)] } else { 0.0 });
     let sigma = r
         .as_ref()
         .singular_values()
         .unwrap_or_else(|_| vec![0.0; p]);
+    let mut theta = Mat::<f64>::from_fn(p, 1, |i, _| aug[(i, p)]);
+    r.as_ref().solve_upper_triangular_in_place(theta.as_mut());
     // R^-1 by back substitution against the identity; A = R^-1 R^-T.
     let mut r_inv = Mat::<f64>::identity(p, p);
     r.as_ref().solve_upper_triangular_in_place(r_inv.as_mut());

@@ -322,6 +322,37 @@ fn hysteresis_solver<M>(fit: &HysteresisFit<M>) -> Value {
            "kkt": s.kkt, "at_bound": s.at_bound})
 }
 
+/// A fitted PI or ASPI model, type-erased for the shared scoring and plotting.
+struct HysteresisPart {
+    model: Value,
+    simulate: Box<dyn Fn(&[f64]) -> Vec<f64>>,
+    names: Vec<String>,
+    solver: Value,
+    solution: pamkit_identification::Nnls,
+    metrics: FitMetrics,
+    condition: f64,
+}
+
+impl HysteresisPart {
+    fn new<M: 'static>(
+        fit: HysteresisFit<M>,
+        model: Value,
+        simulate: impl Fn(&M, &[f64]) -> Vec<f64> + 'static,
+    ) -> HysteresisPart {
+        let solver = hysteresis_solver(&fit);
+        let m = fit.model;
+        HysteresisPart {
+            model,
+            simulate: Box::new(move |z| simulate(&m, z)),
+            names: fit.names,
+            solver,
+            solution: fit.solution,
+            metrics: fit.metrics,
+            condition: fit.condition,
+        }
+    }
+}
+
 fn fit_hysteresis(
     kind: &str,
     args: &KindArgs,
@@ -329,9 +360,10 @@ fn fit_hysteresis(
     validation: Option<&LogData>,
 ) -> Result<FitOutcome, Error> {
     let (z, y) = (train.col(0), train.col(1));
-    let (model, yhat, vhat, names, solver, sol, metrics, condition, mut warnings) = if kind
-        == "hysteresis"
-    {
+    let mut model =
+        json!({"kind": kind, "input_column": train.names[0], "output_column": train.names[1]});
+    let mut warnings = Vec::new();
+    let part = if kind == "hysteresis" {
         let settings = PiSettings {
             operators: args.operators.unwrap_or(10),
             thresholds: args.thresholds.clone(),
@@ -340,32 +372,20 @@ fn fit_hysteresis(
             ..PiSettings::default()
         };
         let fit = fit_pi(z, y, &settings).map_err(|e| train.fit_error(e))?;
-        let mut warnings = Vec::new();
-        let inverse = match fit.model.inverse() {
+        model["inverse"] = match fit.model.inverse() {
             Ok(inv) => serde_json::to_value(inv).expect("serialises"),
             Err(e) => {
                 warnings.push(format!("no inverse: {e}"));
                 Value::Null
             }
         };
-        let vhat = validation.map(|v| fit.model.simulate(v.col(0)));
-        let model = json!({"kind": kind, "input_column": train.names[0], "output_column": train.names[1],
-                           "pi": fit.model, "inverse": inverse});
-        (
-            model,
-            fit.model.simulate(z),
-            vhat,
-            fit.names.clone(),
-            hysteresis_solver(&fit),
-            fit.solution,
-            fit.metrics,
-            fit.condition,
-            warnings,
-        )
+        model["pi"] = serde_json::to_value(&fit.model).expect("serialises");
+        HysteresisPart::new(fit, model, |m, z| m.simulate(z))
     } else {
         let mut settings = AspiSettings {
             plays: args.operators.unwrap_or(4),
             thresholds: args.thresholds.clone(),
+            nonnegative: !args.free_weights,
             ..AspiSettings::default()
         };
         if let Some(c) = &args.shift_factors {
@@ -378,20 +398,20 @@ fn fit_hysteresis(
             settings.g_degree = d;
         }
         let fit = fit_aspi(z, y, &settings).map_err(|e| train.fit_error(e))?;
-        let vhat = validation.map(|v| fit.model.simulate(v.col(0)));
-        let model = json!({"kind": kind, "input_column": train.names[0], "output_column": train.names[1], "aspi": fit.model});
-        (
-            model,
-            fit.model.simulate(z),
-            vhat,
-            fit.names.clone(),
-            hysteresis_solver(&fit),
-            fit.solution,
-            fit.metrics,
-            fit.condition,
-            Vec::new(),
-        )
+        model["aspi"] = serde_json::to_value(&fit.model).expect("serialises");
+        HysteresisPart::new(fit, model, |m, z| m.simulate(z))
     };
+    let yhat = (part.simulate)(z);
+    let vhat = validation.map(|v| (part.simulate)(v.col(0)));
+    let HysteresisPart {
+        model,
+        names,
+        solver,
+        solution: sol,
+        metrics,
+        condition,
+        ..
+    } = part;
     if !sol.kkt.satisfied(1e-6) {
         warnings.push(format!("KKT residuals above 1e-6: {:?}", sol.kkt));
     }
