@@ -322,10 +322,13 @@ fn hysteresis_solver<M>(fit: &HysteresisFit<M>) -> Value {
            "kkt": s.kkt, "at_bound": s.at_bound})
 }
 
+/// A model's output series for an input series.
+type Simulate = Box<dyn Fn(&[f64]) -> Vec<f64>>;
+
 /// A fitted PI or ASPI model, type-erased for the shared scoring and plotting.
 struct HysteresisPart {
     model: Value,
-    simulate: Box<dyn Fn(&[f64]) -> Vec<f64>>,
+    simulate: Simulate,
     names: Vec<String>,
     solver: Value,
     solution: pamkit_identification::Nnls,
