@@ -28,7 +28,7 @@ for model in cubic pi10 pi10free pi10cubic pi10cubicfree aspi aspifree; do
     done
   done
 done
-"$PAMKIT" fit aspi --log "$DATA/dmsp20_30cm_isometric_test10.csv" --column input=pressure_kpa \
+"$PAMKIT" fit aspi --free-weights --log "$DATA/dmsp20_30cm_isometric_test10.csv" --column input=pressure_kpa \
   --column output=force_n --out "$OUT/loop.json" --report "$OUT/loop-report.json" \
   --plot docs/festo-aspi-loop.png > /dev/null
 python3 - "$OUT" > docs/festo-static-fits.md <<'PY'
