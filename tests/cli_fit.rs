@@ -399,3 +399,60 @@ fn pressure_fit_recovers_the_polytropic_exponent_of_a_simulated_linear_axis() {
     .unwrap();
     assert_eq!(shown["gas"]["polytropic_exponent"].as_f64().unwrap(), n);
 }
+
+#[test]
+fn volume_product_fit_round_trip_is_within_three_standard_errors() {
+    // V = (a0 + a1 dl + a2 dl^2 + a3 dl^3)(1 + b1 p_gauge), the seed 001 eq. 2 degrees, with
+    // 1e-7 m^3 of seeded noise; pressures logged absolute in bar as the rigs log them.
+    let (a, b1) = ([4.0e-4, 1.5e-3, -4.0e-3, -2.0e-2], 2.0e-8);
+    let mut rng = Lcg(7);
+    let mut text = String::from("dl_m,p_bar,volume_m3\n");
+    for i in 0..40 {
+        for k in 0..25 {
+            let dl = 0.005 * i as f64;
+            let p_gauge = 25_000.0 * k as f64;
+            let v = (a[0] + dl * (a[1] + dl * (a[2] + dl * a[3]))) * (1.0 + b1 * p_gauge);
+            let p_bar = (p_gauge + 1e5) * 1e-5;
+            text.push_str(&format!("{dl},{p_bar},{}\n", v + 1e-7 * rng.normal()));
+        }
+    }
+    let dir = tempfile::tempdir().unwrap();
+    let log = dir.path().join("volume.csv");
+    std::fs::write(&log, text).unwrap();
+    let (model, report) = (dir.path().join("v.json"), dir.path().join("v-report.json"));
+    ok(pamkit(&[
+        "fit",
+        "volume",
+        "--log",
+        s(&log),
+        "--out",
+        s(&model),
+        "--report",
+        s(&report),
+    ]));
+    let r = json(&report);
+    assert_eq!(r["solver"]["gauss_newton"]["status"], "converged");
+    let truth = [a[0], a[1], a[2], a[3], b1];
+    for (j, t) in truth.iter().enumerate() {
+        let (got, se) = (
+            r["coefficients"][j].as_f64().unwrap(),
+            r["std_errors"][j].as_f64().unwrap(),
+        );
+        assert!(
+            (got - t).abs() <= 3.0 * se,
+            "{}: {got} vs {t} (se {se})",
+            r["coefficient_names"][j]
+        );
+    }
+    let rig = dir.path().join("rig.json");
+    ok(pamkit(&[
+        "fit",
+        "merge",
+        "--rig",
+        "ikerlan-arm",
+        "--model",
+        s(&model),
+        "--out",
+        s(&rig),
+    ]));
+}
