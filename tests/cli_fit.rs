@@ -165,23 +165,9 @@ fn pma_round_trip_recovers_the_rig_coefficients_within_three_standard_errors() {
     }
     let log = dir.path().join("noisy.csv");
     std::fs::write(&log, noisy).unwrap();
-    let (model, report) = (
-        dir.path().join("pma.json"),
-        dir.path().join("pma-report.json"),
-    );
-    ok(pamkit(&[
-        "fit",
-        "pma",
-        "--log",
-        s(&log),
-        "--out",
-        s(&model),
-        "--report",
-        s(&report),
-    ]));
+    let (model, r) = fit_ok(dir.path(), "pma", &log);
     let truth: Value =
         serde_json::from_slice(&ok(pamkit(&["rig", "show", "carbonell-pma"])).stdout).unwrap();
-    let r = json(&report);
     let names = r["coefficient_names"].as_array().unwrap();
     for (j, name) in names.iter().enumerate() {
         let name = name.as_str().unwrap();
@@ -280,6 +266,23 @@ fn hysteresis_and_aspi_fit_a_real_bench_file_with_a_split_and_a_loop_plot() {
     );
 }
 
+/// Runs `pamkit fit KIND --log LOG` writing into `dir`; the model path and the report.
+fn fit_ok(dir: &Path, kind: &str, log: &Path) -> (PathBuf, Value) {
+    let model = dir.join(format!("{kind}.json"));
+    let report = dir.join(format!("{kind}-report.json"));
+    ok(pamkit(&[
+        "fit",
+        kind,
+        "--log",
+        s(log),
+        "--out",
+        s(&model),
+        "--report",
+        s(&report),
+    ]));
+    (model, json(&report))
+}
+
 fn fit_log(dir: &Path, kind: &str, text: &str) -> Output {
     let log = dir.join("bad.csv");
     std::fs::write(&log, text).unwrap();
@@ -361,17 +364,7 @@ fn pressure_fit_recovers_the_polytropic_exponent_of_a_simulated_linear_axis() {
     }
     let log = dir.path().join("pressure.csv");
     std::fs::write(&log, out).unwrap();
-    let (model, report) = (dir.path().join("n.json"), dir.path().join("n-report.json"));
-    ok(pamkit(&[
-        "fit",
-        "pressure",
-        "--log",
-        s(&log),
-        "--out",
-        s(&model),
-        "--report",
-        s(&report),
-    ]));
+    let (model, _) = fit_ok(dir.path(), "pressure", &log);
     let n = json(&model)["polytropic_exponent"].as_f64().unwrap();
     // The rig simulates n = 1.26 (seed 001 section 2.1); differentiation bias stays below 1e-3.
     assert!((n - 1.26).abs() < 1e-3, "n = {n}");
@@ -419,18 +412,7 @@ fn volume_product_fit_round_trip_is_within_three_standard_errors() {
     let dir = tempfile::tempdir().unwrap();
     let log = dir.path().join("volume.csv");
     std::fs::write(&log, text).unwrap();
-    let (model, report) = (dir.path().join("v.json"), dir.path().join("v-report.json"));
-    ok(pamkit(&[
-        "fit",
-        "volume",
-        "--log",
-        s(&log),
-        "--out",
-        s(&model),
-        "--report",
-        s(&report),
-    ]));
-    let r = json(&report);
+    let (model, r) = fit_ok(dir.path(), "volume", &log);
     assert_eq!(r["solver"]["gauss_newton"]["status"], "converged");
     let truth = [a[0], a[1], a[2], a[3], b1];
     for (j, t) in truth.iter().enumerate() {
