@@ -7,9 +7,7 @@ use crate::plant::muscle::{Muscle, P_ATM_PA};
 use crate::plant::{RigName, RigParams};
 use crate::plot::{unit_of, XySeries, XyStyle};
 use clap::Args;
-use pamkit_identification::aspi::{fit_aspi, AspiSettings};
 use pamkit_identification::force::{fit_force, ForceForm};
-use pamkit_identification::hysteresis::{fit_pi, HysteresisFit, PiSettings};
 use pamkit_identification::pma::{fit_pma, PmaSettings};
 use pamkit_identification::pressure::{fit_polytropic, VolumeSample};
 use pamkit_identification::savgol::SavGolSettings;
@@ -23,63 +21,63 @@ use std::path::PathBuf;
 pub(crate) struct KindArgs {
     /// force/volume: the pressure column is `gauge` or `absolute` (rig logs: absolute bar).
     #[arg(long, default_value = "absolute", value_name = "gauge|absolute")]
-    pressure_reference: String,
+    pub(crate) pressure_reference: String,
     /// force/volume: the contraction column is relative (shortening / nominal length);
     /// multiply by this nominal length, m (needed when the column's unit is not `_m`).
     #[arg(long, value_name = "M")]
-    nominal_length_m: Option<f64>,
+    pub(crate) nominal_length_m: Option<f64>,
     /// force: `separable` (seed 001 eq. 4) or `double-sum` (seed 003 eq. 4); volume: `product`
     /// (seed 001 eq. 2) or `bivariate`.
     #[arg(long)]
-    form: Option<String>,
+    pub(crate) form: Option<String>,
     /// force separable: degree of F1.
     #[arg(long, default_value_t = 3)]
-    f1_degree: u32,
+    pub(crate) f1_degree: u32,
     /// force separable: degree of F2.
     #[arg(long, default_value_t = 5)]
-    f2_degree: u32,
+    pub(crate) f2_degree: u32,
     /// force double-sum: highest pressure power; volume: degree in p.
     #[arg(long)]
-    p_degree: Option<u32>,
+    pub(crate) p_degree: Option<u32>,
     /// force double-sum: highest contraction power; volume: degree in dl.
     #[arg(long)]
-    dl_degree: Option<u32>,
+    pub(crate) dl_degree: Option<u32>,
     /// hysteresis: number of plays (default 10); aspi: number of plays (default 4).
     #[arg(long)]
-    operators: Option<usize>,
+    pub(crate) operators: Option<usize>,
     /// hysteresis/aspi: explicit play thresholds, comma separated (input units).
     #[arg(long, value_delimiter = ',')]
-    thresholds: Option<Vec<f64>>,
+    pub(crate) thresholds: Option<Vec<f64>>,
     /// hysteresis/aspi: operator weights of either sign (plain least squares) instead of >= 0.
     #[arg(long)]
-    free_weights: bool,
+    pub(crate) free_weights: bool,
     /// hysteresis: no constant offset.
     #[arg(long)]
-    no_offset: bool,
+    pub(crate) no_offset: bool,
     /// aspi: shift factors, comma separated (default 0.5,0.7,0.9).
     #[arg(long, value_delimiter = ',')]
-    shift_factors: Option<Vec<f64>>,
+    pub(crate) shift_factors: Option<Vec<f64>>,
     /// aspi: no shift operators (with `--operators 0`: the static polynomial g alone).
     #[arg(long, conflicts_with = "shift_factors")]
-    no_shifts: bool,
+    pub(crate) no_shifts: bool,
     /// aspi: degree of g(z) (default 3).
     #[arg(long)]
-    g_degree: Option<usize>,
+    pub(crate) g_degree: Option<usize>,
     /// pma: known driven mass, kg (default: estimated).
     #[arg(long)]
-    mass_kg: Option<f64>,
+    pub(crate) mass_kg: Option<f64>,
     /// pma: leave out samples slower than this, m/s (default 0.005).
     #[arg(long)]
-    min_speed_mps: Option<f64>,
+    pub(crate) min_speed_mps: Option<f64>,
     /// pma/pressure: Savitzky-Golay half window, samples (default 10).
     #[arg(long)]
-    half_window: Option<usize>,
+    pub(crate) half_window: Option<usize>,
     /// pressure: rig whose muscle volume and gas temperature the pressure log belongs to.
     #[arg(long, default_value = "linear-axis")]
-    rig: String,
+    pub(crate) rig: String,
     /// pressure: that rig's parameter file (default: embedded).
     #[arg(long, value_name = "FILE")]
-    rig_file: Option<PathBuf>,
+    pub(crate) rig_file: Option<PathBuf>,
 }
 
 /// What to plot.
@@ -108,12 +106,12 @@ pub(crate) struct FitOutcome {
 /// Three sample series (inputs and output, or time, measured and model).
 type Series3 = (Vec<f64>, Vec<f64>, Vec<f64>);
 
-fn pairs(x: &[f64], y: &[f64]) -> Vec<(f64, f64)> {
+pub(crate) fn pairs(x: &[f64], y: &[f64]) -> Vec<(f64, f64)> {
     x.iter().copied().zip(y.iter().copied()).collect()
 }
 
 /// Gauge pressure in Pa from a column whose unit is its name's suffix.
-fn gauge_pa(log: &LogData, j: usize, reference: &str) -> Result<Vec<f64>, Error> {
+pub(crate) fn gauge_pa(log: &LogData, j: usize, reference: &str) -> Result<Vec<f64>, Error> {
     let name = &log.names[j];
     let scale = match unit_of(name) {
         "bar" => 1e5,
@@ -143,7 +141,7 @@ fn gauge_pa(log: &LogData, j: usize, reference: &str) -> Result<Vec<f64>, Error>
 }
 
 /// Contraction in m: as is for `_m` columns, else relative times `--nominal-length-m`.
-fn contraction_m(log: &LogData, j: usize, args: &KindArgs) -> Result<Vec<f64>, Error> {
+pub(crate) fn contraction_m(log: &LogData, j: usize, args: &KindArgs) -> Result<Vec<f64>, Error> {
     let name = &log.names[j];
     match (unit_of(name), args.nominal_length_m) {
         ("m", _) => Ok(log.col(j).to_vec()),
@@ -164,7 +162,7 @@ pub(crate) fn fit_kind(
 ) -> Result<FitOutcome, Error> {
     match kind {
         "force" | "volume" => fit_static(kind, args, train, validation),
-        "hysteresis" | "aspi" => fit_hysteresis(kind, args, train, validation),
+        "hysteresis" | "aspi" => crate::cli::fit_hysteresis::fit(kind, args, train, validation),
         "pma" => fit_pma_kind(args, train, validation),
         _ => fit_pressure_kind(args, train, validation),
     }
@@ -312,158 +310,6 @@ fn fit_static(
             title: format!("{kind} fit: model against measured"),
             x_label: format!("measured {field}, {unit}"),
             y_label: format!("model {field}, {unit}"),
-        },
-    })
-}
-
-fn hysteresis_solver<M>(fit: &HysteresisFit<M>) -> Value {
-    let s = &fit.solution;
-    json!({"method": "nnls (clarabel, residual form)", "status": s.status, "iterations": s.iterations,
-           "kkt": s.kkt, "at_bound": s.at_bound})
-}
-
-/// A model's output series for an input series.
-type Simulate = Box<dyn Fn(&[f64]) -> Vec<f64>>;
-
-/// A fitted PI or ASPI model, type-erased for the shared scoring and plotting.
-struct HysteresisPart {
-    model: Value,
-    simulate: Simulate,
-    names: Vec<String>,
-    solver: Value,
-    solution: pamkit_identification::Nnls,
-    metrics: FitMetrics,
-    condition: f64,
-}
-
-impl HysteresisPart {
-    fn new<M: 'static>(
-        fit: HysteresisFit<M>,
-        model: Value,
-        simulate: impl Fn(&M, &[f64]) -> Vec<f64> + 'static,
-    ) -> HysteresisPart {
-        let solver = hysteresis_solver(&fit);
-        let m = fit.model;
-        HysteresisPart {
-            model,
-            simulate: Box::new(move |z| simulate(&m, z)),
-            names: fit.names,
-            solver,
-            solution: fit.solution,
-            metrics: fit.metrics,
-            condition: fit.condition,
-        }
-    }
-}
-
-fn fit_hysteresis(
-    kind: &str,
-    args: &KindArgs,
-    train: &LogData,
-    validation: Option<&LogData>,
-) -> Result<FitOutcome, Error> {
-    let (z, y) = (train.col(0), train.col(1));
-    let mut model =
-        json!({"kind": kind, "input_column": train.names[0], "output_column": train.names[1]});
-    let mut warnings = Vec::new();
-    let part = if kind == "hysteresis" {
-        let settings = PiSettings {
-            operators: args.operators.unwrap_or(10),
-            thresholds: args.thresholds.clone(),
-            offset: !args.no_offset,
-            nonnegative: !args.free_weights,
-            ..PiSettings::default()
-        };
-        let fit = fit_pi(z, y, &settings).map_err(|e| train.fit_error(e))?;
-        model["inverse"] = match fit.model.inverse() {
-            Ok(inv) => serde_json::to_value(inv).expect("serialises"),
-            Err(e) => {
-                warnings.push(format!("no inverse: {e}"));
-                Value::Null
-            }
-        };
-        model["pi"] = serde_json::to_value(&fit.model).expect("serialises");
-        HysteresisPart::new(fit, model, |m, z| m.simulate(z))
-    } else {
-        let mut settings = AspiSettings {
-            plays: args.operators.unwrap_or(4),
-            thresholds: args.thresholds.clone(),
-            nonnegative: !args.free_weights,
-            ..AspiSettings::default()
-        };
-        if let Some(c) = &args.shift_factors {
-            settings.shift_factors.clone_from(c);
-        }
-        if args.no_shifts {
-            settings.shift_factors.clear();
-        }
-        if let Some(d) = args.g_degree {
-            settings.g_degree = d;
-        }
-        let fit = fit_aspi(z, y, &settings).map_err(|e| train.fit_error(e))?;
-        model["aspi"] = serde_json::to_value(&fit.model).expect("serialises");
-        HysteresisPart::new(fit, model, |m, z| m.simulate(z))
-    };
-    let yhat = (part.simulate)(z);
-    let vhat = validation.map(|v| (part.simulate)(v.col(0)));
-    let HysteresisPart {
-        model,
-        names,
-        solver,
-        solution: sol,
-        metrics,
-        condition,
-        ..
-    } = part;
-    if !sol.kkt.satisfied(1e-6) {
-        warnings.push(format!("KKT residuals above 1e-6: {:?}", sol.kkt));
-    }
-    let vmetrics = match (validation, &vhat) {
-        (Some(v), Some(h)) => {
-            Some(FitMetrics::compute(v.col(1), h).map_err(|e| Error::Fit(e.into()))?)
-        }
-        _ => None,
-    };
-    let mut series = vec![
-        XySeries {
-            label: "measured".into(),
-            points: pairs(z, y),
-            style: XyStyle::Line,
-        },
-        XySeries {
-            label: format!("{kind} model"),
-            points: pairs(z, &yhat),
-            style: XyStyle::Line,
-        },
-    ];
-    if let (Some(v), Some(h)) = (validation, &vhat) {
-        series.push(XySeries {
-            label: "validation measured".into(),
-            points: pairs(v.col(0), v.col(1)),
-            style: XyStyle::Line,
-        });
-        series.push(XySeries {
-            label: "validation model".into(),
-            points: pairs(v.col(0), h),
-            style: XyStyle::Line,
-        });
-    }
-    Ok(FitOutcome {
-        model,
-        metrics,
-        validation: vmetrics,
-        names,
-        coefficients: sol.theta.clone(),
-        std_errors: sol.std_errors.clone(),
-        condition,
-        residuals: sol.residuals.clone(),
-        solver,
-        warnings: std::mem::take(&mut warnings),
-        plot: PlotSpec {
-            series,
-            title: format!("{kind} loop: {} against {}", train.names[1], train.names[0]),
-            x_label: train.names[0].clone(),
-            y_label: train.names[1].clone(),
         },
     })
 }

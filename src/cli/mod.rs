@@ -13,6 +13,7 @@ macro_rules! say {
 
 mod bench;
 mod fit;
+mod fit_hysteresis;
 mod fit_kinds;
 mod fit_merge;
 mod rigs;
