@@ -13,6 +13,10 @@ macro_rules! say {
 
 mod bench;
 mod reference;
+mod fit;
+mod fit_hysteresis;
+mod fit_kinds;
+mod fit_merge;
 mod rigs;
 mod scenario_run;
 mod sim;
@@ -42,6 +46,11 @@ enum Command {
     Sim(sim::SimArgs),
     /// Sample a scenario's reference with its derivatives and the rig's feedforward.
     Reference(reference::ReferenceArgs),
+    /// Fit a model class of the seeds to a log (model JSON, report JSON, plot).
+    Fit {
+        #[command(subcommand)]
+        action: fit::FitAction,
+    },
     /// Measure controller solve times against the sampling budget.
     Bench {
         #[command(subcommand)]
@@ -67,6 +76,7 @@ pub fn main() -> ExitCode {
         Command::Bench { action } => bench::run(action),
         Command::Synth { action } => synth::run(action),
         Command::Eval(args) => synth::run_eval(args),
+        Command::Fit { action } => fit::run(action),
     };
     match result {
         Ok(()) => ExitCode::SUCCESS,

@@ -7,7 +7,7 @@ use crate::control::pressure_loop::{
 };
 use crate::error::Error;
 use crate::plant::{RigName, RigParams};
-use crate::plot::plot_curves;
+use crate::plot::{plot_xy, XySeries, XyStyle};
 use crate::table::write_atomically;
 use clap::{Args, Subcommand};
 use indicatif::{ProgressBar, ProgressStyle};
@@ -230,7 +230,7 @@ fn run_table(args: TableArgs) -> Result<(), Error> {
 fn plot_law(table: &PressureLoopTable, path: &Path) -> Result<(), Error> {
     let s = &table.meta.settings;
     let velocity = 0.1;
-    let curves: Vec<(String, Vec<(f64, f64)>)> = (0..5)
+    let curves: Vec<XySeries> = (0..5)
         .map(|k| {
             let x_s = s.position_m[0] + (s.position_m[1] - s.position_m[0]) * k as f64 / 4.0;
             let points = (0..=120)
@@ -244,19 +244,21 @@ fn plot_law(table: &PressureLoopTable, path: &Path) -> Result<(), Error> {
             let slope = (table.feedback_w(x_s, velocity, p0 + 0.01 * BAR_PA)
                 - table.feedback_w(x_s, velocity, p0 - 0.01 * BAR_PA))
                 / 0.02;
-            (
-                format!("x_s = {x_s:.3} m, du/dp(p0) = {slope:.1} W/bar"),
+            XySeries {
+                label: format!("x_s = {x_s:.3} m, du/dp(p0) = {slope:.1} W/bar"),
                 points,
-            )
+                style: XyStyle::Line,
+            }
         })
         .collect();
-    plot_curves(
+    plot_xy(
         &curves,
-        ("muscle pressure, bar (abs)", "u_FB = R T mdot_FB, W"),
         path,
         &format!(
             "degree-{} H2-optimal pressure feedback, xdot_s = {velocity} m/s (p0 = {} bar)",
             s.degree, s.expansion_pressure_bar
         ),
+        "muscle pressure, bar (abs)",
+        "u_FB = R T mdot_FB, W",
     )
 }

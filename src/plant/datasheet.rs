@@ -6,7 +6,8 @@
 //! eq. 4, `F = F1(dl) p - F2(dl)`, after scaling the relative contraction by the muscle's
 //! nominal length (`dl = kappa L0`); the fit is the same for every length, since the
 //! datasheet's force depends on the relative contraction only. `F1` is cubic and `F2` quintic
-//! (10 coefficients): on the 47 datasheet points this gives NRMSE 0.0042 and fit 98.3 %
+//! (10 coefficients), fitted on the 46 datasheet points with `F > 0` (seed 001 eq. 4 defines the
+//! polynomial where the muscle pulls; the slack row `0,0,0` is left out): NRMSE 0.0042, fit 98.3 %
 //! (largest error 18 N). Lower degrees of `F2` cannot follow the steep pre-stretch force at low
 //! pressure (cubic: NRMSE 0.020), and a quartic `F2` (seed 003 eq. 4's degrees) bends the force
 //! back up beyond 20 % contraction at 6 bar, outside the data; the quintic falls monotonically
@@ -22,7 +23,8 @@
 
 use crate::error::Error;
 use crate::plant::muscle::MuscleParams;
-use pamkit_identification::{fit_polynomial, FitMetrics};
+use pamkit_identification::force::{fit_force, ForceForm};
+use pamkit_identification::{FitMetrics, LsSettings};
 use pamkit_poly::Poly;
 
 /// The embedded datasheet table.
@@ -71,17 +73,15 @@ pub fn datasheet_points() -> Vec<DatasheetPoint> {
 /// metrics on the datasheet points.
 pub fn fit_datasheet_force(l0_m: f64) -> Result<(Poly, FitMetrics), Error> {
     let points = datasheet_points();
-    let inputs: Vec<Vec<f64>> = points
-        .iter()
-        .map(|p| vec![p.contraction * l0_m, p.p_gauge_pa])
-        .collect();
-    let outputs: Vec<f64> = points.iter().map(|p| p.force_n).collect();
-    // F1(dl) p - F2(dl): exponents (i, 1) for i = 0..=3 and (i, 0) for i = 0..=5.
-    let basis: Vec<Vec<u32>> = (0..=3u32)
-        .map(|i| vec![i, 1])
-        .chain((0..=5u32).map(|i| vec![i, 0]))
-        .collect();
-    let fit = fit_polynomial(&inputs, &outputs, &basis)?;
+    let dl: Vec<f64> = points.iter().map(|p| p.contraction * l0_m).collect();
+    let p: Vec<f64> = points.iter().map(|p| p.p_gauge_pa).collect();
+    let f: Vec<f64> = points.iter().map(|p| p.force_n).collect();
+    // F1(dl) p - F2(dl), cubic F1 and quintic F2 (the module docs say why).
+    let form = ForceForm::Separable {
+        f1_degree: 3,
+        f2_degree: 5,
+    };
+    let fit = fit_force(&dl, &p, &f, form, &LsSettings::default())?;
     Ok((fit.poly, fit.metrics))
 }
 
@@ -127,10 +127,13 @@ mod tests {
     #[test]
     fn datasheet_fit_is_accurate() {
         let (force, m) = fit_datasheet_force(1.0).unwrap();
-        assert_eq!(m.samples, 47);
+        assert_eq!(m.samples, 46);
         // The figures in the module docs (NRMSE 0.0042, fit 98.3 %), checked independently
         // of the fit by re-scoring the polynomial on the raw table.
-        let pts = datasheet_points();
+        let pts: Vec<DatasheetPoint> = datasheet_points()
+            .into_iter()
+            .filter(|p| p.force_n > 0.0)
+            .collect();
         let predicted: Vec<f64> = pts
             .iter()
             .map(|p| force.eval(&[p.contraction, p.p_gauge_pa]))
