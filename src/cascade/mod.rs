@@ -1,5 +1,8 @@
 //! Closed loops: references, controllers and plants composed.
 
+pub mod closed_loop;
+pub mod compare;
+pub mod controllers;
 pub mod feedforward;
 pub mod outer_loop;
 pub mod reference;

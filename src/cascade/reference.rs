@@ -19,6 +19,31 @@ pub struct Reference {
     columns: Vec<String>,
     to_si: Vec<f64>,
     list: MoveList,
+    sine: Option<Sine>,
+}
+
+/// A sine added to the first output of a reference: `A sin(2 pi f t)` (seed 000 section 6
+/// tracks such a sine).
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Sine {
+    /// Amplitude `A`, SI units of the first output.
+    pub amplitude: f64,
+    /// Frequency `f`, Hz.
+    pub frequency_hz: f64,
+}
+
+impl Sine {
+    /// Adds the sine's jet at `t_s` (value and four derivatives) to `jet`.
+    fn add_to(&self, t_s: f64, jet: &mut Jet) {
+        let w = 2.0 * std::f64::consts::PI * self.frequency_hz;
+        let (s, c) = (w * t_s).sin_cos();
+        let derivatives = [s, c, -s, -c, s];
+        let mut scale = self.amplitude;
+        for (v, d) in jet.iter_mut().zip(derivatives) {
+            *v += scale * d;
+            scale *= w;
+        }
+    }
 }
 
 /// The factor from a column's unit (its name's suffix) to SI: `_bar` is 1e5 Pa, the other
@@ -45,7 +70,19 @@ impl Reference {
             columns,
             to_si,
             list,
+            sine: None,
         })
+    }
+
+    /// The reference with `sine` added to its first output (a sine around the move list).
+    pub fn with_sine(mut self, sine: Sine) -> Reference {
+        self.sine = Some(sine);
+        self
+    }
+
+    /// The sine added to the first output, if any.
+    pub fn sine(&self) -> Option<&Sine> {
+        self.sine.as_ref()
     }
 
     /// Reads the reference CSV at `path` with the flat-output `columns` (e.g. `x_m`,
@@ -98,7 +135,7 @@ impl Reference {
         &self.columns
     }
 
-    /// The move list, SI units.
+    /// The move list, SI units (without the sine of [`Reference::with_sine`]).
     pub fn moves(&self) -> &MoveList {
         &self.list
     }
@@ -111,11 +148,14 @@ impl Reference {
     /// The outputs' jets at `t_s` in SI units (one per output). Allocates nothing.
     pub fn sample_si(&self, t_s: f64, out: &mut [Jet]) {
         self.list.sample(t_s, out);
+        if let (Some(sine), Some(first)) = (&self.sine, out.first_mut()) {
+            sine.add_to(t_s, first);
+        }
     }
 
     /// The outputs' jets at `t_s` in the columns' units.
     pub fn sample_in_column_units(&self, t_s: f64, out: &mut [Jet]) {
-        self.list.sample(t_s, out);
+        self.sample_si(t_s, out);
         for (jet, f) in out.iter_mut().zip(&self.to_si) {
             jet.iter_mut().for_each(|v| *v /= f);
         }

@@ -6,10 +6,18 @@
 //! - `seed003` (high-speed axis, seed 003 section 6, Fig. 4): synchronous time-optimal moves
 //!   of the carriage between -0.3 m and 0.35 m at up to 1.3 m/s, mean pressure 4 bar; 18 s.
 //!
+//! - `seed000` (single muscle, seed 000 section 6, Fig. 1-2): a sine of amplitude 1 at 0.1 Hz
+//!   from `x(0) = (1, 0)` with the 0.1, 10 Hz disturbance of the rig, M = 10 lb, 20 s. The
+//!   seed's length unit is not stated; one seed unit is taken as 20 mm around the rig's 40 mm
+//!   operating contraction ([`SEED000_CENTRE_M`], [`SEED000_UNIT_M`]), so the sine spans the
+//!   17-61 mm of contraction over which the rig's spring polynomial was fitted.
+//! - `seed000-slow` (Fig. 3): the same sine four times slower, 0.025 Hz, over one period (40 s)
+//!   (the seed does not give Fig. 3's frequency: an engineering choice).
+//!
 //! `--reference FILE` replaces a scenario's reference (the reference CSV of DESIGN.md, or a
 //! waypoint list `.json`) and keeps its rig.
 
-use crate::cascade::reference::Reference;
+use crate::cascade::reference::{Reference, Sine};
 use crate::cascade::setpoints::Schedule;
 use crate::cascade::waypoint_file::read_waypoint_file;
 use crate::error::Error;
@@ -20,6 +28,10 @@ use std::path::Path;
 /// A built-in scenario's name.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub enum ScenarioName {
+    /// Seed 000's sine tracking on `carbonell-pma` (Fig. 1-2).
+    Seed000,
+    /// Seed 000's slower sine for the gain-scheduled controller (Fig. 3).
+    Seed000Slow,
     /// Seed 001's experiment on `linear-axis`.
     Seed001,
     /// Seed 003's experiment on `high-speed-axis`.
@@ -28,11 +40,18 @@ pub enum ScenarioName {
 
 impl ScenarioName {
     /// Every built-in scenario.
-    pub const ALL: [ScenarioName; 2] = [ScenarioName::Seed001, ScenarioName::Seed003];
+    pub const ALL: [ScenarioName; 4] = [
+        ScenarioName::Seed000,
+        ScenarioName::Seed000Slow,
+        ScenarioName::Seed001,
+        ScenarioName::Seed003,
+    ];
 
     /// The name on the command line.
     pub fn as_str(self) -> &'static str {
         match self {
+            ScenarioName::Seed000 => "seed000",
+            ScenarioName::Seed000Slow => "seed000-slow",
             ScenarioName::Seed001 => "seed001",
             ScenarioName::Seed003 => "seed003",
         }
@@ -66,6 +85,16 @@ pub struct Scenario {
     pub duration_s: f64,
 }
 
+/// Centre of the seed 000 sine: the rig's default operating contraction (40 mm), m.
+pub const SEED000_CENTRE_M: f64 = 0.04;
+/// One length unit of seed 000 (its sine amplitude and initial offset), m: 20 mm keeps the
+/// sine inside the 17-61 mm of Serres' equilibrium data that the spring was fitted to.
+pub const SEED000_UNIT_M: f64 = 0.02;
+/// Seed 000's sine frequency, Hz (section 6).
+pub const SEED000_FREQUENCY_HZ: f64 = 0.1;
+/// The slower sine of Fig. 3, Hz: four times slower (the seed gives no number).
+pub const SEED000_SLOW_FREQUENCY_HZ: f64 = 0.025;
+
 /// Rest after the last move of a reference read from a file, s: long enough for the
 /// closed loops' transients to settle and show in the tracking figures.
 pub const SETTLE_AFTER_REFERENCE_S: f64 = 2.0;
@@ -91,6 +120,8 @@ impl Scenario {
     /// The built-in scenario.
     pub fn builtin(name: ScenarioName) -> Scenario {
         match name {
+            ScenarioName::Seed000 => seed000(name, SEED000_FREQUENCY_HZ, 20.0),
+            ScenarioName::Seed000Slow => seed000(name, SEED000_SLOW_FREQUENCY_HZ, 40.0),
             ScenarioName::Seed001 => {
                 let schedule = Schedule::seed001_experiment();
                 Scenario {
@@ -110,6 +141,18 @@ impl Scenario {
                 reference: seed003_reference(),
                 duration_s: 18.0,
             },
+        }
+    }
+
+    /// The state a closed-loop run starts from when the scenario prescribes one (seed 000:
+    /// `x(0) = (1, 0)` in seed units, i.e. one unit above the sine's centre, at rest); `None`:
+    /// the reference's initial state.
+    pub fn initial_state(&self) -> Option<Vec<f64>> {
+        match self.name.parse::<ScenarioName>() {
+            Ok(ScenarioName::Seed000 | ScenarioName::Seed000Slow) => {
+                Some(vec![SEED000_CENTRE_M + SEED000_UNIT_M, 0.0])
+            }
+            _ => None,
         }
     }
 
@@ -155,6 +198,27 @@ pub fn read_reference_for(rig: RigName, path: &Path) -> Result<Reference, Error>
         }
     }
     Err(first_error.expect("every rig has a column set"))
+}
+
+fn seed000(name: ScenarioName, frequency_hz: f64, duration_s: f64) -> Scenario {
+    let hold = MoveList::new(
+        vec![SEED000_CENTRE_M],
+        Vec::new(),
+        MoveShape::Polynomial(pamkit_flatness::RestToRest::new(1).expect("C^1 is supported")),
+    )
+    .expect("a constant is a valid move list");
+    let sine = Sine {
+        amplitude: SEED000_UNIT_M,
+        frequency_hz,
+    };
+    Scenario {
+        name: name.as_str().into(),
+        rig: RigName::CarbonellPma,
+        reference: Reference::new(vec!["x".into()], hold)
+            .expect("one output")
+            .with_sine(sine),
+        duration_s,
+    }
 }
 
 fn seed003_reference() -> Reference {

@@ -12,6 +12,7 @@ macro_rules! say {
 }
 
 mod bench;
+mod compare;
 mod reference;
 mod rigs;
 mod scenario_run;
@@ -41,6 +42,8 @@ enum Command {
     Sim(sim::SimArgs),
     /// Sample a scenario's reference with its derivatives and the rig's feedforward.
     Reference(reference::ReferenceArgs),
+    /// Run every controller of a scenario: Markdown table, comparison JSON, overlay plot.
+    Compare(compare::CompareArgs),
     /// Measure controller solve times against the sampling budget.
     Bench {
         #[command(subcommand)]
@@ -57,6 +60,7 @@ pub fn main() -> ExitCode {
         Command::Sim(args) => sim::run(args),
         Command::Reference(args) => reference::run(args),
         Command::Bench { action } => bench::run(action),
+        Command::Compare(args) => compare::run(args),
     };
     match result {
         Ok(()) => ExitCode::SUCCESS,

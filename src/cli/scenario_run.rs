@@ -2,6 +2,8 @@
 //! controller, its log, plot and summary.
 
 use super::sim::{integrator, progress_bar, SimArgs};
+use crate::cascade::closed_loop::run_closed_loop;
+use crate::cascade::controllers::{controller_for, controller_names};
 use crate::cascade::feedforward::run_feedforward;
 use crate::cascade::scenario::{Scenario, ScenarioName};
 use crate::cascade::summary::SimSummary;
@@ -10,23 +12,28 @@ use crate::plant::simulate::SimOptions;
 use crate::plant::{RigName, RigParams};
 use crate::plot::plot_log;
 
-/// Controllers a scenario run accepts.
-const CONTROLLERS: &str = "feedforward";
+/// Controllers a scenario run accepts on `rig`.
+fn controllers(rig: &str) -> String {
+    let closed = rig
+        .parse::<RigName>()
+        .map(controller_names)
+        .unwrap_or_default();
+    std::iter::once("feedforward")
+        .chain(closed.iter().copied())
+        .collect::<Vec<_>>()
+        .join(", ")
+}
 
 pub(super) fn run(args: &SimArgs) -> Result<(), Error> {
     let controller = args.controller.as_deref().ok_or_else(|| {
         Error::invalid(
             "controller",
-            format!("a scenario run needs --controller ({CONTROLLERS})"),
+            format!(
+                "a scenario run needs --controller ({})",
+                controllers(&args.rig)
+            ),
         )
     })?;
-    if controller != "feedforward" {
-        return Err(Error::UnknownName {
-            what: "controller",
-            name: controller.into(),
-            valid: CONTROLLERS.into(),
-        });
-    }
     let rig: RigName = args.rig.parse()?;
     let scenario = match &args.scenario {
         Some(name) => {
@@ -71,30 +78,36 @@ pub(super) fn run(args: &SimArgs) -> Result<(), Error> {
     options.validate()?;
     let bar = progress_bar(options.steps());
     let started = std::time::Instant::now();
-    let run = run_feedforward(&params, &scenario, &options, &mut |done, _| {
-        bar.set_position(done)
-    });
+    let mut progress = |done, _| bar.set_position(done);
+    let run = if controller == "feedforward" {
+        run_feedforward(&params, &scenario, &options, &mut progress).map(|r| (r.log, r.summary))
+    } else {
+        controller_for(controller, &params).and_then(|mut c| {
+            run_closed_loop(&params, &scenario, c.as_mut(), &options, &mut progress)
+                .map(|r| (r.log, r.summary))
+        })
+    };
     bar.finish_and_clear();
-    let run = run?;
+    let (log, summary) = run?;
     eprintln!(
         "{:.1} s simulated in {:.3} s",
         options.duration_s,
         started.elapsed().as_secs_f64()
     );
     if let Some(path) = &args.log {
-        run.log.write_csv(path)?;
+        log.write_csv(path)?;
         eprintln!("wrote {}", path.display());
     }
     if let Some(path) = &args.summary {
-        run.summary.write_json(path)?;
+        summary.write_json(path)?;
         eprintln!("wrote {}", path.display());
     }
     if let Some(path) = &args.plot {
         let title = format!("{} on {}, {}", scenario.name, rig.as_str(), controller);
-        plot_log(&run.log, path, &title)?;
+        plot_log(&log, path, &title)?;
         eprintln!("wrote {}", path.display());
     }
-    print_summary(&run.summary);
+    print_summary(&summary);
     Ok(())
 }
 

@@ -24,8 +24,8 @@ pub(crate) struct SimArgs {
     /// (e.g. `u_l_v,u_r_v` for the linear axis), interpolated linearly.
     #[arg(long, default_value = "sine")]
     pub(super) input: String,
-    /// Built-in scenario (reference and rig): seed001 (linear-axis), seed003
-    /// (high-speed-axis). Needs --controller.
+    /// Built-in scenario (reference and rig): seed000, seed000-slow (carbonell-pma),
+    /// seed001 (linear-axis), seed003 (high-speed-axis). Needs --controller.
     #[arg(long)]
     pub(super) scenario: Option<String>,
     /// Reference file: a move-list CSV (columns t_s, duration_s and the rig's flat outputs,
@@ -33,7 +33,9 @@ pub(crate) struct SimArgs {
     /// the scenario's reference.
     #[arg(long, value_name = "FILE")]
     pub(super) reference: Option<PathBuf>,
-    /// Controller for scenario runs: feedforward (flatness inverse dynamics, open loop).
+    /// Controller for scenario runs: feedforward (flatness inverse dynamics, open loop) on
+    /// every rig; on carbonell-pma also backstepping, backstepping-high-gain, sliding-mode,
+    /// sliding-mode-sat, gain-scheduling (seed 000).
     #[arg(long)]
     pub(super) controller: Option<String>,
     /// Summary JSON of a scenario run (tracking errors, controller timing).

@@ -1,9 +1,13 @@
 //! Controllers that pamkit composes around the rigs. Each implements a solver crate's traits
 //! for one rig; the solver crates know nothing of rigs.
 
+pub mod backstepping;
 pub mod drive_inverse;
 pub mod flat_guess;
+pub mod gain_scheduled_lqr;
 pub mod linear_axis_nmpc;
 pub mod open_peer;
 pub mod plant_dynamics;
+pub mod pma_bounds;
 pub mod pma_inverse;
+pub mod sliding_mode;

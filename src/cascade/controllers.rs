@@ -1,0 +1,78 @@
+//! The controllers by name, for a rig: what `pamkit sim --controller NAME` and
+//! `pamkit compare` build.
+//!
+//! Seed 000 (`carbonell-pma`): `backstepping`, `backstepping-high-gain` (Theorem 1's gains
+//! doubled, to show the ultimate bound shrinking), `sliding-mode`, `sliding-mode-sat`,
+//! `gain-scheduling`. Every rig also runs `feedforward` (open loop, `crate::cascade::feedforward`).
+
+use crate::cascade::closed_loop::Controller;
+use crate::control::backstepping::{Backstepping, BacksteppingGains};
+use crate::control::gain_scheduled_lqr::{GainScheduleSettings, GainScheduledLqr};
+use crate::control::pma_bounds::PmaBounds;
+use crate::control::sliding_mode::{SlidingMode, SlidingModeGains};
+use crate::error::Error;
+use crate::plant::{RigName, RigParams};
+
+/// The closed-loop controllers of each rig, in the order of the comparison tables.
+pub fn controller_names(rig: RigName) -> &'static [&'static str] {
+    match rig {
+        RigName::CarbonellPma => &[
+            "backstepping",
+            "backstepping-high-gain",
+            "sliding-mode",
+            "sliding-mode-sat",
+            "gain-scheduling",
+        ],
+        _ => &[],
+    }
+}
+
+/// Gains of `backstepping-high-gain`: `k1` and `k2` of the default doubled (`k2/2 t_s = 0.4`
+/// at 1 ms). `gamma` stays: the doubled `k1` doubles the transient's velocity (0.8 m/s on
+/// seed000), which quadruples the robust rate `gamma x2^2 / M`; doubling `gamma` as well
+/// takes it to 5700 1/s and the 1 ms loop diverges (it holds at 0.2 ms).
+pub fn high_gains() -> BacksteppingGains {
+    let g = BacksteppingGains::default();
+    BacksteppingGains {
+        k1: 2.0 * g.k1,
+        k2: 2.0 * g.k2,
+        gamma: g.gamma,
+    }
+}
+
+/// Builds the controller `name` for the rig `params`.
+pub fn controller_for(name: &str, params: &RigParams) -> Result<Box<dyn Controller>, Error> {
+    let unknown = |rig: RigName| Error::UnknownName {
+        what: "controller",
+        name: name.into(),
+        valid: std::iter::once("feedforward")
+            .chain(controller_names(rig).iter().copied())
+            .collect::<Vec<_>>()
+            .join(", "),
+    };
+    match params {
+        RigParams::CarbonellPma(p) => {
+            let model = PmaBounds::of(p);
+            Ok(match name {
+                "backstepping" => Box::new(Backstepping::new(
+                    name,
+                    BacksteppingGains::default(),
+                    model,
+                )?),
+                "backstepping-high-gain" => Box::new(Backstepping::new(name, high_gains(), model)?),
+                "sliding-mode" => Box::new(SlidingMode::new(name, SlidingModeGains::SIGN, model)?),
+                "sliding-mode-sat" => {
+                    Box::new(SlidingMode::new(name, SlidingModeGains::SATURATED, model)?)
+                }
+                "gain-scheduling" => Box::new(GainScheduledLqr::new(
+                    &GainScheduleSettings::default(),
+                    &model,
+                )?),
+                _ => return Err(unknown(RigName::CarbonellPma)),
+            })
+        }
+        RigParams::LinearAxis(_) => Err(unknown(RigName::LinearAxis)),
+        RigParams::HighSpeedAxis(_) => Err(unknown(RigName::HighSpeedAxis)),
+        RigParams::IkerlanArm(_) => Err(unknown(RigName::IkerlanArm)),
+    }
+}

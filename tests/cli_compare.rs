@@ -1,0 +1,118 @@
+//! `pamkit compare` and the closed-loop controllers of `pamkit sim --scenario --controller`
+//! as a user runs them: the Markdown table, the comparison JSON of DESIGN.md, the overlay
+//! plot, and clean errors.
+
+mod common;
+
+use common::{assert_clean_failure, pamkit, stderr};
+
+const SEED000: [&str; 5] = [
+    "backstepping",
+    "backstepping-high-gain",
+    "sliding-mode",
+    "sliding-mode-sat",
+    "gain-scheduling",
+];
+
+#[test]
+fn compare_prints_the_table_and_writes_the_json_and_the_overlay() {
+    let dir = tempfile::tempdir().unwrap();
+    let (json, plot) = (dir.path().join("c.json"), dir.path().join("c.png"));
+    let o = pamkit(&[
+        "compare",
+        "--scenario",
+        "seed000",
+        "--json",
+        json.to_str().unwrap(),
+        "--plot",
+        plot.to_str().unwrap(),
+    ]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    let out = String::from_utf8_lossy(&o.stdout);
+    assert!(out.contains("| controller | max error (mm)"), "{out}");
+    let v: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(&json).unwrap()).unwrap();
+    assert_eq!(v["scenario"], "seed000");
+    let rows = v["rows"].as_array().unwrap();
+    assert_eq!(rows.len(), SEED000.len());
+    for (row, name) in rows.iter().zip(SEED000) {
+        assert_eq!(row["controller"], name);
+        assert!(out.contains(&format!("| {name} |")), "{out}");
+        for key in [
+            "tracking_max_abs",
+            "tracking_rms",
+            "steady_state_abs",
+            "control_total_variation",
+            "control_peak_abs",
+        ] {
+            let x = row["metrics"][key].as_f64().unwrap();
+            assert!(x.is_finite() && x > 0.0, "{name} {key} = {x}");
+        }
+        // Every controller tracks the 20 mm sine to well under a millimetre.
+        assert!(row["metrics"]["tracking_max_abs"].as_f64().unwrap() < 1e-3);
+    }
+    let png = std::fs::read(&plot).unwrap();
+    assert!(png.starts_with(b"\x89PNG") && png.len() > 10_000);
+}
+
+#[test]
+fn every_seed000_controller_runs_through_sim_with_a_summary() {
+    let dir = tempfile::tempdir().unwrap();
+    for name in SEED000 {
+        let summary = dir.path().join(format!("{name}.json"));
+        let o = pamkit(&[
+            "sim",
+            "--rig",
+            "carbonell-pma",
+            "--scenario",
+            "seed000-slow",
+            "--controller",
+            name,
+            "--duration",
+            "6",
+            "--summary",
+            summary.to_str().unwrap(),
+        ]);
+        assert!(o.status.success(), "{name}: {}", stderr(&o));
+        let v: serde_json::Value =
+            serde_json::from_str(&std::fs::read_to_string(&summary).unwrap()).unwrap();
+        assert_eq!(v["controller"], name);
+        assert_eq!(v["scenario"], "seed000-slow");
+        assert_eq!(v["samples"], 6001);
+        // The run starts 20 mm off the reference (x(0) = (1, 0) in seed units).
+        let max = v["tracking"]["position_max_abs_m"].as_f64().unwrap();
+        assert!((max - 0.02).abs() < 1e-9, "{name}: {max}");
+        assert!(v["tracking"]["position_rms_m"].as_f64().unwrap() < 5e-3);
+    }
+}
+
+#[test]
+fn unknown_controllers_and_mismatched_rigs_fail_cleanly() {
+    let o = pamkit(&[
+        "sim",
+        "--rig",
+        "carbonell-pma",
+        "--scenario",
+        "seed000",
+        "--controller",
+        "pid",
+    ]);
+    assert_clean_failure(
+        &o,
+        &["pid", "backstepping", "gain-scheduling", "feedforward"],
+    );
+    let o = pamkit(&[
+        "sim",
+        "--rig",
+        "linear-axis",
+        "--scenario",
+        "seed000",
+        "--controller",
+        "backstepping",
+    ]);
+    assert_clean_failure(&o, &["seed000 runs on carbonell-pma"]);
+    let o = pamkit(&["compare", "--scenario", "seed001"]);
+    assert_clean_failure(&o, &["no closed-loop controllers on linear-axis"]);
+    let o = pamkit(&["compare", "--scenario", "seed999"]);
+    assert_clean_failure(&o, &["seed999", "seed000-slow"]);
+}
