@@ -5,7 +5,7 @@
 //! `cargo run --release --example seed000_gains`
 
 use pamkit::cascade::closed_loop::{run_closed_loop, Controller};
-use pamkit::cascade::compare::{metrics_of, TRANSIENT_S};
+use pamkit::cascade::compare::metrics_of;
 use pamkit::cascade::scenario::{Scenario, ScenarioName};
 use pamkit::control::backstepping::{Backstepping, BacksteppingGains};
 use pamkit::control::gain_scheduled_lqr::{GainScheduleSettings, GainScheduledLqr};
@@ -26,7 +26,7 @@ fn run(params: &RigParams, name: ScenarioName, controller: &mut dyn Controller) 
     };
     match run_closed_loop(params, &scenario, controller, &options, &mut |_, _| {}) {
         Ok(r) => {
-            let m = metrics_of(&r.log, TRANSIENT_S);
+            let m = metrics_of(&r, &scenario);
             format!(
                 "max {:.4} mm, rms {:.4} mm",
                 m.tracking_max_abs * 1e3,

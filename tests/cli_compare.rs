@@ -116,3 +116,49 @@ fn unknown_controllers_and_mismatched_rigs_fail_cleanly() {
     let o = pamkit(&["compare", "--scenario", "seed999"]);
     assert_clean_failure(&o, &["seed999", "seed000-slow"]);
 }
+
+#[test]
+fn seed002_ramps_compare_with_step_metrics_and_run_through_sim() {
+    let dir = tempfile::tempdir().unwrap();
+    let json = dir.path().join("c.json");
+    let o = pamkit(&[
+        "compare",
+        "--scenario",
+        "seed002-ramp-40deg-6kg",
+        "--json",
+        json.to_str().unwrap(),
+    ]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    let out = String::from_utf8_lossy(&o.stdout);
+    assert!(out.contains("at 0.002 s sampling") && out.contains("overshoot (%)"), "{out}");
+    let v: serde_json::Value = serde_json::from_str(&std::fs::read_to_string(&json).unwrap())
+        .unwrap();
+    let rows = v["rows"].as_array().unwrap();
+    assert_eq!(rows[0]["controller"], "pi");
+    assert_eq!(rows[1]["controller"], "hinf");
+    let hinf = &rows[1]["metrics"];
+    for key in ["rise_time_s", "settling_time_s", "overshoot_percent"] {
+        assert!(hinf[key].as_f64().unwrap() >= 0.0, "{key}: {hinf}");
+    }
+    // The PI has not settled by the end: `null`.
+    assert!(rows[0]["metrics"]["settling_time_s"].is_null());
+    let summary = dir.path().join("s.json");
+    let o = pamkit(&[
+        "sim",
+        "--rig",
+        "ikerlan-arm",
+        "--scenario",
+        "seed002-ramp-10deg",
+        "--controller",
+        "hinf",
+        "--sample-time-s",
+        "0.002",
+        "--summary",
+        summary.to_str().unwrap(),
+    ]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    let v: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(&summary).unwrap()).unwrap();
+    assert_eq!(v["samples"], 2001);
+    assert_eq!(v["solver"]["budget_us"], 2000.0);
+}

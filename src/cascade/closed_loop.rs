@@ -15,8 +15,10 @@ use crate::log::Log;
 use crate::plant::carbonell::CarbonellPma;
 use crate::plant::model::ContinuousModel;
 use crate::plant::simulate::{simulate, SimOptions};
+use crate::plant::ikerlan_models::IkerlanLinearModel;
+use crate::plant::linear_system::StateSpace;
 use crate::plant::RigParams;
-use nalgebra::{SMatrix, SVector};
+use nalgebra::{DVector, SMatrix, SVector};
 use pamkit_flatness::{FlatSystem, Jet, JET_LEN};
 use pamkit_poly::Scalar;
 use std::cell::Cell;
@@ -52,12 +54,19 @@ pub trait Controller {
 /// A finished closed-loop run: the log and its summary.
 #[derive(Clone, Debug)]
 pub struct ClosedLoopRun {
-    /// Per sample: `t_s, x_m, v_mps, u_n, d_n, x_ref_m, e_x_m` and `u_ff_n`, the rig's exact
-    /// inverse dynamics along the reference (`crate::control::pma_inverse`, `d = 0`), against
-    /// which the feedback's share of the input shows (single muscle).
+    /// Per sample. Single muscle: `t_s, x_m, v_mps, u_n, d_n, x_ref_m, e_x_m` and `u_ff_n`,
+    /// the rig's exact inverse dynamics along the reference (`crate::control::pma_inverse`,
+    /// `d = 0`), against which the feedback's share of the input shows. Linear arm models:
+    /// `t_s, theta_rad, du_v, theta_ref_rad, e_theta_rad`.
     pub log: Log,
     /// The summary of DESIGN.md.
     pub summary: SimSummary,
+    /// The log column of the tracked output.
+    pub output_column: &'static str,
+    /// The log column of the tracking error (reference - output).
+    pub error_column: &'static str,
+    /// The log column of the (first) input.
+    pub input_column: &'static str,
 }
 
 /// A plant whose committed state is published for the controller.
@@ -96,69 +105,46 @@ pub fn run_closed_loop(
     progress: &mut dyn FnMut(u64, u64),
 ) -> Result<ClosedLoopRun, Error> {
     options.validate()?;
-    let RigParams::CarbonellPma(p) = params else {
-        return Err(Error::invalid(
-            "rig",
-            format!(
-                "closed loops run on carbonell-pma so far, not {}",
-                scenario.rig.as_str()
-            ),
-        ));
+    let initial = match params {
+        RigParams::CarbonellPma(p) => scenario
+            .initial_state()
+            .unwrap_or_else(|| vec![p.initial_contraction_m, 0.0]),
+        _ => vec![0.0],
     };
-    let model = CarbonellPma::new(p.clone())?;
-    let inverse = PmaInverse::new(model.clone());
-    let x0 = match scenario.initial_state() {
-        Some(x) => SVector::from_column_slice(&x),
-        None => model.initial_state(),
-    };
-    let state = Cell::new(x0);
-    let mut plant = Measured {
-        plant: model,
-        state: &state,
-    };
-    let reference = &scenario.reference;
-    let disturbance = p.disturbance;
-    let mut y = [[0.0; JET_LEN]; 1];
-    controller.reset(0.0, x0.as_slice());
-    let total = options.steps();
-    let mut durations_us = Vec::with_capacity(total as usize + 1);
+    controller.reset(0.0, &initial);
+    let mut durations_us = Vec::with_capacity(options.steps() as usize + 1);
     let mut failures = 0u64;
-    let mut log = Log::new(
-        [
-            "t_s", "x_m", "v_mps", "u_n", "d_n", "x_ref_m", "e_x_m", "u_ff_n",
-        ]
-        .map(String::from)
-        .to_vec(),
-    );
-    log.reserve_rows(total as usize + 1);
-    simulate(
-        &mut plant,
-        x0,
-        options,
-        |t, u| {
-            reference.sample_si(t, &mut y);
-            let x = state.get();
-            let started = Instant::now();
-            if controller.step(t, &y, x.as_slice(), u) == StepStatus::Failed {
-                failures += 1;
-            }
-            durations_us.push(started.elapsed().as_secs_f64() * 1e6);
-        },
-        |t| disturbance.at(t),
-        |k, t, _, x, u| {
-            let mut jet = [[0.0; JET_LEN]; 1];
-            reference.sample_si(t, &mut jet);
-            let (r, u_ff) = (
-                jet[0][0],
-                inverse.inverse(&jet).map_or(f64::NAN, |p| p.input[0]),
-            );
-            log.push_row(&[t, x[0], x[1], u[0], disturbance.at(t), r, r - x[0], u_ff]);
-            if k % 1000 == 0 {
-                progress(k, total);
-            }
-        },
-    )?;
-    let (max, rms) = error_stats(&log, "e_x_m");
+    let mut timed = |t: f64, y: &[Jet], x: &[f64], u: &mut [f64]| {
+        let started = Instant::now();
+        if controller.step(t, y, x, u) == StepStatus::Failed {
+            failures += 1;
+        }
+        durations_us.push(started.elapsed().as_secs_f64() * 1e6);
+    };
+    let (log, output_column, error_column, input_column) = match params {
+        RigParams::CarbonellPma(p) => {
+            let log = run_pma(p, scenario, options, &mut timed, progress)?;
+            (log, "x_m", "e_x_m", "u_n")
+        }
+        RigParams::IkerlanArm(p) => {
+            let model = scenario.arm_model().unwrap_or(p.model);
+            let linear = model.linear().ok_or_else(|| {
+                Error::invalid("rig", "closed loops on the nonlinear ikerlan-arm are not done yet")
+            })?;
+            let log = run_linear_arm(linear, scenario, options, &mut timed, progress)?;
+            (log, "theta_rad", "e_theta_rad", "du_v")
+        }
+        _ => {
+            return Err(Error::invalid(
+                "rig",
+                format!(
+                    "closed loops run on carbonell-pma and ikerlan-arm so far, not {}",
+                    scenario.rig.as_str()
+                ),
+            ))
+        }
+    };
+    let (max, rms) = error_stats(&log, error_column);
     let summary = SimSummary {
         rig: scenario.rig.as_str().into(),
         scenario: scenario.name.clone(),
@@ -177,5 +163,110 @@ pub fn run_closed_loop(
             failures,
         ),
     };
-    Ok(ClosedLoopRun { log, summary })
+    Ok(ClosedLoopRun {
+        log,
+        summary,
+        output_column,
+        error_column,
+        input_column,
+    })
+}
+
+/// A controller step as the loops call it: time, reference jets, measurement, input.
+type Step<'a> = dyn FnMut(f64, &[Jet], &[f64], &mut [f64]) + 'a;
+
+/// The single muscle in closed loop, from the scenario's initial state (or the rig's).
+fn run_pma(
+    p: &crate::plant::carbonell::CarbonellParams,
+    scenario: &Scenario,
+    options: &SimOptions,
+    step: &mut Step<'_>,
+    progress: &mut dyn FnMut(u64, u64),
+) -> Result<Log, Error> {
+    let model = CarbonellPma::new(p.clone())?;
+    let inverse = PmaInverse::new(model.clone());
+    let x0 = match scenario.initial_state() {
+        Some(x) => SVector::from_column_slice(&x),
+        None => model.initial_state(),
+    };
+    let state = Cell::new(x0);
+    let mut plant = Measured {
+        plant: model,
+        state: &state,
+    };
+    let reference = &scenario.reference;
+    let disturbance = p.disturbance;
+    let mut y = [[0.0; JET_LEN]; 1];
+    let total = options.steps();
+    let mut log = Log::new(
+        ["t_s", "x_m", "v_mps", "u_n", "d_n", "x_ref_m", "e_x_m", "u_ff_n"]
+            .map(String::from)
+            .to_vec(),
+    );
+    log.reserve_rows(total as usize + 1);
+    simulate(
+        &mut plant,
+        x0,
+        options,
+        |t, u| {
+            reference.sample_si(t, &mut y);
+            step(t, &y, state.get().as_slice(), u);
+        },
+        |t| disturbance.at(t),
+        |k, t, _, x, u| {
+            let mut jet = [[0.0; JET_LEN]; 1];
+            reference.sample_si(t, &mut jet);
+            let (r, u_ff) = (jet[0][0], inverse.inverse(&jet).map_or(f64::NAN, |p| p.input[0]));
+            log.push_row(&[t, x[0], x[1], u[0], disturbance.at(t), r, r - x[0], u_ff]);
+            if k % 1000 == 0 {
+                progress(k, total);
+            }
+        },
+    )?;
+    Ok(log)
+}
+
+/// A linear arm model (valve voltage to angle in degrees, seed 002 section III), discretised
+/// with a zero-order hold at the sample time, from rest at the reference's start.
+fn run_linear_arm(
+    model: IkerlanLinearModel,
+    scenario: &Scenario,
+    options: &SimOptions,
+    step: &mut Step<'_>,
+    progress: &mut dyn FnMut(u64, u64),
+) -> Result<Log, Error> {
+    let plant = StateSpace::from_transfer_function(&model.transfer_function())
+        .discretize_zoh(options.sample_time_s)
+        .map_err(|e| Error::invalid("sample_time_s", e.to_string()))?;
+    let n = plant.order();
+    let (mut x, mut scratch) = (DVector::zeros(n), DVector::zeros(n));
+    let reference = &scenario.reference;
+    let mut r = [[0.0; JET_LEN]; 1];
+    let total = options.steps();
+    let mut log = Log::new(
+        ["t_s", "theta_rad", "du_v", "theta_ref_rad", "e_theta_rad"]
+            .map(String::from)
+            .to_vec(),
+    );
+    log.reserve_rows(total as usize + 1);
+    let mut u = [0.0];
+    for k in 0..=total {
+        let t = k as f64 * options.sample_time_s;
+        // The models are strictly proper: the angle is C x before the new input.
+        let theta = (0..n).map(|j| plant.c[(0, j)] * x[j]).sum::<f64>().to_radians();
+        reference.sample_si(t, &mut r);
+        step(t, &r, &[theta], &mut u);
+        plant.step(&mut x, u[0], &mut scratch);
+        if !theta.is_finite() {
+            return Err(Error::Diverged {
+                t_s: t,
+                detail: format!("{} angle = {theta}", model.name()),
+            });
+        }
+        log.push_row(&[t, theta, u[0], r[0][0], r[0][0] - theta]);
+        if k % 1000 == 0 {
+            progress(k, total);
+        }
+    }
+    Ok(log)
 }

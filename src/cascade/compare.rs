@@ -12,28 +12,43 @@ use crate::cascade::scenario::Scenario;
 use crate::error::Error;
 use crate::log::Log;
 use crate::plant::simulate::SimOptions;
-use crate::plant::RigParams;
+use crate::plant::{RigName, RigParams};
 use crate::table::write_atomically;
 use serde::Serialize;
 use std::path::Path;
 
-/// Start of the metrics window, s: half a period of seed 000's 0.1 Hz sine, by when the
-/// slowest designed mode (the LQR's integral, about 1 s) has settled.
+/// Start of the metrics window of sine-tracking scenarios, s: half a period of seed 000's
+/// 0.1 Hz sine, by when the slowest designed mode (the LQR's integral, about 1 s) has settled.
+/// Move scenarios (ramps) are measured over the whole run.
 pub const TRANSIENT_S: f64 = 5.0;
 
-/// The metrics of one run (units of the rig's output and input: m and N here).
+/// Settling band of the step metrics: 2 % of the move (the usual definition).
+pub const SETTLING_BAND: f64 = 0.02;
+
+/// The metrics of one run (units of the rig's output and input: m and N on the single
+/// muscle, rad and V on the arm).
 #[derive(Clone, Copy, Debug, PartialEq, Serialize)]
 pub struct Metrics {
-    /// Largest |tracking error| after the transient.
+    /// Largest |tracking error| in the metrics window.
     pub tracking_max_abs: f64,
-    /// RMS tracking error after the transient.
+    /// RMS tracking error in the metrics window.
     pub tracking_rms: f64,
     /// Largest |tracking error| over the last 10 % of the run.
     pub steady_state_abs: f64,
-    /// `sum |u_k - u_(k-1)|` after the transient: the chattering measure.
+    /// `sum |u_k - u_(k-1)|` in the window: the chattering measure.
     pub control_total_variation: f64,
     /// Largest |u| over the whole run.
     pub control_peak_abs: f64,
+    /// Move scenarios: time from 10 % to 90 % of the move, s (`null` if never reached).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub rise_time_s: Option<Option<f64>>,
+    /// Move scenarios: from the start of the move until the output stays within 2 % of the
+    /// move of its target, s (`null` if it does not settle).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub settling_time_s: Option<Option<f64>>,
+    /// Move scenarios: overshoot beyond the target, percent of the move.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub overshoot_percent: Option<f64>,
 }
 
 /// One controller's row.
@@ -54,15 +69,65 @@ pub struct Comparison {
     pub rows: Vec<Row>,
 }
 
-/// The metrics of a closed-loop log (`t_s`, `e_x_m`, `u_n` columns).
-pub fn metrics_of(log: &Log, transient_s: f64) -> Metrics {
-    let column = |name: &str| log.column(name).unwrap_or_default();
-    let (t, e, u) = (column("t_s"), column("e_x_m"), column("u_n"));
+/// A single move of the scenario's first output: start time, start and target values.
+fn single_move(scenario: &Scenario) -> Option<(f64, f64, f64)> {
+    let list = scenario.reference.moves();
+    match (scenario.reference.sine(), list.moves()) {
+        (None, [m]) => Some((m.t_s, list.initial()[0], m.targets[0])),
+        _ => None,
+    }
+}
+
+/// Rise time, settling time and overshoot of `y(t)` for a move from `y0` to `y1` at `t0`.
+pub fn step_metrics(
+    t: &[f64],
+    y: &[f64],
+    (t0, y0, y1): (f64, f64, f64),
+) -> (Option<f64>, Option<f64>, f64) {
+    let span = y1 - y0;
+    let progress = |v: f64| (v - y0) / span;
+    let first = |level: f64| {
+        t.iter()
+            .zip(y)
+            .find(|(_, v)| progress(**v) >= level)
+            .map(|(ti, _)| *ti)
+    };
+    let rise = first(0.1).zip(first(0.9)).map(|(a, b)| b - a);
+    let last_out = t
+        .iter()
+        .zip(y)
+        .rposition(|(_, v)| (progress(*v) - 1.0).abs() > SETTLING_BAND);
+    let settling = match last_out {
+        Some(k) if k + 1 < t.len() => Some((t[k + 1] - t0).max(0.0)),
+        Some(_) => None,
+        None => Some(0.0),
+    };
+    let peak = y.iter().map(|v| progress(*v)).fold(f64::NEG_INFINITY, f64::max);
+    (rise, settling, 100.0 * (peak - 1.0).max(0.0))
+}
+
+/// The metrics of a closed-loop run on `scenario`.
+pub fn metrics_of(run: &ClosedLoopRun, scenario: &Scenario) -> Metrics {
+    let column = |name: &str| run.log.column(name).unwrap_or_default();
+    let (t, e, u) = (
+        column("t_s"),
+        column(run.error_column),
+        column(run.input_column),
+    );
+    let step = single_move(scenario);
+    let transient_s = if step.is_some() { 0.0 } else { TRANSIENT_S };
     let end = t.last().copied().unwrap_or(0.0);
     let after = |from: f64| t.iter().position(|&ti| ti >= from).unwrap_or(t.len());
     let (k0, k_last) = (after(transient_s.min(end)), after(0.9 * end));
     let window = &e[k0..];
     let max_abs = |v: &[f64]| v.iter().fold(0.0f64, |m, x| m.max(x.abs()));
+    let (rise, settling, overshoot) = match step {
+        Some(m) => {
+            let (a, b, c) = step_metrics(&t, &column(run.output_column), m);
+            (Some(a), Some(b), Some(c))
+        }
+        None => (None, None, None),
+    };
     Metrics {
         tracking_max_abs: max_abs(window),
         tracking_rms: (window.iter().map(|x| x * x).sum::<f64>() / window.len().max(1) as f64)
@@ -70,6 +135,9 @@ pub fn metrics_of(log: &Log, transient_s: f64) -> Metrics {
         steady_state_abs: max_abs(&e[k_last..]),
         control_total_variation: u[k0..].windows(2).map(|w| (w[1] - w[0]).abs()).sum(),
         control_peak_abs: max_abs(&u),
+        rise_time_s: rise,
+        settling_time_s: settling,
+        overshoot_percent: overshoot,
     }
 }
 
@@ -92,17 +160,11 @@ pub fn run_comparison(
     let mut rows = Vec::new();
     let mut runs = Vec::new();
     for name in names {
-        let mut controller = controller_for(name, params)?;
-        let run = run_closed_loop(
-            params,
-            scenario,
-            controller.as_mut(),
-            options,
-            &mut |_, _| {},
-        )?;
+        let mut controller = controller_for(name, params, options.sample_time_s)?;
+        let run = run_closed_loop(params, scenario, controller.as_mut(), options, &mut |_, _| {})?;
         rows.push(Row {
             controller: (*name).into(),
-            metrics: metrics_of(&run.log, TRANSIENT_S),
+            metrics: metrics_of(&run, scenario),
         });
         runs.push(run);
     }
@@ -115,23 +177,77 @@ pub fn run_comparison(
     ))
 }
 
+/// How a table shows a rig's output and input: unit names and the factors from SI.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct DisplayUnits {
+    /// Output unit name (`mm`, `deg`).
+    pub output: &'static str,
+    /// SI output to the displayed unit.
+    pub output_scale: f64,
+    /// Input unit name (`N`, `V`).
+    pub input: &'static str,
+}
+
+impl DisplayUnits {
+    /// The units of `rig`'s tables: mm and N on the single muscle, degrees and V on the arm.
+    pub fn of(rig: RigName) -> DisplayUnits {
+        match rig {
+            RigName::IkerlanArm => DisplayUnits {
+                output: "deg",
+                output_scale: 180.0 / std::f64::consts::PI,
+                input: "V",
+            },
+            _ => DisplayUnits {
+                output: "mm",
+                output_scale: 1e3,
+                input: "N",
+            },
+        }
+    }
+}
+
+fn cell(v: Option<Option<f64>>) -> String {
+    match v {
+        Some(Some(x)) => format!("{x:.3}"),
+        Some(None) => "never".into(),
+        None => "-".into(),
+    }
+}
+
 impl Comparison {
-    /// The Markdown table (errors in mm, inputs in N).
-    pub fn markdown(&self) -> String {
-        let mut s = String::from(
-            "| controller | max error (mm) | RMS error (mm) | final error (mm) | input TV (N) | peak input (N) |\n|---|---|---|---|---|---|\n",
+    /// The Markdown table in `units`; move scenarios add rise, settling and overshoot.
+    pub fn markdown(&self, units: DisplayUnits) -> String {
+        let moves = self.rows.iter().any(|r| r.metrics.rise_time_s.is_some());
+        let (o, i) = (units.output, units.input);
+        let mut s = format!(
+            "| controller | max error ({o}) | RMS error ({o}) | final error ({o}) | input TV ({i}) | peak input ({i}) |"
         );
+        s += if moves {
+            " rise (s) | settling (s) | overshoot (%) |\n|---|---|---|---|---|---|---|---|---|\n"
+        } else {
+            "\n|---|---|---|---|---|---|\n"
+        };
         for r in &self.rows {
             let m = &r.metrics;
+            let k = units.output_scale;
             s += &format!(
-                "| {} | {:.4} | {:.4} | {:.4} | {:.4e} | {:.1} |\n",
+                "| {} | {:.4} | {:.4} | {:.4} | {:.4e} | {:.3} |",
                 r.controller,
-                m.tracking_max_abs * 1e3,
-                m.tracking_rms * 1e3,
-                m.steady_state_abs * 1e3,
+                m.tracking_max_abs * k,
+                m.tracking_rms * k,
+                m.steady_state_abs * k,
                 m.control_total_variation,
                 m.control_peak_abs
             );
+            if moves {
+                s += &format!(
+                    " {} | {} | {:.2} |",
+                    cell(m.rise_time_s),
+                    cell(m.settling_time_s),
+                    m.overshoot_percent.unwrap_or(0.0)
+                );
+            }
+            s += "\n";
         }
         s
     }
@@ -143,30 +259,54 @@ impl Comparison {
     }
 }
 
-/// The overlay after the transient: time, then each run's tracking error (`e_<controller>_m`)
-/// and feedback share of the input, `u - u_ff` (`du_<controller>_n`, where the chattering
-/// shows), for `crate::plot::plot_log` (one panel per unit).
+/// The overlay, for `crate::plot::plot_log` (one panel per unit). Runs with a feedforward
+/// column (`u_ff_n`, the single muscle), after the transient: each run's tracking error
+/// (`e_<controller>_m`) and feedback share of the input, `u - u_ff` (`du_<controller>_n`,
+/// where chattering shows). Other runs, whole: the reference and each run's output
+/// (`<controller>_rad`) and input (`u_<controller>_v`), as the seed 002 figures show them.
 pub fn overlay(comparison: &Comparison, runs: &[ClosedLoopRun]) -> Log {
-    let mut columns = vec!["t_s".to_string()];
-    for r in &comparison.rows {
-        columns.push(format!("e_{}_m", r.controller));
-    }
-    for r in &comparison.rows {
-        columns.push(format!("du_{}_n", r.controller));
-    }
+    let Some(first) = runs.first() else {
+        return Log::new(vec!["t_s".into()]);
+    };
     let column = |run: &ClosedLoopRun, name: &str| run.log.column(name).unwrap_or_default();
-    let series: Vec<[Vec<f64>; 3]> = runs
-        .iter()
-        .map(|r| [column(r, "e_x_m"), column(r, "u_n"), column(r, "u_ff_n")])
-        .collect();
-    let t = runs.first().map(|r| column(r, "t_s")).unwrap_or_default();
+    let tracking = first.log.column("u_ff_n").is_some();
+    let unit = |c: &str| crate::plot::unit_of(c).to_string();
+    let (out_unit, in_unit) = (unit(first.output_column), unit(first.input_column));
+    let mut columns = vec!["t_s".to_string()];
+    let mut series: Vec<Vec<f64>> = Vec::new();
+    if !tracking {
+        columns.push(format!("reference_{out_unit}"));
+        let (y, e) = (column(first, first.output_column), column(first, first.error_column));
+        series.push(y.iter().zip(&e).map(|(y, e)| y + e).collect());
+    }
+    for (r, run) in comparison.rows.iter().zip(runs) {
+        if tracking {
+            columns.push(format!("e_{}_{out_unit}", r.controller));
+            series.push(column(run, run.error_column));
+        } else {
+            columns.push(format!("{}_{out_unit}", r.controller));
+            series.push(column(run, run.output_column));
+        }
+    }
+    for (r, run) in comparison.rows.iter().zip(runs) {
+        let u = column(run, run.input_column);
+        if tracking {
+            columns.push(format!("du_{}_{in_unit}", r.controller));
+            let u_ff = column(run, "u_ff_n");
+            series.push(u.iter().zip(&u_ff).map(|(u, f)| u - f).collect());
+        } else {
+            columns.push(format!("u_{}_{in_unit}", r.controller));
+            series.push(u);
+        }
+    }
+    let t = column(first, "t_s");
+    let from = if tracking { TRANSIENT_S } else { 0.0 };
     let mut log = Log::new(columns);
-    let mut row = vec![0.0; 1 + 2 * runs.len()];
-    for (k, tk) in t.iter().enumerate().filter(|(_, tk)| **tk >= TRANSIENT_S) {
+    let mut row = vec![0.0; 1 + series.len()];
+    for (k, tk) in t.iter().enumerate().filter(|(_, tk)| **tk >= from) {
         row[0] = *tk;
-        for (i, [e, u, u_ff]) in series.iter().enumerate() {
-            row[1 + i] = e[k];
-            row[1 + runs.len() + i] = u[k] - u_ff[k];
+        for (slot, s) in row[1..].iter_mut().zip(&series) {
+            *slot = s[k];
         }
         log.push_row(&row);
     }

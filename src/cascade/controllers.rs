@@ -3,11 +3,15 @@
 //!
 //! Seed 000 (`carbonell-pma`): `backstepping`, `backstepping-high-gain` (Theorem 1's gains
 //! doubled, to show the ultimate bound shrinking), `sliding-mode`, `sliding-mode-sat`,
-//! `gain-scheduling`. Every rig also runs `feedforward` (open loop, `crate::cascade::feedforward`).
+//! `gain-scheduling`. Seed 002 (`ikerlan-arm`, on its linear models): `pi`, `hinf`. Every rig
+//! also runs `feedforward` (open loop, `crate::cascade::feedforward`).
 
 use crate::cascade::closed_loop::Controller;
 use crate::control::backstepping::{Backstepping, BacksteppingGains};
 use crate::control::gain_scheduled_lqr::{GainScheduleSettings, GainScheduledLqr};
+use crate::control::linear_controller::{
+    hinf_transfer_function, pi_transfer_function, LinearController, PI_GAINS,
+};
 use crate::control::pma_bounds::PmaBounds;
 use crate::control::sliding_mode::{SlidingMode, SlidingModeGains};
 use crate::error::Error;
@@ -23,6 +27,7 @@ pub fn controller_names(rig: RigName) -> &'static [&'static str] {
             "sliding-mode-sat",
             "gain-scheduling",
         ],
+        RigName::IkerlanArm => &["pi", "hinf"],
         _ => &[],
     }
 }
@@ -40,8 +45,12 @@ pub fn high_gains() -> BacksteppingGains {
     }
 }
 
-/// Builds the controller `name` for the rig `params`.
-pub fn controller_for(name: &str, params: &RigParams) -> Result<Box<dyn Controller>, Error> {
+/// Builds the controller `name` for the rig `params`, sampled every `sample_time_s`.
+pub fn controller_for(
+    name: &str,
+    params: &RigParams,
+    sample_time_s: f64,
+) -> Result<Box<dyn Controller>, Error> {
     let unknown = |rig: RigName| Error::UnknownName {
         what: "controller",
         name: name.into(),
@@ -73,6 +82,13 @@ pub fn controller_for(name: &str, params: &RigParams) -> Result<Box<dyn Controll
         }
         RigParams::LinearAxis(_) => Err(unknown(RigName::LinearAxis)),
         RigParams::HighSpeedAxis(_) => Err(unknown(RigName::HighSpeedAxis)),
-        RigParams::IkerlanArm(_) => Err(unknown(RigName::IkerlanArm)),
+        RigParams::IkerlanArm(_) => {
+            let tf = match name {
+                "pi" => pi_transfer_function(PI_GAINS.0, PI_GAINS.1)?,
+                "hinf" => hinf_transfer_function(),
+                _ => return Err(unknown(RigName::IkerlanArm)),
+            };
+            Ok(Box::new(LinearController::new(name, &tf, sample_time_s)?))
+        }
     }
 }

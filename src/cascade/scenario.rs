@@ -14,6 +14,14 @@
 //! - `seed000-slow` (Fig. 3): the same sine four times slower, 0.025 Hz, over one period (40 s)
 //!   (the seed does not give Fig. 3's frequency: an engineering choice).
 //!
+//! - `seed002-ramp-10deg` (Ikerlan arm, seed 002 section V, Fig. 6-8): a ramp of 10 degrees at
+//!   20 deg/s after 0.5 s, nominal 3 kg (the linear model G3N), 4 s.
+//! - `seed002-ramp-40deg-0kg`, `-3kg`, `-6kg` (Fig. 9-10): a 40 degree ramp in 2 s with 0, 3 or
+//!   6 kg at the tip (the linear models G0, G3N, G6), 6 s.
+//!
+//! The seed's three displacement zones (upper, middle, lower) differ only on the nonlinear
+//! arm; the linear models have none, so there is one 10 degree scenario.
+//!
 //! `--reference FILE` replaces a scenario's reference (the reference CSV of DESIGN.md, or a
 //! waypoint list `.json`) and keeps its rig.
 
@@ -21,6 +29,7 @@ use crate::cascade::reference::{Reference, Sine};
 use crate::cascade::setpoints::Schedule;
 use crate::cascade::waypoint_file::read_waypoint_file;
 use crate::error::Error;
+use crate::plant::ikerlan_arm::ArmModel;
 use crate::plant::RigName;
 use pamkit_flatness::{moves_from_waypoints, MotionBounds, MoveList, MoveShape, Waypoint};
 use std::path::Path;
@@ -32,6 +41,14 @@ pub enum ScenarioName {
     Seed000,
     /// Seed 000's slower sine for the gain-scheduled controller (Fig. 3).
     Seed000Slow,
+    /// Seed 002's 10 degree ramp on the nominal arm (G3N).
+    Seed002Ramp10,
+    /// Seed 002's 40 degree ramp with no tip mass (G0).
+    Seed002Ramp40Kg0,
+    /// ... with 3 kg (G3N).
+    Seed002Ramp40Kg3,
+    /// ... with 6 kg (G6).
+    Seed002Ramp40Kg6,
     /// Seed 001's experiment on `linear-axis`.
     Seed001,
     /// Seed 003's experiment on `high-speed-axis`.
@@ -40,9 +57,13 @@ pub enum ScenarioName {
 
 impl ScenarioName {
     /// Every built-in scenario.
-    pub const ALL: [ScenarioName; 4] = [
+    pub const ALL: [ScenarioName; 8] = [
         ScenarioName::Seed000,
         ScenarioName::Seed000Slow,
+        ScenarioName::Seed002Ramp10,
+        ScenarioName::Seed002Ramp40Kg0,
+        ScenarioName::Seed002Ramp40Kg3,
+        ScenarioName::Seed002Ramp40Kg6,
         ScenarioName::Seed001,
         ScenarioName::Seed003,
     ];
@@ -52,6 +73,10 @@ impl ScenarioName {
         match self {
             ScenarioName::Seed000 => "seed000",
             ScenarioName::Seed000Slow => "seed000-slow",
+            ScenarioName::Seed002Ramp10 => "seed002-ramp-10deg",
+            ScenarioName::Seed002Ramp40Kg0 => "seed002-ramp-40deg-0kg",
+            ScenarioName::Seed002Ramp40Kg3 => "seed002-ramp-40deg-3kg",
+            ScenarioName::Seed002Ramp40Kg6 => "seed002-ramp-40deg-6kg",
             ScenarioName::Seed001 => "seed001",
             ScenarioName::Seed003 => "seed003",
         }
@@ -122,6 +147,10 @@ impl Scenario {
         match name {
             ScenarioName::Seed000 => seed000(name, SEED000_FREQUENCY_HZ, 20.0),
             ScenarioName::Seed000Slow => seed000(name, SEED000_SLOW_FREQUENCY_HZ, 40.0),
+            ScenarioName::Seed002Ramp10 => seed002_ramp(name, 10.0, 4.0),
+            ScenarioName::Seed002Ramp40Kg0
+            | ScenarioName::Seed002Ramp40Kg3
+            | ScenarioName::Seed002Ramp40Kg6 => seed002_ramp(name, 40.0, 6.0),
             ScenarioName::Seed001 => {
                 let schedule = Schedule::seed001_experiment();
                 Scenario {
@@ -152,6 +181,18 @@ impl Scenario {
             Ok(ScenarioName::Seed000 | ScenarioName::Seed000Slow) => {
                 Some(vec![SEED000_CENTRE_M + SEED000_UNIT_M, 0.0])
             }
+            _ => None,
+        }
+    }
+
+    /// The arm model a seed 002 scenario runs on (its tip mass): G0, G3N or G6.
+    pub fn arm_model(&self) -> Option<ArmModel> {
+        match self.name.parse::<ScenarioName>() {
+            Ok(ScenarioName::Seed002Ramp40Kg0) => Some(ArmModel::G0),
+            Ok(ScenarioName::Seed002Ramp10 | ScenarioName::Seed002Ramp40Kg3) => {
+                Some(ArmModel::G3n)
+            }
+            Ok(ScenarioName::Seed002Ramp40Kg6) => Some(ArmModel::G6),
             _ => None,
         }
     }
@@ -217,6 +258,36 @@ fn seed000(name: ScenarioName, frequency_hz: f64, duration_s: f64) -> Scenario {
         reference: Reference::new(vec!["x".into()], hold)
             .expect("one output")
             .with_sine(sine),
+        duration_s,
+    }
+}
+
+/// Seed 002's ramp speed, 20 deg/s (section V); the corners are rounded by accelerations of
+/// 2000 deg/s^2 and jerks of 1e6 deg/s^3, 10 ms corners, so the reference has the derivatives
+/// the feedforward terms need.
+fn seed002_bounds() -> MotionBounds {
+    MotionBounds {
+        velocity: 20f64.to_radians(),
+        acceleration: 2000f64.to_radians(),
+        jerk: 1e6f64.to_radians(),
+    }
+}
+
+fn seed002_ramp(name: ScenarioName, amplitude_deg: f64, duration_s: f64) -> Scenario {
+    let bounds = [seed002_bounds()];
+    let waypoint = Waypoint {
+        targets: vec![amplitude_deg.to_radians()],
+        duration_s: None,
+        hold_s: duration_s,
+    };
+    let moves = moves_from_waypoints(&[0.0], 0.5, &[waypoint], Some(&bounds))
+        .expect("the built-in ramp is valid");
+    let list = MoveList::new(vec![0.0], moves, MoveShape::JerkLimited(bounds.to_vec()))
+        .expect("the built-in ramp is valid");
+    Scenario {
+        name: name.as_str().into(),
+        rig: RigName::IkerlanArm,
+        reference: Reference::new(vec!["theta_rad".into()], list).expect("one output"),
         duration_s,
     }
 }

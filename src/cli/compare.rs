@@ -2,19 +2,20 @@
 //! scenario's rig on the scenario; a Markdown table on stdout, the comparison JSON of
 //! DESIGN.md and an overlay plot of the tracking errors and inputs.
 
-use crate::cascade::compare::{overlay, run_comparison};
+use crate::cascade::compare::{overlay, run_comparison, DisplayUnits, TRANSIENT_S};
 use crate::cascade::scenario::{Scenario, ScenarioName};
 use crate::error::Error;
 use crate::plant::integrate::FixedMethod;
 use crate::plant::simulate::{Integrator, SimOptions};
-use crate::plant::RigParams;
+use crate::plant::{RigName, RigParams};
 use crate::plot::plot_log;
 use clap::Args;
 use std::path::PathBuf;
 
 #[derive(Args, Debug)]
 pub(crate) struct CompareArgs {
-    /// Built-in scenario: seed000 or seed000-slow (carbonell-pma).
+    /// Built-in scenario: seed000, seed000-slow (carbonell-pma), seed002-ramp-10deg,
+    /// seed002-ramp-40deg-0kg, -3kg, -6kg (ikerlan-arm, on its linear models).
     #[arg(long)]
     scenario: String,
     /// Rig parameter file (JSON, as printed by `pamkit rig show NAME`); default: embedded.
@@ -23,9 +24,9 @@ pub(crate) struct CompareArgs {
     /// Simulated time, seconds; default: the scenario's.
     #[arg(long, value_name = "SECONDS")]
     duration: Option<f64>,
-    /// Controller sample time, seconds.
-    #[arg(long, value_name = "SECONDS", default_value_t = 1e-3)]
-    sample_time_s: f64,
+    /// Controller sample time, seconds; default 1 ms, 2 ms on the arm (seed 002 section V).
+    #[arg(long, value_name = "SECONDS")]
+    sample_time_s: Option<f64>,
     /// Comparison JSON (`{"scenario", "rows": [{"controller", "metrics"}]}`).
     #[arg(long, value_name = "FILE")]
     json: Option<PathBuf>,
@@ -41,31 +42,38 @@ pub(crate) fn run(args: CompareArgs) -> Result<(), Error> {
         None => RigParams::default_for(scenario.rig),
     };
     let sim = params.simulator()?;
+    let sample_time_s = args.sample_time_s.unwrap_or(match scenario.rig {
+        RigName::IkerlanArm => 2e-3,
+        _ => 1e-3,
+    });
     let options = SimOptions {
         duration_s: args.duration.unwrap_or(scenario.duration_s),
-        sample_time_s: args.sample_time_s,
+        sample_time_s,
         integrator: Integrator::Fixed {
             method: FixedMethod::Rk4,
-            substeps: sim.default_substeps(args.sample_time_s),
+            substeps: sim.default_substeps(sample_time_s),
         },
     };
     options.validate()?;
     let (comparison, runs) = run_comparison(&params, &scenario, &options)?;
+    let window = match scenario.reference.sine() {
+        Some(_) => format!("tracking metrics after {} s", TRANSIENT_S),
+        None => "metrics over the whole run".into(),
+    };
     say!(
-        "{} on {}, {} s at {} s sampling (metrics after {} s)\n",
+        "{} on {}, {} s at {} s sampling ({window})\n",
         scenario.name,
         scenario.rig.as_str(),
         options.duration_s,
         options.sample_time_s,
-        crate::cascade::compare::TRANSIENT_S
     );
-    say!("{}", comparison.markdown());
+    say!("{}", comparison.markdown(DisplayUnits::of(scenario.rig)));
     if let Some(path) = &args.json {
         comparison.write_json(path)?;
         eprintln!("wrote {}", path.display());
     }
     if let Some(path) = &args.plot {
-        let title = format!("{}: tracking error and input", scenario.name);
+        let title = format!("{}: every controller", scenario.name);
         plot_log(&overlay(&comparison, &runs), path, &title)?;
         eprintln!("wrote {}", path.display());
     }

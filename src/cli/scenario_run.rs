@@ -82,7 +82,7 @@ pub(super) fn run(args: &SimArgs) -> Result<(), Error> {
     let run = if controller == "feedforward" {
         run_feedforward(&params, &scenario, &options, &mut progress).map(|r| (r.log, r.summary))
     } else {
-        controller_for(controller, &params).and_then(|mut c| {
+        controller_for(controller, &params, options.sample_time_s).and_then(|mut c| {
             run_closed_loop(&params, &scenario, c.as_mut(), &options, &mut progress)
                 .map(|r| (r.log, r.summary))
         })

@@ -11,3 +11,4 @@ pub mod plant_dynamics;
 pub mod pma_bounds;
 pub mod pma_inverse;
 pub mod sliding_mode;
+pub mod linear_controller;
