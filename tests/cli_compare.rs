@@ -130,9 +130,12 @@ fn seed002_ramps_compare_with_step_metrics_and_run_through_sim() {
     ]);
     assert!(o.status.success(), "{}", stderr(&o));
     let out = String::from_utf8_lossy(&o.stdout);
-    assert!(out.contains("at 0.002 s sampling") && out.contains("overshoot (%)"), "{out}");
-    let v: serde_json::Value = serde_json::from_str(&std::fs::read_to_string(&json).unwrap())
-        .unwrap();
+    assert!(
+        out.contains("at 0.002 s sampling") && out.contains("overshoot (%)"),
+        "{out}"
+    );
+    let v: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(&json).unwrap()).unwrap();
     let rows = v["rows"].as_array().unwrap();
     assert_eq!(rows[0]["controller"], "pi");
     assert_eq!(rows[1]["controller"], "hinf");

@@ -3,13 +3,13 @@
 //! metrics against a closed-form response, and the closed loops on the seed's ramps.
 
 use nalgebra::{Complex, DMatrix, DVector};
-use pamkit::control::linear_controller::{
-    hinf_transfer_function, pi_transfer_function, LinearController, PI_GAINS,
-};
 use pamkit::cascade::closed_loop::run_closed_loop;
 use pamkit::cascade::compare::{metrics_of, step_metrics, Metrics};
 use pamkit::cascade::controllers::controller_for;
 use pamkit::cascade::scenario::{Scenario, ScenarioName};
+use pamkit::control::linear_controller::{
+    hinf_transfer_function, pi_transfer_function, LinearController, PI_GAINS,
+};
 use pamkit::plant::linear_system::{DiscreteStateSpace, TransferFunction};
 use pamkit::plant::simulate::SimOptions;
 use pamkit::plant::{RigName, RigParams};
@@ -84,7 +84,10 @@ fn step_metrics_match_the_closed_form_second_order_response() {
         .collect();
     let (rise, settling, overshoot) = step_metrics(&t, &y, (0.0, 0.0, 1.0));
     let expected = 100.0 * (-z * std::f64::consts::PI / (1.0 - z * z).sqrt()).exp();
-    assert!((overshoot - expected).abs() < 1e-3, "{overshoot} vs {expected}");
+    assert!(
+        (overshoot - expected).abs() < 1e-3,
+        "{overshoot} vs {expected}"
+    );
     // The envelope exp(-z w t) falls below 2 % at 4 / (z w) = 1.3 s; the response itself
     // leaves the band for the last time a little earlier, within one half period.
     let settling = settling.unwrap();
@@ -104,7 +107,10 @@ fn hinf_removes_the_steady_state_error_the_pi_leaves_on_every_load() {
         let (hinf, s) = arm_run("hinf", scenario);
         let (pi, _) = arm_run("pi", scenario);
         let span = s.reference.moves().moves()[0].targets[0];
-        assert!(hinf.steady_state_abs < 0.02 * span, "{scenario:?}: {hinf:?}");
+        assert!(
+            hinf.steady_state_abs < 0.02 * span,
+            "{scenario:?}: {hinf:?}"
+        );
         assert!(hinf.settling_time_s.unwrap().is_some());
         // The PI overshoots by more than 10 % and has not settled by the end (section V:
         // "an overshoot and an excessive settling time").

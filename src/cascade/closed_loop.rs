@@ -13,10 +13,10 @@ use crate::control::pma_inverse::PmaInverse;
 use crate::error::Error;
 use crate::log::Log;
 use crate::plant::carbonell::CarbonellPma;
-use crate::plant::model::ContinuousModel;
-use crate::plant::simulate::{simulate, SimOptions};
 use crate::plant::ikerlan_models::IkerlanLinearModel;
 use crate::plant::linear_system::StateSpace;
+use crate::plant::model::ContinuousModel;
+use crate::plant::simulate::{simulate, SimOptions};
 use crate::plant::RigParams;
 use nalgebra::{DVector, SMatrix, SVector};
 use pamkit_flatness::{FlatSystem, Jet, JET_LEN};
@@ -49,6 +49,32 @@ pub trait Controller {
         measurement: &[f64],
         u: &mut [f64],
     ) -> StepStatus;
+}
+
+/// A memoryless single-input law `u = law(r, x)` of the first output's reference jet and the
+/// measured state; every such law is a [`Controller`] (a non-finite value is a failure and
+/// applies `u = 0`).
+pub trait StatelessLaw {
+    /// The law's name (as on the command line).
+    fn law_name(&self) -> &str;
+    /// The input at reference jet `r` and state `x`.
+    fn law(&self, r: &Jet, x: &[f64]) -> f64;
+}
+
+impl<L: StatelessLaw> Controller for L {
+    fn name(&self) -> &str {
+        self.law_name()
+    }
+    fn reset(&mut self, _t_s: f64, _measurement: &[f64]) {}
+    fn step(&mut self, _t_s: f64, reference: &[Jet], x: &[f64], u: &mut [f64]) -> StepStatus {
+        let v = self.law(&reference[0], x);
+        u[0] = if v.is_finite() { v } else { 0.0 };
+        if v.is_finite() {
+            StepStatus::Ok
+        } else {
+            StepStatus::Failed
+        }
+    }
 }
 
 /// A finished closed-loop run: the log and its summary.
@@ -129,7 +155,10 @@ pub fn run_closed_loop(
         RigParams::IkerlanArm(p) => {
             let model = scenario.arm_model().unwrap_or(p.model);
             let linear = model.linear().ok_or_else(|| {
-                Error::invalid("rig", "closed loops on the nonlinear ikerlan-arm are not done yet")
+                Error::invalid(
+                    "rig",
+                    "closed loops on the nonlinear ikerlan-arm are not done yet",
+                )
             })?;
             let log = run_linear_arm(linear, scenario, options, &mut timed, progress)?;
             (log, "theta_rad", "e_theta_rad", "du_v")
@@ -199,9 +228,11 @@ fn run_pma(
     let mut y = [[0.0; JET_LEN]; 1];
     let total = options.steps();
     let mut log = Log::new(
-        ["t_s", "x_m", "v_mps", "u_n", "d_n", "x_ref_m", "e_x_m", "u_ff_n"]
-            .map(String::from)
-            .to_vec(),
+        [
+            "t_s", "x_m", "v_mps", "u_n", "d_n", "x_ref_m", "e_x_m", "u_ff_n",
+        ]
+        .map(String::from)
+        .to_vec(),
     );
     log.reserve_rows(total as usize + 1);
     simulate(
@@ -216,7 +247,10 @@ fn run_pma(
         |k, t, _, x, u| {
             let mut jet = [[0.0; JET_LEN]; 1];
             reference.sample_si(t, &mut jet);
-            let (r, u_ff) = (jet[0][0], inverse.inverse(&jet).map_or(f64::NAN, |p| p.input[0]));
+            let (r, u_ff) = (
+                jet[0][0],
+                inverse.inverse(&jet).map_or(f64::NAN, |p| p.input[0]),
+            );
             log.push_row(&[t, x[0], x[1], u[0], disturbance.at(t), r, r - x[0], u_ff]);
             if k % 1000 == 0 {
                 progress(k, total);
@@ -253,7 +287,10 @@ fn run_linear_arm(
     for k in 0..=total {
         let t = k as f64 * options.sample_time_s;
         // The models are strictly proper: the angle is C x before the new input.
-        let theta = (0..n).map(|j| plant.c[(0, j)] * x[j]).sum::<f64>().to_radians();
+        let theta = (0..n)
+            .map(|j| plant.c[(0, j)] * x[j])
+            .sum::<f64>()
+            .to_radians();
         reference.sample_si(t, &mut r);
         step(t, &r, &[theta], &mut u);
         plant.step(&mut x, u[0], &mut scratch);

@@ -102,7 +102,10 @@ pub fn step_metrics(
         Some(_) => None,
         None => Some(0.0),
     };
-    let peak = y.iter().map(|v| progress(*v)).fold(f64::NEG_INFINITY, f64::max);
+    let peak = y
+        .iter()
+        .map(|v| progress(*v))
+        .fold(f64::NEG_INFINITY, f64::max);
     (rise, settling, 100.0 * (peak - 1.0).max(0.0))
 }
 
@@ -161,7 +164,13 @@ pub fn run_comparison(
     let mut runs = Vec::new();
     for name in names {
         let mut controller = controller_for(name, params, options.sample_time_s)?;
-        let run = run_closed_loop(params, scenario, controller.as_mut(), options, &mut |_, _| {})?;
+        let run = run_closed_loop(
+            params,
+            scenario,
+            controller.as_mut(),
+            options,
+            &mut |_, _| {},
+        )?;
         rows.push(Row {
             controller: (*name).into(),
             metrics: metrics_of(&run, scenario),
@@ -276,7 +285,10 @@ pub fn overlay(comparison: &Comparison, runs: &[ClosedLoopRun]) -> Log {
     let mut series: Vec<Vec<f64>> = Vec::new();
     if !tracking {
         columns.push(format!("reference_{out_unit}"));
-        let (y, e) = (column(first, first.output_column), column(first, first.error_column));
+        let (y, e) = (
+            column(first, first.output_column),
+            column(first, first.error_column),
+        );
         series.push(y.iter().zip(&e).map(|(y, e)| y + e).collect());
     }
     for (r, run) in comparison.rows.iter().zip(runs) {

@@ -189,9 +189,7 @@ impl Scenario {
     pub fn arm_model(&self) -> Option<ArmModel> {
         match self.name.parse::<ScenarioName>() {
             Ok(ScenarioName::Seed002Ramp40Kg0) => Some(ArmModel::G0),
-            Ok(ScenarioName::Seed002Ramp10 | ScenarioName::Seed002Ramp40Kg3) => {
-                Some(ArmModel::G3n)
-            }
+            Ok(ScenarioName::Seed002Ramp10 | ScenarioName::Seed002Ramp40Kg3) => Some(ArmModel::G3n),
             Ok(ScenarioName::Seed002Ramp40Kg6) => Some(ArmModel::G6),
             _ => None,
         }

@@ -28,7 +28,7 @@
 //! nominal one. Domination of the whole spring force by `gamma phi z2` in SI units would need
 //! gains far beyond what a 1 ms sampled loop tolerates.
 
-use crate::cascade::closed_loop::{Controller, StepStatus};
+use crate::cascade::closed_loop::StatelessLaw;
 use crate::control::pma_bounds::PmaBounds;
 use crate::error::{require_positive, Error};
 use pamkit_flatness::Jet;
@@ -138,18 +138,11 @@ impl Backstepping {
     }
 }
 
-impl Controller for Backstepping {
-    fn name(&self) -> &str {
+impl StatelessLaw for Backstepping {
+    fn law_name(&self) -> &str {
         &self.name
     }
-    fn reset(&mut self, _t_s: f64, _measurement: &[f64]) {}
-    fn step(&mut self, _t_s: f64, reference: &[Jet], x: &[f64], u: &mut [f64]) -> StepStatus {
-        let v = self.law(&reference[0], x);
-        if !v.is_finite() {
-            u[0] = 0.0;
-            return StepStatus::Failed;
-        }
-        u[0] = v;
-        StepStatus::Ok
+    fn law(&self, r: &Jet, x: &[f64]) -> f64 {
+        Backstepping::law(self, r, x)
     }
 }

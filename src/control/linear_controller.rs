@@ -110,9 +110,7 @@ impl Controller for LinearController {
             u[0] = 0.0;
             return StepStatus::Failed;
         }
-        u[0] = self
-            .law
-            .step(&mut self.state, error_deg, &mut self.scratch);
+        u[0] = self.law.step(&mut self.state, error_deg, &mut self.scratch);
         StepStatus::Ok
     }
 }

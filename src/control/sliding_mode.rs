@@ -18,7 +18,7 @@
 //! The boundary-layer variant replaces `sgn(z2)` by `sat(z2 / epsilon)` (section 6): no
 //! chattering, ultimate boundedness with `|z2| <~ epsilon` instead of convergence.
 
-use crate::cascade::closed_loop::{Controller, StepStatus};
+use crate::cascade::closed_loop::StatelessLaw;
 use crate::control::backstepping::tracking_errors;
 use crate::control::pma_bounds::PmaBounds;
 use crate::error::{require_positive, Error};
@@ -117,18 +117,11 @@ impl SlidingMode {
     }
 }
 
-impl Controller for SlidingMode {
-    fn name(&self) -> &str {
+impl StatelessLaw for SlidingMode {
+    fn law_name(&self) -> &str {
         &self.name
     }
-    fn reset(&mut self, _t_s: f64, _measurement: &[f64]) {}
-    fn step(&mut self, _t_s: f64, reference: &[Jet], x: &[f64], u: &mut [f64]) -> StepStatus {
-        let v = self.law(&reference[0], x);
-        if !v.is_finite() {
-            u[0] = 0.0;
-            return StepStatus::Failed;
-        }
-        u[0] = v;
-        StepStatus::Ok
+    fn law(&self, r: &Jet, x: &[f64]) -> f64 {
+        SlidingMode::law(self, r, x)
     }
 }
