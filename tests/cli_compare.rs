@@ -165,3 +165,24 @@ fn seed002_ramps_compare_with_step_metrics_and_run_through_sim() {
     assert_eq!(v["samples"], 2001);
     assert_eq!(v["solver"]["budget_us"], 2000.0);
 }
+
+#[test]
+fn pressure_loops_run_on_the_nonlinear_arm_zones_and_linear_laws_do_not() {
+    let o = pamkit(&["compare", "--scenario", "seed002-ramp-10deg-middle"]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    let out = String::from_utf8_lossy(&o.stdout);
+    assert!(
+        out.contains("| pressure-loops |") && !out.contains("| pi |"),
+        "{out}"
+    );
+    let o = pamkit(&[
+        "sim",
+        "--rig",
+        "ikerlan-arm",
+        "--scenario",
+        "seed002-ramp-10deg-upper",
+        "--controller",
+        "hinf",
+    ]);
+    assert_clean_failure(&o, &["hinf does not fit scenario", "pressure-loops"]);
+}

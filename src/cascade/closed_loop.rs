@@ -13,6 +13,7 @@ use crate::control::pma_inverse::PmaInverse;
 use crate::error::Error;
 use crate::log::Log;
 use crate::plant::carbonell::CarbonellPma;
+use crate::plant::disturbance::DisturbanceParams;
 use crate::plant::ikerlan_models::IkerlanLinearModel;
 use crate::plant::linear_system::StateSpace;
 use crate::plant::model::ContinuousModel;
@@ -135,6 +136,9 @@ pub fn run_closed_loop(
         RigParams::CarbonellPma(p) => scenario
             .initial_state()
             .unwrap_or_else(|| vec![p.initial_contraction_m, 0.0]),
+        RigParams::IkerlanArm(p) => scenario
+            .initial_state()
+            .unwrap_or_else(|| p.initial_state().as_slice().to_vec()),
         _ => vec![0.0],
     };
     controller.reset(0.0, &initial);
@@ -154,14 +158,17 @@ pub fn run_closed_loop(
         }
         RigParams::IkerlanArm(p) => {
             let model = scenario.arm_model().unwrap_or(p.model);
-            let linear = model.linear().ok_or_else(|| {
-                Error::invalid(
-                    "rig",
-                    "closed loops on the nonlinear ikerlan-arm are not done yet",
-                )
-            })?;
-            let log = run_linear_arm(linear, scenario, options, &mut timed, progress)?;
-            (log, "theta_rad", "e_theta_rad", "du_v")
+            match model.linear() {
+                Some(linear) => {
+                    let log = run_linear_arm(linear, scenario, options, &mut timed, progress)?;
+                    (log, "theta_rad", "e_theta_rad", "du_v")
+                }
+                None => {
+                    let x0 = SVector::from_column_slice(&initial);
+                    let log = run_arm(p, x0, scenario, options, &mut timed, progress)?;
+                    (log, "theta_rad", "e_theta_rad", "u_1_v")
+                }
+            }
         }
         _ => {
             return Err(Error::invalid(
@@ -204,6 +211,53 @@ pub fn run_closed_loop(
 /// A controller step as the loops call it: time, reference jets, measurement, input.
 type Step<'a> = dyn FnMut(f64, &[Jet], &[f64], &mut [f64]) + 'a;
 
+/// Closes `step` around `plant` from `x0`; `row(t, r, x, u, out)` fills the log row of a
+/// sample from the reference jet `r` of the first output.
+#[allow(clippy::too_many_arguments)]
+fn run_model<const N: usize, const M: usize, R: ContinuousModel<N, M>>(
+    plant: R,
+    x0: SVector<f64, N>,
+    scenario: &Scenario,
+    disturbance: DisturbanceParams,
+    options: &SimOptions,
+    step: &mut Step<'_>,
+    progress: &mut dyn FnMut(u64, u64),
+    columns: &[&str],
+    mut row: impl FnMut(f64, &Jet, &SVector<f64, N>, &SVector<f64, M>, &mut [f64]),
+) -> Result<Log, Error> {
+    let state = Cell::new(x0);
+    let mut plant = Measured {
+        plant,
+        state: &state,
+    };
+    let reference = &scenario.reference;
+    let mut y = [[0.0; JET_LEN]; 1];
+    let mut r = [[0.0; JET_LEN]; 1];
+    let total = options.steps();
+    let mut log = Log::new(columns.iter().map(|c| c.to_string()).collect());
+    log.reserve_rows(total as usize + 1);
+    let mut buffer = vec![0.0; columns.len()];
+    simulate(
+        &mut plant,
+        x0,
+        options,
+        |t, u| {
+            reference.sample_si(t, &mut y);
+            step(t, &y, state.get().as_slice(), u);
+        },
+        |t| disturbance.at(t),
+        |k, t, _, x, u| {
+            reference.sample_si(t, &mut r);
+            row(t, &r[0], x, u, &mut buffer);
+            log.push_row(&buffer);
+            if k % 1000 == 0 {
+                progress(k, total);
+            }
+        },
+    )?;
+    Ok(log)
+}
+
 /// The single muscle in closed loop, from the scenario's initial state (or the rig's).
 fn run_pma(
     p: &crate::plant::carbonell::CarbonellParams,
@@ -218,46 +272,62 @@ fn run_pma(
         Some(x) => SVector::from_column_slice(&x),
         None => model.initial_state(),
     };
-    let state = Cell::new(x0);
-    let mut plant = Measured {
-        plant: model,
-        state: &state,
-    };
-    let reference = &scenario.reference;
-    let disturbance = p.disturbance;
-    let mut y = [[0.0; JET_LEN]; 1];
-    let total = options.steps();
-    let mut log = Log::new(
-        [
-            "t_s", "x_m", "v_mps", "u_n", "d_n", "x_ref_m", "e_x_m", "u_ff_n",
-        ]
-        .map(String::from)
-        .to_vec(),
-    );
-    log.reserve_rows(total as usize + 1);
-    simulate(
-        &mut plant,
+    let d = p.disturbance;
+    let columns = [
+        "t_s", "x_m", "v_mps", "u_n", "d_n", "x_ref_m", "e_x_m", "u_ff_n",
+    ];
+    run_model(
+        model,
         x0,
+        scenario,
+        d,
         options,
-        |t, u| {
-            reference.sample_si(t, &mut y);
-            step(t, &y, state.get().as_slice(), u);
+        step,
+        progress,
+        &columns,
+        |t, r, x, u, out| {
+            let u_ff = inverse.inverse(&[*r]).map_or(f64::NAN, |p| p.input[0]);
+            out.copy_from_slice(&[t, x[0], x[1], u[0], d.at(t), r[0], r[0] - x[0], u_ff]);
         },
-        |t| disturbance.at(t),
-        |k, t, _, x, u| {
-            let mut jet = [[0.0; JET_LEN]; 1];
-            reference.sample_si(t, &mut jet);
-            let (r, u_ff) = (
-                jet[0][0],
-                inverse.inverse(&jet).map_or(f64::NAN, |p| p.input[0]),
-            );
-            log.push_row(&[t, x[0], x[1], u[0], disturbance.at(t), r, r - x[0], u_ff]);
-            if k % 1000 == 0 {
-                progress(k, total);
-            }
+    )
+}
+
+/// The nonlinear two-valve arm in closed loop from `x0`.
+fn run_arm(
+    p: &crate::plant::ikerlan_arm::IkerlanArmParams,
+    x0: SVector<f64, 4>,
+    scenario: &Scenario,
+    options: &SimOptions,
+    step: &mut Step<'_>,
+    progress: &mut dyn FnMut(u64, u64),
+) -> Result<Log, Error> {
+    let mut drive = p.build()?;
+    drive.reset_hysteresis(x0[0]);
+    let columns = [
+        "t_s",
+        "theta_rad",
+        "omega_radps",
+        "p_1_bar",
+        "p_2_bar",
+        "u_1_v",
+        "u_2_v",
+        "theta_ref_rad",
+        "e_theta_rad",
+    ];
+    run_model(
+        drive,
+        x0,
+        scenario,
+        p.disturbance,
+        options,
+        step,
+        progress,
+        &columns,
+        |t, r, x, u, out| {
+            let (p1, p2) = (x[2] * 1e-5, x[3] * 1e-5);
+            out.copy_from_slice(&[t, x[0], x[1], p1, p2, u[0], u[1], r[0], r[0] - x[0]]);
         },
-    )?;
-    Ok(log)
+    )
 }
 
 /// A linear arm model (valve voltage to angle in degrees, seed 002 section III), discretised

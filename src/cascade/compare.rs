@@ -7,7 +7,7 @@
 //! steady tracking the seeds compare, not the recovery from the initial offset.
 
 use crate::cascade::closed_loop::{run_closed_loop, ClosedLoopRun};
-use crate::cascade::controllers::{controller_for, controller_names};
+use crate::cascade::controllers::{controller_for, controllers_for};
 use crate::cascade::scenario::Scenario;
 use crate::error::Error;
 use crate::log::Log;
@@ -19,7 +19,7 @@ use std::path::Path;
 
 /// Start of the metrics window of sine-tracking scenarios, s: half a period of seed 000's
 /// 0.1 Hz sine, by when the slowest designed mode (the LQR's integral, about 1 s) has settled.
-/// Move scenarios (ramps) are measured over the whole run.
+/// Move scenarios (ramps) are measured from the start of their move.
 pub const TRANSIENT_S: f64 = 5.0;
 
 /// Settling band of the step metrics: 2 % of the move (the usual definition).
@@ -118,7 +118,9 @@ pub fn metrics_of(run: &ClosedLoopRun, scenario: &Scenario) -> Metrics {
         column(run.input_column),
     );
     let step = single_move(scenario);
-    let transient_s = if step.is_some() { 0.0 } else { TRANSIENT_S };
+    // Moves are measured from their start (before it the loop may still settle its initial
+    // state), tracking scenarios after the transient.
+    let transient_s = step.map_or(TRANSIENT_S, |(t0, _, _)| t0);
     let end = t.last().copied().unwrap_or(0.0);
     let after = |from: f64| t.iter().position(|&ti| ti >= from).unwrap_or(t.len());
     let (k0, k_last) = (after(transient_s.min(end)), after(0.9 * end));
@@ -126,7 +128,8 @@ pub fn metrics_of(run: &ClosedLoopRun, scenario: &Scenario) -> Metrics {
     let max_abs = |v: &[f64]| v.iter().fold(0.0f64, |m, x| m.max(x.abs()));
     let (rise, settling, overshoot) = match step {
         Some(m) => {
-            let (a, b, c) = step_metrics(&t, &column(run.output_column), m);
+            let y = column(run.output_column);
+            let (a, b, c) = step_metrics(&t[k0..], &y[k0..], m);
             (Some(a), Some(b), Some(c))
         }
         None => (None, None, None),
@@ -150,7 +153,7 @@ pub fn run_comparison(
     scenario: &Scenario,
     options: &SimOptions,
 ) -> Result<(Comparison, Vec<ClosedLoopRun>), Error> {
-    let names = controller_names(scenario.rig);
+    let names = controllers_for(scenario);
     if names.is_empty() {
         return Err(Error::invalid(
             "scenario",

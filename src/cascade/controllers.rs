@@ -7,15 +7,32 @@
 //! also runs `feedforward` (open loop, `crate::cascade::feedforward`).
 
 use crate::cascade::closed_loop::Controller;
+use crate::cascade::scenario::Scenario;
 use crate::control::backstepping::{Backstepping, BacksteppingGains};
 use crate::control::gain_scheduled_lqr::{GainScheduleSettings, GainScheduledLqr};
 use crate::control::linear_controller::{
     hinf_transfer_function, pi_transfer_function, LinearController, PI_GAINS,
 };
 use crate::control::pma_bounds::PmaBounds;
+use crate::control::pressure_loops::{PressureLoopGains, PressureLoops};
 use crate::control::sliding_mode::{SlidingMode, SlidingModeGains};
 use crate::error::Error;
+use crate::plant::ikerlan_arm::ArmModel;
 use crate::plant::{RigName, RigParams};
+
+/// The controllers that fit `scenario`'s plant: on the arm, `pi` and `hinf` drive the one
+/// valve of the linear models, `pressure-loops` the two valves of the nonlinear arm.
+pub fn controllers_for(scenario: &Scenario) -> Vec<&'static str> {
+    let nonlinear_arm = scenario.arm_model() == Some(ArmModel::Nonlinear);
+    controller_names(scenario.rig)
+        .iter()
+        .copied()
+        .filter(|name| match scenario.rig {
+            RigName::IkerlanArm => (*name == "pressure-loops") == nonlinear_arm,
+            _ => true,
+        })
+        .collect()
+}
 
 /// The closed-loop controllers of each rig, in the order of the comparison tables.
 pub fn controller_names(rig: RigName) -> &'static [&'static str] {
@@ -27,7 +44,7 @@ pub fn controller_names(rig: RigName) -> &'static [&'static str] {
             "sliding-mode-sat",
             "gain-scheduling",
         ],
-        RigName::IkerlanArm => &["pi", "hinf"],
+        RigName::IkerlanArm => &["pi", "hinf", "pressure-loops"],
         _ => &[],
     }
 }
@@ -82,7 +99,13 @@ pub fn controller_for(
         }
         RigParams::LinearAxis(_) => Err(unknown(RigName::LinearAxis)),
         RigParams::HighSpeedAxis(_) => Err(unknown(RigName::HighSpeedAxis)),
-        RigParams::IkerlanArm(_) => {
+        RigParams::IkerlanArm(p) => {
+            if name == "pressure-loops" {
+                return Ok(Box::new(PressureLoops::new(
+                    PressureLoopGains::SEED,
+                    p.valve,
+                )));
+            }
             let tf = match name {
                 "pi" => pi_transfer_function(PI_GAINS.0, PI_GAINS.1)?,
                 "hinf" => hinf_transfer_function(),

@@ -19,8 +19,10 @@
 //! - `seed002-ramp-40deg-0kg`, `-3kg`, `-6kg` (Fig. 9-10): a 40 degree ramp in 2 s with 0, 3 or
 //!   6 kg at the tip (the linear models G0, G3N, G6), 6 s.
 //!
-//! The seed's three displacement zones (upper, middle, lower) differ only on the nonlinear
-//! arm; the linear models have none, so there is one 10 degree scenario.
+//! - `seed002-ramp-10deg-upper`, `-middle`, `-lower` (Fig. 6-8) on the nonlinear two-valve
+//!   arm: 10 degree ramps at 20 deg/s from 15, -5 and -25 degrees (the seed's arm spans about
+//!   60 degrees and Fig. 6 ends at 25 degrees; the other zones are placed symmetrically, an
+//!   engineering choice), after a 1 s hold, from rest at 3 bar gauge in both muscles; 4 s.
 //!
 //! `--reference FILE` replaces a scenario's reference (the reference CSV of DESIGN.md, or a
 //! waypoint list `.json`) and keeps its rig.
@@ -43,6 +45,12 @@ pub enum ScenarioName {
     Seed000Slow,
     /// Seed 002's 10 degree ramp on the nominal arm (G3N).
     Seed002Ramp10,
+    /// Seed 002's 10 degree ramp in the upper zone, nonlinear arm.
+    Seed002Ramp10Upper,
+    /// ... middle zone.
+    Seed002Ramp10Middle,
+    /// ... lower zone.
+    Seed002Ramp10Lower,
     /// Seed 002's 40 degree ramp with no tip mass (G0).
     Seed002Ramp40Kg0,
     /// ... with 3 kg (G3N).
@@ -57,10 +65,13 @@ pub enum ScenarioName {
 
 impl ScenarioName {
     /// Every built-in scenario.
-    pub const ALL: [ScenarioName; 8] = [
+    pub const ALL: [ScenarioName; 11] = [
         ScenarioName::Seed000,
         ScenarioName::Seed000Slow,
         ScenarioName::Seed002Ramp10,
+        ScenarioName::Seed002Ramp10Upper,
+        ScenarioName::Seed002Ramp10Middle,
+        ScenarioName::Seed002Ramp10Lower,
         ScenarioName::Seed002Ramp40Kg0,
         ScenarioName::Seed002Ramp40Kg3,
         ScenarioName::Seed002Ramp40Kg6,
@@ -74,6 +85,9 @@ impl ScenarioName {
             ScenarioName::Seed000 => "seed000",
             ScenarioName::Seed000Slow => "seed000-slow",
             ScenarioName::Seed002Ramp10 => "seed002-ramp-10deg",
+            ScenarioName::Seed002Ramp10Upper => "seed002-ramp-10deg-upper",
+            ScenarioName::Seed002Ramp10Middle => "seed002-ramp-10deg-middle",
+            ScenarioName::Seed002Ramp10Lower => "seed002-ramp-10deg-lower",
             ScenarioName::Seed002Ramp40Kg0 => "seed002-ramp-40deg-0kg",
             ScenarioName::Seed002Ramp40Kg3 => "seed002-ramp-40deg-3kg",
             ScenarioName::Seed002Ramp40Kg6 => "seed002-ramp-40deg-6kg",
@@ -147,10 +161,13 @@ impl Scenario {
         match name {
             ScenarioName::Seed000 => seed000(name, SEED000_FREQUENCY_HZ, 20.0),
             ScenarioName::Seed000Slow => seed000(name, SEED000_SLOW_FREQUENCY_HZ, 40.0),
-            ScenarioName::Seed002Ramp10 => seed002_ramp(name, 10.0, 4.0),
+            ScenarioName::Seed002Ramp10 => seed002_ramp(name, 0.0, 10.0, 0.5, 4.0),
+            ScenarioName::Seed002Ramp10Upper => seed002_ramp(name, 15.0, 10.0, 1.0, 4.0),
+            ScenarioName::Seed002Ramp10Middle => seed002_ramp(name, -5.0, 10.0, 1.0, 4.0),
+            ScenarioName::Seed002Ramp10Lower => seed002_ramp(name, -25.0, 10.0, 1.0, 4.0),
             ScenarioName::Seed002Ramp40Kg0
             | ScenarioName::Seed002Ramp40Kg3
-            | ScenarioName::Seed002Ramp40Kg6 => seed002_ramp(name, 40.0, 6.0),
+            | ScenarioName::Seed002Ramp40Kg6 => seed002_ramp(name, 0.0, 40.0, 0.5, 6.0),
             ScenarioName::Seed001 => {
                 let schedule = Schedule::seed001_experiment();
                 Scenario {
@@ -181,6 +198,16 @@ impl Scenario {
             Ok(ScenarioName::Seed000 | ScenarioName::Seed000Slow) => {
                 Some(vec![SEED000_CENTRE_M + SEED000_UNIT_M, 0.0])
             }
+            Ok(
+                ScenarioName::Seed002Ramp10Upper
+                | ScenarioName::Seed002Ramp10Middle
+                | ScenarioName::Seed002Ramp10Lower,
+            ) => {
+                let mut y = [[0.0; pamkit_flatness::JET_LEN]; 1];
+                self.reference.sample_si(0.0, &mut y);
+                // At rest at P0 = 3 bar gauge (seed 002 section IV.D) in both muscles.
+                Some(vec![y[0][0], 0.0, 4e5, 4e5])
+            }
             _ => None,
         }
     }
@@ -191,6 +218,11 @@ impl Scenario {
             Ok(ScenarioName::Seed002Ramp40Kg0) => Some(ArmModel::G0),
             Ok(ScenarioName::Seed002Ramp10 | ScenarioName::Seed002Ramp40Kg3) => Some(ArmModel::G3n),
             Ok(ScenarioName::Seed002Ramp40Kg6) => Some(ArmModel::G6),
+            Ok(
+                ScenarioName::Seed002Ramp10Upper
+                | ScenarioName::Seed002Ramp10Middle
+                | ScenarioName::Seed002Ramp10Lower,
+            ) => Some(ArmModel::Nonlinear),
             _ => None,
         }
     }
@@ -271,16 +303,23 @@ fn seed002_bounds() -> MotionBounds {
     }
 }
 
-fn seed002_ramp(name: ScenarioName, amplitude_deg: f64, duration_s: f64) -> Scenario {
+fn seed002_ramp(
+    name: ScenarioName,
+    from_deg: f64,
+    amplitude_deg: f64,
+    start_s: f64,
+    duration_s: f64,
+) -> Scenario {
     let bounds = [seed002_bounds()];
     let waypoint = Waypoint {
-        targets: vec![amplitude_deg.to_radians()],
+        targets: vec![(from_deg + amplitude_deg).to_radians()],
         duration_s: None,
         hold_s: duration_s,
     };
-    let moves = moves_from_waypoints(&[0.0], 0.5, &[waypoint], Some(&bounds))
+    let from = from_deg.to_radians();
+    let moves = moves_from_waypoints(&[from], start_s, &[waypoint], Some(&bounds))
         .expect("the built-in ramp is valid");
-    let list = MoveList::new(vec![0.0], moves, MoveShape::JerkLimited(bounds.to_vec()))
+    let list = MoveList::new(vec![from], moves, MoveShape::JerkLimited(bounds.to_vec()))
         .expect("the built-in ramp is valid");
     Scenario {
         name: name.as_str().into(),

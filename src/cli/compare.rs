@@ -58,7 +58,7 @@ pub(crate) fn run(args: CompareArgs) -> Result<(), Error> {
     let (comparison, runs) = run_comparison(&params, &scenario, &options)?;
     let window = match scenario.reference.sine() {
         Some(_) => format!("tracking metrics after {} s", TRANSIENT_S),
-        None => "metrics over the whole run".into(),
+        None => "metrics from the start of the move".into(),
     };
     say!(
         "{} on {}, {} s at {} s sampling ({window})\n",

@@ -3,7 +3,7 @@
 
 use super::sim::{integrator, progress_bar, SimArgs};
 use crate::cascade::closed_loop::run_closed_loop;
-use crate::cascade::controllers::{controller_for, controller_names};
+use crate::cascade::controllers::{controller_for, controller_names, controllers_for};
 use crate::cascade::feedforward::run_feedforward;
 use crate::cascade::scenario::{Scenario, ScenarioName};
 use crate::cascade::summary::SimSummary;
@@ -65,6 +65,17 @@ pub(super) fn run(args: &SimArgs) -> Result<(), Error> {
         (Some(_), Some(path)) => scenario.with_reference_file(path)?,
         _ => scenario,
     };
+    let fitting = controllers_for(&scenario);
+    if controller_names(rig).contains(&controller) && !fitting.contains(&controller) {
+        return Err(Error::invalid(
+            "controller",
+            format!(
+                "{controller} does not fit scenario {} (use {})",
+                scenario.name,
+                fitting.join(", ")
+            ),
+        ));
+    }
     let params = match &args.rig_file {
         Some(path) => RigParams::from_file(rig, path)?,
         None => RigParams::default_for(rig),

@@ -11,4 +11,5 @@ pub mod open_peer;
 pub mod plant_dynamics;
 pub mod pma_bounds;
 pub mod pma_inverse;
+pub mod pressure_loops;
 pub mod sliding_mode;
