@@ -1,0 +1,69 @@
+//! Every classical controller's per-sample step allocates nothing (the `Controller` contract):
+//! a counting global allocator watches 2000 steps of each, after setup, with a moving
+//! reference, moving measurements and a bad (NaN) measurement.
+
+use pamkit::cascade::controllers::{controller_for, controller_names};
+use pamkit::plant::{RigName, RigParams};
+use pamkit_flatness::JET_LEN;
+use std::alloc::{GlobalAlloc, Layout, System};
+use std::sync::atomic::{AtomicUsize, Ordering};
+
+struct Counting;
+
+static ALLOCATIONS: AtomicUsize = AtomicUsize::new(0);
+
+unsafe impl GlobalAlloc for Counting {
+    unsafe fn alloc(&self, layout: Layout) -> *mut u8 {
+        ALLOCATIONS.fetch_add(1, Ordering::SeqCst);
+        unsafe { System.alloc(layout) }
+    }
+    unsafe fn dealloc(&self, ptr: *mut u8, layout: Layout) {
+        unsafe { System.dealloc(ptr, layout) }
+    }
+    unsafe fn realloc(&self, ptr: *mut u8, layout: Layout, new_size: usize) -> *mut u8 {
+        ALLOCATIONS.fetch_add(1, Ordering::SeqCst);
+        unsafe { System.realloc(ptr, layout, new_size) }
+    }
+}
+
+#[global_allocator]
+static GLOBAL: Counting = Counting;
+
+#[test]
+fn controller_steps_allocate_nothing() {
+    let mut checked = 0;
+    for rig in [RigName::CarbonellPma, RigName::IkerlanArm] {
+        let params = RigParams::default_for(rig);
+        for name in controller_names(rig) {
+            let mut c = controller_for(name, &params, 2e-3).unwrap();
+            // The arm's pressure loops read (theta, omega, p1, p2); the others the first two.
+            let mut x = [0.05, 0.0, 4e5, 4e5];
+            let mut r = [[0.0; JET_LEN]; 1];
+            let mut u = [0.0; 2];
+            c.reset(0.0, &x);
+            let before = ALLOCATIONS.load(Ordering::SeqCst);
+            for k in 0..2000 {
+                let t = k as f64 * 2e-3;
+                r[0] = [
+                    0.04 + 0.02 * t.sin(),
+                    0.02 * t.cos(),
+                    -0.02 * t.sin(),
+                    0.0,
+                    0.0,
+                ];
+                x[0] = if k == 1000 {
+                    f64::NAN
+                } else {
+                    0.04 + 0.021 * t.sin()
+                };
+                x[1] = 0.02 * t.cos();
+                c.step(t, &r, &x, &mut u);
+                assert!(u.iter().all(|v| v.is_finite()), "{name} at {t}");
+            }
+            let allocated = ALLOCATIONS.load(Ordering::SeqCst) - before;
+            assert_eq!(allocated, 0, "{name} allocated {allocated} times");
+            checked += 1;
+        }
+    }
+    assert_eq!(checked, 8);
+}
