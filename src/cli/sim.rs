@@ -25,7 +25,9 @@ pub(crate) struct SimArgs {
     #[arg(long, default_value = "sine")]
     pub(super) input: String,
     /// Built-in scenario (reference and rig): seed000, seed000-slow (carbonell-pma),
-    /// seed001 (linear-axis), seed003 (high-speed-axis). Needs --controller.
+    /// seed001 (linear-axis), seed002-ramp-10deg, seed002-ramp-10deg-upper|middle|lower,
+    /// seed002-ramp-40deg-0kg|3kg|6kg (ikerlan-arm), seed003 (high-speed-axis). Needs
+    /// --controller.
     #[arg(long)]
     pub(super) scenario: Option<String>,
     /// Reference file: a move-list CSV (columns t_s, duration_s and the rig's flat outputs,
@@ -35,7 +37,8 @@ pub(crate) struct SimArgs {
     pub(super) reference: Option<PathBuf>,
     /// Controller for scenario runs: feedforward (flatness inverse dynamics, open loop) on
     /// every rig; on carbonell-pma also backstepping, backstepping-high-gain, sliding-mode,
-    /// sliding-mode-sat, gain-scheduling (seed 000).
+    /// sliding-mode-sat, gain-scheduling (seed 000); on ikerlan-arm pi, hinf (linear models)
+    /// and pressure-loops (nonlinear arm) (seed 002).
     #[arg(long)]
     pub(super) controller: Option<String>,
     /// Summary JSON of a scenario run (tracking errors, controller timing).
