@@ -6,13 +6,32 @@
 //! - `seed003` (high-speed axis, seed 003 section 6, Fig. 4): synchronous time-optimal moves
 //!   of the carriage between -0.3 m and 0.35 m at up to 1.3 m/s, mean pressure 4 bar; 18 s.
 //!
+//! - `seed000` (single muscle, seed 000 section 6, Fig. 1-2): a sine of amplitude 1 at 0.1 Hz
+//!   from `x(0) = (1, 0)` with the 0.1, 10 Hz disturbance of the rig, M = 10 lb, 20 s. The
+//!   seed's length unit is not stated; one seed unit is taken as 20 mm around the rig's 40 mm
+//!   operating contraction ([`SEED000_CENTRE_M`], [`SEED000_UNIT_M`]), so the sine spans the
+//!   17-61 mm of contraction over which the rig's spring polynomial was fitted.
+//! - `seed000-slow` (Fig. 3): the same sine four times slower, 0.025 Hz, over one period (40 s)
+//!   (the seed does not give Fig. 3's frequency: an engineering choice).
+//!
+//! - `seed002-ramp-10deg` (Ikerlan arm, seed 002 section V, Fig. 6-8): a ramp of 10 degrees at
+//!   20 deg/s after 0.5 s, nominal 3 kg (the linear model G3N), 4 s.
+//! - `seed002-ramp-40deg-0kg`, `-3kg`, `-6kg` (Fig. 9-10): a 40 degree ramp in 2 s with 0, 3 or
+//!   6 kg at the tip (the linear models G0, G3N, G6), 6 s.
+//!
+//! - `seed002-ramp-10deg-upper`, `-middle`, `-lower` (Fig. 6-8) on the nonlinear two-valve
+//!   arm: 10 degree ramps at 20 deg/s from 15, -5 and -25 degrees (the seed's arm spans about
+//!   60 degrees and Fig. 6 ends at 25 degrees; the other zones are placed symmetrically, an
+//!   engineering choice), after a 1 s hold, from rest at 3 bar gauge in both muscles; 4 s.
+//!
 //! `--reference FILE` replaces a scenario's reference (the reference CSV of DESIGN.md, or a
 //! waypoint list `.json`) and keeps its rig.
 
-use crate::cascade::reference::Reference;
+use crate::cascade::reference::{Reference, Sine};
 use crate::cascade::setpoints::Schedule;
 use crate::cascade::waypoint_file::read_waypoint_file;
 use crate::error::Error;
+use crate::plant::ikerlan_arm::ArmModel;
 use crate::plant::RigName;
 use pamkit_flatness::{moves_from_waypoints, MotionBounds, MoveList, MoveShape, Waypoint};
 use std::path::Path;
@@ -20,6 +39,24 @@ use std::path::Path;
 /// A built-in scenario's name.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub enum ScenarioName {
+    /// Seed 000's sine tracking on `carbonell-pma` (Fig. 1-2).
+    Seed000,
+    /// Seed 000's slower sine for the gain-scheduled controller (Fig. 3).
+    Seed000Slow,
+    /// Seed 002's 10 degree ramp on the nominal arm (G3N).
+    Seed002Ramp10,
+    /// Seed 002's 10 degree ramp in the upper zone, nonlinear arm.
+    Seed002Ramp10Upper,
+    /// ... middle zone.
+    Seed002Ramp10Middle,
+    /// ... lower zone.
+    Seed002Ramp10Lower,
+    /// Seed 002's 40 degree ramp with no tip mass (G0).
+    Seed002Ramp40Kg0,
+    /// ... with 3 kg (G3N).
+    Seed002Ramp40Kg3,
+    /// ... with 6 kg (G6).
+    Seed002Ramp40Kg6,
     /// Seed 001's experiment on `linear-axis`.
     Seed001,
     /// Seed 003's experiment on `high-speed-axis`.
@@ -28,11 +65,32 @@ pub enum ScenarioName {
 
 impl ScenarioName {
     /// Every built-in scenario.
-    pub const ALL: [ScenarioName; 2] = [ScenarioName::Seed001, ScenarioName::Seed003];
+    pub const ALL: [ScenarioName; 11] = [
+        ScenarioName::Seed000,
+        ScenarioName::Seed000Slow,
+        ScenarioName::Seed002Ramp10,
+        ScenarioName::Seed002Ramp10Upper,
+        ScenarioName::Seed002Ramp10Middle,
+        ScenarioName::Seed002Ramp10Lower,
+        ScenarioName::Seed002Ramp40Kg0,
+        ScenarioName::Seed002Ramp40Kg3,
+        ScenarioName::Seed002Ramp40Kg6,
+        ScenarioName::Seed001,
+        ScenarioName::Seed003,
+    ];
 
     /// The name on the command line.
     pub fn as_str(self) -> &'static str {
         match self {
+            ScenarioName::Seed000 => "seed000",
+            ScenarioName::Seed000Slow => "seed000-slow",
+            ScenarioName::Seed002Ramp10 => "seed002-ramp-10deg",
+            ScenarioName::Seed002Ramp10Upper => "seed002-ramp-10deg-upper",
+            ScenarioName::Seed002Ramp10Middle => "seed002-ramp-10deg-middle",
+            ScenarioName::Seed002Ramp10Lower => "seed002-ramp-10deg-lower",
+            ScenarioName::Seed002Ramp40Kg0 => "seed002-ramp-40deg-0kg",
+            ScenarioName::Seed002Ramp40Kg3 => "seed002-ramp-40deg-3kg",
+            ScenarioName::Seed002Ramp40Kg6 => "seed002-ramp-40deg-6kg",
             ScenarioName::Seed001 => "seed001",
             ScenarioName::Seed003 => "seed003",
         }
@@ -66,6 +124,16 @@ pub struct Scenario {
     pub duration_s: f64,
 }
 
+/// Centre of the seed 000 sine: the rig's default operating contraction (40 mm), m.
+pub const SEED000_CENTRE_M: f64 = 0.04;
+/// One length unit of seed 000 (its sine amplitude and initial offset), m: 20 mm keeps the
+/// sine inside the 17-61 mm of Serres' equilibrium data that the spring was fitted to.
+pub const SEED000_UNIT_M: f64 = 0.02;
+/// Seed 000's sine frequency, Hz (section 6).
+pub const SEED000_FREQUENCY_HZ: f64 = 0.1;
+/// The slower sine of Fig. 3, Hz: four times slower (the seed gives no number).
+pub const SEED000_SLOW_FREQUENCY_HZ: f64 = 0.025;
+
 /// Rest after the last move of a reference read from a file, s: long enough for the
 /// closed loops' transients to settle and show in the tracking figures.
 pub const SETTLE_AFTER_REFERENCE_S: f64 = 2.0;
@@ -91,6 +159,15 @@ impl Scenario {
     /// The built-in scenario.
     pub fn builtin(name: ScenarioName) -> Scenario {
         match name {
+            ScenarioName::Seed000 => seed000(name, SEED000_FREQUENCY_HZ, 20.0),
+            ScenarioName::Seed000Slow => seed000(name, SEED000_SLOW_FREQUENCY_HZ, 40.0),
+            ScenarioName::Seed002Ramp10 => seed002_ramp(name, 0.0, 10.0, 0.5, 4.0),
+            ScenarioName::Seed002Ramp10Upper => seed002_ramp(name, 15.0, 10.0, 1.0, 4.0),
+            ScenarioName::Seed002Ramp10Middle => seed002_ramp(name, -5.0, 10.0, 1.0, 4.0),
+            ScenarioName::Seed002Ramp10Lower => seed002_ramp(name, -25.0, 10.0, 1.0, 4.0),
+            ScenarioName::Seed002Ramp40Kg0
+            | ScenarioName::Seed002Ramp40Kg3
+            | ScenarioName::Seed002Ramp40Kg6 => seed002_ramp(name, 0.0, 40.0, 0.5, 6.0),
             ScenarioName::Seed001 => {
                 let schedule = Schedule::seed001_experiment();
                 Scenario {
@@ -110,6 +187,43 @@ impl Scenario {
                 reference: seed003_reference(),
                 duration_s: 18.0,
             },
+        }
+    }
+
+    /// The state a closed-loop run starts from when the scenario prescribes one (seed 000:
+    /// `x(0) = (1, 0)` in seed units, i.e. one unit above the sine's centre, at rest); `None`:
+    /// the reference's initial state.
+    pub fn initial_state(&self) -> Option<Vec<f64>> {
+        match self.name.parse::<ScenarioName>() {
+            Ok(ScenarioName::Seed000 | ScenarioName::Seed000Slow) => {
+                Some(vec![SEED000_CENTRE_M + SEED000_UNIT_M, 0.0])
+            }
+            Ok(
+                ScenarioName::Seed002Ramp10Upper
+                | ScenarioName::Seed002Ramp10Middle
+                | ScenarioName::Seed002Ramp10Lower,
+            ) => {
+                let mut y = [[0.0; pamkit_flatness::JET_LEN]; 1];
+                self.reference.sample_si(0.0, &mut y);
+                // At rest at P0 = 3 bar gauge (seed 002 section IV.D) in both muscles.
+                Some(vec![y[0][0], 0.0, 4e5, 4e5])
+            }
+            _ => None,
+        }
+    }
+
+    /// The arm model a seed 002 scenario runs on (its tip mass): G0, G3N or G6.
+    pub fn arm_model(&self) -> Option<ArmModel> {
+        match self.name.parse::<ScenarioName>() {
+            Ok(ScenarioName::Seed002Ramp40Kg0) => Some(ArmModel::G0),
+            Ok(ScenarioName::Seed002Ramp10 | ScenarioName::Seed002Ramp40Kg3) => Some(ArmModel::G3n),
+            Ok(ScenarioName::Seed002Ramp40Kg6) => Some(ArmModel::G6),
+            Ok(
+                ScenarioName::Seed002Ramp10Upper
+                | ScenarioName::Seed002Ramp10Middle
+                | ScenarioName::Seed002Ramp10Lower,
+            ) => Some(ArmModel::Nonlinear),
+            _ => None,
         }
     }
 
@@ -162,6 +276,64 @@ pub fn read_reference_for(rig: RigName, path: &Path) -> Result<Reference, Error>
         }
     }
     Err(first_error.expect("every rig has a column set"))
+}
+
+fn seed000(name: ScenarioName, frequency_hz: f64, duration_s: f64) -> Scenario {
+    let hold = MoveList::new(
+        vec![SEED000_CENTRE_M],
+        Vec::new(),
+        MoveShape::Polynomial(pamkit_flatness::RestToRest::new(1).expect("C^1 is supported")),
+    )
+    .expect("a constant is a valid move list");
+    let sine = Sine {
+        amplitude: SEED000_UNIT_M,
+        frequency_hz,
+    };
+    Scenario {
+        name: name.as_str().into(),
+        rig: RigName::CarbonellPma,
+        reference: Reference::new(vec!["x".into()], hold)
+            .expect("one output")
+            .with_sine(sine),
+        duration_s,
+    }
+}
+
+/// Seed 002's ramp speed, 20 deg/s (section V); the corners are rounded by accelerations of
+/// 2000 deg/s^2 and jerks of 1e6 deg/s^3, 10 ms corners, so the reference has the derivatives
+/// the feedforward terms need.
+fn seed002_bounds() -> MotionBounds {
+    MotionBounds {
+        velocity: 20f64.to_radians(),
+        acceleration: 2000f64.to_radians(),
+        jerk: 1e6f64.to_radians(),
+    }
+}
+
+fn seed002_ramp(
+    name: ScenarioName,
+    from_deg: f64,
+    amplitude_deg: f64,
+    start_s: f64,
+    duration_s: f64,
+) -> Scenario {
+    let bounds = [seed002_bounds()];
+    let waypoint = Waypoint {
+        targets: vec![(from_deg + amplitude_deg).to_radians()],
+        duration_s: None,
+        hold_s: duration_s,
+    };
+    let from = from_deg.to_radians();
+    let moves = moves_from_waypoints(&[from], start_s, &[waypoint], Some(&bounds))
+        .expect("the built-in ramp is valid");
+    let list = MoveList::new(vec![from], moves, MoveShape::JerkLimited(bounds.to_vec()))
+        .expect("the built-in ramp is valid");
+    Scenario {
+        name: name.as_str().into(),
+        rig: RigName::IkerlanArm,
+        reference: Reference::new(vec!["theta_rad".into()], list).expect("one output"),
+        duration_s,
+    }
 }
 
 fn seed003_reference() -> Reference {

@@ -12,11 +12,12 @@ macro_rules! say {
 }
 
 mod bench;
-mod reference;
+mod compare;
 mod fit;
 mod fit_hysteresis;
 mod fit_kinds;
 mod fit_merge;
+mod reference;
 mod rigs;
 mod scenario_run;
 mod sim;
@@ -51,6 +52,8 @@ enum Command {
         #[command(subcommand)]
         action: fit::FitAction,
     },
+    /// Run every controller of a scenario: Markdown table, comparison JSON, overlay plot.
+    Compare(compare::CompareArgs),
     /// Measure controller solve times against the sampling budget.
     Bench {
         #[command(subcommand)]
@@ -77,6 +80,7 @@ pub fn main() -> ExitCode {
         Command::Synth { action } => synth::run(action),
         Command::Eval(args) => synth::run_eval(args),
         Command::Fit { action } => fit::run(action),
+        Command::Compare(args) => compare::run(args),
     };
     match result {
         Ok(()) => ExitCode::SUCCESS,
