@@ -1,14 +1,9 @@
 //! `pamkit bench nmpc` as a user runs it: the JSON report (its contract fields), the plot,
 //! and clear errors for rigs and peers it does not support.
 
-use std::process::Command;
+mod common;
 
-fn pamkit(args: &[&str]) -> std::process::Output {
-    Command::new(env!("CARGO_BIN_EXE_pamkit"))
-        .args(args)
-        .output()
-        .expect("pamkit runs")
-}
+use common::pamkit;
 
 #[test]
 fn bench_nmpc_writes_the_report_with_the_peer() {

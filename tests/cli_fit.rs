@@ -2,33 +2,17 @@
 //! round trip through a simulated `carbonell-pma` log with seeded measurement noise, PI/ASPI
 //! on a real bench file with a split and a loop plot, and clear errors on bad logs.
 
+mod common;
+
+use common::{assert_clean_failure, pamkit, stderr};
+
 use serde_json::Value;
 use std::path::{Path, PathBuf};
-use std::process::{Command, Output};
-
-fn pamkit(args: &[&str]) -> Output {
-    Command::new(env!("CARGO_BIN_EXE_pamkit"))
-        .args(args)
-        .output()
-        .expect("pamkit runs")
-}
-
-fn stderr(o: &Output) -> String {
-    String::from_utf8_lossy(&o.stderr).into_owned()
-}
+use std::process::Output;
 
 fn ok(o: Output) -> Output {
     assert!(o.status.success(), "{}", stderr(&o));
     o
-}
-
-fn assert_clean_failure(o: &Output, needles: &[&str]) {
-    let err = stderr(o);
-    assert_eq!(o.status.code(), Some(1), "exit code; stderr: {err}");
-    assert!(!err.contains("panicked"), "panic: {err}");
-    for n in needles {
-        assert!(err.contains(n), "stderr lacks `{n}`: {err}");
-    }
 }
 
 fn json(path: &Path) -> Value {

@@ -1,30 +1,13 @@
 //! `pamkit synth hjb`, `pamkit eval` and `pamkit synth pressure-table` as a user runs them:
 //! outputs checked against closed forms and the library, clean failures on bad input.
 
+mod common;
+
+use common::{assert_clean_failure, pamkit, stdout};
+
 use pamkit::control::pressure_loop::{PressureLoop, PressureLoopSettings, PressureLoopTable};
 use pamkit::plant::linear_axis::LinearAxisParams;
 use std::path::Path;
-use std::process::{Command, Output};
-
-fn pamkit(args: &[&str]) -> Output {
-    Command::new(env!("CARGO_BIN_EXE_pamkit"))
-        .args(args)
-        .output()
-        .expect("pamkit runs")
-}
-
-fn stdout(o: &Output) -> String {
-    String::from_utf8_lossy(&o.stdout).into_owned()
-}
-
-fn assert_clean_failure(o: &Output, needles: &[&str]) {
-    let err = String::from_utf8_lossy(&o.stderr);
-    assert_eq!(o.status.code(), Some(1), "exit code; stderr: {err}");
-    assert!(!err.contains("panicked"), "panic: {err}");
-    for n in needles {
-        assert!(err.contains(n), "stderr lacks `{n}`: {err}");
-    }
-}
 
 /// `x' = x² + u`, `J = 1/2 ∫ x² + u² dt`: `V' = x² + x sqrt(1 + x²)`.
 const SCALAR: &str = r#"{"n": 1, "m": 1,

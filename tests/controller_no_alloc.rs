@@ -5,26 +5,10 @@
 use pamkit::cascade::controllers::{controller_for, controller_names};
 use pamkit::plant::{RigName, RigParams};
 use pamkit_flatness::JET_LEN;
-use std::alloc::{GlobalAlloc, Layout, System};
-use std::sync::atomic::{AtomicUsize, Ordering};
 
-struct Counting;
+mod common;
 
-static ALLOCATIONS: AtomicUsize = AtomicUsize::new(0);
-
-unsafe impl GlobalAlloc for Counting {
-    unsafe fn alloc(&self, layout: Layout) -> *mut u8 {
-        ALLOCATIONS.fetch_add(1, Ordering::SeqCst);
-        unsafe { System.alloc(layout) }
-    }
-    unsafe fn dealloc(&self, ptr: *mut u8, layout: Layout) {
-        unsafe { System.dealloc(ptr, layout) }
-    }
-    unsafe fn realloc(&self, ptr: *mut u8, layout: Layout, new_size: usize) -> *mut u8 {
-        ALLOCATIONS.fetch_add(1, Ordering::SeqCst);
-        unsafe { System.realloc(ptr, layout, new_size) }
-    }
-}
+use common::alloc::{allocations, Counting};
 
 #[global_allocator]
 static GLOBAL: Counting = Counting;
@@ -41,7 +25,7 @@ fn controller_steps_allocate_nothing() {
             let mut r = [[0.0; JET_LEN]; 1];
             let mut u = [0.0; 2];
             c.reset(0.0, &x);
-            let before = ALLOCATIONS.load(Ordering::SeqCst);
+            let before = allocations();
             for k in 0..2000 {
                 let t = k as f64 * 2e-3;
                 r[0] = [
@@ -60,7 +44,7 @@ fn controller_steps_allocate_nothing() {
                 c.step(t, &r, &x, &mut u);
                 assert!(u.iter().all(|v| v.is_finite()), "{name} at {t}");
             }
-            let allocated = ALLOCATIONS.load(Ordering::SeqCst) - before;
+            let allocated = allocations() - before;
             assert_eq!(allocated, 0, "{name} allocated {allocated} times");
             checked += 1;
         }

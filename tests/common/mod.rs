@@ -1,4 +1,6 @@
 //! Helpers shared by the command-line tests: run the `pamkit` binary, check clean failures.
+// Each test binary compiles this module and uses a subset of it.
+#![allow(dead_code)]
 
 use std::process::{Command, Output};
 
@@ -24,3 +26,10 @@ pub fn assert_clean_failure(o: &Output, needles: &[&str]) {
         assert!(err.contains(n), "stderr lacks `{n}`: {err}");
     }
 }
+
+/// Standard output as text.
+pub fn stdout(o: &Output) -> String {
+    String::from_utf8_lossy(&o.stdout).into_owned()
+}
+
+pub mod alloc;
