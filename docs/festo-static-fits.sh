@@ -5,7 +5,7 @@
 # Usage: bash docs/festo-static-fits.sh [path/to/pamkit]   (run from the repository root)
 set -euo pipefail
 PAMKIT=${1:-target/release/pamkit}
-DATA=${DATA:-../shared/data/festo-dmsp20-static}
+DATA=${DATA:-data/festo-dmsp20-static}
 OUT=$(mktemp -d)
 LENGTHS="10 23 30 40"
 declare -A ARGS=(

@@ -21,7 +21,7 @@ fn json(path: &Path) -> Value {
 
 fn data(file: &str) -> PathBuf {
     Path::new(env!("CARGO_MANIFEST_DIR"))
-        .join("../shared/data")
+        .join("data")
         .join(file)
 }
 
