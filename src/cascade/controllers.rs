@@ -3,13 +3,15 @@
 //!
 //! Seed 000 (`carbonell-pma`): `backstepping`, `backstepping-high-gain` (Theorem 1's gains
 //! doubled, to show the ultimate bound shrinking), `sliding-mode`, `sliding-mode-sat`,
-//! `gain-scheduling`. Seed 002 (`ikerlan-arm`, on its linear models): `pi`, `hinf`. Every rig
+//! `gain-scheduling`. Seed 002 (`ikerlan-arm`, on its linear models): `pi`, `hinf`,
+//! `enhanced-pid`. Every rig
 //! also runs `feedforward` (open loop, `crate::cascade::feedforward`).
 
 use crate::cascade::closed_loop::Controller;
 use crate::cascade::scenario::Scenario;
 use crate::control::arm_pressure_loops::{PressureLoopGains, PressureLoops};
 use crate::control::backstepping::{Backstepping, BacksteppingGains};
+use crate::control::enhanced_pid::{EnhancedPid, EnhancedPidGains, ENHANCED_PID_FILTER};
 use crate::control::gain_scheduled_lqr::{GainScheduleSettings, GainScheduledLqr};
 use crate::control::linear_controller::{
     hinf_transfer_function, pi_transfer_function, LinearController, PI_GAINS,
@@ -21,7 +23,7 @@ use crate::plant::ikerlan_arm::ArmModel;
 use crate::plant::{RigName, RigParams};
 
 /// The controllers that fit `scenario`'s plant: on the arm, `pi` and `hinf` drive the one
-/// valve of the linear models, `pressure-loops` the two valves of the nonlinear arm.
+/// valve of the linear models (and so does `enhanced-pid`), `pressure-loops` the two valves of the nonlinear arm.
 pub fn controllers_for(scenario: &Scenario) -> Vec<&'static str> {
     let nonlinear_arm = scenario.arm_model() == Some(ArmModel::Nonlinear);
     controller_names(scenario.rig)
@@ -44,7 +46,7 @@ pub fn controller_names(rig: RigName) -> &'static [&'static str] {
             "sliding-mode-sat",
             "gain-scheduling",
         ],
-        RigName::IkerlanArm => &["pi", "hinf", "pressure-loops"],
+        RigName::IkerlanArm => &["pi", "hinf", "enhanced-pid", "pressure-loops"],
         _ => &[],
     }
 }
@@ -105,6 +107,14 @@ pub fn controller_for(
                     PressureLoopGains::SEED,
                     p.valve,
                 )));
+            }
+            if name == "enhanced-pid" {
+                return Ok(Box::new(EnhancedPid::new(
+                    EnhancedPidGains::SEED,
+                    ENHANCED_PID_FILTER,
+                    sample_time_s,
+                    p.valve.full_scale_v,
+                )?));
             }
             let tf = match name {
                 "pi" => pi_transfer_function(PI_GAINS.0, PI_GAINS.1)?,

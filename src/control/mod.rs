@@ -3,7 +3,9 @@
 
 pub mod arm_pressure_loops;
 pub mod backstepping;
+pub mod derivative_filter;
 pub mod drive_inverse;
+pub mod enhanced_pid;
 pub mod flat_guess;
 pub mod gain_scheduled_lqr;
 pub mod linear_axis_nmpc;
