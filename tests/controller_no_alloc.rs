@@ -49,5 +49,5 @@ fn controller_steps_allocate_nothing() {
             checked += 1;
         }
     }
-    assert_eq!(checked, 9);
+    assert_eq!(checked, 10);
 }

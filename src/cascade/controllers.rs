@@ -4,7 +4,7 @@
 //! Seed 000 (`carbonell-pma`): `backstepping`, `backstepping-high-gain` (Theorem 1's gains
 //! doubled, to show the ultimate bound shrinking), `sliding-mode`, `sliding-mode-sat`,
 //! `gain-scheduling`. Seed 002 (`ikerlan-arm`, on its linear models): `pi`, `hinf`,
-//! `enhanced-pid`. Every rig
+//! `enhanced-pid`, `sliding-mode-observer`. Every rig
 //! also runs `feedforward` (open loop, `crate::cascade::feedforward`).
 
 use crate::cascade::closed_loop::Controller;
@@ -18,12 +18,14 @@ use crate::control::linear_controller::{
 };
 use crate::control::pma_bounds::PmaBounds;
 use crate::control::sliding_mode::{SlidingMode, SlidingModeGains};
+use crate::control::sliding_mode_observer::{SlidingModeObserver, SlidingModeObserverDesign};
 use crate::error::Error;
 use crate::plant::ikerlan_arm::ArmModel;
 use crate::plant::{RigName, RigParams};
 
 /// The controllers that fit `scenario`'s plant: on the arm, `pi` and `hinf` drive the one
-/// valve of the linear models (and so does `enhanced-pid`), `pressure-loops` the two valves of the nonlinear arm.
+/// valve of the linear models (and so do `enhanced-pid` and
+/// `sliding-mode-observer`), `pressure-loops` the two valves of the nonlinear arm.
 pub fn controllers_for(scenario: &Scenario) -> Vec<&'static str> {
     let nonlinear_arm = scenario.arm_model() == Some(ArmModel::Nonlinear);
     controller_names(scenario.rig)
@@ -46,7 +48,13 @@ pub fn controller_names(rig: RigName) -> &'static [&'static str] {
             "sliding-mode-sat",
             "gain-scheduling",
         ],
-        RigName::IkerlanArm => &["pi", "hinf", "enhanced-pid", "pressure-loops"],
+        RigName::IkerlanArm => &[
+            "pi",
+            "hinf",
+            "enhanced-pid",
+            "sliding-mode-observer",
+            "pressure-loops",
+        ],
         _ => &[],
     }
 }
@@ -112,6 +120,13 @@ pub fn controller_for(
                 return Ok(Box::new(EnhancedPid::new(
                     EnhancedPidGains::SEED,
                     ENHANCED_PID_FILTER,
+                    sample_time_s,
+                    p.valve.full_scale_v,
+                )?));
+            }
+            if name == "sliding-mode-observer" {
+                return Ok(Box::new(SlidingModeObserver::new(
+                    SlidingModeObserverDesign::SEED,
                     sample_time_s,
                     p.valve.full_scale_v,
                 )?));

@@ -16,3 +16,4 @@ pub mod pma_bounds;
 pub mod pma_inverse;
 pub mod pressure_loop;
 pub mod sliding_mode;
+pub mod sliding_mode_observer;
