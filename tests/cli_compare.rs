@@ -186,3 +186,48 @@ fn pressure_loops_run_on_the_nonlinear_arm_zones_and_linear_laws_do_not() {
     ]);
     assert_clean_failure(&o, &["hinf does not fit scenario", "pressure-loops"]);
 }
+
+#[test]
+fn enhanced_pid_and_sliding_mode_observer_join_the_seed002_comparison_and_sim() {
+    let dir = tempfile::tempdir().unwrap();
+    let json = dir.path().join("c.json");
+    let o = pamkit(&[
+        "compare",
+        "--scenario",
+        "seed002-ramp-10deg",
+        "--json",
+        json.to_str().unwrap(),
+    ]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    let v: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(&json).unwrap()).unwrap();
+    let names: Vec<&str> = v["rows"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .map(|r| r["controller"].as_str().unwrap())
+        .collect();
+    assert_eq!(
+        names,
+        ["pi", "hinf", "enhanced-pid", "sliding-mode-observer"]
+    );
+    // On the nominal model the sliding mode settles (in under a second), the enhanced PID not
+    // within the 4 s run.
+    let rows = v["rows"].as_array().unwrap();
+    assert!(rows[2]["metrics"]["settling_time_s"].is_null());
+    assert!(rows[3]["metrics"]["settling_time_s"].as_f64().unwrap() < 1.0);
+    for controller in ["enhanced-pid", "sliding-mode-observer"] {
+        let o = pamkit(&[
+            "sim",
+            "--rig",
+            "ikerlan-arm",
+            "--scenario",
+            "seed002-ramp-40deg-3kg",
+            "--controller",
+            controller,
+            "--sample-time-s",
+            "0.002",
+        ]);
+        assert!(o.status.success(), "{controller}: {}", stderr(&o));
+    }
+}

@@ -4,18 +4,19 @@
 //! structure), its poles on each load, and the ramps' tracking.
 
 use nalgebra::DVector;
-use pamkit::cascade::closed_loop::run_closed_loop;
-use pamkit::cascade::compare::{metrics_of, Metrics};
-use pamkit::cascade::controllers::controller_for;
 use pamkit::cascade::scenario::{Scenario, ScenarioName};
 use pamkit::control::enhanced_pid::{EnhancedPidGains, ENHANCED_PID_FILTER};
 use pamkit::plant::ikerlan_models::IkerlanLinearModel;
 use pamkit::plant::linear_system::{StateSpace, TransferFunction};
-use pamkit::plant::simulate::SimOptions;
-use pamkit::plant::{RigName, RigParams};
 use pamkit_flatness::JET_LEN;
 
-const TS: f64 = 2e-3;
+mod common;
+
+use common::arm_run::{arm_run, ArmRun, TS};
+
+fn run(scenario: ScenarioName) -> ArmRun {
+    arm_run("enhanced-pid", scenario)
+}
 
 /// Product of two polynomials in descending powers.
 fn mul(a: &[f64], b: &[f64]) -> Vec<f64> {
@@ -83,25 +84,6 @@ fn pole_real_parts(tf: &TransferFunction) -> Vec<f64> {
     re
 }
 
-fn run(
-    scenario: ScenarioName,
-) -> (
-    Metrics,
-    Scenario,
-    pamkit::cascade::closed_loop::ClosedLoopRun,
-) {
-    let params = RigParams::default_for(RigName::IkerlanArm);
-    let scenario = Scenario::builtin(scenario);
-    let options = SimOptions {
-        duration_s: scenario.duration_s,
-        sample_time_s: TS,
-        ..SimOptions::default()
-    };
-    let mut c = controller_for("enhanced-pid", &params, TS).unwrap();
-    let run = run_closed_loop(&params, &scenario, c.as_mut(), &options, &mut |_, _| {}).unwrap();
-    (metrics_of(&run, &scenario), scenario, run)
-}
-
 /// The continuous closed loop `tf` driven by the scenario's reference: ZOH at `TS / 20`, so
 /// the reference's sampling adds no visible error; returns the angle (deg) at every `TS`.
 fn continuous_response(tf: &TransferFunction, scenario: &Scenario, samples: usize) -> Vec<f64> {
@@ -130,7 +112,11 @@ fn the_sampled_loop_follows_its_continuous_transfer_function() {
         (ScenarioName::Seed002Ramp10, IkerlanLinearModel::G3N),
         (ScenarioName::Seed002Ramp40Kg6, IkerlanLinearModel::G6),
     ] {
-        let (metrics, s, run) = run(scenario);
+        let ArmRun {
+            metrics,
+            scenario: s,
+            run,
+        } = run(scenario);
         // The check is of the linear loop: the command must stay off the valve's 5 V limit.
         assert!(metrics.control_peak_abs < 4.0, "{scenario:?}: {metrics:?}");
         let theta: Vec<f64> = run
@@ -162,11 +148,11 @@ fn the_nominal_and_heavy_arms_are_stable_and_the_empty_arm_is_not() {
     assert!(stable(IkerlanLinearModel::G3N));
     assert!(stable(IkerlanLinearModel::G6));
     // G0's lightly damped 38 rad/s resonance is driven unstable by the speed loop:
-    // a pole pair near 5 +- 47j rad/s (the seed's gains were tuned on the nominal 3 kg).
+    // a pole pair at 4.8 +- 48.6j rad/s (the seed's gains were tuned on the nominal 3 kg).
     let g0 = pole_real_parts(&closed_loop(IkerlanLinearModel::G0));
     assert!(g0[0] > 1.0, "{g0:?}");
     // The sampled loop then runs into the valve's 5 V limit and does not settle.
-    let (m, _, _) = run(ScenarioName::Seed002Ramp40Kg0);
+    let m = run(ScenarioName::Seed002Ramp40Kg0).metrics;
     assert!(m.control_peak_abs >= 4.999, "{m:?}");
     assert_eq!(m.settling_time_s, Some(None));
 }
@@ -178,8 +164,8 @@ fn enhanced_pid_tracks_the_ramps_without_overshoot_but_settles_slowly() {
         ScenarioName::Seed002Ramp40Kg3,
         ScenarioName::Seed002Ramp40Kg6,
     ] {
-        let (m, s, run) = run(scenario);
-        let span = s.reference.moves().moves()[0].targets[0];
+        let r = run(scenario);
+        let (m, span) = (r.metrics, r.span());
         // Section V: "with the PI and enhanced PID controllers, there is no overshoot; however,
         // the settling time is quite high": a few percent here, against the PI's 15-20 %.
         assert!(m.overshoot_percent.unwrap() < 6.0, "{scenario:?}: {m:?}");
@@ -187,7 +173,7 @@ fn enhanced_pid_tracks_the_ramps_without_overshoot_but_settles_slowly() {
         // The slow closed-loop pole near the speed PI's zero (Kvi / Kvp = 0.25 rad/s) leaves a
         // residual that decays but is still above the 2 % band at the end of the run.
         assert!(m.steady_state_abs < 0.06 * span, "{scenario:?}: {m:?}");
-        let e = run.log.column("e_theta_rad").unwrap();
+        let e = r.run.log.column("e_theta_rad").unwrap();
         let (mid, last) = (e[e.len() / 2].abs(), e[e.len() - 1].abs());
         assert!(last < mid, "{scenario:?}: {mid} -> {last}");
     }

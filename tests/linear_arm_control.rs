@@ -3,18 +3,16 @@
 //! metrics against a closed-form response, and the closed loops on the seed's ramps.
 
 use nalgebra::{Complex, DMatrix, DVector};
-use pamkit::cascade::closed_loop::run_closed_loop;
-use pamkit::cascade::compare::{metrics_of, step_metrics, Metrics};
-use pamkit::cascade::controllers::controller_for;
+use pamkit::cascade::compare::{step_metrics, Metrics};
 use pamkit::cascade::scenario::{Scenario, ScenarioName};
 use pamkit::control::linear_controller::{
     hinf_transfer_function, pi_transfer_function, LinearController, PI_GAINS,
 };
 use pamkit::plant::linear_system::{DiscreteStateSpace, TransferFunction};
-use pamkit::plant::simulate::SimOptions;
-use pamkit::plant::{RigName, RigParams};
 
-const TS: f64 = 2e-3;
+mod common;
+
+use common::arm_run::TS;
 
 /// `Cd (z I - Ad)^-1 Bd + Dd` at `z = exp(j omega T)`, by a complex LU solve.
 fn discrete_response(d: &DiscreteStateSpace, omega: f64) -> Complex<f64> {
@@ -60,16 +58,8 @@ fn tustin_discretisations_match_their_k_of_s_below_nyquist() {
 }
 
 fn arm_run(controller: &str, scenario: ScenarioName) -> (Metrics, Scenario) {
-    let params = RigParams::default_for(RigName::IkerlanArm);
-    let scenario = Scenario::builtin(scenario);
-    let options = SimOptions {
-        duration_s: scenario.duration_s,
-        sample_time_s: TS,
-        ..SimOptions::default()
-    };
-    let mut c = controller_for(controller, &params, TS).unwrap();
-    let run = run_closed_loop(&params, &scenario, c.as_mut(), &options, &mut |_, _| {}).unwrap();
-    (metrics_of(&run, &scenario), scenario)
+    let r = common::arm_run::arm_run(controller, scenario);
+    (r.metrics, r.scenario)
 }
 
 #[test]

@@ -3,15 +3,13 @@
 //! arm's linear models (it works on the nominal G3N it was designed on, not on G0 and G6).
 
 use nalgebra::{Complex, Matrix4, RowVector4, Vector3};
-use pamkit::cascade::closed_loop::run_closed_loop;
-use pamkit::cascade::compare::{metrics_of, Metrics};
-use pamkit::cascade::controllers::controller_for;
-use pamkit::cascade::scenario::{Scenario, ScenarioName};
+use pamkit::cascade::compare::Metrics;
+use pamkit::cascade::scenario::ScenarioName;
 use pamkit::control::sliding_mode_observer::SlidingModeObserverDesign;
-use pamkit::plant::simulate::SimOptions;
-use pamkit::plant::{RigName, RigParams};
 
-const TS: f64 = 2e-3;
+mod common;
+
+use common::arm_run::arm_run;
 const PRINTED_L: [f64; 4] = [0.0, -23.5624, 93.5496, -672.7956];
 
 fn sorted(mut v: Vec<Complex<f64>>) -> Vec<Complex<f64>> {
@@ -109,17 +107,8 @@ fn the_printed_observer_gain_places_g3ns_zeros_and_not_eq11s_pole() {
 }
 
 fn run(scenario: ScenarioName) -> (Metrics, f64) {
-    let params = RigParams::default_for(RigName::IkerlanArm);
-    let scenario = Scenario::builtin(scenario);
-    let options = SimOptions {
-        duration_s: scenario.duration_s,
-        sample_time_s: TS,
-        ..SimOptions::default()
-    };
-    let mut c = controller_for("sliding-mode-observer", &params, TS).unwrap();
-    let run = run_closed_loop(&params, &scenario, c.as_mut(), &options, &mut |_, _| {}).unwrap();
-    let span = scenario.reference.moves().moves()[0].targets[0];
-    (metrics_of(&run, &scenario), span)
+    let r = arm_run("sliding-mode-observer", scenario);
+    (r.metrics, r.span())
 }
 
 #[test]

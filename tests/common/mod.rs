@@ -33,3 +33,4 @@ pub fn stdout(o: &Output) -> String {
 }
 
 pub mod alloc;
+pub mod arm_run;
