@@ -37,7 +37,8 @@ pub(crate) struct SimArgs {
     pub(super) reference: Option<PathBuf>,
     /// Controller for scenario runs: feedforward (flatness inverse dynamics, open loop) on
     /// every rig; on carbonell-pma also backstepping, backstepping-high-gain, sliding-mode,
-    /// sliding-mode-sat, gain-scheduling (seed 000); on ikerlan-arm pi, hinf (linear models)
+    /// sliding-mode-sat, gain-scheduling (seed 000); on ikerlan-arm pi, enhanced-pid, hinf,
+    /// sliding-mode-observer (linear models)
     /// and pressure-loops (nonlinear arm) (seed 002).
     #[arg(long)]
     pub(super) controller: Option<String>,
