@@ -12,7 +12,10 @@
 //! or the SVD (`V diag(1/s^2) V^T`), `Cov(theta_s) = sigma^2 (A - lambda A^2)` (the sandwich
 //! `A Phi_s^T Phi_s A`, exact also with ridge), `sigma^2 = ||W^(1/2) r||^2 / (N - p)`.
 
+use crate::design::Design;
 use crate::error::FitError;
+use crate::tsqr::{Tsqr, BLOCK_ROWS};
+use faer::prelude::{Reborrow, ReborrowMut};
 use faer::{Mat, MatRef};
 use serde::{Deserialize, Serialize};
 
@@ -71,9 +74,8 @@ pub(crate) fn column(phi: MatRef<'_, f64>, j: usize) -> &[f64] {
         .as_slice()
 }
 
-/// Checks shapes and finiteness of a problem.
-fn validate(phi: MatRef<'_, f64>, y: &[f64], weights: Option<&[f64]>) -> Result<(), FitError> {
-    let (n, p) = (phi.nrows(), phi.ncols());
+/// Checks the shapes of a problem and the weights.
+fn validate(n: usize, p: usize, y: &[f64], weights: Option<&[f64]>) -> Result<(), FitError> {
     if y.len() != n {
         return Err(FitError::LengthMismatch {
             what: "outputs",
@@ -87,14 +89,6 @@ fn validate(phi: MatRef<'_, f64>, y: &[f64], weights: Option<&[f64]>) -> Result<
             unknowns: p,
         });
     }
-    // Column by column: the matrix is column-major, so this streams through memory.
-    let first_bad = (0..p)
-        .filter_map(|j| column(phi, j).iter().position(|v| !v.is_finite()))
-        .chain((0..n).find(|&i| !y[i].is_finite()))
-        .min();
-    if let Some(index) = first_bad {
-        return Err(FitError::NonFinite { index });
-    }
     if let Some(w) = weights {
         if w.len() != n {
             return Err(FitError::LengthMismatch {
@@ -103,11 +97,17 @@ fn validate(phi: MatRef<'_, f64>, y: &[f64], weights: Option<&[f64]>) -> Result<
                 found: w.len(),
             });
         }
-        if let Some(index) = w.iter().position(|v| !(v.is_finite() && *v >= 0.0)) {
-            return Err(FitError::BadWeight { index });
-        }
     }
     Ok(())
+}
+
+/// The first row of a block (offset by `start`) with a non-finite design entry or output.
+fn first_non_finite(block: MatRef<'_, f64>, y: &[f64], start: usize) -> Option<usize> {
+    (0..block.ncols())
+        .filter_map(|j| column(block, j).iter().position(|v| !v.is_finite()))
+        .chain(y.iter().position(|v| !v.is_finite()))
+        .min()
+        .map(|i| start + i)
 }
 
 /// Solves the weighted, optionally ridge-regularised least-squares problem (module docs).
@@ -121,80 +121,119 @@ pub fn least_squares(
     weights: Option<&[f64]>,
     settings: &LsSettings,
 ) -> Result<LeastSquares, FitError> {
-    // Work on a column-major matrix (a copy only for strided views).
-    let owned: Mat<f64>;
-    let phi = if phi.row_stride() == 1 || phi.nrows() <= 1 {
-        phi
-    } else {
-        owned = phi.to_owned();
-        owned.as_ref()
-    };
-    validate(phi, y, weights)?;
+    solve(&phi, y, weights, settings)
+}
+
+/// [`least_squares`] on a design produced block by block (see [`crate::design`]).
+///
+/// QR path (one pass over the rows): the streaming QR ([`Tsqr`]) of the weighted, unscaled
+/// `[W^(1/2) Phi | W^(1/2) y]`. Householder QR is column-wise backward stable, so scaling
+/// before or after the factorisation gives the same accuracy, and the column norms of the
+/// design are those of `R` (`Q` is orthogonal): `R_s = R S^-1` is the factor of the scaled
+/// design without a second pass. The ridge rows `sqrt(lambda) S` are folded in last. A second
+/// pass computes the fitted values. The SVD path forms the scaled matrix.
+pub(crate) fn solve<D: Design>(
+    design: &D,
+    y: &[f64],
+    weights: Option<&[f64]>,
+    settings: &LsSettings,
+) -> Result<LeastSquares, FitError> {
+    let (n, p) = (design.nrows(), design.ncols());
+    validate(n, p, y, weights)?;
     if !(settings.ridge.is_finite() && settings.ridge >= 0.0) {
         return Err(FitError::InvalidSetting {
             field: "ridge",
             reason: format!("must be finite and >= 0, got {}", settings.ridge),
         });
     }
-    let (n, p) = (phi.nrows(), phi.ncols());
     let sqrt_w = |i: usize| weights.map_or(1.0, |w| w[i].sqrt());
-    let root_w: Option<Vec<f64>> = weights.map(|w| w.iter().map(|v| v.sqrt()).collect());
-    let mut scales = vec![0.0; p];
-    for (j, s) in scales.iter_mut().enumerate() {
-        let c = column(phi, j);
-        *s = match &root_w {
-            Some(w) => c.iter().zip(w).map(|(a, b)| (a * b).powi(2)).sum::<f64>(),
-            None => c.iter().map(|a| a * a).sum::<f64>(),
-        }
-        .sqrt();
-    }
-    if let Some(column) = scales.iter().position(|&s| s == 0.0) {
-        return Err(FitError::ZeroColumn { column });
-    }
     let lambda = settings.ridge;
     let extra = if lambda > 0.0 { p } else { 0 };
     let rows = n + extra;
-    // [Phi_s | W^(1/2) y]: the QR of the augmented matrix gives R and Q^T y in one pass.
-    let mut scaled = Mat::<f64>::zeros(rows, p + 1);
-    {
-        let dst = scaled
-            .col_mut(p)
-            .try_as_col_major_mut()
-            .expect("owned matrices are column-major")
-            .as_slice_mut();
-        for (i, d) in dst.iter_mut().take(n).enumerate() {
-            *d = sqrt_w(i) * y[i];
-        }
-    }
-    for j in 0..p {
-        let dst = scaled
-            .col_mut(j)
-            .try_as_col_major_mut()
-            .expect("owned matrices are column-major")
-            .as_slice_mut();
-        let inv = 1.0 / scales[j];
-        match &root_w {
-            Some(w) => {
-                for ((d, a), b) in dst.iter_mut().zip(column(phi, j)).zip(w) {
-                    *d = a * b * inv;
-                }
-            }
-            None => {
-                for (d, a) in dst.iter_mut().zip(column(phi, j)) {
-                    *d = a * inv;
-                }
-            }
-        }
-        if extra > 0 {
-            dst[n + j] = lambda.sqrt();
-        }
-    }
     let tol_factor = settings
         .rank_tolerance
         .unwrap_or((rows.max(p) as f64) * f64::EPSILON);
-    let (theta_s, a_inv, sigma) = match settings.factorization {
-        Factorization::Qr => solve_qr(scaled, p),
-        Factorization::Svd => solve_svd(scaled.get(.., ..p), scaled.get(.., p..))?,
+    // Pass 1: the triangular factor of [W^(1/2) Phi | W^(1/2) y] (and, for the SVD, the whole).
+    let block_rows = BLOCK_ROWS.min(n);
+    let mut tsqr = Tsqr::new(p + 1, block_rows.max(p));
+    let mut whole = match settings.factorization {
+        Factorization::Qr => None,
+        Factorization::Svd => Some(Mat::<f64>::zeros(rows, p + 1)),
+    };
+    for start in (0..n).step_by(block_rows) {
+        let len = block_rows.min(n - start);
+        let mut block = tsqr.block_mut(len);
+        design.rows(start, block.rb_mut().subcols_mut(0, p));
+        if let Some(index) =
+            first_non_finite(block.rb().subcols(0, p), &y[start..start + len], start)
+        {
+            return Err(FitError::NonFinite { index });
+        }
+        if let Some(w) = weights {
+            if let Some(i) = w[start..start + len]
+                .iter()
+                .position(|v| !(v.is_finite() && *v >= 0.0))
+            {
+                return Err(FitError::BadWeight { index: start + i });
+            }
+        }
+        for i in 0..len {
+            let sw = sqrt_w(start + i);
+            block[(i, p)] = sw * y[start + i];
+            if weights.is_some() {
+                for j in 0..p {
+                    block[(i, j)] *= sw;
+                }
+            }
+        }
+        if let Some(m) = whole.as_mut() {
+            m.as_mut().subrows_mut(start, len).copy_from(block.rb());
+        }
+        tsqr.absorb(len);
+    }
+    let r = tsqr.r();
+    let scales: Vec<f64> = (0..p)
+        .map(|j| (0..=j).map(|i| r[(i, j)].powi(2)).sum::<f64>().sqrt())
+        .collect();
+    if let Some(column) = scales.iter().position(|&s| s == 0.0) {
+        return Err(FitError::ZeroColumn { column });
+    }
+    let (theta_s, a_inv, sigma) = match whole {
+        None => {
+            // R_s = R S^-1, then the ridge rows sqrt(lambda) I on the scaled coefficients.
+            let mut small = Tsqr::new(p + 1, p);
+            small
+                .block_mut(p)
+                .copy_from(Mat::<f64>::from_fn(p, p + 1, |i, j| {
+                    if j < p {
+                        r[(i, j)] / scales[j]
+                    } else {
+                        r[(i, p)]
+                    }
+                }));
+            small.absorb(p);
+            if extra > 0 {
+                let mut ridge = small.block_mut(p);
+                ridge.fill(0.0);
+                for j in 0..p {
+                    ridge[(j, j)] = lambda.sqrt();
+                }
+                small.absorb(p);
+            }
+            solve_qr(small.r(), p)
+        }
+        Some(mut m) => {
+            for j in 0..p {
+                let inv = 1.0 / scales[j];
+                for i in 0..n {
+                    m[(i, j)] *= inv;
+                }
+                if extra > 0 {
+                    m[(n + j, j)] = lambda.sqrt();
+                }
+            }
+            solve_svd(m.get(.., ..p), m.get(.., p..))?
+        }
     };
     let smax = sigma.iter().copied().fold(0.0, f64::max);
     let smin = sigma.iter().copied().fold(f64::INFINITY, f64::min);
@@ -208,10 +247,17 @@ pub fn least_squares(
         });
     }
     let theta: Vec<f64> = theta_s.iter().zip(&scales).map(|(t, s)| t / s).collect();
+    // Pass 2: fitted values block by block.
     let mut fitted = vec![0.0; n];
-    for (j, &t) in theta.iter().enumerate() {
-        for (f, a) in fitted.iter_mut().zip(column(phi, j)) {
-            *f += a * t;
+    let mut block = Mat::<f64>::zeros(block_rows, p);
+    for start in (0..n).step_by(block_rows) {
+        let len = block_rows.min(n - start);
+        design.rows(start, block.as_mut().subrows_mut(0, len));
+        let f = &mut fitted[start..start + len];
+        for (j, &t) in theta.iter().enumerate() {
+            for (fi, a) in f.iter_mut().zip(&column(block.as_ref(), j)[..len]) {
+                *fi += a * t;
+            }
         }
     }
     let residuals: Vec<f64> = y.iter().zip(&fitted).map(|(a, b)| a - b).collect();
@@ -248,38 +294,16 @@ pub fn least_squares(
 /// Scaled coefficients, `A = (Phi_s^T Phi_s + lambda I)^-1`, singular values of the design.
 type Solved = (Vec<f64>, Mat<f64>, Vec<f64>);
 
-/// QR path on `[Phi_s | y_s]` (factorised in place, no copy): scaled coefficients from
+/// QR path on the `(p + 1) x (p + 1)` factor of `[Phi_s | y_s]`: scaled coefficients from
 /// `R theta_s = (Q^T y)_(1..p)`, `(R^T R)^-1`, and the singular values of `R` (those of the
 /// scaled design) for the rank and condition number.
-fn solve_qr(mut aug: Mat<f64>, p: usize) -> Solved {
-    use faer::dyn_stack::{MemBuffer, MemStack};
-    use faer::linalg::qr::no_pivoting::factor::{
-        qr_in_place, qr_in_place_scratch, recommended_block_size,
-    };
-    let (m, k) = (aug.nrows(), aug.ncols());
-    let size = m.min(k);
-    let block = recommended_block_size::<f64>(m, k);
-    let mut coeff = Mat::<f64>::zeros(block, size);
-    let mut buf = MemBuffer::new(qr_in_place_scratch::<f64>(
-        m,
-        k,
-        block,
-        faer::Par::Seq,
-        Default::default(),
-    ));
-    qr_in_place(
-        aug.as_mut(),
-        coeff.as_mut(),
-        faer::Par::Seq,
-        MemStack::new(&mut buf),
-        Default::default(),
-    );
-    let r = Mat::<f64>::from_fn(p, p, |i, j| if j >= i { aug[(i, j)] } else { 0.0 });
+fn solve_qr(aug_r: Mat<f64>, p: usize) -> Solved {
+    let r = Mat::<f64>::from_fn(p, p, |i, j| aug_r[(i, j)]);
     let sigma = r
         .as_ref()
         .singular_values()
         .unwrap_or_else(|_| vec![0.0; p]);
-    let mut theta = Mat::<f64>::from_fn(p, 1, |i, _| aug[(i, p)]);
+    let mut theta = Mat::<f64>::from_fn(p, 1, |i, _| aug_r[(i, p)]);
     r.as_ref().solve_upper_triangular_in_place(theta.as_mut());
     // R^-1 by back substitution against the identity; A = R^-1 R^-T.
     let mut r_inv = Mat::<f64>::identity(p, p);

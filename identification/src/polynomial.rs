@@ -1,7 +1,8 @@
 //! Polynomial fits `y = sum_j c_j x^alpha_j` on a monomial basis, samples given by columns.
 
+use crate::design::{Design, Monomials};
 use crate::error::FitError;
-use crate::least_squares::{least_squares, LeastSquares, LsSettings};
+use crate::least_squares::{solve, LeastSquares, LsSettings};
 use crate::metrics::FitMetrics;
 use faer::Mat;
 use pamkit_poly::Poly;
@@ -51,33 +52,9 @@ pub fn check_columns(columns: &[&[f64]]) -> Result<usize, FitError> {
 
 /// The design matrix `Phi[i][j] = prod_v columns[v][i]^basis[j][v]`.
 pub fn design_matrix(columns: &[&[f64]], basis: &[Vec<u32>]) -> Result<Mat<f64>, FitError> {
-    let n = check_columns(columns)?;
-    if let Some(b) = basis.iter().find(|b| b.len() != columns.len()) {
-        return Err(FitError::InvalidSetting {
-            field: "basis",
-            reason: format!(
-                "exponent vector {b:?} has {} entries for {} variables",
-                b.len(),
-                columns.len()
-            ),
-        });
-    }
-    let mut phi = Mat::<f64>::zeros(n, basis.len());
-    for (j, exps) in basis.iter().enumerate() {
-        let col = phi
-            .col_mut(j)
-            .try_as_col_major_mut()
-            .expect("owned matrices are column-major")
-            .as_slice_mut();
-        col.fill(1.0);
-        for (c, &e) in columns.iter().zip(exps) {
-            if e > 0 {
-                for (d, x) in col.iter_mut().zip(c.iter()) {
-                    *d *= x.powi(e as i32);
-                }
-            }
-        }
-    }
+    let design = Monomials::new(columns, basis)?;
+    let mut phi = Mat::<f64>::zeros(design.nrows(), design.ncols());
+    design.rows(0, phi.as_mut());
     Ok(phi)
 }
 
@@ -89,8 +66,8 @@ pub fn fit_polynomial(
     basis: &[Vec<u32>],
     settings: &LsSettings,
 ) -> Result<PolynomialFit, FitError> {
-    let phi = design_matrix(columns, basis)?;
-    let ls = least_squares(phi.as_ref(), outputs, None, settings)?;
+    // The design is evaluated block by block inside the solver, never held whole.
+    let ls = solve(&Monomials::new(columns, basis)?, outputs, None, settings)?;
     let poly = Poly::from_terms(
         columns.len(),
         basis.iter().cloned().zip(ls.theta.iter().copied()),
