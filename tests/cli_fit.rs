@@ -1,6 +1,7 @@
 //! `pamkit fit` as a user runs it: the datasheet force fit and its merge into a rig file, a
 //! round trip through a simulated `carbonell-pma` log with seeded measurement noise, PI/ASPI
-//! on a real bench file with a split and a loop plot, and clear errors on bad logs.
+//! on a real bench file with a split and a loop plot, the polytropic exponent and the valve
+//! flow characteristic from simulated linear-axis pressure logs, and clear errors on bad logs.
 
 mod common;
 
@@ -328,26 +329,8 @@ fn pressure_fit_recovers_the_polytropic_exponent_of_a_simulated_linear_axis() {
         "--log",
         s(&sim),
     ]));
-    // The left muscle's contraction is the carriage position (seed 001: dl_l = x).
-    let text = std::fs::read_to_string(&sim).unwrap();
-    let mut lines = text.lines();
-    let header: Vec<&str> = lines.next().unwrap().split(',').collect();
-    let col = |name: &str| header.iter().position(|c| *c == name).unwrap();
-    let picks = [col("t_s"), col("p_l_bar"), col("x_m"), col("mdot_l_kgps")];
-    let mut out = String::from("t_s,p_bar,dl_m,mdot_kgps\n");
-    for line in lines {
-        let cells: Vec<&str> = line.split(',').collect();
-        out.push_str(
-            &picks
-                .iter()
-                .map(|&j| cells[j])
-                .collect::<Vec<_>>()
-                .join(","),
-        );
-        out.push('\n');
-    }
     let log = dir.path().join("pressure.csv");
-    std::fs::write(&log, out).unwrap();
+    pressure_log(&sim, &log, false, None);
     let (model, _) = fit_ok(dir.path(), "pressure", &log);
     let n = json(&model)["polytropic_exponent"].as_f64().unwrap();
     // The rig simulates n = 1.26 (seed 001 section 2.1); differentiation bias stays below 1e-3.
@@ -375,6 +358,151 @@ fn pressure_fit_recovers_the_polytropic_exponent_of_a_simulated_linear_axis() {
     )
     .unwrap();
     assert_eq!(shown["gas"]["polytropic_exponent"].as_f64().unwrap(), n);
+}
+
+/// A `pamkit fit pressure` log of the left muscle from a linear-axis `sim` log (its contraction
+/// is the carriage position, seed 001: dl_l = x), optionally with the valve command and with
+/// seeded Gaussian noise `(seed, sigma)` on the mass flow.
+fn pressure_log(sim: &Path, out: &Path, command: bool, noise: Option<(u64, f64)>) {
+    let text = std::fs::read_to_string(sim).unwrap();
+    let mut lines = text.lines();
+    let header: Vec<&str> = lines.next().unwrap().split(',').collect();
+    let col = |name: &str| header.iter().position(|c| *c == name).unwrap();
+    let mut picks = vec![col("t_s"), col("p_l_bar"), col("x_m"), col("mdot_l_kgps")];
+    let mut text = String::from("t_s,p_bar,dl_m,mdot_kgps");
+    if command {
+        picks.push(col("u_l_v"));
+        text.push_str(",u_v");
+    }
+    text.push('\n');
+    let (mut rng, sigma) = noise.map_or((Lcg(0), 0.0), |(seed, sd)| (Lcg(seed), sd));
+    for line in lines {
+        let cells: Vec<&str> = line.split(',').collect();
+        let mut row: Vec<String> = picks.iter().map(|&j| cells[j].to_string()).collect();
+        let mdot: f64 = row[3].parse().unwrap();
+        row[3] = format!("{}", mdot + sigma * rng.normal());
+        text.push_str(&row.join(","));
+        text.push('\n');
+    }
+    std::fs::write(out, text).unwrap();
+}
+
+#[test]
+fn valve_flow_round_trip_recovers_conductance_and_critical_ratio_within_three_standard_errors() {
+    // A linear-axis rig with a valve unlike the default (550 l/min, b = 0.42), simulated, with
+    // 2e-5 kg/s of seeded noise on the logged flow (about 4 % of its range).
+    let dir = tempfile::tempdir().unwrap();
+    let d = dir.path();
+    let base = d.join("base.json");
+    let mut rig: Value =
+        serde_json::from_slice(&ok(pamkit(&["rig", "show", "linear-axis"])).stdout).unwrap();
+    rig["valve"]["nominal_flow_l_per_min"] = 550.0.into();
+    rig["valve"]["critical_pressure_ratio"] = 0.42.into();
+    std::fs::write(&base, rig.to_string()).unwrap();
+    let sim = d.join("sim.csv");
+    ok(pamkit(&[
+        "sim",
+        "--rig",
+        "linear-axis",
+        "--rig-file",
+        s(&base),
+        "--input",
+        "sine",
+        "--duration",
+        "5",
+        "--log",
+        s(&sim),
+    ]));
+    let log = d.join("pressure.csv");
+    pressure_log(&sim, &log, true, Some((11, 2e-5)));
+    let (model, report) = (d.join("m.json"), d.join("r.json"));
+    ok(pamkit(&[
+        "fit",
+        "pressure",
+        "--log",
+        s(&log),
+        "--rig-file",
+        s(&base),
+        "--out",
+        s(&model),
+        "--report",
+        s(&report),
+        "--plot",
+        s(&d.join("valve.png")),
+    ]));
+    let r = json(&report);
+    assert_eq!(r["solver"]["valve"]["status"], "converged");
+    assert!(
+        r["solver"]["valve"]["metrics"]["fit_percent"]
+            .as_f64()
+            .unwrap()
+            > 90.0
+    );
+    // The conductance of the true valve, from the rig's own ISO 6358 conversion.
+    let truth_c = pamkit::plant::valve::ValveParams {
+        nominal_flow_l_per_min: 550.0,
+        critical_pressure_ratio: 0.42,
+        ..Default::default()
+    }
+    .conductance();
+    for (j, truth) in [(1, truth_c), (2, 0.42)] {
+        let (got, se) = (
+            r["coefficients"][j].as_f64().unwrap(),
+            r["std_errors"][j].as_f64().unwrap(),
+        );
+        assert!(
+            se > 0.0 && (got - truth).abs() <= 3.0 * se,
+            "{}: {got} vs {truth} (se {se})",
+            r["coefficient_names"][j]
+        );
+    }
+    // Merged into the default rig, the valve takes the fitted nominal flow and ratio.
+    let merged = d.join("rig.json");
+    ok(pamkit(&[
+        "fit",
+        "merge",
+        "--rig",
+        "linear-axis",
+        "--model",
+        s(&model),
+        "--out",
+        s(&merged),
+    ]));
+    let shown: Value = serde_json::from_slice(
+        &ok(pamkit(&[
+            "rig",
+            "show",
+            "linear-axis",
+            "--rig-file",
+            s(&merged),
+        ]))
+        .stdout,
+    )
+    .unwrap();
+    let m = json(&model);
+    assert_eq!(
+        shown["valve"]["critical_pressure_ratio"],
+        m["valve"]["critical_pressure_ratio"]
+    );
+    let q = shown["valve"]["nominal_flow_l_per_min"].as_f64().unwrap();
+    assert!((q - 550.0).abs() < 0.01 * 550.0, "nominal flow {q}");
+    // A renamed command column that the log lacks is an error, not silently skipped.
+    let o = pamkit(&[
+        "fit",
+        "pressure",
+        "--log",
+        s(&log),
+        "--column",
+        "u=u_missing_v",
+        "--out",
+        s(&model),
+        "--report",
+        s(&report),
+    ]);
+    assert_clean_failure(
+        &o,
+        &["pressure.csv", "line 1", "missing column `u_missing_v`"],
+    );
 }
 
 #[test]

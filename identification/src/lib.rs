@@ -19,7 +19,10 @@
 //!   [`operators`];
 //! - the PMA spring and damper `K(x)`, `B(x')` per inflation/deflation mode of seed 000 eq. 1-3
 //!   from motion logs with Savitzky-Golay derivatives ([`pma`], [`savgol`]);
-//! - the polytropic exponent of seed 001 eq. 3 from pressure logs ([`pressure`]).
+//! - the polytropic exponent of seed 001 eq. 3 from pressure logs ([`pressure`]);
+//! - separable fits `y = G(beta) c` with one nonlinear parameter by variable projection
+//!   ([`separable`]): the valve flow characteristic (ISO 6358 conductance `C`, critical ratio
+//!   `b`) is fitted through it in the pamkit package, which owns the valve model.
 //!
 //! Metrics (the pamkit fit-report contract, DESIGN.md):
 //! - NRMSE = RMSE / (max y - min y);
@@ -28,6 +31,7 @@
 //! - residual autocorrelation `rho_k` ([`residual_autocorrelation`]).
 
 pub mod aspi;
+mod design;
 mod error;
 pub mod force;
 pub mod hysteresis;
@@ -39,6 +43,8 @@ pub mod pma;
 mod polynomial;
 pub mod pressure;
 pub mod savgol;
+pub mod separable;
+mod tsqr;
 pub mod volume;
 
 pub use error::FitError;

@@ -28,7 +28,8 @@ pub(crate) enum FitAction {
     /// Columns: t_s, x_m, u_n.
     Pma(Box<FitArgs>),
     /// Polytropic exponent of the pressure dynamics (seed 001 eq. 3). Columns: t_s, p_bar,
-    /// dl_m, mdot_kgps.
+    /// dl_m, mdot_kgps; with a valve-command column (role u, default u_v, optional) also the
+    /// valve's ISO 6358 conductance C and critical pressure ratio b (seed 001 section 5.2).
     Pressure(Box<FitArgs>),
     /// Write a fitted model into a rig's parameters (for `pamkit sim --rig-file`).
     Merge(Box<crate::cli::fit_merge::MergeArgs>),
@@ -74,8 +75,15 @@ pub(crate) fn roles(kind: &str) -> &'static [(&'static str, &'static str)] {
             ("p", "p_bar"),
             ("dl", "dl_m"),
             ("mdot", "mdot_kgps"),
+            ("u", "u_v"),
         ],
     }
+}
+
+/// Trailing roles of `roles(kind)` that a log may lack (unless renamed by `--column`): the
+/// pressure log's valve command.
+fn optional_roles(kind: &str) -> usize {
+    usize::from(kind == "pressure")
 }
 
 /// One log read for a fit: the columns by role, their names, file and lines.
@@ -146,6 +154,8 @@ impl LogData {
 pub(crate) fn read_log(path: &Path, kind: &str, renames: &[String]) -> Result<LogData, Error> {
     let roles = roles(kind);
     let mut names: Vec<String> = roles.iter().map(|(_, n)| n.to_string()).collect();
+    let required = roles.len() - optional_roles(kind);
+    let mut renamed = vec![false; roles.len()];
     for r in renames {
         let (role, name) = r
             .split_once('=')
@@ -159,9 +169,23 @@ pub(crate) fn read_log(path: &Path, kind: &str, renames: &[String]) -> Result<Lo
                 valid: roles.iter().map(|(r, _)| *r).collect::<Vec<_>>().join(", "),
             })?;
         names[j] = name.to_string();
+        renamed[j] = true;
     }
-    let refs: Vec<&str> = names.iter().map(String::as_str).collect();
-    let table = Table::read_columns(path, &refs)?;
+    // Optional columns the header lacks are dropped (one at a time, from the last).
+    let table = loop {
+        let refs: Vec<&str> = names.iter().map(String::as_str).collect();
+        match Table::read_columns(path, &refs) {
+            Err(Error::Csv {
+                line: 1, message, ..
+            }) if names.len() > required
+                && !renamed[names.len() - 1]
+                && message.starts_with(&format!("missing column `{}`", names[names.len() - 1])) =>
+            {
+                names.pop();
+            }
+            other => break other?,
+        }
+    };
     let mut data = LogData {
         path: path.to_path_buf(),
         names,

@@ -3,13 +3,11 @@
 
 use crate::cli::fit::LogData;
 use crate::error::Error;
-use crate::plant::muscle::{Muscle, P_ATM_PA};
-use crate::plant::{RigName, RigParams};
+use crate::plant::muscle::P_ATM_PA;
 use crate::plot::{unit_of, XySeries, XyStyle};
 use clap::Args;
 use pamkit_identification::force::{fit_force, ForceForm};
 use pamkit_identification::pma::{fit_pma, PmaSettings};
-use pamkit_identification::pressure::{fit_polytropic, VolumeSample};
 use pamkit_identification::savgol::SavGolSettings;
 use pamkit_identification::volume::{fit_volume_bivariate, fit_volume_product};
 use pamkit_identification::{FitMetrics, LsSettings, PolynomialFit};
@@ -164,7 +162,7 @@ pub(crate) fn fit_kind(
         "force" | "volume" => fit_static(kind, args, train, validation),
         "hysteresis" | "aspi" => crate::cli::fit_hysteresis::fit(kind, args, train, validation),
         "pma" => fit_pma_kind(args, train, validation),
-        _ => fit_pressure_kind(args, train, validation),
+        _ => crate::cli::fit_pressure::fit_pressure_kind(args, train, validation),
     }
 }
 
@@ -314,7 +312,7 @@ fn fit_static(
     })
 }
 
-fn savgol(args: &KindArgs) -> SavGolSettings {
+pub(crate) fn savgol(args: &KindArgs) -> SavGolSettings {
     SavGolSettings {
         half_window: args.half_window.unwrap_or(10),
         ..SavGolSettings::default()
@@ -384,87 +382,6 @@ fn fit_pma_kind(
             title: "pma fit: input force, measured and model".into(),
             x_label: "t, s".into(),
             y_label: "u, N".into(),
-        },
-    })
-}
-
-fn fit_pressure_kind(
-    args: &KindArgs,
-    train: &LogData,
-    validation: Option<&LogData>,
-) -> Result<FitOutcome, Error> {
-    let rig: RigName = args.rig.parse()?;
-    let params = match &args.rig_file {
-        Some(path) => RigParams::from_file(rig, path)?,
-        None => RigParams::default_for(rig),
-    };
-    let (muscle, gas) = match &params {
-        RigParams::LinearAxis(p) => (&p.muscle, p.gas),
-        RigParams::HighSpeedAxis(p) => (&p.muscle, p.gas),
-        RigParams::IkerlanArm(p) => (&p.muscle, p.gas),
-        RigParams::CarbonellPma(_) => {
-            return Err(Error::invalid(
-                "--rig",
-                "carbonell-pma has no pressure dynamics; use a muscle rig",
-            ))
-        }
-    };
-    let muscle = Muscle::new(muscle.clone())?;
-    let p_abs: Vec<f64> = gauge_pa(train, 1, &args.pressure_reference)?
-        .iter()
-        .map(|p| p + P_ATM_PA)
-        .collect();
-    let dl = contraction_m(train, 2, args)?;
-    let volume: Vec<VolumeSample> = dl
-        .iter()
-        .zip(&p_abs)
-        .map(|(&d, &p)| {
-            let v = muscle.volume_partials(d, p);
-            VolumeSample {
-                v: v.v,
-                v_dl: v.v_dl,
-                v_p: v.v_p,
-            }
-        })
-        .collect();
-    let dt = train.dt.expect("pressure logs have a time column");
-    let fit = fit_polytropic(
-        &p_abs,
-        &dl,
-        train.col(3),
-        &volume,
-        gas.rt(),
-        dt,
-        savgol(args),
-    )
-    .map_err(|e| train.fit_error(e))?;
-    let mut warnings = Vec::new();
-    if validation.is_some() {
-        warnings.push(
-            "pressure: validation scoring is not implemented; `validation` is null".to_string(),
-        );
-    }
-    let t = train.col(0);
-    Ok(FitOutcome {
-        model: json!({"kind": "pressure", "polytropic_exponent": fit.exponent}),
-        metrics: fit.metrics,
-        validation: None,
-        names: vec!["polytropic_exponent".into()],
-        coefficients: fit.ls.theta.clone(),
-        std_errors: fit.ls.std_errors.clone(),
-        condition: fit.ls.condition,
-        residuals: fit.ls.residuals.clone(),
-        solver: json!({"factorization": "qr", "rig": rig.as_str(), "rt_j_per_kg": gas.rt()}),
-        warnings,
-        plot: PlotSpec {
-            series: vec![XySeries {
-                label: "p_bar".into(),
-                points: pairs(t, &p_abs.iter().map(|p| p * 1e-5).collect::<Vec<_>>()),
-                style: XyStyle::Line,
-            }],
-            title: format!("pressure log, fitted n = {:.4}", fit.exponent),
-            x_label: "t, s".into(),
-            y_label: "p, bar (abs)".into(),
         },
     })
 }

@@ -5,7 +5,7 @@
 //! |---|---|
 //! | `force` | `muscle.force_n` (linear-axis, high-speed-axis, ikerlan-arm) |
 //! | `volume` | `muscle.volume_m3` |
-//! | `pressure` | `gas.polytropic_exponent` |
+//! | `pressure` | `gas.polytropic_exponent`; with a valve fit also `valve.nominal_flow_l_per_min` and `valve.critical_pressure_ratio` |
 //! | `pma` | `mass_kg`, `spring_*`, `damping_*` (carbonell-pma) |
 //! | `hysteresis`, `aspi` | `hysteresis` (high-speed-axis; the input must be the contraction in m) |
 
@@ -135,12 +135,19 @@ pub(crate) fn run(args: MergeArgs) -> Result<(), Error> {
             model["volume_m3"].clone(),
             rig,
         )?,
-        "pressure" => set(
-            &mut params,
-            &["gas", "polytropic_exponent"],
-            model["polytropic_exponent"].clone(),
-            rig,
-        )?,
+        "pressure" => {
+            set(
+                &mut params,
+                &["gas", "polytropic_exponent"],
+                model["polytropic_exponent"].clone(),
+                rig,
+            )?;
+            if let Some(valve) = model.get("valve") {
+                for field in ["nominal_flow_l_per_min", "critical_pressure_ratio"] {
+                    set(&mut params, &["valve", field], valve[field].clone(), rig)?;
+                }
+            }
+        }
         "pma" => {
             for field in [
                 "mass_kg",

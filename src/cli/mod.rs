@@ -17,6 +17,7 @@ mod fit;
 mod fit_hysteresis;
 mod fit_kinds;
 mod fit_merge;
+mod fit_pressure;
 mod reference;
 mod rigs;
 mod scenario_run;
