@@ -30,6 +30,32 @@ fn s(p: &Path) -> &str {
     p.to_str().unwrap()
 }
 
+/// `pamkit fit merge` of `model` into `rig`'s embedded parameters, written to `out`.
+fn merge(rig: &str, model: &Path, out: &Path) {
+    ok(pamkit(&[
+        "fit",
+        "merge",
+        "--rig",
+        rig,
+        "--model",
+        s(model),
+        "--out",
+        s(out),
+    ]));
+}
+
+/// The linear-axis parameters as `pamkit rig show` reads them from `file`.
+fn show(file: &Path) -> Value {
+    let o = ok(pamkit(&[
+        "rig",
+        "show",
+        "linear-axis",
+        "--rig-file",
+        s(file),
+    ]));
+    serde_json::from_slice(&o.stdout).unwrap()
+}
+
 #[test]
 fn datasheet_force_fit_follows_the_report_contract_and_merges_into_a_rig() {
     let dir = tempfile::tempdir().unwrap();
@@ -77,24 +103,8 @@ fn datasheet_force_fit_follows_the_report_contract_and_merges_into_a_rig() {
     assert_eq!(r["coefficients"].as_array().unwrap().len(), 10);
     assert!(std::fs::metadata(&plot).unwrap().len() > 1000);
     let rig = dir.path().join("rig.json");
-    ok(pamkit(&[
-        "fit",
-        "merge",
-        "--rig",
-        "linear-axis",
-        "--model",
-        s(&model),
-        "--out",
-        s(&rig),
-    ]));
-    let shown = ok(pamkit(&[
-        "rig",
-        "show",
-        "linear-axis",
-        "--rig-file",
-        s(&rig),
-    ]));
-    let params: Value = serde_json::from_slice(&shown.stdout).unwrap();
+    merge("linear-axis", &model, &rig);
+    let params = show(&rig);
     assert_eq!(params["muscle"]["force_n"], json(&model)["force_n"]);
 }
 
@@ -175,16 +185,7 @@ fn pma_round_trip_recovers_the_rig_coefficients_within_three_standard_errors() {
     }
     // The fitted model plugs into the rig.
     let rig = dir.path().join("rig.json");
-    ok(pamkit(&[
-        "fit",
-        "merge",
-        "--rig",
-        "carbonell-pma",
-        "--model",
-        s(&model),
-        "--out",
-        s(&rig),
-    ]));
+    merge("carbonell-pma", &model, &rig);
     ok(pamkit(&[
         "rig",
         "show",
@@ -318,17 +319,7 @@ fn bad_logs_are_clear_errors_with_file_and_line() {
 fn pressure_fit_recovers_the_polytropic_exponent_of_a_simulated_linear_axis() {
     let dir = tempfile::tempdir().unwrap();
     let sim = dir.path().join("sim.csv");
-    ok(pamkit(&[
-        "sim",
-        "--rig",
-        "linear-axis",
-        "--input",
-        "sine",
-        "--duration",
-        "5",
-        "--log",
-        s(&sim),
-    ]));
+    simulate_linear_axis(None, &sim);
     let log = dir.path().join("pressure.csv");
     pressure_log(&sim, &log, false, None);
     let (model, _) = fit_ok(dir.path(), "pressure", &log);
@@ -336,28 +327,28 @@ fn pressure_fit_recovers_the_polytropic_exponent_of_a_simulated_linear_axis() {
     // The rig simulates n = 1.26 (seed 001 section 2.1); differentiation bias stays below 1e-3.
     assert!((n - 1.26).abs() < 1e-3, "n = {n}");
     let rig = dir.path().join("rig.json");
-    ok(pamkit(&[
-        "fit",
-        "merge",
+    merge("linear-axis", &model, &rig);
+    let shown: Value = show(&rig);
+    assert_eq!(shown["gas"]["polytropic_exponent"].as_f64().unwrap(), n);
+}
+
+/// 5 s of the linear axis (default or `rig_file` parameters) under the sine input, logged to
+/// `log`.
+fn simulate_linear_axis(rig_file: Option<&Path>, log: &Path) {
+    let mut args = vec![
+        "sim",
         "--rig",
         "linear-axis",
-        "--model",
-        s(&model),
-        "--out",
-        s(&rig),
-    ]));
-    let shown: Value = serde_json::from_slice(
-        &ok(pamkit(&[
-            "rig",
-            "show",
-            "linear-axis",
-            "--rig-file",
-            s(&rig),
-        ]))
-        .stdout,
-    )
-    .unwrap();
-    assert_eq!(shown["gas"]["polytropic_exponent"].as_f64().unwrap(), n);
+        "--input",
+        "sine",
+        "--duration",
+        "5",
+    ];
+    if let Some(file) = rig_file {
+        args.extend(["--rig-file", s(file)]);
+    }
+    args.extend(["--log", s(log)]);
+    ok(pamkit(&args));
 }
 
 /// A `pamkit fit pressure` log of the left muscle from a linear-axis `sim` log (its contraction
@@ -400,19 +391,7 @@ fn valve_flow_round_trip_recovers_conductance_and_critical_ratio_within_three_st
     rig["valve"]["critical_pressure_ratio"] = 0.42.into();
     std::fs::write(&base, rig.to_string()).unwrap();
     let sim = d.join("sim.csv");
-    ok(pamkit(&[
-        "sim",
-        "--rig",
-        "linear-axis",
-        "--rig-file",
-        s(&base),
-        "--input",
-        "sine",
-        "--duration",
-        "5",
-        "--log",
-        s(&sim),
-    ]));
+    simulate_linear_axis(Some(&base), &sim);
     let log = d.join("pressure.csv");
     pressure_log(&sim, &log, true, Some((11, 2e-5)));
     let (model, report) = (d.join("m.json"), d.join("r.json"));
@@ -458,27 +437,8 @@ fn valve_flow_round_trip_recovers_conductance_and_critical_ratio_within_three_st
     }
     // Merged into the default rig, the valve takes the fitted nominal flow and ratio.
     let merged = d.join("rig.json");
-    ok(pamkit(&[
-        "fit",
-        "merge",
-        "--rig",
-        "linear-axis",
-        "--model",
-        s(&model),
-        "--out",
-        s(&merged),
-    ]));
-    let shown: Value = serde_json::from_slice(
-        &ok(pamkit(&[
-            "rig",
-            "show",
-            "linear-axis",
-            "--rig-file",
-            s(&merged),
-        ]))
-        .stdout,
-    )
-    .unwrap();
+    merge("linear-axis", &model, &merged);
+    let shown: Value = show(&merged);
     let m = json(&model);
     assert_eq!(
         shown["valve"]["critical_pressure_ratio"],
@@ -539,14 +499,5 @@ fn volume_product_fit_round_trip_is_within_three_standard_errors() {
         );
     }
     let rig = dir.path().join("rig.json");
-    ok(pamkit(&[
-        "fit",
-        "merge",
-        "--rig",
-        "ikerlan-arm",
-        "--model",
-        s(&model),
-        "--out",
-        s(&rig),
-    ]));
+    merge("ikerlan-arm", &model, &rig);
 }

@@ -27,7 +27,21 @@ fn normal_equations(phi: &Mat<f64>, y: &[f64]) -> Option<Vec<f64>> {
 
 #[test]
 fn qr_equals_svd_on_ill_conditioned_bases_where_normal_equations_fail() {
-    let n = 200;
+    qr_against_svd_and_normal_equations(200, 1e-10);
+}
+
+#[test]
+fn streaming_qr_over_several_row_blocks_matches_exact_coefficients_and_svd() {
+    // 5000 rows: the QR folds three blocks of at most 2048 rows into R. Here faer's thin SVD
+    // is the less accurate of the two (coefficient 6: QR 1.2e-9 from the exact 1/7, SVD
+    // 8.8e-9), so QR and SVD are held to 1e-9 of |y| and QR to 1e-10 of |y| against the exact
+    // coefficients.
+    qr_against_svd_and_normal_equations(5000, 1e-9);
+}
+
+/// QR against SVD (to `svd_tolerance` of |y|) and against the exact coefficients (to 1e-10 of
+/// |y|), in scaled coordinates, on a degree-9 Vandermonde basis of `n` rows.
+fn qr_against_svd_and_normal_equations(n: usize, svd_tolerance: f64) {
     let d = 9;
     let phi = vandermonde(n, d);
     // Exact data from known coefficients, so every correct solver must return them.
@@ -55,12 +69,18 @@ fn qr_equals_svd_on_ill_conditioned_bases_where_normal_equations_fail() {
     for j in 0..=d {
         let scale = phi.col(j).norm_l2();
         // Agreement in the scaled coordinates (each column's contribution to the fit).
+        let y_norm = y.iter().map(|v| v * v).sum::<f64>().sqrt();
         assert!(
-            ((qr.theta[j] - svd.theta[j]) * scale).abs()
-                < 1e-10 * y.iter().map(|v| v * v).sum::<f64>().sqrt(),
+            ((qr.theta[j] - svd.theta[j]) * scale).abs() < svd_tolerance * y_norm,
             "coefficient {j}: qr {} svd {}",
             qr.theta[j],
             svd.theta[j]
+        );
+        assert!(
+            ((qr.theta[j] - truth[j]) * scale).abs() < 1e-10 * y_norm,
+            "coefficient {j}: qr {} exact {}",
+            qr.theta[j],
+            truth[j]
         );
     }
     let qr_worst = qr

@@ -25,7 +25,9 @@ use crate::plant::valve::{Valve, ValveParams};
 use crate::plant::{RigName, RigParams};
 use crate::plot::{XySeries, XyStyle};
 use pamkit_identification::pressure::{fit_polytropic, VolumeSample};
-use pamkit_identification::separable::{fit_separable, SeparableFit, SeparableSettings};
+use pamkit_identification::separable::{
+    fit_separable, SeparableFit, SeparableSettings, SeparableStatus,
+};
 use pamkit_identification::FitMetrics;
 use serde_json::{json, Value};
 
@@ -194,6 +196,13 @@ pub(crate) fn fit_pressure_kind(
                 FitMetrics::compute(log.col(3), &predicted).map_err(|e| Error::Fit(e.into()))
             })
             .transpose()?;
+        if vfit.status == SeparableStatus::AtBound {
+            warnings.push(format!(
+                "valve: the best critical pressure ratio b = {:.4} lies at the end of (0, {}); \
+                 the log may not excite the unchoked flow (pressure ratios above b)",
+                vfit.beta, valve.laminar_pressure_ratio
+            ));
+        }
         let (vmodel, vsolver) = valve_json(&valve, &vfit, vmetrics.as_ref());
         model["valve"] = vmodel;
         solver["valve"] = vsolver;
