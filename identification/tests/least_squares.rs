@@ -66,10 +66,10 @@ fn qr_against_svd_and_normal_equations(n: usize, svd_tolerance: f64) {
         s[0] / s[s.len() - 1]
     };
     assert!(raw_condition > 1e10, "raw condition {raw_condition:e}");
-    for j in 0..=d {
+    let y_norm = y.iter().map(|v| v * v).sum::<f64>().sqrt();
+    for (j, exact) in truth.iter().enumerate() {
         let scale = phi.col(j).norm_l2();
         // Agreement in the scaled coordinates (each column's contribution to the fit).
-        let y_norm = y.iter().map(|v| v * v).sum::<f64>().sqrt();
         assert!(
             ((qr.theta[j] - svd.theta[j]) * scale).abs() < svd_tolerance * y_norm,
             "coefficient {j}: qr {} svd {}",
@@ -77,10 +77,9 @@ fn qr_against_svd_and_normal_equations(n: usize, svd_tolerance: f64) {
             svd.theta[j]
         );
         assert!(
-            ((qr.theta[j] - truth[j]) * scale).abs() < 1e-10 * y_norm,
-            "coefficient {j}: qr {} exact {}",
-            qr.theta[j],
-            truth[j]
+            ((qr.theta[j] - exact) * scale).abs() < 1e-10 * y_norm,
+            "coefficient {j}: qr {} exact {exact}",
+            qr.theta[j]
         );
     }
     let qr_worst = qr
