@@ -1,6 +1,7 @@
 //! `pamkit fit` as a user runs it: the datasheet force fit and its merge into a rig file, a
 //! round trip through a simulated `carbonell-pma` log with seeded measurement noise, PI/ASPI
-//! on a real bench file with a split and a loop plot, and clear errors on bad logs.
+//! on a real bench file with a split and a loop plot, the polytropic exponent and the valve
+//! flow characteristic from simulated linear-axis pressure logs, and clear errors on bad logs.
 
 mod common;
 
@@ -27,6 +28,32 @@ fn data(file: &str) -> PathBuf {
 
 fn s(p: &Path) -> &str {
     p.to_str().unwrap()
+}
+
+/// `pamkit fit merge` of `model` into `rig`'s embedded parameters, written to `out`.
+fn merge(rig: &str, model: &Path, out: &Path) {
+    ok(pamkit(&[
+        "fit",
+        "merge",
+        "--rig",
+        rig,
+        "--model",
+        s(model),
+        "--out",
+        s(out),
+    ]));
+}
+
+/// The linear-axis parameters as `pamkit rig show` reads them from `file`.
+fn show(file: &Path) -> Value {
+    let o = ok(pamkit(&[
+        "rig",
+        "show",
+        "linear-axis",
+        "--rig-file",
+        s(file),
+    ]));
+    serde_json::from_slice(&o.stdout).unwrap()
 }
 
 #[test]
@@ -76,24 +103,8 @@ fn datasheet_force_fit_follows_the_report_contract_and_merges_into_a_rig() {
     assert_eq!(r["coefficients"].as_array().unwrap().len(), 10);
     assert!(std::fs::metadata(&plot).unwrap().len() > 1000);
     let rig = dir.path().join("rig.json");
-    ok(pamkit(&[
-        "fit",
-        "merge",
-        "--rig",
-        "linear-axis",
-        "--model",
-        s(&model),
-        "--out",
-        s(&rig),
-    ]));
-    let shown = ok(pamkit(&[
-        "rig",
-        "show",
-        "linear-axis",
-        "--rig-file",
-        s(&rig),
-    ]));
-    let params: Value = serde_json::from_slice(&shown.stdout).unwrap();
+    merge("linear-axis", &model, &rig);
+    let params = show(&rig);
     assert_eq!(params["muscle"]["force_n"], json(&model)["force_n"]);
 }
 
@@ -174,16 +185,7 @@ fn pma_round_trip_recovers_the_rig_coefficients_within_three_standard_errors() {
     }
     // The fitted model plugs into the rig.
     let rig = dir.path().join("rig.json");
-    ok(pamkit(&[
-        "fit",
-        "merge",
-        "--rig",
-        "carbonell-pma",
-        "--model",
-        s(&model),
-        "--out",
-        s(&rig),
-    ]));
+    merge("carbonell-pma", &model, &rig);
     ok(pamkit(&[
         "rig",
         "show",
@@ -317,7 +319,23 @@ fn bad_logs_are_clear_errors_with_file_and_line() {
 fn pressure_fit_recovers_the_polytropic_exponent_of_a_simulated_linear_axis() {
     let dir = tempfile::tempdir().unwrap();
     let sim = dir.path().join("sim.csv");
-    ok(pamkit(&[
+    simulate_linear_axis(None, &sim);
+    let log = dir.path().join("pressure.csv");
+    pressure_log(&sim, &log, false, None);
+    let (model, _) = fit_ok(dir.path(), "pressure", &log);
+    let n = json(&model)["polytropic_exponent"].as_f64().unwrap();
+    // The rig simulates n = 1.26 (seed 001 section 2.1); differentiation bias stays below 1e-3.
+    assert!((n - 1.26).abs() < 1e-3, "n = {n}");
+    let rig = dir.path().join("rig.json");
+    merge("linear-axis", &model, &rig);
+    let shown: Value = show(&rig);
+    assert_eq!(shown["gas"]["polytropic_exponent"].as_f64().unwrap(), n);
+}
+
+/// 5 s of the linear axis (default or `rig_file` parameters) under the sine input, logged to
+/// `log`.
+fn simulate_linear_axis(rig_file: Option<&Path>, log: &Path) {
+    let mut args = vec![
         "sim",
         "--rig",
         "linear-axis",
@@ -325,56 +343,126 @@ fn pressure_fit_recovers_the_polytropic_exponent_of_a_simulated_linear_axis() {
         "sine",
         "--duration",
         "5",
-        "--log",
-        s(&sim),
-    ]));
-    // The left muscle's contraction is the carriage position (seed 001: dl_l = x).
-    let text = std::fs::read_to_string(&sim).unwrap();
+    ];
+    if let Some(file) = rig_file {
+        args.extend(["--rig-file", s(file)]);
+    }
+    args.extend(["--log", s(log)]);
+    ok(pamkit(&args));
+}
+
+/// A `pamkit fit pressure` log of the left muscle from a linear-axis `sim` log (its contraction
+/// is the carriage position, seed 001: dl_l = x), optionally with the valve command and with
+/// seeded Gaussian noise `(seed, sigma)` on the mass flow.
+fn pressure_log(sim: &Path, out: &Path, command: bool, noise: Option<(u64, f64)>) {
+    let text = std::fs::read_to_string(sim).unwrap();
     let mut lines = text.lines();
     let header: Vec<&str> = lines.next().unwrap().split(',').collect();
     let col = |name: &str| header.iter().position(|c| *c == name).unwrap();
-    let picks = [col("t_s"), col("p_l_bar"), col("x_m"), col("mdot_l_kgps")];
-    let mut out = String::from("t_s,p_bar,dl_m,mdot_kgps\n");
+    let mut picks = vec![col("t_s"), col("p_l_bar"), col("x_m"), col("mdot_l_kgps")];
+    let mut text = String::from("t_s,p_bar,dl_m,mdot_kgps");
+    if command {
+        picks.push(col("u_l_v"));
+        text.push_str(",u_v");
+    }
+    text.push('\n');
+    let (mut rng, sigma) = noise.map_or((Lcg(0), 0.0), |(seed, sd)| (Lcg(seed), sd));
     for line in lines {
         let cells: Vec<&str> = line.split(',').collect();
-        out.push_str(
-            &picks
-                .iter()
-                .map(|&j| cells[j])
-                .collect::<Vec<_>>()
-                .join(","),
-        );
-        out.push('\n');
+        let mut row: Vec<String> = picks.iter().map(|&j| cells[j].to_string()).collect();
+        let mdot: f64 = row[3].parse().unwrap();
+        row[3] = format!("{}", mdot + sigma * rng.normal());
+        text.push_str(&row.join(","));
+        text.push('\n');
     }
-    let log = dir.path().join("pressure.csv");
-    std::fs::write(&log, out).unwrap();
-    let (model, _) = fit_ok(dir.path(), "pressure", &log);
-    let n = json(&model)["polytropic_exponent"].as_f64().unwrap();
-    // The rig simulates n = 1.26 (seed 001 section 2.1); differentiation bias stays below 1e-3.
-    assert!((n - 1.26).abs() < 1e-3, "n = {n}");
-    let rig = dir.path().join("rig.json");
+    std::fs::write(out, text).unwrap();
+}
+
+#[test]
+fn valve_flow_round_trip_recovers_conductance_and_critical_ratio_within_three_standard_errors() {
+    // A linear-axis rig with a valve unlike the default (550 l/min, b = 0.42), simulated, with
+    // 2e-5 kg/s of seeded noise on the logged flow (about 4 % of its range).
+    let dir = tempfile::tempdir().unwrap();
+    let d = dir.path();
+    let base = d.join("base.json");
+    let mut rig: Value =
+        serde_json::from_slice(&ok(pamkit(&["rig", "show", "linear-axis"])).stdout).unwrap();
+    rig["valve"]["nominal_flow_l_per_min"] = 550.0.into();
+    rig["valve"]["critical_pressure_ratio"] = 0.42.into();
+    std::fs::write(&base, rig.to_string()).unwrap();
+    let sim = d.join("sim.csv");
+    simulate_linear_axis(Some(&base), &sim);
+    let log = d.join("pressure.csv");
+    pressure_log(&sim, &log, true, Some((11, 2e-5)));
+    let (model, report) = (d.join("m.json"), d.join("r.json"));
     ok(pamkit(&[
         "fit",
-        "merge",
-        "--rig",
-        "linear-axis",
-        "--model",
-        s(&model),
+        "pressure",
+        "--log",
+        s(&log),
+        "--rig-file",
+        s(&base),
         "--out",
-        s(&rig),
+        s(&model),
+        "--report",
+        s(&report),
+        "--plot",
+        s(&d.join("valve.png")),
     ]));
-    let shown: Value = serde_json::from_slice(
-        &ok(pamkit(&[
-            "rig",
-            "show",
-            "linear-axis",
-            "--rig-file",
-            s(&rig),
-        ]))
-        .stdout,
-    )
-    .unwrap();
-    assert_eq!(shown["gas"]["polytropic_exponent"].as_f64().unwrap(), n);
+    let r = json(&report);
+    assert_eq!(r["solver"]["valve"]["status"], "converged");
+    assert!(
+        r["solver"]["valve"]["metrics"]["fit_percent"]
+            .as_f64()
+            .unwrap()
+            > 90.0
+    );
+    // The conductance of the true valve, from the rig's own ISO 6358 conversion.
+    let truth_c = pamkit::plant::valve::ValveParams {
+        nominal_flow_l_per_min: 550.0,
+        critical_pressure_ratio: 0.42,
+        ..Default::default()
+    }
+    .conductance();
+    for (j, truth) in [(1, truth_c), (2, 0.42)] {
+        let (got, se) = (
+            r["coefficients"][j].as_f64().unwrap(),
+            r["std_errors"][j].as_f64().unwrap(),
+        );
+        assert!(
+            se > 0.0 && (got - truth).abs() <= 3.0 * se,
+            "{}: {got} vs {truth} (se {se})",
+            r["coefficient_names"][j]
+        );
+    }
+    // Merged into the default rig, the valve takes the fitted nominal flow and ratio.
+    let merged = d.join("rig.json");
+    merge("linear-axis", &model, &merged);
+    let shown: Value = show(&merged);
+    let m = json(&model);
+    assert_eq!(
+        shown["valve"]["critical_pressure_ratio"],
+        m["valve"]["critical_pressure_ratio"]
+    );
+    let q = shown["valve"]["nominal_flow_l_per_min"].as_f64().unwrap();
+    assert!((q - 550.0).abs() < 0.01 * 550.0, "nominal flow {q}");
+    // A renamed command column that the log lacks is an error, not silently skipped.
+    let o = pamkit(&[
+        "fit",
+        "pressure",
+        "--log",
+        s(&log),
+        "--column",
+        "u=u_missing_v",
+        "--out",
+        s(&model),
+        "--report",
+        s(&report),
+    ]);
+    assert_clean_failure(
+        &o,
+        &["pressure.csv", "line 1", "missing column `u_missing_v`"],
+    );
 }
 
 #[test]
@@ -411,14 +499,5 @@ fn volume_product_fit_round_trip_is_within_three_standard_errors() {
         );
     }
     let rig = dir.path().join("rig.json");
-    ok(pamkit(&[
-        "fit",
-        "merge",
-        "--rig",
-        "ikerlan-arm",
-        "--model",
-        s(&model),
-        "--out",
-        s(&rig),
-    ]));
+    merge("ikerlan-arm", &model, &rig);
 }
