@@ -170,13 +170,19 @@ pub fn run_closed_loop(
                 }
             }
         }
+        RigParams::HighSpeedAxis(p) => {
+            let log = crate::cascade::high_speed_loop::run_high_speed_axis(
+                p, scenario, options, &mut timed, progress,
+            )?;
+            (log, "z_m", "e_z_m", "u_l_v")
+        }
         _ => {
             return Err(Error::invalid(
                 "rig",
                 format!(
-                    "closed loops run on carbonell-pma and ikerlan-arm so far, not {}",
-                    scenario.rig.as_str()
-                ),
+                "closed loops run on carbonell-pma, ikerlan-arm and high-speed-axis so far, not {}",
+                scenario.rig.as_str()
+            ),
             ))
         }
     };

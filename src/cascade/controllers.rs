@@ -3,7 +3,10 @@
 //!
 //! Seed 000 (`carbonell-pma`): `backstepping`, `backstepping-high-gain` (Theorem 1's gains
 //! doubled, to show the ultimate bound shrinking), `sliding-mode`, `sliding-mode-sat`,
-//! `gain-scheduling`. Seed 002 (`ikerlan-arm`, on its linear models): `pi`, `hinf`. Every rig
+//! `gain-scheduling`. Seed 002 (`ikerlan-arm`, on its linear models): `pi`, `hinf`. Seed 003
+//! (`high-speed-axis`): `adaptive-backstepping-aspi`, `backstepping-aspi`, `backstepping`
+//! (underlying pressure control, Fig. 5 a-c) and `adaptive-backstepping-force` (underlying
+//! force control). Every rig
 //! also runs `feedforward` (open loop, `crate::cascade::feedforward`).
 
 use crate::cascade::closed_loop::Controller;
@@ -15,6 +18,7 @@ use crate::control::linear_controller::{
     hinf_transfer_function, pi_transfer_function, LinearController, PI_GAINS,
 };
 use crate::control::pma_bounds::PmaBounds;
+use crate::control::seed003_cascade::{InnerLoop, Seed003Cascade};
 use crate::control::sliding_mode::{SlidingMode, SlidingModeGains};
 use crate::error::Error;
 use crate::plant::ikerlan_arm::ArmModel;
@@ -45,6 +49,12 @@ pub fn controller_names(rig: RigName) -> &'static [&'static str] {
             "gain-scheduling",
         ],
         RigName::IkerlanArm => &["pi", "hinf", "pressure-loops"],
+        RigName::HighSpeedAxis => &[
+            "adaptive-backstepping-aspi",
+            "backstepping-aspi",
+            "backstepping",
+            "adaptive-backstepping-force",
+        ],
         _ => &[],
     }
 }
@@ -98,7 +108,32 @@ pub fn controller_for(
             })
         }
         RigParams::LinearAxis(_) => Err(unknown(RigName::LinearAxis)),
-        RigParams::HighSpeedAxis(_) => Err(unknown(RigName::HighSpeedAxis)),
+        RigParams::HighSpeedAxis(p) => {
+            // (inner loop, adaptive, ASPI compensation): Fig. 5's a), b), c) and Fig. 4's
+            // force cascade.
+            let (inner, adaptive, aspi, name) = match name {
+                "adaptive-backstepping-aspi" => (
+                    InnerLoop::Pressure,
+                    true,
+                    true,
+                    "adaptive-backstepping-aspi",
+                ),
+                "backstepping-aspi" => (InnerLoop::Pressure, false, true, "backstepping-aspi"),
+                "backstepping" => (InnerLoop::Pressure, false, false, "backstepping"),
+                "adaptive-backstepping-force" => {
+                    (InnerLoop::Force, true, true, "adaptive-backstepping-force")
+                }
+                _ => return Err(unknown(RigName::HighSpeedAxis)),
+            };
+            Ok(Box::new(Seed003Cascade::new(
+                name,
+                p,
+                inner,
+                adaptive,
+                aspi,
+                sample_time_s,
+            )?))
+        }
         RigParams::IkerlanArm(p) => {
             if name == "pressure-loops" {
                 return Ok(Box::new(PressureLoops::new(

@@ -5,6 +5,8 @@
 //!   larger moves at 5 bar; 80 s ([`Schedule::seed001_experiment`]).
 //! - `seed003` (high-speed axis, seed 003 section 6, Fig. 4): synchronous time-optimal moves
 //!   of the carriage between -0.3 m and 0.35 m at up to 1.3 m/s, mean pressure 4 bar; 18 s.
+//!   `seed003-mismatch`: the same reference on a plant that differs from the controllers'
+//!   model (hysteresis, friction, force characteristic, sensors: `crate::cascade::seed003_mismatch`).
 //!
 //! - `seed000` (single muscle, seed 000 section 6, Fig. 1-2): a sine of amplitude 1 at 0.1 Hz
 //!   from `x(0) = (1, 0)` with the 0.1, 10 Hz disturbance of the rig, M = 10 lb, 20 s. The
@@ -61,11 +63,14 @@ pub enum ScenarioName {
     Seed001,
     /// Seed 003's experiment on `high-speed-axis`.
     Seed003,
+    /// The same on a plant that differs from the controllers' model
+    /// (`crate::cascade::seed003_mismatch`).
+    Seed003Mismatch,
 }
 
 impl ScenarioName {
     /// Every built-in scenario.
-    pub const ALL: [ScenarioName; 11] = [
+    pub const ALL: [ScenarioName; 12] = [
         ScenarioName::Seed000,
         ScenarioName::Seed000Slow,
         ScenarioName::Seed002Ramp10,
@@ -77,6 +82,7 @@ impl ScenarioName {
         ScenarioName::Seed002Ramp40Kg6,
         ScenarioName::Seed001,
         ScenarioName::Seed003,
+        ScenarioName::Seed003Mismatch,
     ];
 
     /// The name on the command line.
@@ -93,6 +99,7 @@ impl ScenarioName {
             ScenarioName::Seed002Ramp40Kg6 => "seed002-ramp-40deg-6kg",
             ScenarioName::Seed001 => "seed001",
             ScenarioName::Seed003 => "seed003",
+            ScenarioName::Seed003Mismatch => "seed003-mismatch",
         }
     }
 }
@@ -181,7 +188,7 @@ impl Scenario {
                     duration_s: 80.0,
                 }
             }
-            ScenarioName::Seed003 => Scenario {
+            ScenarioName::Seed003 | ScenarioName::Seed003Mismatch => Scenario {
                 name: name.as_str().into(),
                 rig: RigName::HighSpeedAxis,
                 reference: seed003_reference(),

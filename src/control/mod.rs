@@ -1,6 +1,7 @@
 //! Controllers that pamkit composes around the rigs. Each implements a solver crate's traits
 //! for one rig; the solver crates know nothing of rigs.
 
+pub mod adaptive_backstepping;
 pub mod arm_pressure_loops;
 pub mod backstepping;
 pub mod drive_inverse;
@@ -13,4 +14,5 @@ pub mod plant_dynamics;
 pub mod pma_bounds;
 pub mod pma_inverse;
 pub mod pressure_loop;
+pub mod seed003_cascade;
 pub mod sliding_mode;

@@ -1,0 +1,116 @@
+//! The `seed003-mismatch` plant: the high-speed axis as it differs from the controllers' model,
+//! and its sensors. The controllers keep the nominal `high-speed-axis` model.
+//!
+//! Where each difference comes from:
+//! - **ASPI hysteresis**: the real-data fits in `docs/festo-static-fits.md` are of force against
+//!   *pressure* at fixed lengths (isometric tests), while the rig's ASPI takes the contraction as
+//!   input (seed 003 eq. 6-10), so their weights do not transfer. What does transfer is what
+//!   they show: the free-sign ASPI fit beats the symmetric PI fit (shift operators matter, the
+//!   real loop is asymmetric) and the loop is about 20 N wide (the nominal model's width). The
+//!   plant therefore gets a loop 25 % wider (play weights 625 instead of 500 N/m, thresholds
+//!   1.5 times longer: 1.5-15 mm) and the asymmetry the model leaves out (shift weights 100 N/m
+//!   each instead of 0);
+//! - **friction**: viscous 30 N s/m and Coulomb 20 N against the model's 10 and 5 (a guide
+//!   carriage with pretensioned rope pulleys; the model's values are estimates, so three to four
+//!   times as much is a plausible error);
+//! - **force characteristic**: +10 % on every muscle's static force (the issue's +-10 %; the
+//!   sign that makes the muscles stronger than modelled, so the gain error is positive);
+//! - **sensors** ([`Sensors`]): 10 um encoder quantisation (seed 003 section 6), velocity noise
+//!   3 mm/s RMS (one 10 um count per 1 ms sample is 10 mm/s; a uniform count error has
+//!   `1/sqrt(12)` of that), pressure noise 1 kPa RMS (0.1 % of a 10 bar piezo-resistive sensor's
+//!   span), force noise 2 N RMS (strain-gauge bridge, 0.1 % of 2 kN); seeded.
+
+use crate::plant::high_speed_axis::HighSpeedAxisParams;
+use rand::{RngExt, SeedableRng};
+use rand_xorshift::XorShiftRng;
+
+/// Factor on the static muscle force of the plant (+10 %).
+pub const FORCE_FACTOR: f64 = 1.1;
+/// Encoder resolution, m (seed 003 section 6).
+pub const ENCODER_M: f64 = 10e-6;
+/// Seed of the sensor noise.
+pub const NOISE_SEED: u64 = 3;
+
+/// The perturbed plant (see the module docs).
+pub fn mismatch_plant(nominal: &HighSpeedAxisParams) -> HighSpeedAxisParams {
+    let mut p = nominal.clone();
+    let h = &mut p.hysteresis;
+    h.play_weights.iter_mut().for_each(|w| *w *= 1.25);
+    h.play_thresholds.iter_mut().for_each(|r| *r *= 1.5);
+    h.shift_weights.iter_mut().for_each(|v| *v = 100.0);
+    h.linear_weight *= 1.25;
+    p.friction.viscous = 30.0;
+    p.friction.coulomb = 20.0;
+    p.muscle.force_n = p.muscle.force_n.scale(FORCE_FACTOR);
+    p
+}
+
+/// Sensor model of the mismatch scenario: quantised position, noisy velocity, pressures and
+/// forces (standard deviations in SI per measurement entry).
+#[derive(Clone, Debug)]
+pub struct Sensors {
+    rng: XorShiftRng,
+    /// Encoder resolution, m.
+    pub resolution_m: f64,
+    /// Noise standard deviation of `(z', p_l, p_r, F_l, F_r)`.
+    pub sigma: [f64; 5],
+}
+
+impl Sensors {
+    /// The sensors of the module docs, seeded with [`NOISE_SEED`].
+    pub fn seed003() -> Sensors {
+        Sensors {
+            rng: XorShiftRng::seed_from_u64(NOISE_SEED),
+            resolution_m: ENCODER_M,
+            sigma: [3e-3, 1e3, 1e3, 2.0, 2.0],
+        }
+    }
+
+    /// A standard normal sample (Box-Muller).
+    fn normal(&mut self) -> f64 {
+        let u1: f64 = self.rng.random::<f64>().max(1e-300);
+        let u2: f64 = self.rng.random();
+        (-2.0 * u1.ln()).sqrt() * (std::f64::consts::TAU * u2).cos()
+    }
+
+    /// Turns the true measurement `(z, z', p_l, p_r, F_l, F_r)` into the sensed one.
+    pub fn corrupt(&mut self, m: &mut [f64; 6]) {
+        m[0] = (m[0] / self.resolution_m).round() * self.resolution_m;
+        for j in 0..5 {
+            m[1 + j] += self.sigma[j] * self.normal();
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn encoder_quantises_and_noise_is_seeded_with_its_spread() {
+        let (mut a, mut b) = (Sensors::seed003(), Sensors::seed003());
+        let mut sum_sq = 0.0;
+        for k in 0..4000 {
+            let mut m = [1.234_567e-3 * k as f64, 0.0, 4e5, 4e5, 500.0, 500.0];
+            let mut n = m;
+            a.corrupt(&mut m);
+            b.corrupt(&mut n);
+            assert_eq!(m, n);
+            let counts = m[0] / ENCODER_M;
+            assert!((counts - counts.round()).abs() < 1e-6);
+            sum_sq += (m[2] - 4e5).powi(2);
+        }
+        let rms = (sum_sq / 4000.0).sqrt();
+        assert!((rms - 1e3).abs() < 60.0, "{rms}");
+    }
+
+    #[test]
+    fn plant_is_stronger_and_rougher_than_the_model() {
+        let nominal = HighSpeedAxisParams::default();
+        let p = mismatch_plant(&nominal);
+        let (a, b) = (nominal.build().unwrap(), p.build().unwrap());
+        let (f0, f1): (f64, f64) = (a.muscle.force(0.1, 4e5), b.muscle.force(0.1, 4e5));
+        assert!((f1 / f0 - FORCE_FACTOR).abs() < 1e-12);
+        assert!(p.friction.coulomb > nominal.friction.coulomb);
+    }
+}
