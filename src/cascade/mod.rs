@@ -8,6 +8,7 @@ pub mod high_speed_loop;
 pub mod outer_loop;
 pub mod reference;
 pub mod scenario;
+pub mod seed003_compare;
 pub mod seed003_mismatch;
 pub mod setpoints;
 pub mod summary;

@@ -4,6 +4,7 @@
 
 use crate::cascade::compare::{overlay, run_comparison, DisplayUnits, TRANSIENT_S};
 use crate::cascade::scenario::{Scenario, ScenarioName};
+use crate::cascade::seed003_compare::{seed003_markdown, seed003_overlay};
 use crate::error::Error;
 use crate::plant::integrate::FixedMethod;
 use crate::plant::simulate::{Integrator, SimOptions};
@@ -15,7 +16,8 @@ use std::path::PathBuf;
 #[derive(Args, Debug)]
 pub(crate) struct CompareArgs {
     /// Built-in scenario: seed000, seed000-slow (carbonell-pma), seed002-ramp-10deg,
-    /// seed002-ramp-40deg-0kg, -3kg, -6kg (ikerlan-arm, on its linear models).
+    /// seed002-ramp-40deg-0kg, -3kg, -6kg (ikerlan-arm, on its linear models), seed003,
+    /// seed003-mismatch (high-speed-axis).
     #[arg(long)]
     scenario: String,
     /// Rig parameter file (JSON, as printed by `pamkit rig show NAME`); default: embedded.
@@ -68,13 +70,26 @@ pub(crate) fn run(args: CompareArgs) -> Result<(), Error> {
         options.sample_time_s,
     );
     say!("{}", comparison.markdown(DisplayUnits::of(scenario.rig)));
+    let seed003 = scenario.rig == RigName::HighSpeedAxis;
+    if seed003 {
+        say!("Fig. 5 figures (moving: while the reference moves; steady state: after 0.5 s at rest)\n");
+        say!(
+            "{}",
+            seed003_markdown(&comparison, &runs, &scenario.reference)
+        );
+    }
     if let Some(path) = &args.json {
         comparison.write_json(path)?;
         eprintln!("wrote {}", path.display());
     }
     if let Some(path) = &args.plot {
         let title = format!("{}: every controller", scenario.name);
-        plot_log(&overlay(&comparison, &runs), path, &title)?;
+        let log = if seed003 {
+            seed003_overlay(&comparison, &runs)
+        } else {
+            overlay(&comparison, &runs)
+        };
+        plot_log(&log, path, &title)?;
         eprintln!("wrote {}", path.display());
     }
     Ok(())
