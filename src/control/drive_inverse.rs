@@ -126,32 +126,7 @@ impl DriveInverse {
     /// The inverse dynamics at the flat outputs' jets `y = [q, second]`.
     pub fn evaluate(&self, y: &[Jet; 2]) -> Result<DriveFeedforward, Infeasible> {
         let d = &self.drive;
-        let jet = |j: &Jet, n: usize| Dual64::new(j[n], j[n + 1]);
-        let (q, qd, qdd) = (jet(&y[0], 0), jet(&y[0], 1), jet(&y[0], 2));
-        let (lo, hi) = self.limits.position_m;
-        check(self.position_name, q.re, lo, hi)?;
-        let required = qdd * d.inertia + d.friction.force(qd) - self.disturbance_n;
-        let lever = d.sides.map(|s| s.muscles * s.contraction_gain);
-        let dl = d.sides.map(|s| s.contraction(q));
-        let hyst = [0, 1].map(|i| d.hysteresis_force(i, dl[i]));
-        let pressures = match self.second {
-            SecondFlatOutput::MeanPressure => {
-                self.pressures_for_mean(required, jet(&y[1], 0), &dl, &hyst, &lever)?
-            }
-            SecondFlatOutput::MeanForce => {
-                // a_1 F_1 + a_2 F_2 = R, F_1 + F_2 = 2 F_m (the sides pull in opposite
-                // directions, so a_1 != a_2).
-                let f_mean = jet(&y[1], 0);
-                let f0 = (required - f_mean * (2.0 * lever[1])) / (lever[0] - lever[1]);
-                let forces = [f0, f_mean * 2.0 - f0];
-                let mut p = [Dual64::from(0.0); 2];
-                for i in 0..2 {
-                    check_force(i, forces[i].re)?;
-                    p[i] = self.pressure_for_force(dl[i], forces[i] - hyst[i], i)?;
-                }
-                p
-            }
-        };
+        let (pressures, dl, hyst) = self.pressures_dual(y)?;
         let mut out = DriveFeedforward {
             pressures_pa: [0.0; 2],
             pressure_rates_pa_per_s: [0.0; 2],
@@ -190,6 +165,56 @@ impl DriveInverse {
             out.valve_v[i] = d.valve.command_for_opening(opening);
         }
         Ok(out)
+    }
+
+    /// The desired pressures alone (absolute Pa) at the jets `y`, without their rates' valve
+    /// check: for feedback laws that put a commanded acceleration into `y[0][2]` (whose jet
+    /// then carries it as the velocity's derivative too, which only the rates would see).
+    pub fn pressures(&self, y: &[Jet; 2]) -> Result<[f64; 2], Infeasible> {
+        let (p, dl, hyst) = self.pressures_dual(y)?;
+        let (lo, hi) = self.limits.pressure_pa;
+        for i in 0..2 {
+            check(PRESSURE_NAMES[i], p[i].re, lo, hi)?;
+            check_force(i, self.drive.muscle.force(dl[i].re, p[i].re) + hyst[i].re)?;
+        }
+        Ok(p.map(|p| p.re))
+    }
+
+    /// The pressures (with their rates in the dual parts), contractions and hysteresis
+    /// forces at the jets `y`.
+    #[allow(clippy::type_complexity)]
+    fn pressures_dual(
+        &self,
+        y: &[Jet; 2],
+    ) -> Result<([Dual64; 2], [Dual64; 2], [Dual64; 2]), Infeasible> {
+        let d = &self.drive;
+        let jet = |j: &Jet, n: usize| Dual64::new(j[n], j[n + 1]);
+        let (q, qd, qdd) = (jet(&y[0], 0), jet(&y[0], 1), jet(&y[0], 2));
+        let (lo, hi) = self.limits.position_m;
+        check(self.position_name, q.re, lo, hi)?;
+        let required = qdd * d.inertia + d.friction.force(qd) - self.disturbance_n;
+        let lever = d.sides.map(|s| s.muscles * s.contraction_gain);
+        let dl = d.sides.map(|s| s.contraction(q));
+        let hyst = [0, 1].map(|i| d.hysteresis_force(i, dl[i]));
+        let pressures = match self.second {
+            SecondFlatOutput::MeanPressure => {
+                self.pressures_for_mean(required, jet(&y[1], 0), &dl, &hyst, &lever)?
+            }
+            SecondFlatOutput::MeanForce => {
+                // a_1 F_1 + a_2 F_2 = R, F_1 + F_2 = 2 F_m (the sides pull in opposite
+                // directions, so a_1 != a_2).
+                let f_mean = jet(&y[1], 0);
+                let f0 = (required - f_mean * (2.0 * lever[1])) / (lever[0] - lever[1]);
+                let forces = [f0, f_mean * 2.0 - f0];
+                let mut p = [Dual64::from(0.0); 2];
+                for i in 0..2 {
+                    check_force(i, forces[i].re)?;
+                    p[i] = self.pressure_for_force(dl[i], forces[i] - hyst[i], i)?;
+                }
+                p
+            }
+        };
+        Ok((pressures, dl, hyst))
     }
 
     /// Newton on `p_1` with `p_2 = 2 p_m - p_1`; the slope is the real part of `dR/dp_1`, which

@@ -4,8 +4,8 @@
 //! - underlying **pressure** control (section 5.1): the commanded acceleration `u_1` and the
 //!   mean-pressure reference give the desired pressures by the inverse dynamics (eq. 15, with
 //!   the ASPI hysteresis force of the controller's model, `crate::control::drive_inverse`); their
-//!   rates follow from the same inverse on dual numbers, with `z'''_d` standing for `u_1'`
-//!   (eq. 20-22, evaluated on desired values as the seed does); the pressure law
+//!   rates follow from the same inverse on dual numbers evaluated on the desired values and
+//!   the disturbance estimate (eq. 20-22, as the seed does); the pressure law
 //!   `u_Mi = p_id' + alpha (p_id - p_i)` (eq. 24, `V_2 = (p_id - p_i)^2/2` decreasing, eq. 25)
 //!   is inverted through the pressure dynamics (eq. 23) at the measured pressure and the inverse
 //!   valve characteristic;
@@ -139,31 +139,41 @@ impl Seed003Cascade {
 
     fn pressure_inner(&mut self, reference: &[Jet], x: &[f64], u1: f64, u: &mut [f64]) -> bool {
         let r = &reference[0];
-        // Beyond the rig (a pressure out of range, a muscle gone slack, a valve past full
-        // opening): the commanded acceleration is pulled halfway back to the reference's,
-        // up to SATURATION_TRIES times, then the reference's own feedforward is used.
+        // Eq. 22: the desired pressures' rates from the desired values and the estimate
+        // (`F_U = -d`, so the inverse's known disturbance is `-F_U^`). Evaluating them at the
+        // measured state with `u_1` as the acceleration would count the estimate as a
+        // carriage acceleration and bias the pressures by `p_d'/alpha`.
+        self.inverse.disturbance_n = -self.outer.estimate_n();
+        let along_reference = self.inverse.evaluate(&[*r, reference[1]]);
+        self.inverse.disturbance_n = 0.0;
+        // Beyond the valves' reach (or where this model has no equilibrium along the
+        // reference) the feedforward rates are dropped and the pressure law is pure feedback.
+        let (rates, ok) = match along_reference {
+            Ok(ff) => (ff.pressure_rates_pa_per_s, true),
+            Err(_) => ([0.0; 2], false),
+        };
+        // Eq. 15 at the measured state with the commanded acceleration. Beyond the rig (a
+        // pressure out of range, a muscle gone slack) the commanded acceleration is pulled
+        // halfway back to the reference's, up to SATURATION_TRIES times; failing that, the
+        // previous input is held.
         let mut found = None;
         for k in 0..SATURATION_TRIES {
             let a = r[2] + (u1 - r[2]) * 0.5f64.powi(k);
-            if let Ok(ff) = self
+            if let Ok(p) = self
                 .inverse
-                .evaluate(&[[x[0], x[1], a, r[3], r[4]], reference[1]])
+                .pressures(&[[x[0], x[1], a, r[3], r[4]], reference[1]])
             {
-                found = Some((ff, true));
+                found = Some(p);
                 break;
             }
         }
-        let (ff, ok) = match found {
-            Some(f) => f,
-            None => match self.inverse.evaluate(&[*r, reference[1]]) {
-                Ok(ff) => (ff, false),
-                Err(_) => return false,
-            },
+        let Some(pressures) = found else {
+            return false;
         };
         let drive = self.inverse.drive();
         for i in 0..2 {
             let p = x[2 + i];
-            let rate = ff.pressure_rates_pa_per_s[i] + self.inner_pole * (ff.pressures_pa[i] - p);
+            let rate = rates[i] + self.inner_pole * (pressures[i] - p);
             u[i] = Self::valve_for_rate(drive, i, x, p, rate);
         }
         ok
@@ -195,9 +205,10 @@ impl Seed003Cascade {
         let drive = self.inverse.drive();
         let r = &reference[0];
         let lever = drive.sides.map(|s| s.muscles * s.contraction_gain);
-        // R = m u_1 + F_f(z') and its rate with z'' ~ u_1, z''' ~ z_d''' (eq. 29-31).
+        // R = m u_1 + F_f(z'), its rate from the desired values (eq. 29-31):
+        // m z_d''' + F_f'(z_d') z_d''.
         let required = drive.inertia * u1 + drive.friction.force(x[1]);
-        let required_rate = drive.inertia * r[3] + drive.friction.slope(x[1]) * u1;
+        let required_rate = drive.inertia * r[3] + drive.friction.slope(r[1]) * r[2];
         let f_l = (required - 2.0 * f_m * lever[1]) / (lever[0] - lever[1]);
         let f_l_rate = (required_rate - 2.0 * f_m_rate * lever[1]) / (lever[0] - lever[1]);
         let desired = [
@@ -267,6 +278,7 @@ impl Controller for Seed003Cascade {
             u[..2].copy_from_slice(&self.last_u);
             return StepStatus::Failed;
         }
+        u[..2].copy_from_slice(&self.last_u);
         let s = self.outer.step(&reference[0], x[0], x[1]);
         let ok = match self.inner {
             InnerLoop::Pressure => self.pressure_inner(reference, x, s.u1, u),
