@@ -51,3 +51,39 @@ fn controller_steps_allocate_nothing() {
     }
     assert_eq!(checked, 8);
 }
+
+/// The seed 003 cascades read `(z, z', p_l, p_r, F_l, F_r)` and two reference jets (position,
+/// mean pressure) and write two valve commands and the disturbance estimate.
+#[test]
+fn seed003_cascade_steps_allocate_nothing() {
+    let rig = RigName::HighSpeedAxis;
+    let params = RigParams::default_for(rig);
+    let mut checked = 0;
+    for name in controller_names(rig) {
+        let mut c = controller_for(name, &params, 1e-3).unwrap();
+        let mut x = [0.0, 0.0, 4e5, 4e5, 150.0, 150.0];
+        let mut r = [[0.0; JET_LEN]; 2];
+        let mut u = [0.0; 3];
+        c.reset(0.0, &x);
+        let before = allocations();
+        for k in 0..2000 {
+            let t = k as f64 * 1e-3;
+            r[0] = [
+                0.2 * t.sin(),
+                0.2 * t.cos(),
+                -0.2 * t.sin(),
+                -0.2 * t.cos(),
+                0.0,
+            ];
+            r[1] = [4e5, 0.0, 0.0, 0.0, 0.0];
+            x[0] = if k == 1000 { f64::NAN } else { 0.201 * t.sin() };
+            x[1] = 0.2 * t.cos();
+            c.step(t, &r, &x, &mut u);
+            assert!(u.iter().all(|v| v.is_finite()), "{name} at {t}");
+        }
+        let allocated = allocations() - before;
+        assert_eq!(allocated, 0, "{name} allocated {allocated} times");
+        checked += 1;
+    }
+    assert_eq!(checked, 4);
+}
