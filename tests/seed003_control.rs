@@ -127,3 +127,59 @@ fn aspi_compensation_removes_the_hysteresis_error() {
     assert!(max_abs(&with) < 20e-6, "{}", max_abs(&with));
     assert!(max_abs(&without) > 0.3e-3, "{}", max_abs(&without));
 }
+
+/// ASPI compensation (eq. 15): the inverse's pressures, put into the plant model with its own
+/// hysteresis memory driven along the same path, give back the requested force to 1e-9 N,
+/// also with the mismatch plant's asymmetric (shift-operator) hysteresis.
+#[test]
+fn aspi_model_then_inverse_returns_the_force() {
+    use pamkit::cascade::seed003_mismatch::mismatch_plant;
+    use pamkit::control::drive_inverse::{DriveInverse, SecondFlatOutput};
+    use pamkit::plant::model::ContinuousModel;
+    use pamkit_flatness::{FlatPoint, FlatSystem};
+    for params in [
+        HighSpeedAxisParams::default(),
+        mismatch_plant(&HighSpeedAxisParams::default()),
+    ] {
+        let mut plant = params.build().unwrap();
+        let mut inverse =
+            DriveInverse::high_speed_axis(&params, SecondFlatOutput::MeanPressure).unwrap();
+        let lever = plant.sides.map(|s| s.muscles * s.contraction_gain);
+        let (mut worst, mut hysteresis) = (0.0f64, 0.0f64);
+        for k in 0..3000 {
+            let t = k as f64 * 1e-3;
+            // Reversals of decreasing amplitude: plays and shifts switch branches.
+            let w = std::f64::consts::PI;
+            let amp = 0.3 * (-t / 2.0).exp();
+            let y = [
+                [
+                    amp * (w * t).sin(),
+                    amp * w * (w * t).cos(),
+                    -amp * w * w * (w * t).sin(),
+                    0.0,
+                    0.0,
+                ],
+                [4e5, 0.0, 0.0, 0.0, 0.0],
+            ];
+            let p = inverse.pressures(&y).unwrap();
+            let x = nalgebra::SVector::from([y[0][0], y[0][1], p[0], p[1]]);
+            let produced = lever[0] * plant.side_force(0, &x) + lever[1] * plant.side_force(1, &x);
+            let required = plant.inertia * y[0][2] + plant.friction.force(y[0][1]);
+            worst = worst.max((produced - required).abs());
+            let dl = plant.sides[0].contraction(x[0]);
+            hysteresis = hysteresis.max(plant.hysteresis_force::<f64>(0, dl).abs());
+            plant.commit(&x);
+            FlatSystem::<2, 4, 2>::commit(
+                &mut inverse,
+                &FlatPoint {
+                    state: [x[0], x[1], p[0], p[1]],
+                    state_rate: [0.0; 4],
+                    input: [0.0; 2],
+                },
+            );
+        }
+        assert!(worst < 1e-9, "force returned to {worst:e} N");
+        // ... where the hysteresis force itself reaches several newtons.
+        assert!(hysteresis > 5.0, "{hysteresis}");
+    }
+}
