@@ -26,8 +26,8 @@ pub(crate) struct SimArgs {
     pub(super) input: String,
     /// Built-in scenario (reference and rig): seed000, seed000-slow (carbonell-pma),
     /// seed001 (linear-axis), seed002-ramp-10deg, seed002-ramp-10deg-upper|middle|lower,
-    /// seed002-ramp-40deg-0kg|3kg|6kg (ikerlan-arm), seed003 (high-speed-axis). Needs
-    /// --controller.
+    /// seed002-ramp-40deg-0kg|3kg|6kg (ikerlan-arm), seed003, seed003-mismatch
+    /// (high-speed-axis). Needs --controller.
     #[arg(long)]
     pub(super) scenario: Option<String>,
     /// Reference file: a move-list CSV (columns t_s, duration_s and the rig's flat outputs,
@@ -38,8 +38,9 @@ pub(crate) struct SimArgs {
     /// Controller for scenario runs: feedforward (flatness inverse dynamics, open loop) on
     /// every rig; on carbonell-pma also backstepping, backstepping-high-gain, sliding-mode,
     /// sliding-mode-sat, gain-scheduling (seed 000); on ikerlan-arm pi, enhanced-pid, hinf,
-    /// sliding-mode-observer (linear models)
-    /// and pressure-loops (nonlinear arm) (seed 002).
+    /// sliding-mode-observer (linear models) and pressure-loops (nonlinear arm) (seed 002); on
+    /// high-speed-axis adaptive-backstepping-aspi, backstepping-aspi, backstepping,
+    /// adaptive-backstepping-force (seed 003).
     #[arg(long)]
     pub(super) controller: Option<String>,
     /// Summary JSON of a scenario run (tracking errors, controller timing).
