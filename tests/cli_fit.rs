@@ -501,3 +501,33 @@ fn volume_product_fit_round_trip_is_within_three_standard_errors() {
     let rig = dir.path().join("rig.json");
     merge("ikerlan-arm", &model, &rig);
 }
+
+#[test]
+fn a_validation_log_without_the_training_logs_valve_command_is_an_error_not_a_panic() {
+    // Regression: the valve validation indexed the command column of the validation log
+    // without checking that it had one.
+    let dir = tempfile::tempdir().unwrap();
+    let d = dir.path();
+    let sim = d.join("sim.csv");
+    simulate_linear_axis(None, &sim);
+    let (with_u, without_u) = (d.join("train.csv"), d.join("validate.csv"));
+    pressure_log(&sim, &with_u, true, None);
+    pressure_log(&sim, &without_u, false, None);
+    let out = d.join("m.json");
+    let o = pamkit(&[
+        "fit",
+        "pressure",
+        "--log",
+        s(&with_u),
+        "--validate",
+        s(&without_u),
+        "--rig",
+        "linear-axis",
+        "--out",
+        s(&out),
+        "--report",
+        s(&d.join("r.json")),
+    ]);
+    assert_clean_failure(&o, &["validate.csv", "line 1", "missing column `u_v`"]);
+    assert!(!out.exists());
+}

@@ -96,3 +96,18 @@ fn an_unknown_controller_on_the_high_speed_axis_is_a_clean_error() {
     ]);
     assert_clean_failure(&o, &["sliding-mode", "adaptive-backstepping-aspi"]);
 }
+
+#[test]
+fn feedforward_refuses_the_mismatch_scenario_instead_of_running_the_nominal_plant() {
+    // Regression: the feedforward runner built the nominal plant for seed003-mismatch.
+    let o = pamkit(&[
+        "sim",
+        "--rig",
+        "high-speed-axis",
+        "--scenario",
+        "seed003-mismatch",
+        "--controller",
+        "feedforward",
+    ]);
+    assert_clean_failure(&o, &["feedforward runs on the nominal plant only"]);
+}

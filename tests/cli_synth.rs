@@ -166,3 +166,22 @@ fn pressure_table_rejects_bad_grids_rigs_and_settings() {
     assert_clean_failure(&o, &["taylor_degree"]);
     assert!(!Path::new(out).exists());
 }
+
+#[test]
+fn an_absurd_grid_is_an_error_not_an_overflow() {
+    // Regression: the grid sides were multiplied unchecked for the progress bar.
+    let dir = tempfile::tempdir().unwrap();
+    let out = dir.path().join("t.json");
+    let o = pamkit(&[
+        "synth",
+        "pressure-table",
+        "--rig",
+        "linear-axis",
+        "--grid",
+        "99999999999x99999999999",
+        "--out",
+        out.to_str().unwrap(),
+    ]);
+    assert_clean_failure(&o, &["grid", "each 2 to 10000"]);
+    assert!(!out.exists());
+}

@@ -9,6 +9,9 @@ use crate::error::FitError;
 use faer::Mat;
 use serde::{Deserialize, Serialize};
 
+/// Largest half window: a million samples each side is longer than any log the fits take, and
+/// it keeps `2 m + 1` far from overflow.
+pub const MAX_HALF_WINDOW: usize = 1_000_000;
 /// Window and degree of the Savitzky-Golay filter.
 #[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields, default)]
@@ -49,11 +52,11 @@ impl SavGol {
     pub fn shifted(settings: SavGolSettings, order: u32, shift: f64) -> Result<SavGol, FitError> {
         let m = settings.half_window;
         let q = settings.degree;
-        if m == 0 || q > 2 * m || order as usize > q {
+        if m == 0 || m > MAX_HALF_WINDOW || q > 2 * m || order as usize > q {
             return Err(FitError::InvalidSetting {
                 field: "savgol",
                 reason: format!(
-                    "need half_window >= 1, degree < 2 half_window + 1 and derivative <= degree \
+                    "need 1 <= half_window <= {MAX_HALF_WINDOW}, degree < 2 half_window + 1 and derivative <= degree \
                      (got {m}, {q}, {order})"
                 ),
             });
@@ -113,6 +116,16 @@ impl SavGol {
 mod tests {
     use super::*;
     use approx::assert_relative_eq;
+
+    #[test]
+    fn a_huge_half_window_is_an_error_not_an_overflow() {
+        // Regression: `2 * half_window` overflowed for user-given windows near usize::MAX.
+        let settings = SavGolSettings {
+            half_window: usize::MAX / 2 + 1,
+            ..SavGolSettings::default()
+        };
+        assert!(SavGol::shifted(settings, 1, 0.0).is_err());
+    }
 
     #[test]
     fn cubic_signals_are_differentiated_exactly_including_the_ends() {

@@ -189,6 +189,17 @@ pub(crate) fn fit_pressure_kind(
             fit_valve(&valve, u, &p_abs_train, train.col(3)).map_err(|e| train.fit_error(e))?;
         let vmetrics = validation
             .map(|log| -> Result<FitMetrics, Error> {
+                if log.names.len() <= COMMAND {
+                    return Err(Error::Csv {
+                        path: log.path.clone(),
+                        line: 1,
+                        message: format!(
+                            "missing column `{}`: the training log has a valve command, so \
+                             the validation log needs one",
+                            train.names[COMMAND]
+                        ),
+                    });
+                }
                 let p = p_abs(log, args)?;
                 let mut g = vec![0.0; p.len()];
                 unit_flow(&valve, vfit.beta, log.col(COMMAND), &p, &mut g);

@@ -86,6 +86,13 @@ pub(super) fn run(args: &SimArgs) -> Result<(), Error> {
     let bar = progress_bar(options.steps());
     let started = std::time::Instant::now();
     let mut progress = |done, _| bar.set_position(done);
+    if controller == "feedforward" && scenario.name.ends_with("-mismatch") {
+        return Err(Error::invalid(
+            "controller",
+            "feedforward runs on the nominal plant only; the mismatch plant of this scenario is \
+             simulated with its closed-loop controllers",
+        ));
+    }
     let run = if controller == "feedforward" {
         run_feedforward(&params, &scenario, &options, &mut progress).map(|r| (r.log, r.summary))
     } else {

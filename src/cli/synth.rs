@@ -145,17 +145,23 @@ pub(crate) fn run_eval(args: EvalArgs) -> Result<(), Error> {
     Ok(())
 }
 
+/// Largest grid side: 10^4 x 10^4 = 10^8 syntheses is far beyond any scheduling need (the
+/// seed's table is 101 x 51), and it keeps the product of the sides far from overflow.
+const MAX_GRID_SIDE: usize = 10_000;
+
 fn parse_grid(text: &str) -> Result<[usize; 2], Error> {
     let bad = || {
         Error::invalid(
             "grid",
-            format!("`{text}` must be POSITIONSxVELOCITIES, e.g. 101x51, each >= 2"),
+            format!(
+                "`{text}` must be POSITIONSxVELOCITIES, e.g. 101x51, each 2 to {MAX_GRID_SIDE}"
+            ),
         )
     };
     let (a, b) = text.split_once(['x', 'X']).ok_or_else(bad)?;
     let a: usize = a.trim().parse().map_err(|_| bad())?;
     let b: usize = b.trim().parse().map_err(|_| bad())?;
-    if a < 2 || b < 2 {
+    if !(2..=MAX_GRID_SIDE).contains(&a) || !(2..=MAX_GRID_SIDE).contains(&b) {
         return Err(bad());
     }
     Ok([a, b])
