@@ -29,31 +29,24 @@ pub trait Feedforward {
     fn state_at(&self, y: &[Jet]) -> Result<Vec<f64>, Infeasible>;
 }
 
-struct Flat<S>(S);
+/// A flat system with `P` outputs, `N` states and `M` inputs as a [`Feedforward`].
+struct Flat<S, const P: usize, const N: usize, const M: usize>(S);
 
-fn jets<const P: usize>(y: &[Jet]) -> [Jet; P] {
-    std::array::from_fn(|j| y[j])
+impl<S, const P: usize, const N: usize, const M: usize> Feedforward for Flat<S, P, N, M>
+where
+    S: FlatSystem<P, N, M>,
+{
+    fn input_at(&mut self, y: &[Jet], u: &mut [f64]) -> Result<(), Infeasible> {
+        let point = self.0.inverse(&std::array::from_fn(|j| y[j]))?;
+        self.0.commit(&point);
+        u[..M].copy_from_slice(&point.input);
+        Ok(())
+    }
+    fn state_at(&self, y: &[Jet]) -> Result<Vec<f64>, Infeasible> {
+        let point = self.0.inverse(&std::array::from_fn(|j| y[j]))?;
+        Ok(point.state.to_vec())
+    }
 }
-
-macro_rules! flat_feedforward {
-    ($system:ty, $p:literal, $n:literal, $m:literal) => {
-        impl Feedforward for Flat<$system> {
-            fn input_at(&mut self, y: &[Jet], u: &mut [f64]) -> Result<(), Infeasible> {
-                let point = FlatSystem::<$p, $n, $m>::inverse(&self.0, &jets::<$p>(y))?;
-                FlatSystem::<$p, $n, $m>::commit(&mut self.0, &point);
-                u[..$m].copy_from_slice(&point.input);
-                Ok(())
-            }
-            fn state_at(&self, y: &[Jet]) -> Result<Vec<f64>, Infeasible> {
-                let point = FlatSystem::<$p, $n, $m>::inverse(&self.0, &jets::<$p>(y))?;
-                Ok(point.state.to_vec())
-            }
-        }
-    };
-}
-
-flat_feedforward!(DriveInverse, 2, 4, 2);
-flat_feedforward!(PmaInverse, 1, 2, 1);
 
 /// The inverse dynamics of the rig `params` for a reference with `columns` (a reference with
 /// `f_mean_n` selects the mean-force flat output).
@@ -67,11 +60,13 @@ pub fn feedforward_for(
         SecondFlatOutput::MeanPressure
     };
     Ok(match params {
-        RigParams::LinearAxis(p) => Box::new(Flat(DriveInverse::linear_axis(p)?)),
-        RigParams::HighSpeedAxis(p) => Box::new(Flat(DriveInverse::high_speed_axis(p, second)?)),
-        RigParams::CarbonellPma(p) => {
-            Box::new(Flat(PmaInverse::new(CarbonellPma::new(p.clone())?)))
-        }
+        RigParams::LinearAxis(p) => Box::new(Flat::<_, 2, 4, 2>(DriveInverse::linear_axis(p)?)),
+        RigParams::HighSpeedAxis(p) => Box::new(Flat::<_, 2, 4, 2>(DriveInverse::high_speed_axis(
+            p, second,
+        )?)),
+        RigParams::CarbonellPma(p) => Box::new(Flat::<_, 1, 2, 1>(PmaInverse::new(
+            CarbonellPma::new(p.clone())?,
+        ))),
         RigParams::IkerlanArm(_) => {
             return Err(Error::invalid(
                 "controller",
