@@ -2,32 +2,21 @@
 //! pressure loops): set points reached without steady-state error, pressures kept inside
 //! their limits by the penalty, and bad measurements handled by the fallback.
 
+mod common;
+
+use common::schedule::schedule;
+
 use nalgebra::SVector;
 use pamkit::cascade::outer_loop::{
     run_outer_loop, run_outer_loop_warm_started, run_outer_loop_with, schedule_target, OuterSolver,
 };
-use pamkit::cascade::setpoints::{Move, Schedule};
+use pamkit::cascade::setpoints::Schedule;
 use pamkit::control::linear_axis_nmpc::{
     linear_axis_nmpc, outer_loop_settings, outer_target, pressure_bounds,
 };
 use pamkit::control::open_peer::OpenPeerSettings;
 use pamkit::plant::linear_axis::LinearAxisParams;
 use pamkit_nmpc::Status;
-
-fn schedule(moves: &[(f64, f64, f64, f64)]) -> Schedule {
-    Schedule::new(
-        moves
-            .iter()
-            .map(|&(t_s, duration_s, x_m, p_bar)| Move {
-                t_s,
-                duration_s,
-                x_m,
-                p_mean_pa: p_bar * 1e5,
-            })
-            .collect(),
-    )
-    .unwrap()
-}
 
 #[test]
 fn settles_on_set_points_without_steady_state_error() {

@@ -6,11 +6,14 @@
 //! the Newton NMPC; contradictory constraints (terminal equality against a rate limit) give
 //! infeasible QPs, fallbacks, and a loop that runs on inside the bounds.
 
+mod common;
+
+use common::schedule::schedule;
+
 use nalgebra::SVector;
 use pamkit::cascade::outer_loop::{
     run_outer_loop, run_outer_loop_qp, schedule_target, OuterLoopRun, OuterSolver,
 };
-use pamkit::cascade::setpoints::{Move, Schedule};
 use pamkit::control::linear_axis_nmpc::{
     linear_axis_nmpc, linear_axis_qp_nmpc, outer_loop_qp_settings, outer_loop_settings,
     pressure_bounds, LinearAxisMechanics,
@@ -21,21 +24,6 @@ use pamkit::plant::ContinuousModel;
 use pamkit_nmpc::{
     ClarabelQp, ClarabelTuning, CondensedQp, QpBackendKind, QpSolver, QpStatus, Status,
 };
-
-fn schedule(moves: &[(f64, f64, f64, f64)]) -> Schedule {
-    Schedule::new(
-        moves
-            .iter()
-            .map(|&(t_s, duration_s, x_m, p_bar)| Move {
-                t_s,
-                duration_s,
-                x_m,
-                p_mean_pa: p_bar * 1e5,
-            })
-            .collect(),
-    )
-    .unwrap()
-}
 
 /// Smallest and largest commanded pressure over both muscles, bar.
 fn pressure_range(run: &OuterLoopRun) -> (f64, f64) {

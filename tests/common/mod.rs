@@ -34,3 +34,4 @@ pub fn stdout(o: &Output) -> String {
 
 pub mod alloc;
 pub mod arm_run;
+pub mod schedule;
