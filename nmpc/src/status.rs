@@ -44,6 +44,24 @@ pub enum Status {
 }
 
 impl Status {
+    /// Every status, in declaration order (a status's position here is its code in logs).
+    pub const ALL: [Status; 14] = [
+        Status::Converged,
+        Status::IterationLimit,
+        Status::TimeLimit,
+        Status::LineSearchFailed,
+        Status::FactorizationFailed,
+        Status::NonFinite,
+        Status::AlmostSolved,
+        Status::Infeasible,
+        Status::AlmostInfeasible,
+        Status::Unbounded,
+        Status::AlmostUnbounded,
+        Status::QpIterationLimit,
+        Status::NumericalError,
+        Status::InsufficientProgress,
+    ];
+
     /// Whether the applied input is the fallback (the previous shifted sequence) rather than an
     /// improved one.
     pub fn is_fallback(self) -> bool {
@@ -102,4 +120,37 @@ pub struct SolveInfo {
     /// Line-search trial evaluations over all iterations (1 per iteration when every full
     /// step is accepted).
     pub trials: u32,
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// An exhaustive match: adding a variant without listing it in `ALL` fails to compile
+    /// here, and a repeated entry fails the count.
+    fn index(s: Status) -> usize {
+        match s {
+            Status::Converged => 0,
+            Status::IterationLimit => 1,
+            Status::TimeLimit => 2,
+            Status::LineSearchFailed => 3,
+            Status::FactorizationFailed => 4,
+            Status::NonFinite => 5,
+            Status::AlmostSolved => 6,
+            Status::Infeasible => 7,
+            Status::AlmostInfeasible => 8,
+            Status::Unbounded => 9,
+            Status::AlmostUnbounded => 10,
+            Status::QpIterationLimit => 11,
+            Status::NumericalError => 12,
+            Status::InsufficientProgress => 13,
+        }
+    }
+
+    #[test]
+    fn all_lists_every_status_once_in_order() {
+        for (i, s) in Status::ALL.iter().enumerate() {
+            assert_eq!(index(*s), i);
+        }
+    }
 }

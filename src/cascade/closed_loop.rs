@@ -7,6 +7,7 @@
 //! check): the plant is wrapped so that committing a sample's final state publishes it as the
 //! next sample's measurement, so the controller sees `x(t_k)` without a sample of delay.
 
+use crate::cascade::linear_axis_loop::{run_linear_axis, LinearAxisRun};
 use crate::cascade::scenario::Scenario;
 use crate::cascade::summary::{error_stats, SimSummary, SolverSummary, Tracking};
 use crate::control::pma_inverse::PmaInverse;
@@ -50,6 +51,20 @@ pub trait Controller {
         measurement: &[f64],
         u: &mut [f64],
     ) -> StepStatus;
+    /// Names of the internal signals the controller reports for the log (units in the
+    /// names); none by default.
+    fn signal_names(&self) -> &[&'static str] {
+        &[]
+    }
+    /// Writes the internal signals of the last step, in the order of
+    /// [`Controller::signal_names`]. Allocates nothing.
+    fn signals(&self, _out: &mut [f64]) {}
+    /// For a multi-rate controller with an outer solver: the wall time of every outer solve
+    /// (us), its budget (us) and its failures, which then replace the per-step timing in the
+    /// summary. `None` by default.
+    fn outer_solves(&self) -> Option<(&[f64], f64, u64)> {
+        None
+    }
 }
 
 /// A memoryless single-input law `u = law(r, x)` of the first output's reference jet and the
@@ -97,9 +112,11 @@ pub struct ClosedLoopRun {
 }
 
 /// A plant whose committed state is published for the controller.
-struct Measured<'a, R, const N: usize> {
-    plant: R,
-    state: &'a Cell<SVector<f64, N>>,
+pub(crate) struct Measured<'a, R, const N: usize> {
+    /// The plant.
+    pub(crate) plant: R,
+    /// Where the state at the end of each sample is published.
+    pub(crate) state: &'a Cell<SVector<f64, N>>,
 }
 
 impl<R: ContinuousModel<N, M>, const N: usize, const M: usize> ContinuousModel<N, M>
@@ -132,6 +149,10 @@ pub fn run_closed_loop(
     progress: &mut dyn FnMut(u64, u64),
 ) -> Result<ClosedLoopRun, Error> {
     options.validate()?;
+    if let RigParams::LinearAxis(p) = params {
+        let run = run_linear_axis(p, scenario, controller, options, progress)?;
+        return Ok(linear_axis_run(run, scenario, &*controller, options));
+    }
     let initial = match params {
         RigParams::CarbonellPma(p) => scenario
             .initial_state()
@@ -212,6 +233,49 @@ pub fn run_closed_loop(
         error_column,
         input_column,
     })
+}
+
+/// The summary of a linear-axis run: both flat outputs' errors, and the outer solver's timing
+/// against its own budget when the controller has one.
+fn linear_axis_run(
+    run: LinearAxisRun,
+    scenario: &Scenario,
+    controller: &dyn Controller,
+    options: &SimOptions,
+) -> ClosedLoopRun {
+    let (max, rms) = error_stats(&run.log, "e_x_m");
+    let (p_max, _) = error_stats(&run.log, "e_p_mean_bar");
+    let solver = match controller.outer_solves() {
+        Some((solves, budget_us, failures)) => {
+            SolverSummary::from_durations(&mut solves.to_vec(), budget_us, failures)
+        }
+        None => SolverSummary::from_durations(
+            &mut run.step_us.clone(),
+            options.sample_time_s * 1e6,
+            run.failed_steps,
+        ),
+    };
+    let summary = SimSummary {
+        rig: scenario.rig.as_str().into(),
+        scenario: scenario.name.clone(),
+        controller: controller.name().into(),
+        duration_s: options.duration_s,
+        samples: run.log.rows() as u64,
+        tracking: Tracking {
+            position_max_abs_m: max,
+            position_rms_m: rms,
+            mean_pressure_max_abs_bar: Some(p_max),
+            mean_force_max_abs_n: None,
+        },
+        solver,
+    };
+    ClosedLoopRun {
+        log: run.log,
+        summary,
+        output_column: "x_m",
+        error_column: "e_x_m",
+        input_column: "u_l_v",
+    }
 }
 
 /// A controller step as the loops call it: time, reference jets, measurement, input.

@@ -7,7 +7,7 @@
 //! steady tracking the seeds compare, not the recovery from the initial offset.
 
 use crate::cascade::closed_loop::{run_closed_loop, ClosedLoopRun};
-use crate::cascade::controllers::{controller_for, controllers_for};
+use crate::cascade::controllers::{controller_for_scenario, controllers_for};
 use crate::cascade::scenario::Scenario;
 use crate::error::Error;
 use crate::log::Log;
@@ -166,7 +166,7 @@ pub fn run_comparison(
     let mut rows = Vec::new();
     let mut runs = Vec::new();
     for name in names {
-        let mut controller = controller_for(name, params, options.sample_time_s)?;
+        let mut controller = controller_for_scenario(name, params, scenario, options)?;
         let run = run_closed_loop(
             params,
             scenario,

@@ -7,10 +7,13 @@
 //! `enhanced-pid`, `sliding-mode-observer`; on the nonlinear arm `pressure-loops`. Seed 003
 //! (`high-speed-axis`): `adaptive-backstepping-aspi`, `backstepping-aspi`, `backstepping`
 //! (underlying pressure control, Fig. 5 a-c) and `adaptive-backstepping-force` (underlying
-//! force control). Every rig
+//! force control). Seed 001 (`linear-axis`): the full cascade `nmpc-hjb` and its ablations
+//! `nmpc-hjb-no-observer`, `nmpc-hjb-no-feedforward`, `nmpc-hjb-linear`, `nmpc-qp-hjb`
+//! (`crate::cascade::linear_axis_cascade`). Every rig
 //! also runs `feedforward` (open loop, `crate::cascade::feedforward`).
 
 use crate::cascade::closed_loop::Controller;
+use crate::cascade::linear_axis_cascade::{cascade_settings, LinearAxisCascade, CASCADE_NAMES};
 use crate::cascade::scenario::Scenario;
 use crate::control::arm_pressure_loops::{PressureLoopGains, PressureLoops};
 use crate::control::backstepping::{Backstepping, BacksteppingGains};
@@ -25,6 +28,7 @@ use crate::control::sliding_mode::{SlidingMode, SlidingModeGains};
 use crate::control::sliding_mode_observer::{SlidingModeObserver, SlidingModeObserverDesign};
 use crate::error::Error;
 use crate::plant::ikerlan_arm::ArmModel;
+use crate::plant::simulate::SimOptions;
 use crate::plant::{RigName, RigParams};
 
 /// The controllers that fit `scenario`'s plant: on the arm, `pi` and `hinf` drive the one
@@ -65,7 +69,7 @@ pub fn controller_names(rig: RigName) -> &'static [&'static str] {
             "backstepping",
             "adaptive-backstepping-force",
         ],
-        _ => &[],
+        RigName::LinearAxis => &CASCADE_NAMES,
     }
 }
 
@@ -80,6 +84,41 @@ pub fn high_gains() -> BacksteppingGains {
         k2: 2.0 * g.k2,
         gamma: g.gamma,
     }
+}
+
+/// Builds the controller `name` for the rig `params` along `scenario` with `options`: the
+/// linear axis's cascades (which preview the reference and size their records to the run),
+/// every other rig's controllers by [`controller_for`].
+pub fn controller_for_scenario(
+    name: &str,
+    params: &RigParams,
+    scenario: &Scenario,
+    options: &SimOptions,
+) -> Result<Box<dyn Controller>, Error> {
+    let RigParams::LinearAxis(p) = params else {
+        return controller_for(name, params, options.sample_time_s);
+    };
+    let (name, settings) = CASCADE_NAMES
+        .iter()
+        .find(|n| **n == name)
+        .and_then(|n| cascade_settings(n).map(|s| (*n, s)))
+        .ok_or_else(|| Error::UnknownName {
+            what: "controller",
+            name: name.into(),
+            valid: std::iter::once("feedforward")
+                .chain(CASCADE_NAMES.iter().copied())
+                .collect::<Vec<_>>()
+                .join(", "),
+        })?;
+    let mut cascade = LinearAxisCascade::new(
+        name,
+        p,
+        settings,
+        &scenario.reference,
+        options.sample_time_s,
+    )?;
+    cascade.reserve(options.steps());
+    Ok(Box::new(cascade))
 }
 
 /// Builds the controller `name` for the rig `params`, sampled every `sample_time_s`.
@@ -117,7 +156,12 @@ pub fn controller_for(
                 _ => return Err(unknown(RigName::CarbonellPma)),
             })
         }
-        RigParams::LinearAxis(_) => Err(unknown(RigName::LinearAxis)),
+        RigParams::LinearAxis(_) => Err(Error::invalid(
+            "controller",
+            format!(
+                "{name} on linear-axis needs its scenario's reference (controller_for_scenario)"
+            ),
+        )),
         RigParams::HighSpeedAxis(p) => {
             // (inner loop, adaptive, ASPI compensation): Fig. 5's a), b), c) and Fig. 4's
             // force cascade.

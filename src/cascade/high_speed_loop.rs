@@ -8,7 +8,7 @@
 //! the nominal model it was built from.
 
 use crate::cascade::scenario::{Scenario, ScenarioName};
-use crate::cascade::seed003_mismatch::{mismatch_plant, Sensors};
+use crate::cascade::seed003_mismatch::{mismatch_plant, seed003_sensors};
 use crate::error::Error;
 use crate::log::Log;
 use crate::plant::drive::{at_rest, AntagonisticDrive};
@@ -101,7 +101,7 @@ pub fn run_high_speed_axis(
         drive,
         published: &published,
     };
-    let mut sensors = mismatch.then(Sensors::seed003);
+    let mut sensors = mismatch.then(seed003_sensors);
     let disturbance = plant_params.disturbance;
     let total = options.steps();
     let mut log = Log::new(COLUMNS.iter().map(|c| c.to_string()).collect());

@@ -3,6 +3,9 @@
 //! - `seed001` (linear axis, seed 001 section 6, Fig. 4): position moves between 0.02 m and
 //!   0.29 m at 4 bar mean pressure, the mean pressure raised to 5 bar, fast +-0.02 m moves,
 //!   larger moves at 5 bar; 80 s ([`Schedule::seed001_experiment`]).
+//!   `seed001-mismatch`: the same reference on a plant that differs from the controller's
+//!   model (hysteresis, force characteristic, friction, valve dynamics, sensors:
+//!   `crate::cascade::seed001_mismatch`).
 //! - `seed003` (high-speed axis, seed 003 section 6, Fig. 4): synchronous time-optimal moves
 //!   of the carriage between -0.3 m and 0.35 m at up to 1.3 m/s, mean pressure 4 bar; 18 s.
 //!   `seed003-mismatch`: the same reference on a plant that differs from the controllers'
@@ -61,6 +64,9 @@ pub enum ScenarioName {
     Seed002Ramp40Kg6,
     /// Seed 001's experiment on `linear-axis`.
     Seed001,
+    /// The same on a plant that differs from the controller's model
+    /// (`crate::cascade::seed001_mismatch`).
+    Seed001Mismatch,
     /// Seed 003's experiment on `high-speed-axis`.
     Seed003,
     /// The same on a plant that differs from the controllers' model
@@ -70,7 +76,7 @@ pub enum ScenarioName {
 
 impl ScenarioName {
     /// Every built-in scenario.
-    pub const ALL: [ScenarioName; 12] = [
+    pub const ALL: [ScenarioName; 13] = [
         ScenarioName::Seed000,
         ScenarioName::Seed000Slow,
         ScenarioName::Seed002Ramp10,
@@ -81,6 +87,7 @@ impl ScenarioName {
         ScenarioName::Seed002Ramp40Kg3,
         ScenarioName::Seed002Ramp40Kg6,
         ScenarioName::Seed001,
+        ScenarioName::Seed001Mismatch,
         ScenarioName::Seed003,
         ScenarioName::Seed003Mismatch,
     ];
@@ -98,6 +105,7 @@ impl ScenarioName {
             ScenarioName::Seed002Ramp40Kg3 => "seed002-ramp-40deg-3kg",
             ScenarioName::Seed002Ramp40Kg6 => "seed002-ramp-40deg-6kg",
             ScenarioName::Seed001 => "seed001",
+            ScenarioName::Seed001Mismatch => "seed001-mismatch",
             ScenarioName::Seed003 => "seed003",
             ScenarioName::Seed003Mismatch => "seed003-mismatch",
         }
@@ -175,7 +183,7 @@ impl Scenario {
             ScenarioName::Seed002Ramp40Kg0
             | ScenarioName::Seed002Ramp40Kg3
             | ScenarioName::Seed002Ramp40Kg6 => seed002_ramp(name, 0.0, 40.0, 0.5, 6.0),
-            ScenarioName::Seed001 => {
+            ScenarioName::Seed001 | ScenarioName::Seed001Mismatch => {
                 let schedule = Schedule::seed001_experiment();
                 Scenario {
                     name: name.as_str().into(),

@@ -15,14 +15,15 @@
 //!   times as much is a plausible error);
 //! - **force characteristic**: +10 % on every muscle's static force (the issue's +-10 %; the
 //!   sign that makes the muscles stronger than modelled, so the gain error is positive);
-//! - **sensors** ([`Sensors`]): 10 um encoder quantisation (seed 003 section 6), velocity noise
+//! - **sensors** ([`seed003_sensors`]): 10 um encoder quantisation (seed 003 section 6), velocity noise
 //!   3 mm/s RMS (one 10 um count per 1 ms sample is 10 mm/s; a uniform count error has
 //!   `1/sqrt(12)` of that), pressure noise 1 kPa RMS (0.1 % of a 10 bar piezo-resistive sensor's
 //!   span), force noise 2 N RMS (strain-gauge bridge, 0.1 % of 2 kN); seeded.
 
+use crate::plant::friction::FrictionParams;
 use crate::plant::high_speed_axis::HighSpeedAxisParams;
-use rand::{RngExt, SeedableRng};
-use rand_xorshift::XorShiftRng;
+use crate::plant::hysteresis::AspiParams;
+use crate::plant::sensors::Sensors;
 
 /// Factor on the static muscle force of the plant (+10 %).
 pub const FORCE_FACTOR: f64 = 1.1;
@@ -34,75 +35,41 @@ pub const NOISE_SEED: u64 = 3;
 /// The perturbed plant (see the module docs).
 pub fn mismatch_plant(nominal: &HighSpeedAxisParams) -> HighSpeedAxisParams {
     let mut p = nominal.clone();
-    let h = &mut p.hysteresis;
-    h.play_weights.iter_mut().for_each(|w| *w *= 1.25);
-    h.play_thresholds.iter_mut().for_each(|r| *r *= 1.5);
-    h.shift_weights.iter_mut().for_each(|v| *v = 100.0);
-    h.linear_weight *= 1.25;
-    p.friction.viscous = 30.0;
-    p.friction.coulomb = 20.0;
+    p.hysteresis = mismatch_hysteresis(&nominal.hysteresis);
+    p.friction = mismatch_friction(&nominal.friction);
     p.muscle.force_n = p.muscle.force_n.scale(FORCE_FACTOR);
     p
 }
 
-/// Sensor model of the mismatch scenario: quantised position, noisy velocity, pressures and
-/// forces (standard deviations in SI per measurement entry).
-#[derive(Clone, Debug)]
-pub struct Sensors {
-    rng: XorShiftRng,
-    /// Encoder resolution, m.
-    pub resolution_m: f64,
-    /// Noise standard deviation of `(z', p_l, p_r, F_l, F_r)`.
-    pub sigma: [f64; 5],
+/// The perturbed hysteresis: plays 25 % heavier and 1.5 times wider, shift weights 100 N/m
+/// (see the module docs).
+pub fn mismatch_hysteresis(nominal: &AspiParams) -> AspiParams {
+    let mut h = nominal.clone();
+    h.play_weights.iter_mut().for_each(|w| *w *= 1.25);
+    h.play_thresholds.iter_mut().for_each(|r| *r *= 1.5);
+    h.shift_weights.iter_mut().for_each(|v| *v = 100.0);
+    h.linear_weight *= 1.25;
+    h
 }
 
-impl Sensors {
-    /// The sensors of the module docs, seeded with [`NOISE_SEED`].
-    pub fn seed003() -> Sensors {
-        Sensors {
-            rng: XorShiftRng::seed_from_u64(NOISE_SEED),
-            resolution_m: ENCODER_M,
-            sigma: [3e-3, 1e3, 1e3, 2.0, 2.0],
-        }
+/// The perturbed friction: viscous 30 N s/m, Coulomb 20 N (see the module docs).
+pub fn mismatch_friction(nominal: &FrictionParams) -> FrictionParams {
+    FrictionParams {
+        viscous: 30.0,
+        coulomb: 20.0,
+        ..*nominal
     }
+}
 
-    /// A standard normal sample (Box-Muller).
-    fn normal(&mut self) -> f64 {
-        let u1: f64 = self.rng.random::<f64>().max(1e-300);
-        let u2: f64 = self.rng.random();
-        (-2.0 * u1.ln()).sqrt() * (std::f64::consts::TAU * u2).cos()
-    }
-
-    /// Turns the true measurement `(z, z', p_l, p_r, F_l, F_r)` into the sensed one.
-    pub fn corrupt(&mut self, m: &mut [f64; 6]) {
-        m[0] = (m[0] / self.resolution_m).round() * self.resolution_m;
-        for j in 0..5 {
-            m[1 + j] += self.sigma[j] * self.normal();
-        }
-    }
+/// The sensors of the module docs: the 10 um encoder and the noise of `(z', p_l, p_r, F_l,
+/// F_r)`, seeded with [`NOISE_SEED`].
+pub fn seed003_sensors() -> Sensors {
+    Sensors::new(NOISE_SEED, ENCODER_M, vec![3e-3, 1e3, 1e3, 2.0, 2.0])
 }
 
 #[cfg(test)]
 mod tests {
     use super::*;
-
-    #[test]
-    fn encoder_quantises_and_noise_is_seeded_with_its_spread() {
-        let (mut a, mut b) = (Sensors::seed003(), Sensors::seed003());
-        let mut sum_sq = 0.0;
-        for k in 0..4000 {
-            let mut m = [1.234_567e-3 * k as f64, 0.0, 4e5, 4e5, 500.0, 500.0];
-            let mut n = m;
-            a.corrupt(&mut m);
-            b.corrupt(&mut n);
-            assert_eq!(m, n);
-            let counts = m[0] / ENCODER_M;
-            assert!((counts - counts.round()).abs() < 1e-6);
-            sum_sq += (m[2] - 4e5).powi(2);
-        }
-        let rms = (sum_sq / 4000.0).sqrt();
-        assert!((rms - 1e3).abs() < 60.0, "{rms}");
-    }
 
     #[test]
     fn plant_is_stronger_and_rougher_than_the_model() {

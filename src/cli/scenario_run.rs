@@ -3,7 +3,7 @@
 
 use super::sim::{integrator, progress_bar, SimArgs};
 use crate::cascade::closed_loop::run_closed_loop;
-use crate::cascade::controllers::{controller_for, controller_names, controllers_for};
+use crate::cascade::controllers::{controller_for_scenario, controller_names, controllers_for};
 use crate::cascade::feedforward::run_feedforward;
 use crate::cascade::scenario::{Scenario, ScenarioName};
 use crate::cascade::summary::SimSummary;
@@ -96,7 +96,7 @@ pub(super) fn run(args: &SimArgs) -> Result<(), Error> {
     let run = if controller == "feedforward" {
         run_feedforward(&params, &scenario, &options, &mut progress).map(|r| (r.log, r.summary))
     } else {
-        controller_for(controller, &params, options.sample_time_s).and_then(|mut c| {
+        controller_for_scenario(controller, &params, &scenario, &options).and_then(|mut c| {
             run_closed_loop(&params, &scenario, c.as_mut(), &options, &mut progress)
                 .map(|r| (r.log, r.summary))
         })

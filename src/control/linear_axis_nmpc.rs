@@ -59,7 +59,7 @@ impl LinearAxisMechanics {
 
     /// Net muscle force `F_l - F_r` and its partials `(d/dx, d/dp_l, d/dp_r)`.
     #[inline]
-    fn net_force(&self, x: f64, p_l: f64, p_r: f64) -> (f64, f64, f64, f64) {
+    pub fn net_force(&self, x: f64, p_l: f64, p_r: f64) -> (f64, f64, f64, f64) {
         let fl = self.muscle.force_partials(x, p_l);
         let fr = self.muscle.force_partials(self.max_contraction_m - x, p_r);
         (fl.value - fr.value, fl.d_dl + fr.d_dl, fl.d_p, -fr.d_p)

@@ -24,8 +24,10 @@ pub mod model;
 pub mod muscle;
 pub mod pressure;
 pub mod rig;
+pub mod sensors;
 pub mod signal;
 pub mod simulate;
+pub mod spool;
 pub mod valve;
 
 pub use model::ContinuousModel;

@@ -1,0 +1,450 @@
+//! The full control structure of seed 001 on the linear axis, composed from its pieces:
+//!
+//! ```text
+//!   reference ──> flatness feedforward (p_iff, p_iff')            crate::control::drive_inverse
+//!       │                     │
+//!       └──> NMPC outer loop ─┼─> p_id (+ observer compensation)  pamkit_nmpc, linear_axis_nmpc
+//!            every 5 ms       │        │                          disturbance_observer
+//!                             v        v
+//!            HJB inner pressure loops + eq. 16 feedforward        inner_pressure_loops
+//!            every 1 ms ──> inverse valve characteristic ──> valve ──> plant
+//! ```
+//!
+//! - **Outer loop** (section 5.1, every `outer_sample_time_s`): the NMPC of position and mean
+//!   pressure (Newton-Raphson, or the constrained Gauss-Newton QP with the dense box back end)
+//!   from the measured carriage state to the reference at the end of its horizon, its tail
+//!   input from the inverse model (eq. 47). Its first input is the pair of desired pressures.
+//! - **Flatness feedforward** (section 3.2): the inverse dynamics along the reference give
+//!   the pressures `p_iff(t)` and their rates. Between outer samples the desired pressure
+//!   follows the feedforward's shape, `p_id(t) = p_i,NMPC + p_iff(t) - p_iff(t_k)`, with rate
+//!   `p_id' = p_iff'(t)`: the inner loops see a smooth reference instead of a 5 ms staircase.
+//! - **Disturbance observer** (section 5.2, every inner sample): its estimate is compensated
+//!   by a pressure difference added after the NMPC ("after an appropriate input
+//!   transformation"), [`crate::control::disturbance_observer::pressure_compensation`].
+//! - **Velocity filter** (every inner sample): the measured velocity through the model-based
+//!   filter of [`crate::control::velocity_filter`] before the NMPC and the inner loops see it
+//!   (the observer works on the measurement itself, as the seed's reduced-order design does).
+//! - **Inner loops** (section 3, every inner sample): eq. 16 with the synthesised HJB tables and
+//!   the inverse valve characteristic at the measured pressures.
+//!
+//! The ablations of `pamkit compare --scenario seed001-mismatch` switch pieces off: without the
+//! observer the compensation is zero; without feedforward the desired pressures are the NMPC's
+//! held over the outer sample with zero rate, and eq. 16 has no `u_FF` term; `linear` replaces
+//! the degree-3 tables by degree-1 ones (the LQR of the same expansion); `qp` replaces the
+//! Newton solver.
+//!
+//! Measurement `(x_s, x_s', p_l, p_r)` (SI); input: the two valve commands, V.
+
+use crate::cascade::closed_loop::{Controller, StepStatus};
+use crate::cascade::reference::Reference;
+use crate::control::disturbance_observer::{
+    pressure_compensation, DisturbanceObserver, DEFAULT_OBSERVER_GAIN,
+};
+use crate::control::drive_inverse::DriveInverse;
+use crate::control::inner_pressure_loops::{InnerPressureLoops, DEFAULT_TABLE_GRID};
+use crate::control::linear_axis_nmpc::{
+    linear_axis_nmpc, linear_axis_qp_nmpc, outer_loop_qp_settings, outer_loop_settings,
+    outer_target, pressure_bounds, LinearAxisNmpc, LinearAxisQpNmpc, OUTER_SAMPLE_TIME_S,
+};
+use crate::control::pressure_loop::PressureLoopSettings;
+use crate::control::velocity_filter::{VelocityFilter, DEFAULT_VELOCITY_GAIN};
+use crate::error::{require_positive, Error};
+use crate::plant::linear_axis::LinearAxisParams;
+use nalgebra::SVector;
+use pamkit_flatness::{Jet, JET_LEN};
+use pamkit_nmpc::{QpBackendKind, Status};
+use std::time::Instant;
+
+/// The outer loop's solver.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum OuterVariant {
+    /// Newton-Raphson NMPC, bounds by penalty (seed 001 section 4).
+    Newton,
+    /// Constrained Gauss-Newton QP NMPC, hard pressure bounds, dense box back end.
+    Qp,
+}
+
+/// What the cascade is made of (defaults: the full structure of seed 001).
+#[derive(Clone, Debug, PartialEq)]
+pub struct CascadeSettings {
+    /// Outer-loop sample time, s: 5 ms (seed 001 section 6).
+    pub outer_sample_time_s: f64,
+    /// Prediction horizon, outer samples: 15 (seed 001 section 6).
+    pub horizon: usize,
+    /// The outer solver: Newton-Raphson (seed 001).
+    pub solver: OuterVariant,
+    /// Disturbance observer and its compensation on (seed 001 section 5.2).
+    pub observer: bool,
+    /// Observer gain, 1/s ([`DEFAULT_OBSERVER_GAIN`]).
+    pub observer_gain: f64,
+    /// Flatness feedforward in the inner loops on (seed 001 section 3.2, eq. 16).
+    pub feedforward: bool,
+    /// Degree of the inner HJB laws: 3 (seed 001 section 3.1).
+    pub inner_degree: u32,
+}
+
+impl Default for CascadeSettings {
+    fn default() -> Self {
+        CascadeSettings {
+            outer_sample_time_s: OUTER_SAMPLE_TIME_S,
+            horizon: 15,
+            solver: OuterVariant::Newton,
+            observer: true,
+            observer_gain: DEFAULT_OBSERVER_GAIN,
+            feedforward: true,
+            inner_degree: 3,
+        }
+    }
+}
+
+/// The controller names of the cascade and its ablations, with their settings.
+pub const CASCADE_NAMES: [&str; 5] = [
+    "nmpc-hjb",
+    "nmpc-hjb-no-observer",
+    "nmpc-hjb-no-feedforward",
+    "nmpc-hjb-linear",
+    "nmpc-qp-hjb",
+];
+
+/// The settings of the cascade named `name` (one of [`CASCADE_NAMES`]).
+pub fn cascade_settings(name: &str) -> Option<CascadeSettings> {
+    let full = CascadeSettings::default();
+    Some(match name {
+        "nmpc-hjb" => full,
+        "nmpc-hjb-no-observer" => CascadeSettings {
+            observer: false,
+            ..full
+        },
+        "nmpc-hjb-no-feedforward" => CascadeSettings {
+            feedforward: false,
+            ..full
+        },
+        "nmpc-hjb-linear" => CascadeSettings {
+            inner_degree: 1,
+            ..full
+        },
+        "nmpc-qp-hjb" => CascadeSettings {
+            solver: OuterVariant::Qp,
+            ..full
+        },
+        _ => return None,
+    })
+}
+
+/// Internal signals of the cascade written to the log, in this order.
+pub const CASCADE_SIGNALS: [&str; 10] = [
+    "p_l_d_bar",
+    "p_r_d_bar",
+    "p_l_nmpc_bar",
+    "p_r_nmpc_bar",
+    "d_hat_n",
+    "dp_comp_bar",
+    "u_ff_l_w",
+    "u_ff_r_w",
+    "outer_solve_us",
+    "outer_status",
+];
+
+/// Per-solve records of the outer loop.
+#[derive(Clone, Debug, Default, PartialEq)]
+pub struct OuterRecord {
+    /// Wall time of every outer solve, us.
+    pub solve_us: Vec<f64>,
+    /// Solves that fell back (the shifted previous solution applied).
+    pub failures: u64,
+    /// Inner samples whose measurement was not finite (valves held closed).
+    pub bad_measurements: u64,
+}
+
+enum Outer {
+    Newton,
+    Qp(Box<LinearAxisQpNmpc>),
+}
+
+/// The cascade (see the module docs).
+pub struct LinearAxisCascade {
+    name: &'static str,
+    settings: CascadeSettings,
+    reference: Reference,
+    nmpc: LinearAxisNmpc,
+    outer: Outer,
+    inverse: DriveInverse,
+    inner: InnerPressureLoops,
+    observer: DisturbanceObserver,
+    velocity: VelocityFilter,
+    bounds: (f64, f64),
+    ratio: u64,
+    samples: u64,
+    p_nmpc: [f64; 2],
+    p_ff_at_outer: [f64; 2],
+    last_ff: ([f64; 2], [f64; 2]),
+    preview: Vec<Jet>,
+    signals: [f64; CASCADE_SIGNALS.len()],
+    record: OuterRecord,
+}
+
+impl LinearAxisCascade {
+    /// Builds the cascade `name` with `settings` on the nominal model `params` for `reference`
+    /// (position `x_m` and mean pressure), with inner samples of `inner_sample_time_s`
+    /// (the outer sample time must be a whole multiple of it). Synthesises the inner tables.
+    pub fn new(
+        name: &'static str,
+        params: &LinearAxisParams,
+        settings: CascadeSettings,
+        reference: &Reference,
+        inner_sample_time_s: f64,
+    ) -> Result<LinearAxisCascade, Error> {
+        require_positive("sample_time_s", inner_sample_time_s)?;
+        require_positive("outer_sample_time_s", settings.outer_sample_time_s)?;
+        let ratio = (settings.outer_sample_time_s / inner_sample_time_s).round();
+        if ratio < 1.0
+            || (ratio * inner_sample_time_s - settings.outer_sample_time_s).abs()
+                > 1e-9 * settings.outer_sample_time_s
+        {
+            return Err(Error::invalid(
+                "outer_sample_time_s",
+                format!(
+                    "{} s must be a whole multiple of the inner sample time {inner_sample_time_s} s",
+                    settings.outer_sample_time_s
+                ),
+            ));
+        }
+        if reference.columns().len() != 2 {
+            return Err(Error::invalid(
+                "reference",
+                "the cascade needs the flat outputs x_m and p_mean_bar",
+            ));
+        }
+        let mut start = [[0.0; JET_LEN]; 2];
+        reference.sample_si(0.0, &mut start);
+        let (x0, p0) = (start[0][0], start[1][0]);
+        let nmpc_settings = outer_loop_settings(params, settings.horizon);
+        let mut nmpc = linear_axis_nmpc(params, nmpc_settings.clone(), x0, p0)?;
+        nmpc.model_mut().step_s = settings.outer_sample_time_s;
+        let outer = match settings.solver {
+            OuterVariant::Newton => Outer::Newton,
+            OuterVariant::Qp => {
+                let qp = outer_loop_qp_settings(QpBackendKind::Box);
+                let mut q = linear_axis_qp_nmpc(params, nmpc_settings, qp, x0, p0)?;
+                q.model_mut().step_s = settings.outer_sample_time_s;
+                Outer::Qp(Box::new(q))
+            }
+        };
+        let pressure_settings = PressureLoopSettings {
+            degree: settings.inner_degree,
+            ..PressureLoopSettings::default()
+        };
+        let inner = InnerPressureLoops::synthesise(params, &pressure_settings, DEFAULT_TABLE_GRID)?;
+        let observer =
+            DisturbanceObserver::new(params, settings.observer_gain, inner_sample_time_s)?;
+        let p_start = nmpc.sequence()[0];
+        Ok(LinearAxisCascade {
+            name,
+            reference: reference.clone(),
+            nmpc,
+            outer,
+            inverse: DriveInverse::linear_axis(params)?,
+            inner,
+            observer,
+            velocity: VelocityFilter::new(
+                DEFAULT_VELOCITY_GAIN,
+                inner_sample_time_s,
+                params.carriage_mass_kg,
+                params.friction.viscous,
+            )?,
+            bounds: pressure_bounds(params),
+            ratio: ratio as u64,
+            samples: 0,
+            p_nmpc: [p_start[0], p_start[1]],
+            p_ff_at_outer: [p0; 2],
+            last_ff: ([p0; 2], [0.0; 2]),
+            preview: vec![[0.0; JET_LEN]; 2],
+            signals: [0.0; CASCADE_SIGNALS.len()],
+            record: OuterRecord::default(),
+            settings,
+        })
+    }
+
+    /// The settings.
+    pub fn settings(&self) -> &CascadeSettings {
+        &self.settings
+    }
+
+    /// The outer loop's per-solve record.
+    pub fn record(&self) -> &OuterRecord {
+        &self.record
+    }
+
+    /// The feedforward pressures and rates at the reference jets `y` (the last feasible ones,
+    /// with zero rate, where the inverse reports the reference infeasible).
+    fn feedforward(&mut self, y: &[Jet]) -> ([f64; 2], [f64; 2]) {
+        match self.inverse.evaluate(&[y[0], y[1]]) {
+            Ok(ff) => {
+                self.last_ff = (ff.pressures_pa, ff.pressure_rates_pa_per_s);
+                self.last_ff
+            }
+            Err(_) => (self.last_ff.0, [0.0; 2]),
+        }
+    }
+
+    /// One outer sample at `t_s` from the measured state `x`; returns the solve's status.
+    fn outer_step(&mut self, t_s: f64, x: &SVector<f64, 2>, p_mean_now: f64) -> Status {
+        let ts = self.settings.outer_sample_time_s;
+        let horizon_s = self.settings.horizon as f64 * ts;
+        self.reference.sample_si(t_s + horizon_s, &mut self.preview);
+        let end = (
+            self.preview[0][0],
+            self.preview[0][1],
+            self.preview[0][2],
+            self.preview[1][0],
+        );
+        let now = [p_mean_now];
+        let target = outer_target(&self.nmpc, end, &now, self.bounds);
+        let clock = Instant::now();
+        let solved = match &mut self.outer {
+            Outer::Newton => self.nmpc.solve(x, &target),
+            Outer::Qp(q) => q.solve(x, &target),
+        };
+        let us = clock.elapsed().as_secs_f64() * 1e6;
+        if self.record.solve_us.len() < self.record.solve_us.capacity() {
+            self.record.solve_us.push(us);
+        }
+        self.signals[8] = us;
+        match solved {
+            Ok((u, info)) => {
+                if info.status.is_fallback() || !u.iter().all(|v| v.is_finite()) {
+                    self.record.failures += 1;
+                } else {
+                    self.p_nmpc = [u[0], u[1]];
+                }
+                info.status
+            }
+            Err(_) => {
+                self.record.failures += 1;
+                Status::NonFinite
+            }
+        }
+    }
+
+    /// Reserves the per-solve record for a run of `inner_samples` samples (setup, so that
+    /// the per-sample path does not allocate).
+    pub fn reserve(&mut self, inner_samples: u64) {
+        let solves = (inner_samples / self.ratio + 1) as usize;
+        self.record.solve_us = Vec::with_capacity(solves);
+    }
+}
+
+/// The `outer_status` logged in inner samples without an outer solve.
+pub const NO_SOLVE: f64 = -1.0;
+
+/// A numeric code of a status for the log (its position in the documented list).
+fn status_code(status: Status) -> f64 {
+    Status::ALL
+        .iter()
+        .position(|s| *s == status)
+        .map_or(f64::NAN, |i| i as f64)
+}
+
+impl Controller for LinearAxisCascade {
+    fn name(&self) -> &str {
+        self.name
+    }
+
+    fn reset(&mut self, _t_s: f64, measurement: &[f64]) {
+        self.samples = 0;
+        let capacity = self.record.solve_us.capacity();
+        self.record = OuterRecord {
+            solve_us: Vec::with_capacity(capacity),
+            ..OuterRecord::default()
+        };
+        self.reference.sample_si(0.0, &mut self.preview);
+        let (x0, p0) = (self.preview[0][0], self.preview[1][0]);
+        let dynamics = &self.nmpc.model().dynamics.model;
+        let u0 = dynamics.inverse_pressures(x0, 0.0, 0.0, p0, 0.0, self.bounds);
+        self.nmpc.reset(u0);
+        if let Outer::Qp(q) = &mut self.outer {
+            q.reset(u0);
+        }
+        self.p_nmpc = [u0[0], u0[1]];
+        self.p_ff_at_outer = [p0; 2];
+        self.last_ff = ([p0; 2], [0.0; 2]);
+        let v0 = measurement.get(1).copied().unwrap_or(0.0);
+        self.observer.reset(0.0, v0);
+        self.velocity.reset(v0);
+    }
+
+    fn step(&mut self, t_s: f64, reference: &[Jet], m: &[f64], u: &mut [f64]) -> StepStatus {
+        let neutral = self.inverse.drive().valve.params().neutral_v;
+        if m.len() < 4 || !m[..4].iter().all(|v| v.is_finite()) {
+            self.record.bad_measurements += 1;
+            u[..2].fill(neutral);
+            return StepStatus::Failed;
+        }
+        let (x, v_measured, p) = (m[0], m[1], [m[2], m[3]]);
+        let estimate = if self.settings.observer {
+            self.observer
+                .update(x, v_measured, p[0], p[1])
+                .unwrap_or(0.0)
+        } else {
+            0.0
+        };
+        let mechanics = self.observer.mechanics();
+        let v = self.velocity.update(mechanics, v_measured, x, p, estimate);
+        let (p_ff, p_ff_rate) = self.feedforward(reference);
+        let mut status = StepStatus::Ok;
+        if self.samples.is_multiple_of(self.ratio) {
+            let outcome = self.outer_step(t_s, &SVector::from([x, v]), reference[1][0]);
+            if outcome.is_fallback() {
+                status = StepStatus::Failed;
+            }
+            self.signals[9] = status_code(outcome);
+            self.p_ff_at_outer = p_ff;
+        } else {
+            // No solve in this inner sample: no time, no status.
+            self.signals[8] = 0.0;
+            self.signals[9] = NO_SOLVE;
+        }
+        self.samples += 1;
+        let (mut p_d, rate) = if self.settings.feedforward {
+            (
+                [0, 1].map(|i| self.p_nmpc[i] + p_ff[i] - self.p_ff_at_outer[i]),
+                p_ff_rate,
+            )
+        } else {
+            (self.p_nmpc, [0.0; 2])
+        };
+        let dp = pressure_compensation(self.observer.mechanics(), estimate, x, p_d);
+        p_d[0] = (p_d[0] + dp).clamp(self.bounds.0, self.bounds.1);
+        p_d[1] = (p_d[1] - dp).clamp(self.bounds.0, self.bounds.1);
+        let c = self
+            .inner
+            .command(x, v, p, p_d, rate, self.settings.feedforward);
+        u[..2].copy_from_slice(&c.valve_v);
+        let s = &mut self.signals;
+        s[0] = p_d[0] * 1e-5;
+        s[1] = p_d[1] * 1e-5;
+        s[2] = self.p_nmpc[0] * 1e-5;
+        s[3] = self.p_nmpc[1] * 1e-5;
+        s[4] = estimate;
+        s[5] = dp * 1e-5;
+        s[6] = c.feedforward_w[0];
+        s[7] = c.feedforward_w[1];
+        status
+    }
+
+    fn signal_names(&self) -> &[&'static str] {
+        &CASCADE_SIGNALS
+    }
+
+    fn signals(&self, out: &mut [f64]) {
+        out.copy_from_slice(&self.signals);
+    }
+
+    fn outer_solves(&self) -> Option<(&[f64], f64, u64)> {
+        Some((
+            &self.record.solve_us,
+            self.settings.outer_sample_time_s * 1e6,
+            self.record.failures,
+        ))
+    }
+}
