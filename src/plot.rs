@@ -210,10 +210,18 @@ fn draw<DB: DrawingBackend>(
     Ok(())
 }
 
-/// Histogram of durations (microseconds, log-spaced bins), one colour per series, into `path`
-/// (.png or .svg).
-pub fn plot_histogram(series: &[(&str, Vec<f64>)], path: &Path, title: &str) -> Result<(), Error> {
-    let all = series.iter().flat_map(|(_, v)| v.iter().copied());
+/// Histogram of durations (microseconds, log-spaced bins), one colour per series, with the
+/// sampling budget as a vertical line if given, into `path` (.png or .svg).
+pub fn plot_histogram(
+    series: &[(&str, Vec<f64>)],
+    budget_us: Option<f64>,
+    path: &Path,
+    title: &str,
+) -> Result<(), Error> {
+    let all = series
+        .iter()
+        .flat_map(|(_, v)| v.iter().copied())
+        .chain(budget_us);
     let (lo, hi) = all.fold((f64::INFINITY, 0.0f64), |(l, h), v| (l.min(v), h.max(v)));
     if !(lo > 0.0 && hi.is_finite()) {
         return Err(Error::Plot {
@@ -241,6 +249,7 @@ pub fn plot_histogram(series: &[(&str, Vec<f64>)], path: &Path, title: &str) -> 
         &Histogram {
             counts,
             log_range: (l0, l1),
+            budget_us,
             title,
         },
         path,
@@ -252,6 +261,7 @@ const HISTOGRAM_BINS: usize = 60;
 struct Histogram<'a> {
     counts: Vec<(String, Vec<u32>)>,
     log_range: (f64, f64),
+    budget_us: Option<f64>,
     title: &'a str,
 }
 
@@ -303,6 +313,17 @@ impl Figure for Histogram<'_> {
                 .legend(move |(x, y)| {
                     Rectangle::new([(x, y - 5), (x + 14, y + 5)], color.filled())
                 });
+        }
+        if let Some(b) = self.budget_us {
+            let at = b.log10();
+            chart
+                .draw_series(std::iter::once(PathElement::new(
+                    vec![(at, 0.0), (at, top)],
+                    RED.stroke_width(2),
+                )))
+                .map_err(e)?
+                .label(format!("budget {b} us"))
+                .legend(|(x, y)| PathElement::new(vec![(x, y), (x + 14, y)], RED.stroke_width(2)));
         }
         draw_legend(&mut chart)?;
         Ok(())

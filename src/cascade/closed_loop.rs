@@ -8,6 +8,7 @@
 //! next sample's measurement, so the controller sees `x(t_k)` without a sample of delay.
 
 use crate::cascade::linear_axis_loop::{run_linear_axis, LinearAxisRun};
+use crate::cascade::motion_metrics::motion_metrics;
 use crate::cascade::scenario::Scenario;
 use crate::cascade::summary::{error_stats, SimSummary, SolverSummary, Tracking};
 use crate::control::pma_inverse::PmaInverse;
@@ -225,6 +226,7 @@ pub fn run_closed_loop(
             options.sample_time_s * 1e6,
             failures,
         ),
+        phases: None,
     };
     Ok(ClosedLoopRun {
         log,
@@ -268,6 +270,12 @@ fn linear_axis_run(
             mean_force_max_abs_n: None,
         },
         solver,
+        phases: Some(motion_metrics(
+            &run.log,
+            &scenario.reference,
+            "e_x_m",
+            "d_hat_n",
+        )),
     };
     ClosedLoopRun {
         log: run.log,

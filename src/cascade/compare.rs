@@ -166,7 +166,7 @@ pub fn run_comparison(
     let mut rows = Vec::new();
     let mut runs = Vec::new();
     for name in names {
-        let mut controller = controller_for_scenario(name, params, scenario, options)?;
+        let mut controller = controller_for_scenario(name, params, scenario, options, None)?;
         let run = run_closed_loop(
             params,
             scenario,

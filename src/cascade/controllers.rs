@@ -13,7 +13,9 @@
 //! also runs `feedforward` (open loop, `crate::cascade::feedforward`).
 
 use crate::cascade::closed_loop::Controller;
-use crate::cascade::linear_axis_cascade::{cascade_settings, LinearAxisCascade, CASCADE_NAMES};
+use crate::cascade::linear_axis_cascade::{
+    cascade_settings, CascadeSettings, LinearAxisCascade, CASCADE_NAMES,
+};
 use crate::cascade::scenario::Scenario;
 use crate::control::arm_pressure_loops::{PressureLoopGains, PressureLoops};
 use crate::control::backstepping::{Backstepping, BacksteppingGains};
@@ -87,13 +89,15 @@ pub fn high_gains() -> BacksteppingGains {
 }
 
 /// Builds the controller `name` for the rig `params` along `scenario` with `options`: the
-/// linear axis's cascades (which preview the reference and size their records to the run),
-/// every other rig's controllers by [`controller_for`].
+/// linear axis's cascades (which preview the reference and size their records to the run;
+/// `outer_sample_time_s` overrides their 5 ms outer sample), every other rig's controllers by
+/// [`controller_for`].
 pub fn controller_for_scenario(
     name: &str,
     params: &RigParams,
     scenario: &Scenario,
     options: &SimOptions,
+    outer_sample_time_s: Option<f64>,
 ) -> Result<Box<dyn Controller>, Error> {
     let RigParams::LinearAxis(p) = params else {
         return controller_for(name, params, options.sample_time_s);
@@ -110,6 +114,10 @@ pub fn controller_for_scenario(
                 .collect::<Vec<_>>()
                 .join(", "),
         })?;
+    let settings = CascadeSettings {
+        outer_sample_time_s: outer_sample_time_s.unwrap_or(settings.outer_sample_time_s),
+        ..settings
+    };
     let mut cascade = LinearAxisCascade::new(
         name,
         p,

@@ -3,61 +3,17 @@
 //! the reference rests, and the disturbance estimate `F_U^`; the overlay plots the tracking
 //! errors (mm) and the estimates (N) over time, as Fig. 5 does.
 //!
-//! A sample counts as *moving* while the reference's velocity, acceleration or jerk is nonzero;
-//! as *steady state* once the reference has rested for [`SETTLE_S`].
+//! Moving and steady-state phases as `crate::cascade::motion_metrics` defines them.
 
 use crate::cascade::closed_loop::ClosedLoopRun;
 use crate::cascade::compare::Comparison;
+use crate::cascade::motion_metrics::{motion_metrics, MotionMetrics};
 use crate::cascade::reference::Reference;
 use crate::log::Log;
-use pamkit_flatness::JET_LEN;
-use serde::Serialize;
-
-/// Rest after a move before its error counts as steady state, s: ten time constants of the
-/// outer loop's 40 1/s poles (`crate::control::adaptive_backstepping::OUTER_POLE`) would be
-/// 0.25 s; 0.5 s also lets the 50 ms disturbance estimate settle.
-pub const SETTLE_S: f64 = 0.5;
-
-/// The Fig. 5 figures of one run (SI).
-#[derive(Clone, Copy, Debug, PartialEq, Serialize)]
-pub struct Seed003Metrics {
-    /// Largest |e_z| while the reference moves, m.
-    pub max_error_moving_m: f64,
-    /// Largest |e_z| once the reference has rested for [`SETTLE_S`], m.
-    pub steady_state_error_m: f64,
-    /// RMS of e_z over the whole run, m.
-    pub rms_error_m: f64,
-    /// The disturbance estimate at the end of the run, N.
-    pub final_estimate_n: f64,
-    /// Largest |F_U^| over the run, N.
-    pub peak_estimate_n: f64,
-}
 
 /// The figures of a high-speed-axis run (log columns of `crate::cascade::high_speed_loop`).
-pub fn seed003_metrics(run: &ClosedLoopRun, reference: &Reference) -> Seed003Metrics {
-    let column = |name: &str| run.log.column(name).unwrap_or_default();
-    let (t, e, d_hat) = (column("t_s"), column("e_z_m"), column("d_hat_n"));
-    let mut y = vec![[0.0; JET_LEN]; reference.columns().len()];
-    let (mut moving_max, mut steady_max, mut sum_sq) = (0.0f64, 0.0f64, 0.0);
-    let mut last_motion = f64::NEG_INFINITY;
-    for (k, &tk) in t.iter().enumerate() {
-        reference.sample_si(tk, &mut y);
-        let err = e[k].abs();
-        sum_sq += err * err;
-        if y[0][1..4].iter().any(|v| *v != 0.0) {
-            last_motion = tk;
-            moving_max = moving_max.max(err);
-        } else if tk - last_motion >= SETTLE_S {
-            steady_max = steady_max.max(err);
-        }
-    }
-    Seed003Metrics {
-        max_error_moving_m: moving_max,
-        steady_state_error_m: steady_max,
-        rms_error_m: (sum_sq / t.len().max(1) as f64).sqrt(),
-        final_estimate_n: d_hat.last().copied().unwrap_or(0.0),
-        peak_estimate_n: d_hat.iter().fold(0.0f64, |m, v| m.max(v.abs())),
-    }
+pub fn seed003_metrics(run: &ClosedLoopRun, reference: &Reference) -> MotionMetrics {
+    motion_metrics(&run.log, reference, "e_z_m", "d_hat_n")
 }
 
 /// The Fig. 5 table (mm and N) of the comparison's runs.

@@ -1,6 +1,7 @@
 //! The simulation summary JSON of DESIGN.md (`pamkit sim ... --summary FILE`): tracking
 //! errors of the flat outputs and the controller's computation time against its budget.
 
+use crate::cascade::motion_metrics::MotionMetrics;
 use crate::error::Error;
 use crate::log::Log;
 use crate::table::write_atomically;
@@ -72,6 +73,10 @@ pub struct SimSummary {
     pub tracking: Tracking,
     /// Controller timing.
     pub solver: SolverSummary,
+    /// Errors by phase (moving, steady state) and the disturbance estimate, where the run
+    /// has them (`crate::cascade::motion_metrics`).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub phases: Option<MotionMetrics>,
 }
 
 impl SimSummary {

@@ -318,6 +318,7 @@ fn nmpc(args: NmpcArgs) -> Result<(), Error> {
         }
         crate::plot::plot_histogram(
             &series,
+            Some(OUTER_SAMPLE_TIME_S * 1e6),
             path,
             &format!("NMPC solve time per sample, M = {horizon}"),
         )?;

@@ -13,6 +13,7 @@ macro_rules! say {
 
 mod bench;
 mod compare;
+mod demo;
 mod fit;
 mod fit_hysteresis;
 mod fit_kinds;
@@ -44,6 +45,9 @@ enum Command {
         #[command(subcommand)]
         action: rigs::RigAction,
     },
+    /// The main job on the embedded rig: the seed 001 cascade on seed001-mismatch, outputs in
+    /// ./pamkit-out/.
+    Demo(demo::DemoArgs),
     /// Simulate a rig: open loop (--input), or along a scenario with a controller.
     Sim(sim::SimArgs),
     /// Sample a scenario's reference with its derivatives and the rig's feedforward.
@@ -75,6 +79,7 @@ pub fn main() -> ExitCode {
     let result = match cli.command {
         Command::Rigs => rigs::list(),
         Command::Rig { action } => rigs::run(action),
+        Command::Demo(args) => demo::run(args),
         Command::Sim(args) => sim::run(args),
         Command::Reference(args) => reference::run(args),
         Command::Bench { action } => bench::run(action),

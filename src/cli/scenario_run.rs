@@ -6,11 +6,12 @@ use crate::cascade::closed_loop::run_closed_loop;
 use crate::cascade::controllers::{controller_for_scenario, controller_names, controllers_for};
 use crate::cascade::feedforward::run_feedforward;
 use crate::cascade::scenario::{Scenario, ScenarioName};
+use crate::cascade::seed001_figures::{fig4_log, outer_solve_times};
 use crate::cascade::summary::SimSummary;
 use crate::error::Error;
 use crate::plant::simulate::SimOptions;
 use crate::plant::{RigName, RigParams};
-use crate::plot::plot_log;
+use crate::plot::{plot_histogram, plot_log};
 
 /// Controllers a scenario run accepts on `rig`.
 fn controllers(rig: &str) -> String {
@@ -96,7 +97,14 @@ pub(super) fn run(args: &SimArgs) -> Result<(), Error> {
     let run = if controller == "feedforward" {
         run_feedforward(&params, &scenario, &options, &mut progress).map(|r| (r.log, r.summary))
     } else {
-        controller_for_scenario(controller, &params, &scenario, &options).and_then(|mut c| {
+        controller_for_scenario(
+            controller,
+            &params,
+            &scenario,
+            &options,
+            args.outer_sample_time_s,
+        )
+        .and_then(|mut c| {
             run_closed_loop(&params, &scenario, c.as_mut(), &options, &mut progress)
                 .map(|r| (r.log, r.summary))
         })
@@ -116,9 +124,26 @@ pub(super) fn run(args: &SimArgs) -> Result<(), Error> {
         summary.write_json(path)?;
         eprintln!("wrote {}", path.display());
     }
+    let cascade = rig == RigName::LinearAxis && controller != "feedforward";
     if let Some(path) = &args.plot {
         let title = format!("{} on {}, {}", scenario.name, rig.as_str(), controller);
-        plot_log(&log, path, &title)?;
+        if cascade {
+            plot_log(&fig4_log(&log)?, path, &title)?;
+        } else {
+            plot_log(&log, path, &title)?;
+        }
+        eprintln!("wrote {}", path.display());
+    }
+    if let Some(path) = &args.histogram {
+        if !cascade {
+            return Err(Error::invalid(
+                "histogram",
+                "the solve-time histogram is drawn for the linear-axis cascades",
+            ));
+        }
+        let title = format!("{controller}: outer solve time per 5 ms sample");
+        let series = [("outer solve", outer_solve_times(&log))];
+        plot_histogram(&series, Some(summary.solver.budget_us), path, &title)?;
         eprintln!("wrote {}", path.display());
     }
     print_summary(&summary);
@@ -145,6 +170,18 @@ fn print_summary(s: &SimSummary) {
     }
     if let Some(f) = t.mean_force_max_abs_n {
         say!("  mean-force error     max {f:.3} N");
+    }
+    if let Some(m) = &s.phases {
+        say!(
+            "  position error       moving max {}   steady state max {}",
+            length(m.max_error_moving_m),
+            length(m.steady_state_error_m)
+        );
+        say!(
+            "  disturbance estimate final {:.2} N   peak {:.2} N",
+            m.final_estimate_n,
+            m.peak_estimate_n
+        );
     }
     let c = &s.solver;
     say!(

@@ -25,7 +25,7 @@ pub(crate) struct SimArgs {
     #[arg(long, default_value = "sine")]
     pub(super) input: String,
     /// Built-in scenario (reference and rig): seed000, seed000-slow (carbonell-pma),
-    /// seed001 (linear-axis), seed002-ramp-10deg, seed002-ramp-10deg-upper|middle|lower,
+    /// seed001, seed001-mismatch (linear-axis), seed002-ramp-10deg, seed002-ramp-10deg-upper|middle|lower,
     /// seed002-ramp-40deg-0kg|3kg|6kg (ikerlan-arm), seed003, seed003-mismatch
     /// (high-speed-axis). Needs --controller.
     #[arg(long)]
@@ -36,7 +36,9 @@ pub(crate) struct SimArgs {
     #[arg(long, value_name = "FILE")]
     pub(super) reference: Option<PathBuf>,
     /// Controller for scenario runs: feedforward (flatness inverse dynamics, open loop) on
-    /// every rig; on carbonell-pma also backstepping, backstepping-high-gain, sliding-mode,
+    /// every rig; on linear-axis the seed 001 cascade nmpc-hjb and its ablations
+    /// nmpc-hjb-no-observer, nmpc-hjb-no-feedforward, nmpc-hjb-linear, nmpc-qp-hjb; on
+    /// carbonell-pma also backstepping, backstepping-high-gain, sliding-mode,
     /// sliding-mode-sat, gain-scheduling (seed 000); on ikerlan-arm pi, enhanced-pid, hinf,
     /// sliding-mode-observer (linear models) and pressure-loops (nonlinear arm) (seed 002); on
     /// high-speed-axis adaptive-backstepping-aspi, backstepping-aspi, backstepping,
@@ -78,9 +80,17 @@ pub(crate) struct SimArgs {
     /// Output CSV log (required open loop).
     #[arg(long, value_name = "FILE")]
     pub(super) log: Option<PathBuf>,
-    /// Plot of the log, .png or .svg.
+    /// Plot of the log, .png or .svg (linear-axis cascades: the panels of seed 001 Fig. 4).
     #[arg(long, value_name = "FILE")]
     pub(super) plot: Option<PathBuf>,
+    /// Linear-axis cascades: histogram of the outer solver's solve times against its budget,
+    /// .png or .svg.
+    #[arg(long, value_name = "FILE")]
+    pub(super) histogram: Option<PathBuf>,
+    /// Linear-axis cascades: outer (NMPC) sample time, seconds, a whole multiple of
+    /// --sample-time-s; default 5 ms (seed 001 section 6).
+    #[arg(long, value_name = "SECONDS")]
+    pub(super) outer_sample_time_s: Option<f64>,
 }
 
 pub(crate) fn run(args: SimArgs) -> Result<(), Error> {
