@@ -4,7 +4,7 @@
 
 mod common;
 
-use common::{assert_clean_failure, pamkit, stderr};
+use common::{assert_clean_failure, pamkit, stderr, stdout};
 
 const SEED000: [&str; 5] = [
     "backstepping",
@@ -111,8 +111,6 @@ fn unknown_controllers_and_mismatched_rigs_fail_cleanly() {
         "backstepping",
     ]);
     assert_clean_failure(&o, &["seed000 runs on carbonell-pma"]);
-    let o = pamkit(&["compare", "--scenario", "seed001"]);
-    assert_clean_failure(&o, &["no closed-loop controllers on linear-axis"]);
     let o = pamkit(&["compare", "--scenario", "seed999"]);
     assert_clean_failure(&o, &["seed999", "seed000-slow"]);
 }
@@ -230,4 +228,40 @@ fn enhanced_pid_and_sliding_mode_observer_join_the_seed002_comparison_and_sim() 
         ]);
         assert!(o.status.success(), "{controller}: {}", stderr(&o));
     }
+}
+
+#[test]
+fn seed001_mismatch_compares_the_cascade_with_its_ablations() {
+    let dir = tempfile::tempdir().unwrap();
+    let json = dir.path().join("cmp.json");
+    let o = pamkit(&[
+        "compare",
+        "--scenario",
+        "seed001-mismatch",
+        "--duration",
+        "4",
+        "--json",
+        json.to_str().unwrap(),
+    ]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    let out = stdout(&o);
+    assert!(out.contains("max mean-pressure error (bar)"), "{out}");
+    let v: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(&json).unwrap()).unwrap();
+    let names: Vec<&str> = v["rows"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .map(|r| r["controller"].as_str().unwrap())
+        .collect();
+    assert_eq!(
+        names,
+        [
+            "nmpc-hjb",
+            "nmpc-hjb-no-observer",
+            "nmpc-hjb-no-feedforward",
+            "nmpc-hjb-linear",
+            "nmpc-qp-hjb"
+        ]
+    );
 }

@@ -87,3 +87,39 @@ fn seed003_cascade_steps_allocate_nothing() {
     }
     assert_eq!(checked, 4);
 }
+
+/// The seed 001 cascades (NMPC every fifth step, observer, filter, HJB tables, inverse valve)
+/// along their scenario's reference, with a bad measurement in the middle, and their signals.
+#[test]
+fn seed001_cascade_steps_allocate_nothing() {
+    use pamkit::cascade::controllers::controller_for_scenario;
+    use pamkit::cascade::scenario::{Scenario, ScenarioName};
+    use pamkit::plant::simulate::SimOptions;
+    let rig = RigName::LinearAxis;
+    let params = RigParams::default_for(rig);
+    let scenario = Scenario::builtin(ScenarioName::Seed001);
+    let options = SimOptions {
+        duration_s: 4.0,
+        ..SimOptions::default()
+    };
+    for name in controller_names(rig) {
+        let mut c = controller_for_scenario(name, &params, &scenario, &options, None).unwrap();
+        let mut signals = vec![0.0; c.signal_names().len()];
+        let mut r = [[0.0; JET_LEN]; 2];
+        let mut x = [0.155, 0.0, 4e5, 4e5];
+        let mut u = [0.0; 2];
+        c.reset(0.0, &x);
+        let before = allocations();
+        for k in 0..4000 {
+            let t = k as f64 * 1e-3;
+            scenario.reference.sample_si(t, &mut r);
+            x[0] = if k == 2000 { f64::NAN } else { r[0][0] + 1e-4 };
+            x[1] = r[0][1];
+            c.step(t, &r, &x, &mut u);
+            c.signals(&mut signals);
+            assert!(u.iter().all(|v| v.is_finite()), "{name} at {t}");
+        }
+        let allocated = allocations() - before;
+        assert_eq!(allocated, 0, "{name} allocated {allocated} times");
+    }
+}

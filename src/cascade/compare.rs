@@ -201,9 +201,15 @@ pub struct DisplayUnits {
 }
 
 impl DisplayUnits {
-    /// The units of `rig`'s tables: mm and N on the single muscle, degrees and V on the arm.
+    /// The units of `rig`'s tables: mm and N on the single muscle, mm and V (valve commands)
+    /// on the two axes, degrees and V on the arm.
     pub fn of(rig: RigName) -> DisplayUnits {
         match rig {
+            RigName::LinearAxis | RigName::HighSpeedAxis => DisplayUnits {
+                output: "mm",
+                output_scale: 1e3,
+                input: "V",
+            },
             RigName::IkerlanArm => DisplayUnits {
                 output: "deg",
                 output_scale: 180.0 / std::f64::consts::PI,

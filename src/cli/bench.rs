@@ -24,6 +24,9 @@ use std::path::PathBuf;
 pub(crate) enum BenchAction {
     /// Time the NMPC outer loop in closed loop against the sampling budget.
     Nmpc(NmpcArgs),
+    /// Time the whole seed 001 cascade over its 80 s scenario: real-time factor and the
+    /// outer solver against its budget.
+    Cascade(super::bench_cascade::CascadeArgs),
 }
 
 #[derive(Args, Debug)]
@@ -72,6 +75,7 @@ pub(crate) struct NmpcArgs {
 pub(crate) fn run(action: BenchAction) -> Result<(), Error> {
     match action {
         BenchAction::Nmpc(args) => nmpc(args),
+        BenchAction::Cascade(args) => super::bench_cascade::cascade(args),
     }
 }
 

@@ -3,8 +3,8 @@
 //! DESIGN.md and an overlay plot of the tracking errors and inputs.
 
 use crate::cascade::compare::{overlay, run_comparison, DisplayUnits, TRANSIENT_S};
+use crate::cascade::phase_compare::{phase_markdown, phase_overlay};
 use crate::cascade::scenario::{Scenario, ScenarioName};
-use crate::cascade::seed003_compare::{seed003_markdown, seed003_overlay};
 use crate::error::Error;
 use crate::plant::integrate::FixedMethod;
 use crate::plant::simulate::{Integrator, SimOptions};
@@ -16,7 +16,8 @@ use std::path::PathBuf;
 #[derive(Args, Debug)]
 pub(crate) struct CompareArgs {
     /// Built-in scenario: seed000, seed000-slow (carbonell-pma), seed002-ramp-10deg,
-    /// seed002-ramp-40deg-0kg, -3kg, -6kg (ikerlan-arm, on its linear models), seed003,
+    /// seed002-ramp-40deg-0kg, -3kg, -6kg (ikerlan-arm, on its linear models), seed001,
+    /// seed001-mismatch (linear-axis: the cascade and its ablations), seed003,
     /// seed003-mismatch (high-speed-axis).
     #[arg(long)]
     scenario: String,
@@ -70,12 +71,12 @@ pub(crate) fn run(args: CompareArgs) -> Result<(), Error> {
         options.sample_time_s,
     );
     say!("{}", comparison.markdown(DisplayUnits::of(scenario.rig)));
-    let seed003 = scenario.rig == RigName::HighSpeedAxis;
-    if seed003 {
-        say!("Fig. 5 figures (moving: while the reference moves; steady state: after 0.5 s at rest)\n");
+    let phased = matches!(scenario.rig, RigName::HighSpeedAxis | RigName::LinearAxis);
+    if phased {
+        say!("By phase (moving: while the reference moves; steady state: after 0.5 s at rest)\n");
         say!(
             "{}",
-            seed003_markdown(&comparison, &runs, &scenario.reference)
+            phase_markdown(&comparison, &runs, &scenario.reference)
         );
     }
     if let Some(path) = &args.json {
@@ -84,8 +85,8 @@ pub(crate) fn run(args: CompareArgs) -> Result<(), Error> {
     }
     if let Some(path) = &args.plot {
         let title = format!("{}: every controller", scenario.name);
-        let log = if seed003 {
-            seed003_overlay(&comparison, &runs)
+        let log = if phased {
+            phase_overlay(&comparison, &runs)
         } else {
             overlay(&comparison, &runs)
         };

@@ -12,6 +12,7 @@ macro_rules! say {
 }
 
 mod bench;
+mod bench_cascade;
 mod compare;
 mod demo;
 mod fit;

@@ -1,0 +1,116 @@
+//! The full seed 001 cascade on the linear axis (issue 8): the nominal plant within 0.5 mm,
+//! the observer's estimate against a known injected force, and the ablations on the mismatch
+//! plant moving the errors the way seed 001 argues (the observer removes the steady-state
+//! error, the feedforward reduces the error during the moves), with the issue's targets.
+
+use pamkit::cascade::closed_loop::{run_closed_loop, ClosedLoopRun};
+use pamkit::cascade::controllers::controller_for_scenario;
+use pamkit::cascade::scenario::{Scenario, ScenarioName};
+use pamkit::plant::integrate::FixedMethod;
+use pamkit::plant::linear_axis::LinearAxisParams;
+use pamkit::plant::simulate::{Integrator, SimOptions};
+use pamkit::plant::RigParams;
+
+fn run(
+    scenario: ScenarioName,
+    controller: &str,
+    disturbance_n: f64,
+    duration_s: f64,
+) -> ClosedLoopRun {
+    let mut p = LinearAxisParams::default();
+    p.disturbance.constant = disturbance_n;
+    let params = RigParams::LinearAxis(p);
+    let scenario = Scenario::builtin(scenario);
+    let options = SimOptions {
+        duration_s,
+        sample_time_s: 1e-3,
+        integrator: Integrator::Fixed {
+            method: FixedMethod::Rk4,
+            substeps: 2,
+        },
+    };
+    let mut c = controller_for_scenario(controller, &params, &scenario, &options, None).unwrap();
+    run_closed_loop(&params, &scenario, c.as_mut(), &options, &mut |_, _| {}).unwrap()
+}
+
+/// Mean of the log column `name` over `[from_s, to_s)`.
+fn mean_over(run: &ClosedLoopRun, name: &str, from_s: f64, to_s: f64) -> f64 {
+    let (t, v) = (
+        run.log.column("t_s").unwrap(),
+        run.log.column(name).unwrap(),
+    );
+    let picked: Vec<f64> = t
+        .iter()
+        .zip(&v)
+        .filter(|(t, _)| **t >= from_s && **t < to_s)
+        .map(|(_, v)| *v)
+        .collect();
+    picked.iter().sum::<f64>() / picked.len() as f64
+}
+
+#[test]
+fn nominal_cascade_tracks_seed001_within_half_a_millimetre() {
+    let r = run(ScenarioName::Seed001, "nmpc-hjb", 0.0, 80.0);
+    let s = &r.summary;
+    println!("{s:?}");
+    assert!(s.tracking.position_max_abs_m < 0.5e-3, "{s:?}");
+    assert!(
+        s.tracking.mean_pressure_max_abs_bar.unwrap() < 0.01,
+        "{s:?}"
+    );
+    assert_eq!(s.solver.failures, 0);
+    // One outer solve per 5 ms: 16001 solves timed against the 5 ms budget.
+    assert_eq!(s.solver.budget_us, 5000.0);
+    assert_eq!(s.samples, 80_001);
+}
+
+#[test]
+fn observer_estimate_converges_to_an_injected_constant_force() {
+    // The first move of seed001 starts at 2 s: over [1.5, 2) s the carriage has rested for
+    // 75 observer time constants. The difference of the estimates with and without a 60 N
+    // push is the push (whatever the estimate holds for the unmodelled Coulomb friction).
+    let (with, without) = (
+        run(ScenarioName::Seed001, "nmpc-hjb", 60.0, 2.0),
+        run(ScenarioName::Seed001, "nmpc-hjb", 0.0, 2.0),
+    );
+    let d = mean_over(&with, "d_hat_n", 1.5, 2.0) - mean_over(&without, "d_hat_n", 1.5, 2.0);
+    assert!((d - 60.0).abs() < 0.3, "estimate {d} N of 60 N");
+    // With the compensation the pushed carriage still holds its position.
+    assert!(mean_over(&with, "e_x_m", 1.5, 2.0).abs() < 1e-5);
+    // Without the observer the push moves the carriage (the NMPC alone has no integral
+    // action): the estimate is what removes the offset.
+    let open = run(ScenarioName::Seed001, "nmpc-hjb-no-observer", 60.0, 2.0);
+    assert!(mean_over(&open, "e_x_m", 1.5, 2.0).abs() > 1e-4);
+}
+
+#[test]
+fn mismatch_cascade_meets_the_targets_and_ablations_move_errors_as_the_seed_argues() {
+    let full = run(ScenarioName::Seed001Mismatch, "nmpc-hjb", 0.0, 80.0);
+    let no_observer = run(
+        ScenarioName::Seed001Mismatch,
+        "nmpc-hjb-no-observer",
+        0.0,
+        80.0,
+    );
+    let no_ff = run(
+        ScenarioName::Seed001Mismatch,
+        "nmpc-hjb-no-feedforward",
+        0.0,
+        80.0,
+    );
+    let phases = |r: &ClosedLoopRun| r.summary.phases.unwrap();
+    let f = phases(&full);
+    println!("full {f:?}");
+    println!("no observer {:?}", phases(&no_observer));
+    println!("no feedforward {:?}", phases(&no_ff));
+    // The issue's targets on the mismatch plant.
+    assert!(f.max_error_moving_m <= 2e-3, "{f:?}");
+    assert!(f.steady_state_error_m < 0.1e-3, "{f:?}");
+    let p = full.summary.tracking.mean_pressure_max_abs_bar.unwrap();
+    assert!(p <= 0.12, "mean-pressure error {p} bar");
+    assert_eq!(full.summary.solver.failures, 0);
+    // Seed 001 section 5.2: the observer removes the steady-state error of the model
+    // mismatch; section 3.2: the feedforward reduces the error during the moves.
+    assert!(phases(&no_observer).steady_state_error_m > 3.0 * f.steady_state_error_m);
+    assert!(phases(&no_ff).max_error_moving_m > f.max_error_moving_m);
+}
