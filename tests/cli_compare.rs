@@ -14,6 +14,32 @@ const SEED000: [&str; 5] = [
     "gain-scheduling",
 ];
 
+/// Runs `pamkit compare --scenario S --json F` plus `extra`; returns stdout, the JSON and the
+/// controllers of its rows in order.
+fn compare_json(scenario: &str, extra: &[&str]) -> (String, serde_json::Value, Vec<String>) {
+    let dir = tempfile::tempdir().unwrap();
+    let json = dir.path().join("c.json");
+    let mut args = vec![
+        "compare",
+        "--scenario",
+        scenario,
+        "--json",
+        json.to_str().unwrap(),
+    ];
+    args.extend_from_slice(extra);
+    let o = pamkit(&args);
+    assert!(o.status.success(), "{}", stderr(&o));
+    let v: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(&json).unwrap()).unwrap();
+    let names = v["rows"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .map(|r| r["controller"].as_str().unwrap().to_string())
+        .collect();
+    (stdout(&o), v, names)
+}
+
 #[test]
 fn compare_prints_the_table_and_writes_the_json_and_the_overlay() {
     let dir = tempfile::tempdir().unwrap();
@@ -117,23 +143,12 @@ fn unknown_controllers_and_mismatched_rigs_fail_cleanly() {
 
 #[test]
 fn seed002_ramps_compare_with_step_metrics_and_run_through_sim() {
-    let dir = tempfile::tempdir().unwrap();
-    let json = dir.path().join("c.json");
-    let o = pamkit(&[
-        "compare",
-        "--scenario",
-        "seed002-ramp-40deg-6kg",
-        "--json",
-        json.to_str().unwrap(),
-    ]);
-    assert!(o.status.success(), "{}", stderr(&o));
-    let out = String::from_utf8_lossy(&o.stdout);
+    let (out, v, _) = compare_json("seed002-ramp-40deg-6kg", &[]);
     assert!(
         out.contains("at 0.002 s sampling") && out.contains("overshoot (%)"),
         "{out}"
     );
-    let v: serde_json::Value =
-        serde_json::from_str(&std::fs::read_to_string(&json).unwrap()).unwrap();
+    let dir = tempfile::tempdir().unwrap();
     let rows = v["rows"].as_array().unwrap();
     assert_eq!(rows[0]["controller"], "pi");
     assert_eq!(rows[1]["controller"], "hinf");
@@ -187,24 +202,7 @@ fn pressure_loops_run_on_the_nonlinear_arm_zones_and_linear_laws_do_not() {
 
 #[test]
 fn enhanced_pid_and_sliding_mode_observer_join_the_seed002_comparison_and_sim() {
-    let dir = tempfile::tempdir().unwrap();
-    let json = dir.path().join("c.json");
-    let o = pamkit(&[
-        "compare",
-        "--scenario",
-        "seed002-ramp-10deg",
-        "--json",
-        json.to_str().unwrap(),
-    ]);
-    assert!(o.status.success(), "{}", stderr(&o));
-    let v: serde_json::Value =
-        serde_json::from_str(&std::fs::read_to_string(&json).unwrap()).unwrap();
-    let names: Vec<&str> = v["rows"]
-        .as_array()
-        .unwrap()
-        .iter()
-        .map(|r| r["controller"].as_str().unwrap())
-        .collect();
+    let (_, v, names) = compare_json("seed002-ramp-10deg", &[]);
     assert_eq!(
         names,
         ["pi", "hinf", "enhanced-pid", "sliding-mode-observer"]
@@ -232,28 +230,8 @@ fn enhanced_pid_and_sliding_mode_observer_join_the_seed002_comparison_and_sim() 
 
 #[test]
 fn seed001_mismatch_compares_the_cascade_with_its_ablations() {
-    let dir = tempfile::tempdir().unwrap();
-    let json = dir.path().join("cmp.json");
-    let o = pamkit(&[
-        "compare",
-        "--scenario",
-        "seed001-mismatch",
-        "--duration",
-        "4",
-        "--json",
-        json.to_str().unwrap(),
-    ]);
-    assert!(o.status.success(), "{}", stderr(&o));
-    let out = stdout(&o);
+    let (out, _, names) = compare_json("seed001-mismatch", &["--duration", "4"]);
     assert!(out.contains("max mean-pressure error (bar)"), "{out}");
-    let v: serde_json::Value =
-        serde_json::from_str(&std::fs::read_to_string(&json).unwrap()).unwrap();
-    let names: Vec<&str> = v["rows"]
-        .as_array()
-        .unwrap()
-        .iter()
-        .map(|r| r["controller"].as_str().unwrap())
-        .collect();
     assert_eq!(
         names,
         [

@@ -184,8 +184,13 @@ fn print_summary(s: &SimSummary) {
         );
     }
     let c = &s.solver;
+    let what = if s.rig == "linear-axis" && s.controller != "feedforward" {
+        "outer solve time   "
+    } else {
+        "controller time    "
+    };
     say!(
-        "  controller time      median {:.2} us   p99 {:.2} us   max {:.2} us   (budget {} us: {} misses, {} failures)",
+        "  {what}  median {:.2} us   p99 {:.2} us   max {:.2} us   (budget {} us: {} misses, {} failures)",
         c.median_us,
         c.p99_us,
         c.max_us,
