@@ -127,3 +127,47 @@ fn outer_sample_time_must_be_a_multiple_of_the_inner_one() {
     ]);
     assert_clean_failure(&o, &["outer_sample_time_s", "multiple"]);
 }
+
+/// Regression: `--reference FILE` on `seed001-mismatch` renamed the scenario
+/// (`seed001-mismatch+FILE`) and silently ran the nominal plant. The mismatch plant's +10 %
+/// muscle force and friction now show in the peak disturbance estimate, as without the file.
+#[test]
+fn a_reference_file_keeps_the_mismatch_plant() {
+    let dir = tempfile::tempdir().unwrap();
+    let reference = dir.path().join("moves.csv");
+    std::fs::write(
+        &reference,
+        "t_s,duration_s,x_m,p_mean_bar\n0,0,0.155,4\n0.5,1.0,0.25,4\n",
+    )
+    .unwrap();
+    let estimate = |scenario: &str| {
+        let summary = dir.path().join(format!("{scenario}.json"));
+        let o = pamkit(&[
+            "sim",
+            "--rig",
+            "linear-axis",
+            "--scenario",
+            scenario,
+            "--reference",
+            reference.to_str().unwrap(),
+            "--controller",
+            "nmpc-hjb",
+            "--duration",
+            "3",
+            "--summary",
+            summary.to_str().unwrap(),
+        ]);
+        assert!(o.status.success(), "{}", stderr(&o));
+        let v: serde_json::Value =
+            serde_json::from_str(&std::fs::read_to_string(&summary).unwrap()).unwrap();
+        assert!(v["scenario"].as_str().unwrap().starts_with(scenario));
+        v["phases"]["peak_estimate_n"].as_f64().unwrap()
+    };
+    let (nominal, mismatch) = (estimate("seed001"), estimate("seed001-mismatch"));
+    println!("peak estimates: nominal {nominal} N, mismatch {mismatch} N");
+    assert!(nominal.abs() < 10.0, "nominal estimate {nominal} N");
+    assert!(
+        mismatch.abs() > 3.0 * nominal.abs(),
+        "mismatch estimate {mismatch} N"
+    );
+}

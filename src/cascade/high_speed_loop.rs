@@ -7,7 +7,7 @@
 //! the measurement passes through its sensor model (noise, 10 um encoder); the controller keeps
 //! the nominal model it was built from.
 
-use crate::cascade::scenario::{Scenario, ScenarioName};
+use crate::cascade::scenario::Scenario;
 use crate::cascade::seed003_mismatch::{mismatch_plant, seed003_sensors};
 use crate::error::Error;
 use crate::log::Log;
@@ -77,10 +77,7 @@ pub fn run_high_speed_axis(
     step: &mut ControllerStep<'_>,
     progress: &mut dyn FnMut(u64, u64),
 ) -> Result<Log, Error> {
-    let mismatch = matches!(
-        scenario.name.parse::<ScenarioName>(),
-        Ok(ScenarioName::Seed003Mismatch)
-    );
+    let mismatch = scenario.is_mismatch();
     let reference = &scenario.reference;
     let mut y = vec![[0.0; JET_LEN]; reference.columns().len()];
     reference.sample_si(0.0, &mut y);

@@ -12,7 +12,7 @@
 //! own signals ([`Controller::signal_names`]).
 
 use crate::cascade::closed_loop::{Controller, Measured, StepStatus};
-use crate::cascade::scenario::{Scenario, ScenarioName};
+use crate::cascade::scenario::Scenario;
 use crate::cascade::seed001_mismatch::{mismatch_plant, seed001_sensors};
 use crate::control::drive_inverse::DriveInverse;
 use crate::error::Error;
@@ -58,14 +58,6 @@ pub struct LinearAxisRun {
     pub failed_steps: u64,
 }
 
-/// Whether `scenario` runs on the perturbed plant.
-pub fn is_mismatch(scenario: &Scenario) -> bool {
-    matches!(
-        scenario.name.parse::<ScenarioName>(),
-        Ok(ScenarioName::Seed001Mismatch)
-    )
-}
-
 /// Closes `controller` around the linear axis `params` along `scenario`.
 pub fn run_linear_axis(
     params: &LinearAxisParams,
@@ -91,7 +83,7 @@ pub fn run_linear_axis(
         disturbance: params.disturbance,
         options,
     };
-    if is_mismatch(scenario) {
+    if scenario.is_mismatch() {
         let plant = mismatch_plant(params, x0)?;
         let state = plant.state(&x_rest);
         loop_parts.run(plant, state, Some(seed001_sensors()), controller, progress)

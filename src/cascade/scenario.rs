@@ -205,6 +205,25 @@ impl Scenario {
         }
     }
 
+    /// The built-in scenario this one is or was made from (a scenario whose reference was
+    /// replaced by `--reference` is named `builtin+file` and keeps the built-in's plant).
+    pub fn builtin_name(&self) -> Option<ScenarioName> {
+        let base = self
+            .name
+            .split_once('+')
+            .map_or(self.name.as_str(), |(b, _)| b);
+        base.parse().ok()
+    }
+
+    /// Whether the scenario runs on a plant that differs from the controllers' model
+    /// (`seed001-mismatch`, `seed003-mismatch`, also with a replaced reference).
+    pub fn is_mismatch(&self) -> bool {
+        matches!(
+            self.builtin_name(),
+            Some(ScenarioName::Seed001Mismatch | ScenarioName::Seed003Mismatch)
+        )
+    }
+
     /// The state a closed-loop run starts from when the scenario prescribes one (seed 000:
     /// `x(0) = (1, 0)` in seed units, i.e. one unit above the sine's centre, at rest); `None`:
     /// the reference's initial state.
@@ -229,11 +248,13 @@ impl Scenario {
 
     /// The arm model a seed 002 scenario runs on (its tip mass): G0, G3N or G6.
     pub fn arm_model(&self) -> Option<ArmModel> {
-        match self.name.parse::<ScenarioName>() {
-            Ok(ScenarioName::Seed002Ramp40Kg0) => Some(ArmModel::G0),
-            Ok(ScenarioName::Seed002Ramp10 | ScenarioName::Seed002Ramp40Kg3) => Some(ArmModel::G3n),
-            Ok(ScenarioName::Seed002Ramp40Kg6) => Some(ArmModel::G6),
-            Ok(
+        match self.builtin_name() {
+            Some(ScenarioName::Seed002Ramp40Kg0) => Some(ArmModel::G0),
+            Some(ScenarioName::Seed002Ramp10 | ScenarioName::Seed002Ramp40Kg3) => {
+                Some(ArmModel::G3n)
+            }
+            Some(ScenarioName::Seed002Ramp40Kg6) => Some(ArmModel::G6),
+            Some(
                 ScenarioName::Seed002Ramp10Upper
                 | ScenarioName::Seed002Ramp10Middle
                 | ScenarioName::Seed002Ramp10Lower,

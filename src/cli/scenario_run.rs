@@ -87,7 +87,7 @@ pub(super) fn run(args: &SimArgs) -> Result<(), Error> {
     let bar = progress_bar(options.steps());
     let started = std::time::Instant::now();
     let mut progress = |done, _| bar.set_position(done);
-    if controller == "feedforward" && scenario.name.ends_with("-mismatch") {
+    if controller == "feedforward" && scenario.is_mismatch() {
         return Err(Error::invalid(
             "controller",
             "feedforward runs on the nominal plant only; the mismatch plant of this scenario is \
