@@ -32,7 +32,12 @@ fn demo_writes_its_files_and_the_summary_matches_the_log() {
     let out = dir.path().join("demo-out");
     let o = pamkit(&["demo", "--out", out.to_str().unwrap(), "--duration", "6"]);
     assert!(o.status.success(), "{}", stderr(&o));
-    assert!(stdout(&o).contains("steady state max"), "{}", stdout(&o));
+    let printed = stdout(&o);
+    assert!(printed.contains("steady state max"), "{printed}");
+    assert!(
+        printed.contains("| steady-state position error |"),
+        "{printed}"
+    );
     for f in ["log.csv", "summary.json", "fig4.png", "solve-time.png"] {
         assert!(out.join(f).is_file(), "{f} missing");
     }

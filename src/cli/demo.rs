@@ -57,5 +57,59 @@ pub(crate) fn run(demo: DemoArgs) -> Result<(), Error> {
     let sim = SimCommand::try_parse_from(&argv)
         .map_err(|e| Error::invalid("demo", e.to_string().trim().to_string()))?;
     std::fs::create_dir_all(&demo.out).map_err(|e| Error::io(&demo.out, e))?;
-    super::sim::run(sim.args)
+    super::sim::run(sim.args)?;
+    let path = demo.out.join("summary.json");
+    let text = std::fs::read_to_string(&path).map_err(|e| Error::io(&path, e))?;
+    let summary: serde_json::Value =
+        serde_json::from_str(&text).map_err(|e| Error::invalid("summary", e.to_string()))?;
+    say!("\n{}", figures_table(&summary, demo.scenario == "seed001"));
+    Ok(())
+}
+
+/// The summary's figures against the targets and seed 001's real-rig figures
+/// (section 6: about 4 mm during the moves, negligible at rest, about 0.12 bar).
+fn figures_table(s: &serde_json::Value, nominal: bool) -> String {
+    let f = |v: &serde_json::Value| v.as_f64().unwrap_or(f64::NAN);
+    let (phases, tracking, solver) = (&s["phases"], &s["tracking"], &s["solver"]);
+    let budget = f(&solver["budget_us"]);
+    let p99 = f(&solver["p99_us"]);
+    let moving_target = if nominal { "<= 0.5 mm" } else { "<= 2 mm" };
+    let rows = [
+        (
+            "max position error while moving",
+            format!("{:.3} mm", 1e3 * f(&phases["max_error_moving_m"])),
+            moving_target,
+            "about 4 mm",
+        ),
+        (
+            "steady-state position error",
+            format!("{:.3} mm", 1e3 * f(&phases["steady_state_error_m"])),
+            "< 0.1 mm",
+            "negligible",
+        ),
+        (
+            "max mean-pressure error",
+            format!("{:.3} bar", f(&tracking["mean_pressure_max_abs_bar"])),
+            "<= 0.12 bar",
+            "about 0.12 bar",
+        ),
+        (
+            "outer solve time p99",
+            format!("{p99:.2} us ({:.3} % of {budget} us)", 100.0 * p99 / budget),
+            "< 1 % of the budget",
+            "-",
+        ),
+        (
+            "deadline misses / failures",
+            format!("{} / {}", solver["deadline_misses"], solver["failures"]),
+            "0 / 0",
+            "-",
+        ),
+    ];
+    let mut t =
+        String::from("| figure | this run | target | seed 001 real rig |\n|---|---|---|---|\n");
+    for (name, value, target, seed) in rows {
+        t += &format!("| {name} | {value} | {target} | {seed} |\n");
+    }
+    t
 }
