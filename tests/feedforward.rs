@@ -96,6 +96,7 @@ fn mean_force_references_track_on_the_high_speed_axis() {
         rig: RigName::HighSpeedAxis,
         reference: Reference::new(vec!["x_m".into(), "f_mean_n".into()], list).unwrap(),
         duration_s: 4.5,
+        faults: Default::default(),
     };
     let params = RigParams::default_for(RigName::HighSpeedAxis);
     let r = run_feedforward(&params, &scenario, &options(&params, 4.5), &mut |_, _| {}).unwrap();
@@ -123,6 +124,7 @@ fn a_move_too_fast_for_the_valves_is_reported_with_time_and_quantity() {
         rig: RigName::LinearAxis,
         reference: Reference::new(vec!["x_m".into(), "p_mean_bar".into()], list).unwrap(),
         duration_s: 1.0,
+        faults: Default::default(),
     };
     let params = RigParams::default_for(RigName::LinearAxis);
     let e =

@@ -7,6 +7,7 @@
 //! check): the plant is wrapped so that committing a sample's final state publishes it as the
 //! next sample's measurement, so the controller sees `x(t_k)` without a sample of delay.
 
+use crate::cascade::faults::fault_reports;
 use crate::cascade::linear_axis_loop::{run_linear_axis, LinearAxisRun};
 use crate::cascade::motion_metrics::motion_metrics;
 use crate::cascade::scenario::Scenario;
@@ -66,6 +67,9 @@ pub trait Controller {
     fn outer_solves(&self) -> Option<(&[f64], f64, u64)> {
         None
     }
+    /// Fault injection (`crate::cascade::faults`): while `on`, every outer solve of a
+    /// multi-rate controller fails, so that its fallback runs. Ignored by default.
+    fn force_outer_failure(&mut self, _on: bool) {}
 }
 
 /// A memoryless single-input law `u = law(r, x)` of the first output's reference jet and the
@@ -227,6 +231,7 @@ pub fn run_closed_loop(
             failures,
         ),
         phases: None,
+        faults: Vec::new(),
     };
     Ok(ClosedLoopRun {
         log,
@@ -276,6 +281,7 @@ fn linear_axis_run(
             "e_x_m",
             "d_hat_n",
         )),
+        faults: fault_reports(&run.log, &scenario.faults),
     };
     ClosedLoopRun {
         log: run.log,

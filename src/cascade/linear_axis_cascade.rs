@@ -181,6 +181,7 @@ pub struct LinearAxisCascade {
     preview: Vec<Jet>,
     signals: [f64; CASCADE_SIGNALS.len()],
     record: OuterRecord,
+    forced_failure: bool,
 }
 
 impl LinearAxisCascade {
@@ -261,6 +262,7 @@ impl LinearAxisCascade {
             preview: vec![[0.0; JET_LEN]; 2],
             signals: [0.0; CASCADE_SIGNALS.len()],
             record: OuterRecord::default(),
+            forced_failure: false,
             settings,
         })
     }
@@ -300,6 +302,13 @@ impl LinearAxisCascade {
         );
         let now = [p_mean_now];
         let target = outer_target(&self.nmpc, end, &now, self.bounds);
+        // A forced failure hands the solver a non-finite state: its own fallback runs.
+        let x = if self.forced_failure {
+            SVector::from([f64::NAN; 2])
+        } else {
+            *x
+        };
+        let x = &x;
         let clock = Instant::now();
         let solved = match &mut self.outer {
             Outer::Newton => self.nmpc.solve(x, &target),
@@ -376,6 +385,8 @@ impl Controller for LinearAxisCascade {
     fn step(&mut self, t_s: f64, reference: &[Jet], m: &[f64], u: &mut [f64]) -> StepStatus {
         let neutral = self.inverse.drive().valve.params().neutral_v;
         if m.len() < 4 || !m[..4].iter().all(|v| v.is_finite()) {
+            // The sample still counts, so the outer loop stays on its 5 ms grid.
+            self.samples += 1;
             self.record.bad_measurements += 1;
             u[..2].fill(neutral);
             return StepStatus::Failed;
@@ -438,6 +449,10 @@ impl Controller for LinearAxisCascade {
 
     fn signals(&self, out: &mut [f64]) {
         out.copy_from_slice(&self.signals);
+    }
+
+    fn force_outer_failure(&mut self, on: bool) {
+        self.forced_failure = on;
     }
 
     fn outer_solves(&self) -> Option<(&[f64], f64, u64)> {

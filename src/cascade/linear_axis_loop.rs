@@ -12,6 +12,7 @@
 //! own signals ([`Controller::signal_names`]).
 
 use crate::cascade::closed_loop::{Controller, Measured, StepStatus};
+use crate::cascade::faults::{FaultKind, MASS_FACTOR, SPIKE_M, SUPPLY_FACTOR};
 use crate::cascade::scenario::Scenario;
 use crate::cascade::seed001_mismatch::{mismatch_plant, seed001_sensors};
 use crate::control::drive_inverse::DriveInverse;
@@ -20,16 +21,17 @@ use crate::log::Log;
 use crate::plant::disturbance::DisturbanceParams;
 use crate::plant::drive::at_rest;
 use crate::plant::linear_axis::LinearAxisParams;
-use crate::plant::model::ContinuousModel;
+use crate::plant::model::{dual_jacobians, ContinuousModel};
 use crate::plant::sensors::Sensors;
 use crate::plant::simulate::{simulate, SimOptions};
-use nalgebra::SVector;
+use nalgebra::{SMatrix, SVector};
 use pamkit_flatness::JET_LEN;
+use pamkit_poly::Scalar;
 use std::cell::{Cell, RefCell};
 use std::time::Instant;
 
 /// The loop's own log columns (the controller's signals follow).
-pub const COLUMNS: [&str; 15] = [
+pub const COLUMNS: [&str; 17] = [
     "t_s",
     "x_m",
     "v_mps",
@@ -45,6 +47,8 @@ pub const COLUMNS: [&str; 15] = [
     "e_p_mean_bar",
     "x_meas_m",
     "v_meas_mps",
+    "fault_code",
+    "step_failed",
 ];
 
 /// A finished linear-axis run.
@@ -83,14 +87,47 @@ pub fn run_linear_axis(
         disturbance: params.disturbance,
         options,
     };
+    // The plant as built, and a copy with the lowered supply for `supply-drop` faults.
+    let mut low = params.clone();
+    low.valve.supply_pa *= SUPPLY_FACTOR;
     if scenario.is_mismatch() {
-        let plant = mismatch_plant(params, x0)?;
+        let (plant, degraded) = (mismatch_plant(params, x0)?, mismatch_plant(&low, x0)?);
         let state = plant.state(&x_rest);
-        loop_parts.run(plant, state, Some(seed001_sensors()), controller, progress)
+        let sensors = Some(seed001_sensors());
+        loop_parts.run([plant, degraded], state, sensors, controller, progress)
     } else {
-        let mut drive = params.build()?;
-        drive.reset_hysteresis(x0);
-        loop_parts.run(drive, x_rest, None, controller, progress)
+        let drives = [params.build()?, low.build()?];
+        loop_parts.run(drives, x_rest, None, controller, progress)
+    }
+}
+
+/// The plant under the faults that change it: `[normal, low supply]` copies (both committed,
+/// so their memories agree), the one in use chosen per sample, and the carriage's
+/// acceleration divided by the mass factor (all forces unchanged: the mass alone doubles).
+struct FaultyPlant<'a, R> {
+    copies: [R; 2],
+    low_supply: &'a Cell<bool>,
+    mass_factor: &'a Cell<f64>,
+}
+
+impl<R: ContinuousModel<N, 2>, const N: usize> ContinuousModel<N, 2> for FaultyPlant<'_, R> {
+    fn rhs<T: Scalar>(&self, x: &[T; N], u: &[T; 2], d: T) -> [T; N] {
+        let mut r = self.copies[usize::from(self.low_supply.get())].rhs(x, u, d);
+        r[1] /= self.mass_factor.get();
+        r
+    }
+    fn jacobians(
+        &self,
+        x: &SVector<f64, N>,
+        u: &SVector<f64, 2>,
+        d: f64,
+    ) -> (SMatrix<f64, N, N>, SMatrix<f64, N, 2>) {
+        dual_jacobians(self, x, u, d)
+    }
+    fn commit(&mut self, x: &SVector<f64, N>) {
+        for c in &mut self.copies {
+            c.commit(x);
+        }
     }
 }
 
@@ -103,18 +140,27 @@ struct Parts<'a> {
 impl Parts<'_> {
     fn run<const N: usize, R: ContinuousModel<N, 2>>(
         &self,
-        plant: R,
+        copies: [R; 2],
         x0: SVector<f64, N>,
         mut sensors: Option<Sensors>,
         controller: &mut dyn Controller,
         progress: &mut dyn FnMut(u64, u64),
     ) -> Result<LinearAxisRun, Error> {
         let reference = &self.scenario.reference;
+        let faults = &self.scenario.faults;
+        let (low_supply, mass_factor) = (Cell::new(false), Cell::new(1.0));
         let state = Cell::new(x0);
         let mut plant = Measured {
-            plant,
+            plant: FaultyPlant {
+                copies,
+                low_supply: &low_supply,
+                mass_factor: &mass_factor,
+            },
             state: &state,
         };
+        let mut stuck: Option<[f64; 2]> = None;
+        let mut last_u = [0.0; 2];
+        let failed = Cell::new(false);
         let measure = |x: &SVector<f64, N>| [x[0], x[1], x[2], x[3]];
         controller.reset(0.0, &measure(&x0));
         let names: Vec<&'static str> = controller.signal_names().to_vec();
@@ -140,12 +186,32 @@ impl Parts<'_> {
                 if let Some(s) = sensors.as_mut() {
                     s.corrupt(&mut m);
                 }
+                if faults.active(FaultKind::Dropout, t) {
+                    m = [f64::NAN; 4];
+                }
+                if faults.active(FaultKind::Spike, t) {
+                    m[0] += SPIKE_M;
+                }
+                low_supply.set(faults.active(FaultKind::SupplyDrop, t));
+                mass_factor.set(if faults.active(FaultKind::Mass, t) {
+                    MASS_FACTOR
+                } else {
+                    1.0
+                });
+                controller.force_outer_failure(faults.active(FaultKind::SolverFail, t));
                 measured.set(m);
                 let clock = Instant::now();
-                if controller.step(t, &y, &m, u) == StepStatus::Failed {
-                    failed_steps += 1;
-                }
+                let status = controller.step(t, &y, &m, u);
                 step_us.push(clock.elapsed().as_secs_f64() * 1e6);
+                failed.set(status == StepStatus::Failed);
+                failed_steps += u64::from(failed.get());
+                if faults.active(FaultKind::ValveStuck, t) {
+                    let held = *stuck.get_or_insert(last_u);
+                    u.copy_from_slice(&held);
+                } else {
+                    stuck = None;
+                }
+                last_u = *u;
                 controller.signals(&mut signals.borrow_mut());
             },
             |t| disturbance.at(t),
@@ -170,6 +236,8 @@ impl Parts<'_> {
                     (p_ref - p_mean) * 1e-5,
                     m[0],
                     m[1],
+                    faults.code(t),
+                    f64::from(u8::from(failed.get())),
                 ]);
                 row[COLUMNS.len()..].copy_from_slice(&signals.borrow());
                 log.push_row(&row);

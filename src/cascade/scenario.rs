@@ -32,6 +32,7 @@
 //! `--reference FILE` replaces a scenario's reference (the reference CSV of DESIGN.md, or a
 //! waypoint list `.json`) and keeps its rig.
 
+use crate::cascade::faults::FaultSchedule;
 use crate::cascade::reference::{Reference, Sine};
 use crate::cascade::setpoints::Schedule;
 use crate::cascade::waypoint_file::read_waypoint_file;
@@ -137,6 +138,8 @@ pub struct Scenario {
     pub reference: Reference,
     /// Simulated time, s.
     pub duration_s: f64,
+    /// Faults injected into the run (`--fault`; none in the built-in scenarios).
+    pub faults: FaultSchedule,
 }
 
 /// Centre of the seed 000 sine: the rig's default operating contraction (40 mm), m.
@@ -194,6 +197,7 @@ impl Scenario {
                     )
                     .expect("two outputs"),
                     duration_s: 80.0,
+                    faults: FaultSchedule::default(),
                 }
             }
             ScenarioName::Seed003 | ScenarioName::Seed003Mismatch => Scenario {
@@ -201,6 +205,7 @@ impl Scenario {
                 rig: RigName::HighSpeedAxis,
                 reference: seed003_reference(),
                 duration_s: 18.0,
+                faults: FaultSchedule::default(),
             },
         }
     }
@@ -289,6 +294,7 @@ impl Scenario {
             duration_s: reference.end_s() + SETTLE_AFTER_REFERENCE_S,
             reference,
             rig,
+            faults: FaultSchedule::default(),
         })
     }
 }
@@ -332,6 +338,7 @@ fn seed000(name: ScenarioName, frequency_hz: f64, duration_s: f64) -> Scenario {
             .expect("one output")
             .with_sine(sine),
         duration_s,
+        faults: FaultSchedule::default(),
     }
 }
 
@@ -369,6 +376,7 @@ fn seed002_ramp(
         rig: RigName::IkerlanArm,
         reference: Reference::new(vec!["theta_rad".into()], list).expect("one output"),
         duration_s,
+        faults: FaultSchedule::default(),
     }
 }
 

@@ -1,6 +1,7 @@
 //! The simulation summary JSON of DESIGN.md (`pamkit sim ... --summary FILE`): tracking
 //! errors of the flat outputs and the controller's computation time against its budget.
 
+use crate::cascade::faults::FaultReport;
 use crate::cascade::motion_metrics::MotionMetrics;
 use crate::error::Error;
 use crate::log::Log;
@@ -77,6 +78,9 @@ pub struct SimSummary {
     /// has them (`crate::cascade::motion_metrics`).
     #[serde(skip_serializing_if = "Option::is_none")]
     pub phases: Option<MotionMetrics>,
+    /// The injected faults and how the loop handled them (`crate::cascade::faults`).
+    #[serde(skip_serializing_if = "Vec::is_empty")]
+    pub faults: Vec<FaultReport>,
 }
 
 impl SimSummary {

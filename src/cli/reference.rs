@@ -61,6 +61,7 @@ pub(crate) fn run(args: ReferenceArgs) -> Result<(), Error> {
         rig,
         reference,
         duration_s,
+        ..
     } = scenario;
     let params = match &args.rig_file {
         Some(path) => RigParams::from_file(rig, path)?,

@@ -4,6 +4,7 @@
 use super::sim::{integrator, progress_bar, SimArgs};
 use crate::cascade::closed_loop::run_closed_loop;
 use crate::cascade::controllers::{controller_for_scenario, controller_names, controllers_for};
+use crate::cascade::faults::Fault;
 use crate::cascade::feedforward::run_feedforward;
 use crate::cascade::scenario::{Scenario, ScenarioName};
 use crate::cascade::seed001_figures::{fig4_log, outer_solve_times};
@@ -62,6 +63,17 @@ pub(super) fn run(args: &SimArgs) -> Result<(), Error> {
             ))
         }
     };
+    let mut scenario = scenario;
+    for text in &args.fault {
+        if rig != RigName::LinearAxis {
+            return Err(Error::invalid(
+                "fault",
+                "faults are injected into linear-axis scenario runs",
+            ));
+        }
+        let fault = Fault::parse(text, args.sample_time_s)?;
+        scenario.faults.faults.push(fault);
+    }
     let fitting = controllers_for(&scenario);
     if controller_names(rig).contains(&controller) && !fitting.contains(&controller) {
         return Err(Error::invalid(
@@ -147,6 +159,17 @@ pub(super) fn run(args: &SimArgs) -> Result<(), Error> {
         eprintln!("wrote {}", path.display());
     }
     print_summary(&summary);
+    for f in &summary.faults {
+        say!(
+            "  fault {} at {} s: {} failed steps, {} solver fallbacks, max error during {}, 1-2 s after {}",
+            f.kind,
+            f.start_s,
+            f.failed_steps,
+            f.fallbacks,
+            length(f.max_error_during_m),
+            f.max_error_after_m.map_or("-".into(), length)
+        );
+    }
     Ok(())
 }
 

@@ -91,6 +91,13 @@ pub(crate) struct SimArgs {
     /// --sample-time-s; default 5 ms (seed 001 section 6).
     #[arg(long, value_name = "SECONDS")]
     pub(super) outer_sample_time_s: Option<f64>,
+    /// Linear-axis scenario runs: inject a fault, KIND@START[:DURATION] in seconds (repeatable):
+    /// dropout (all measurements NaN, default 20 ms), spike (+5 mm on the measured position,
+    /// one sample), valve-stuck (both valves frozen, 100 ms), supply-drop (supply pressure
+    /// -30 %, 2 s), mass (carriage mass doubled, to the end), solver-fail (every outer solve
+    /// fails, 100 ms). The summary reports each fault's failures, fallbacks and recovery.
+    #[arg(long, value_name = "KIND@START[:DURATION]")]
+    pub(super) fault: Vec<String>,
 }
 
 pub(crate) fn run(args: SimArgs) -> Result<(), Error> {
