@@ -59,8 +59,11 @@ fn nominal_cascade_tracks_seed001_within_half_a_millimetre() {
         "{s:?}"
     );
     assert_eq!(s.solver.failures, 0);
-    // One outer solve per 5 ms: 16001 solves timed against the 5 ms budget.
+    assert_eq!(s.failed_steps, Some(0));
+    // One outer solve per 5 ms, timed against the 5 ms budget.
     assert_eq!(s.solver.budget_us, 5000.0);
+    let status = r.log.column("outer_status").unwrap();
+    assert_eq!(status.iter().filter(|c| **c >= 0.0).count(), 16_001);
     assert_eq!(s.samples, 80_001);
 }
 
@@ -113,4 +116,23 @@ fn mismatch_cascade_meets_the_targets_and_ablations_move_errors_as_the_seed_argu
     // mismatch; section 3.2: the feedforward reduces the error during the moves.
     assert!(phases(&no_observer).steady_state_error_m > 3.0 * f.steady_state_error_m);
     assert!(phases(&no_ff).max_error_moving_m > f.max_error_moving_m);
+}
+
+#[test]
+fn a_reference_the_rig_cannot_follow_is_refused_with_its_time() {
+    // Regression: a rig with a shorter stroke ran seed001 with its feedforward quietly frozen.
+    let p = LinearAxisParams {
+        max_contraction_m: 0.25,
+        initial_position_m: 0.12,
+        ..LinearAxisParams::default()
+    };
+    let params = RigParams::LinearAxis(p);
+    let scenario = Scenario::builtin(ScenarioName::Seed001);
+    let options = SimOptions::default();
+    let e = controller_for_scenario("nmpc-hjb", &params, &scenario, &options, None)
+        .err()
+        .expect("refused")
+        .to_string();
+    // The first move to 0.29 m crosses the 0.25 m stroke on its way up (it starts at 2 s).
+    assert!(e.contains("x_m") && e.contains("t = 2."), "{e}");
 }

@@ -87,6 +87,15 @@ fn demo_writes_its_files_and_the_summary_matches_the_log() {
     assert!(close(solver["p99_us"].as_f64().unwrap(), stats.p99_us));
     assert!(close(solver["max_us"].as_f64().unwrap(), stats.max_us));
     assert_eq!(solver["deadline_misses"].as_u64().unwrap(), misses);
+    // Failures: the fallback statuses among the logged solves (codes are positions in
+    // Status::ALL), and the failed steps.
+    let fallbacks = log["outer_status"]
+        .iter()
+        .filter(|c| **c >= 0.0 && pamkit_nmpc::Status::ALL[**c as usize].is_fallback())
+        .count() as u64;
+    assert_eq!(solver["failures"].as_u64().unwrap(), fallbacks);
+    let failed = log["step_failed"].iter().filter(|v| **v != 0.0).count() as u64;
+    assert_eq!(summary["failed_steps"].as_u64().unwrap(), failed);
     // The final disturbance estimate is the log's last.
     let d_hat = &log["d_hat_n"];
     let phases = &summary["phases"];

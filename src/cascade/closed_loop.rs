@@ -231,6 +231,7 @@ pub fn run_closed_loop(
             failures,
         ),
         phases: None,
+        failed_steps: None,
         faults: Vec::new(),
     };
     Ok(ClosedLoopRun {
@@ -281,6 +282,7 @@ fn linear_axis_run(
             "e_x_m",
             "d_hat_n",
         )),
+        failed_steps: Some(run.failed_steps),
         faults: fault_reports(&run.log, &scenario.faults),
     };
     ClosedLoopRun {

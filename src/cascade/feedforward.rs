@@ -226,6 +226,7 @@ pub fn run_feedforward(
         },
         solver: SolverSummary::from_durations(&mut durations_us, dt * 1e6, failures),
         phases: None,
+        failed_steps: None,
         faults: Vec::new(),
     };
     Ok(FeedforwardRun { log, summary })

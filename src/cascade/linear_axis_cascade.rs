@@ -51,7 +51,7 @@ use crate::control::velocity_filter::{VelocityFilter, DEFAULT_VELOCITY_GAIN};
 use crate::error::{require_positive, Error};
 use crate::plant::linear_axis::LinearAxisParams;
 use nalgebra::SVector;
-use pamkit_flatness::{Jet, JET_LEN};
+use pamkit_flatness::{first_infeasible, Jet, JET_LEN};
 use pamkit_nmpc::{QpBackendKind, Status};
 use std::time::Instant;
 
@@ -132,7 +132,7 @@ pub fn cascade_settings(name: &str) -> Option<CascadeSettings> {
 }
 
 /// Internal signals of the cascade written to the log, in this order.
-pub const CASCADE_SIGNALS: [&str; 10] = [
+pub const CASCADE_SIGNALS: [&str; 13] = [
     "p_l_d_bar",
     "p_r_d_bar",
     "p_l_nmpc_bar",
@@ -143,6 +143,9 @@ pub const CASCADE_SIGNALS: [&str; 10] = [
     "u_ff_r_w",
     "outer_solve_us",
     "outer_status",
+    "v_filt_mps",
+    "u_fb_l_w",
+    "u_fb_r_w",
 ];
 
 /// Per-solve records of the outer loop.
@@ -238,13 +241,24 @@ impl LinearAxisCascade {
         let inner = InnerPressureLoops::synthesise(params, &pressure_settings, DEFAULT_TABLE_GRID)?;
         let observer =
             DisturbanceObserver::new(params, settings.observer_gain, inner_sample_time_s)?;
+        let mut inverse = DriveInverse::linear_axis(params)?;
+        let times = (0..=(reference.end_s() / inner_sample_time_s).ceil() as u64)
+            .map(|k| k as f64 * inner_sample_time_s);
+        if let Some((t_s, e)) =
+            first_infeasible(&mut inverse, |t, y| reference.sample_si(t, y), times)
+        {
+            return Err(Error::Infeasible {
+                t_s,
+                detail: e.to_string(),
+            });
+        }
         let p_start = nmpc.sequence()[0];
         Ok(LinearAxisCascade {
             name,
             reference: reference.clone(),
             nmpc,
             outer,
-            inverse: DriveInverse::linear_axis(params)?,
+            inverse,
             inner,
             observer,
             velocity: VelocityFilter::new(
@@ -289,8 +303,11 @@ impl LinearAxisCascade {
         }
     }
 
-    /// One outer sample at `t_s` from the measured state `x`; returns the solve's status.
-    fn outer_step(&mut self, t_s: f64, x: &SVector<f64, 2>, p_mean_now: f64) -> Status {
+    /// One outer sample at `t_s` from the measured state `x`; returns the solve's status and
+    /// whether the desired pressures were replaced. A fallback status still comes with an input
+    /// to apply (the shifted previous solution), which is applied; only a non-finite input
+    /// keeps the previous pressures.
+    fn outer_step(&mut self, t_s: f64, x: &SVector<f64, 2>, p_mean_now: f64) -> (Status, bool) {
         let ts = self.settings.outer_sample_time_s;
         let horizon_s = self.settings.horizon as f64 * ts;
         self.reference.sample_si(t_s + horizon_s, &mut self.preview);
@@ -321,16 +338,18 @@ impl LinearAxisCascade {
         self.signals[8] = us;
         match solved {
             Ok((u, info)) => {
-                if info.status.is_fallback() || !u.iter().all(|v| v.is_finite()) {
+                let finite = u.iter().all(|v| v.is_finite());
+                if info.status.is_fallback() || !finite {
                     self.record.failures += 1;
-                } else {
+                }
+                if finite {
                     self.p_nmpc = [u[0], u[1]];
                 }
-                info.status
+                (info.status, finite)
             }
             Err(_) => {
                 self.record.failures += 1;
-                Status::NonFinite
+                (Status::NonFinite, false)
             }
         }
     }
@@ -385,9 +404,12 @@ impl Controller for LinearAxisCascade {
     fn step(&mut self, t_s: f64, reference: &[Jet], m: &[f64], u: &mut [f64]) -> StepStatus {
         let neutral = self.inverse.drive().valve.params().neutral_v;
         if m.len() < 4 || !m[..4].iter().all(|v| v.is_finite()) {
-            // The sample still counts, so the outer loop stays on its 5 ms grid.
+            // The sample still counts, so the outer loop stays on its 5 ms grid; the log shows
+            // no solve for it.
             self.samples += 1;
             self.record.bad_measurements += 1;
+            self.signals[8] = 0.0;
+            self.signals[9] = NO_SOLVE;
             u[..2].fill(neutral);
             return StepStatus::Failed;
         }
@@ -404,12 +426,18 @@ impl Controller for LinearAxisCascade {
         let (p_ff, p_ff_rate) = self.feedforward(reference);
         let mut status = StepStatus::Ok;
         if self.samples.is_multiple_of(self.ratio) {
-            let outcome = self.outer_step(t_s, &SVector::from([x, v]), reference[1][0]);
+            let (outcome, replaced) = self.outer_step(t_s, &SVector::from([x, v]), reference[1][0]);
             if outcome.is_fallback() {
                 status = StepStatus::Failed;
             }
             self.signals[9] = status_code(outcome);
-            self.p_ff_at_outer = p_ff;
+            if replaced {
+                // Anchored at the sample's start: the desired pressure leads the NMPC's held
+                // input by half the interval's feedforward change, which makes up for the
+                // inner loops' lag (anchored at the middle instead, seed001-mismatch's moving
+                // error rose from 0.338 to 0.360 mm and seed001's from 0.218 to 0.240 mm).
+                self.p_ff_at_outer = p_ff;
+            }
         } else {
             // No solve in this inner sample: no time, no status.
             self.signals[8] = 0.0;
@@ -440,6 +468,9 @@ impl Controller for LinearAxisCascade {
         s[5] = dp * 1e-5;
         s[6] = c.feedforward_w[0];
         s[7] = c.feedforward_w[1];
+        s[10] = v;
+        s[11] = c.feedback_w[0];
+        s[12] = c.feedback_w[1];
         status
     }
 

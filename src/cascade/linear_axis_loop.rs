@@ -31,7 +31,7 @@ use std::cell::{Cell, RefCell};
 use std::time::Instant;
 
 /// The loop's own log columns (the controller's signals follow).
-pub const COLUMNS: [&str; 17] = [
+pub const COLUMNS: [&str; 19] = [
     "t_s",
     "x_m",
     "v_mps",
@@ -47,6 +47,8 @@ pub const COLUMNS: [&str; 17] = [
     "e_p_mean_bar",
     "x_meas_m",
     "v_meas_mps",
+    "p_l_meas_bar",
+    "p_r_meas_bar",
     "fault_code",
     "step_failed",
 ];
@@ -236,6 +238,8 @@ impl Parts<'_> {
                     (p_ref - p_mean) * 1e-5,
                     m[0],
                     m[1],
+                    m[2] * 1e-5,
+                    m[3] * 1e-5,
                     faults.code(t),
                     f64::from(u8::from(failed.get())),
                 ]);

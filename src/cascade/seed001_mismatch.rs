@@ -12,9 +12,10 @@
 //!   (`docs/festo-static-fits.md`), so they cannot set a contraction-driven loop;
 //! - **force characteristic** +10 % on both muscles (the issue's +-10 %, the sign that makes
 //!   the muscles stronger than modelled: a positive gain error);
-//! - **friction**: viscous 30 N s/m and Coulomb 20 N against the model's 20 and 5 (the model's
-//!   values are estimates, `crate::plant::linear_axis`; four times the Coulomb part is a
-//!   plausible error for guideway seals);
+//! - **friction**: the rig's viscous part times 1.5 and Coulomb part times 4 (on the default
+//!   rig 30 N s/m and 20 N against the model's 20 and 5; the model's values are estimates,
+//!   `crate::plant::linear_axis`; four times the Coulomb part is a plausible error for
+//!   guideway seals);
 //! - **valves**: spool lag 1.6 ms and a 0.1 V dead zone ([`SpoolParams::default`]);
 //! - **sensors** ([`seed001_sensors`]): 10 um encoder quantisation (the issue; seed 003's
 //!   encoder), velocity noise 3 mm/s RMS (a 10 um count per 1 ms sample is 10 mm/s, and a
@@ -29,6 +30,10 @@ use crate::plant::linear_axis::LinearAxisParams;
 use crate::plant::sensors::Sensors;
 use crate::plant::spool::{DriveWithSpools, SpoolParams};
 
+/// Factors on the rig's viscous and Coulomb friction: 1.5 and 4 (20 -> 30 N s/m and
+/// 5 -> 20 N on the default rig; see the module docs).
+pub const FRICTION_FACTORS: (f64, f64) = (1.5, 4.0);
+
 /// Encoder resolution, m.
 pub const ENCODER_M: f64 = 10e-6;
 /// Seed of the sensor noise.
@@ -37,7 +42,7 @@ pub const NOISE_SEED: u64 = 1;
 /// The rig parameters of the perturbed plant (friction and force; see the module docs).
 pub fn mismatch_params(nominal: &LinearAxisParams) -> LinearAxisParams {
     let mut p = nominal.clone();
-    p.friction = mismatch_friction(&nominal.friction);
+    p.friction = mismatch_friction(&nominal.friction, FRICTION_FACTORS.0, FRICTION_FACTORS.1);
     p.muscle.force_n = p.muscle.force_n.scale(FORCE_FACTOR);
     p
 }
@@ -72,6 +77,9 @@ mod tests {
         let f0: f64 = model.muscle.force(0.155, 4e5);
         let f1: f64 = plant.drive.muscle.force(0.155, 4e5);
         assert!((f1 / f0 - FORCE_FACTOR).abs() < 1e-12);
+        let (fm, fp) = (&model.friction, &plant.drive.friction);
+        assert_eq!(fp.viscous, FRICTION_FACTORS.0 * fm.viscous);
+        assert_eq!(fp.coulomb, FRICTION_FACTORS.1 * fm.coulomb);
         // Moving the carriage out and back leaves a hysteresis force behind.
         let h0 = plant.drive.side_force(0, &x) - f1;
         for q in [0.17, 0.19, 0.17, 0.155] {

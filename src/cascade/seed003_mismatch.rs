@@ -36,7 +36,7 @@ pub const NOISE_SEED: u64 = 3;
 pub fn mismatch_plant(nominal: &HighSpeedAxisParams) -> HighSpeedAxisParams {
     let mut p = nominal.clone();
     p.hysteresis = mismatch_hysteresis(&nominal.hysteresis);
-    p.friction = mismatch_friction(&nominal.friction);
+    p.friction = mismatch_friction(&nominal.friction, FRICTION_FACTORS.0, FRICTION_FACTORS.1);
     p.muscle.force_n = p.muscle.force_n.scale(FORCE_FACTOR);
     p
 }
@@ -52,14 +52,23 @@ pub fn mismatch_hysteresis(nominal: &AspiParams) -> AspiParams {
     h
 }
 
-/// The perturbed friction: viscous 30 N s/m, Coulomb 20 N (see the module docs).
-pub fn mismatch_friction(nominal: &FrictionParams) -> FrictionParams {
+/// The perturbed friction: the rig's viscous and Coulomb coefficients times the factors
+/// (see the module docs).
+pub fn mismatch_friction(
+    nominal: &FrictionParams,
+    viscous_factor: f64,
+    coulomb_factor: f64,
+) -> FrictionParams {
     FrictionParams {
-        viscous: 30.0,
-        coulomb: 20.0,
+        viscous: nominal.viscous * viscous_factor,
+        coulomb: nominal.coulomb * coulomb_factor,
         ..*nominal
     }
 }
+
+/// Factors on the rig's viscous and Coulomb friction: 3 and 4 (10 -> 30 N s/m and 5 -> 20 N on
+/// the default rig; see the module docs).
+pub const FRICTION_FACTORS: (f64, f64) = (3.0, 4.0);
 
 /// The sensors of the module docs: the 10 um encoder and the noise of `(z', p_l, p_r, F_l,
 /// F_r)`, seeded with [`NOISE_SEED`].

@@ -78,6 +78,10 @@ pub struct SimSummary {
     /// has them (`crate::cascade::motion_metrics`).
     #[serde(skip_serializing_if = "Option::is_none")]
     pub phases: Option<MotionMetrics>,
+    /// Controller steps that failed (a non-finite measurement: the safe input applied), for
+    /// the runs that count them.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub failed_steps: Option<u64>,
     /// The injected faults and how the loop handled them (`crate::cascade::faults`).
     #[serde(skip_serializing_if = "Vec::is_empty")]
     pub faults: Vec<FaultReport>,
