@@ -165,3 +165,21 @@ pub fn require_finite(field: &str, value: f64) -> Result<(), Error> {
         ))
     }
 }
+
+/// Checks that `value` (field `field`) lies in `[lo, hi]`, the bounds named `lo_name` and
+/// `hi_name` in the message (e.g. an initial pressure between the valve's exhaust and supply).
+pub fn require_within(
+    field: &str,
+    value: f64,
+    (lo_name, lo): (&str, f64),
+    (hi_name, hi): (&str, f64),
+) -> Result<(), Error> {
+    if value >= lo && value <= hi {
+        Ok(())
+    } else {
+        Err(Error::invalid(
+            field,
+            format!("must lie in [{lo_name} = {lo}, {hi_name} = {hi}], got {value}"),
+        ))
+    }
+}

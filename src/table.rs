@@ -2,6 +2,8 @@
 //! column; and writing files atomically (a temporary file renamed into place, so a failed run
 //! never leaves a half-written output or destroys the previous one).
 
+mod units;
+
 use crate::error::Error;
 use std::io::Write;
 use std::path::Path;
@@ -19,7 +21,9 @@ pub struct Table {
 
 impl Table {
     /// Reads the columns `wanted` (by header name) from `path`. Every value must parse as a
-    /// finite number; at least one data row is required.
+    /// finite number; at least one data row is required; each wanted column must appear once
+    /// in the header; values must be plausible in the unit the column's name carries
+    /// (`_bar`, `_kpa`, `_m`: see `units`).
     pub fn read_columns(path: &Path, wanted: &[&str]) -> Result<Table, Error> {
         let csv_err = |line: usize, message: String| Error::Csv {
             path: path.to_path_buf(),
@@ -35,20 +39,7 @@ impl Table {
             .headers()
             .map_err(|e| csv_err(1, format!("cannot read the header: {e}")))?
             .clone();
-        let index: Vec<usize> = wanted
-            .iter()
-            .map(|name| {
-                headers.iter().position(|h| h == *name).ok_or_else(|| {
-                    csv_err(
-                        1,
-                        format!(
-                            "missing column `{name}` (found: {})",
-                            headers.iter().collect::<Vec<_>>().join(", ")
-                        ),
-                    )
-                })
-            })
-            .collect::<Result<_, _>>()?;
+        let index = locate_columns(&headers, wanted).map_err(|m| csv_err(1, m))?;
         let mut columns = vec![Vec::new(); wanted.len()];
         let mut lines = Vec::new();
         for record in reader.records() {
@@ -60,10 +51,12 @@ impl Table {
             for (j, &i) in index.iter().enumerate() {
                 let field = record.get(i).unwrap_or("");
                 let v: f64 = field.parse().map_err(|_| {
-                    csv_err(
-                        line,
-                        format!("column `{}`: `{field}` is not a number", wanted[j]),
-                    )
+                    let what = if field.is_empty() {
+                        "an empty cell is not a number".to_string()
+                    } else {
+                        format!("`{field}` is not a number")
+                    };
+                    csv_err(line, format!("column `{}`: {what}", wanted[j]))
                 })?;
                 if !v.is_finite() {
                     return Err(csv_err(
@@ -78,12 +71,58 @@ impl Table {
         if lines.is_empty() {
             return Err(csv_err(2, "no data rows".to_string()));
         }
+        for (name, values) in wanted.iter().zip(&columns) {
+            if let Some((k, message)) = units::implausible(name, values) {
+                return Err(csv_err(lines[k], message));
+            }
+        }
         Ok(Table {
             names: wanted.iter().map(|s| s.to_string()).collect(),
             columns,
             lines,
         })
     }
+}
+
+/// The position of each `wanted` column in `headers`; the message says what is wrong with
+/// the header otherwise (empty file, a column missing or given twice, another delimiter).
+fn locate_columns(headers: &csv::StringRecord, wanted: &[&str]) -> Result<Vec<usize>, String> {
+    if headers.iter().all(str::is_empty) {
+        return Err("the file is empty: no header row".into());
+    }
+    let found = || headers.iter().collect::<Vec<_>>().join(", ");
+    wanted
+        .iter()
+        .map(|name| {
+            let at: Vec<usize> = (0..headers.len())
+                .filter(|&i| &headers[i] == *name)
+                .collect();
+            match at[..] {
+                [i] => Ok(i),
+                [] => {
+                    let delimiter = [';', '\t', '|']
+                        .into_iter()
+                        .find(|d| headers.iter().any(|h| h.contains(*d)));
+                    Err(match delimiter {
+                        Some(d) => format!(
+                            "missing column `{name}`: the header is separated by {d:?}, \
+                             but pamkit reads comma-separated files (found: {})",
+                            found()
+                        ),
+                        None => format!("missing column `{name}` (found: {})", found()),
+                    })
+                }
+                _ => Err(format!(
+                    "column `{name}` appears {} times (columns {}): which one is meant?",
+                    at.len(),
+                    at.iter()
+                        .map(|i| (i + 1).to_string())
+                        .collect::<Vec<_>>()
+                        .join(" and ")
+                )),
+            }
+        })
+        .collect()
 }
 
 /// Writes `path` atomically: the content goes to a temporary file in the same folder, which
@@ -145,6 +184,42 @@ mod tests {
             .unwrap_err()
             .to_string();
         assert!(e.contains("line 3"), "{e}");
+    }
+
+    #[test]
+    fn header_errors_say_what_is_wrong() {
+        let dir = tempfile::tempdir().unwrap();
+        let p = dir.path().join("in.csv");
+        let err = |text: &str| {
+            std::fs::write(&p, text).unwrap();
+            Table::read_columns(&p, &["t_s", "u_v"])
+                .unwrap_err()
+                .to_string()
+        };
+        let e = err("");
+        assert!(e.contains("line 1") && e.contains("empty"), "{e}");
+        let e = err("t_s;u_v\n0;1\n");
+        assert!(e.contains("line 1") && e.contains("';'"), "{e}");
+        let e = err("t_s\tu_v\n0\t1\n");
+        assert!(e.contains("'\\t'"), "{e}");
+        let e = err("t_s,u_v,u_v\n0,1,2\n");
+        assert!(e.contains("`u_v` appears 2 times (columns 2 and 3)"), "{e}");
+        let e = err("t_s,u_v\n0,\n");
+        assert!(e.contains("line 2") && e.contains("empty cell"), "{e}");
+        // Columns that are not asked for may repeat.
+        std::fs::write(&p, "t_s,u_v,note,note\n0,1,a,b\n").unwrap();
+        assert!(Table::read_columns(&p, &["t_s", "u_v"]).is_ok());
+    }
+
+    #[test]
+    fn values_implausible_in_the_columns_unit_are_errors_at_their_line() {
+        let dir = tempfile::tempdir().unwrap();
+        let p = dir.path().join("in.csv");
+        std::fs::write(&p, "t_s,p_bar\n0,4\n0.1,400000\n").unwrap();
+        let e = Table::read_columns(&p, &["t_s", "p_bar"])
+            .unwrap_err()
+            .to_string();
+        assert!(e.contains("line 3") && e.contains("look like Pa"), "{e}");
     }
 
     #[test]

@@ -82,7 +82,7 @@ pub(crate) fn run(args: ReferenceArgs) -> Result<(), Error> {
     let mut y = vec![[0.0; JET_LEN]; outputs];
     let mut row = Vec::new();
     let mut u = [0.0; 2];
-    let steps = (duration_s / args.sample_time_s).round() as u64;
+    let steps = crate::plant::simulate::sample_count(duration_s, args.sample_time_s)?;
     for k in 0..=steps {
         let t = k as f64 * args.sample_time_s;
         row.clear();

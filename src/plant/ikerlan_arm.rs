@@ -22,7 +22,7 @@
 //! - friction: viscous 0.1 N m s/rad, Coulomb 0.3 N m: engineering estimates of the
 //!   "significant influence of friction" the seed reports (section III); to be identified.
 
-use crate::error::{require_non_negative, require_positive, Error};
+use crate::error::{require_non_negative, require_positive, require_within, Error};
 use crate::plant::datasheet::dmsp20_muscle;
 use crate::plant::disturbance::DisturbanceParams;
 use crate::plant::drive::{at_rest, AntagonisticDrive, Side};
@@ -139,6 +139,12 @@ impl IkerlanArmParams {
         require_positive("lever_radius_m", self.lever_radius_m)?;
         require_non_negative("centre_contraction_m", self.centre_contraction_m)?;
         require_positive("initial_pressure_pa", self.initial_pressure_pa)?;
+        require_within(
+            "initial_pressure_pa",
+            self.initial_pressure_pa,
+            ("valve.exhaust_pa", self.valve.exhaust_pa),
+            ("valve.supply_pa", self.valve.supply_pa),
+        )?;
         if !self.initial_angle_rad.is_finite() {
             return Err(Error::invalid("initial_angle_rad", "must be finite"));
         }

@@ -208,7 +208,7 @@ fn invalid(field: &'static str, reason: &str) -> IntegrateError {
 /// Defaults: `rtol = 1e-8`, `atol = 1e-10`, `h_initial = 1e-4`, `h_min = 1e-12`,
 /// `h_max = +inf` (omit it in JSON, which cannot spell infinity), `max_steps = 1e7`.
 #[derive(Clone, Copy, Debug, PartialEq, serde::Serialize, serde::Deserialize)]
-#[serde(default)]
+#[serde(default, deny_unknown_fields)]
 pub struct AdaptiveSettings {
     /// Relative tolerance, finite and `> 0`.
     pub rtol: f64,

@@ -10,7 +10,7 @@ use std::path::Path;
 
 /// Shape of a generated excitation.
 #[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
-#[serde(rename_all = "kebab-case", tag = "kind")]
+#[serde(rename_all = "kebab-case", tag = "kind", deny_unknown_fields)]
 pub enum Waveform {
     /// `s(t) = 0` before `at_s`, 1 after.
     Step {

@@ -10,6 +10,27 @@ use crate::plant::integrate::{
 use crate::plant::model::ContinuousModel;
 use nalgebra::SVector;
 
+/// Most samples one run may have: 1e8 is 28 hours at the seeds' fastest 1 kHz sampling, and
+/// a log of about 10 GB; beyond it a run is a typo (a sample time in the wrong unit), and the
+/// sample counter or the log's allocation would overflow first.
+pub const MAX_SAMPLES: f64 = 1e8;
+
+/// The number of samples after the initial one of a run of `duration_s` at `sample_time_s`
+/// (both already checked positive), or an error naming `duration_s` beyond [`MAX_SAMPLES`].
+pub fn sample_count(duration_s: f64, sample_time_s: f64) -> Result<u64, Error> {
+    let samples = (duration_s / sample_time_s).round();
+    if samples > MAX_SAMPLES {
+        return Err(Error::invalid(
+            "duration_s",
+            format!(
+                "{duration_s} s at {sample_time_s} s per sample is {samples:.3e} samples; at most \
+                 {MAX_SAMPLES:e} (raise the sample time or shorten the run)"
+            ),
+        ));
+    }
+    Ok(samples as u64)
+}
+
 /// How to integrate within one sample.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub enum Integrator {
@@ -54,9 +75,15 @@ impl SimOptions {
     pub fn validate(&self) -> Result<(), Error> {
         crate::error::require_positive("duration_s", self.duration_s)?;
         crate::error::require_positive("sample_time_s", self.sample_time_s)?;
-        if let Integrator::Adaptive(a) = &self.integrator {
-            a.validate()
-                .map_err(|e| Error::invalid("adaptive", e.to_string()))?;
+        sample_count(self.duration_s, self.sample_time_s)?;
+        match &self.integrator {
+            Integrator::Adaptive(a) => a
+                .validate()
+                .map_err(|e| Error::invalid("adaptive", e.to_string()))?,
+            Integrator::Fixed { substeps: 0, .. } => {
+                return Err(Error::invalid("substeps", "must be at least 1"))
+            }
+            Integrator::Fixed { .. } => {}
         }
         Ok(())
     }
