@@ -106,3 +106,26 @@ fn degree_zero_and_bad_laws_are_rejected() {
         .to_string()
         .contains("`x`"));
 }
+
+#[test]
+fn indefinite_q_is_rejected_naming_q_and_its_eigenvalue() {
+    // diag(1, -1): the cost is unbounded below along x2; eigenvalue -1.
+    let e = system_error(&GOOD.replace("[0.0, 1.0]]", "[0.0, -1.0]]"));
+    assert!(
+        e.contains("`q`") && e.contains("positive semi-definite") && e.contains("-1e0"),
+        "{e}"
+    );
+    // Semi-definite is fine: only x1 weighted.
+    let sys = SystemFile::from_json(&GOOD.replace("[0.0, 1.0]]", "[0.0, 0.0]]"))
+        .unwrap()
+        .into_system();
+    assert!(sys.is_ok());
+}
+
+#[test]
+fn an_absurd_degree_is_an_error_not_an_overflow() {
+    let sys = SystemFile::from_json(GOOD).unwrap().into_system().unwrap();
+    // C(2 + 100001, 2) = 5.0e9 value-function monomials.
+    let e = synthesise(&sys, 100_000).unwrap_err().to_string();
+    assert!(e.contains("`degree`") && e.contains("5.000e9"), "{e}");
+}

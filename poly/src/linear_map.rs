@@ -186,7 +186,10 @@ impl Ranker {
         for s in 0..=size {
             binom[s][0] = 1;
             for t in 1..=s {
-                binom[s][t] = binom[s - 1][t - 1] + if t < s { binom[s - 1][t] } else { 0 };
+                // Saturating: with many variables the middle coefficients exceed usize, but a
+                // rank only ever needs those that count monomials that exist in memory.
+                binom[s][t] =
+                    binom[s - 1][t - 1].saturating_add(if t < s { binom[s - 1][t] } else { 0 });
             }
         }
         Ranker { n, binom }

@@ -26,7 +26,8 @@ impl PolySystem {
     /// `q` is `n×n`, `r` is `m×m`, `cross` (`N`, default zero) is `n×m`, `extra_cost` (`l`,
     /// default zero) is in `n + m` variables with no terms of degree below 3.
     ///
-    /// Symmetry and definiteness of `q` and `r` are checked by the Riccati stage.
+    /// `q` must be positive semi-definite (its symmetric part, checked here); symmetry of `q`
+    /// and `r` and definiteness of `r` are checked by the Riccati stage.
     ///
     /// # Errors
     /// [`HjbError::Invalid`] naming `f`, `f[i]`, `q`, `r`, `cross` or `l`.
@@ -58,6 +59,7 @@ impl PolySystem {
             }
         }
         check_matrix("q", &q, n, n)?;
+        check_positive_semidefinite("q", &q)?;
         check_matrix("r", &r, m, m)?;
         let cross = cross.unwrap_or_else(|| DMatrix::zeros(n, m));
         check_matrix("cross", &cross, n, m)?;
@@ -211,6 +213,22 @@ fn check_poly(field: &str, p: &Poly, nvars: usize) -> Result<(), HjbError> {
         return Err(HjbError::invalid(
             field,
             format!("coefficient of {e:?} is {c}"),
+        ));
+    }
+    Ok(())
+}
+
+/// The symmetric part of `m` has no eigenvalue below `-1e-12` times its largest magnitude
+/// (rounding), so that the cost `x' m x` is bounded below.
+fn check_positive_semidefinite(field: &str, m: &DMatrix<f64>) -> Result<(), HjbError> {
+    let sym = (m + m.transpose()) * 0.5;
+    let eig = sym.symmetric_eigenvalues();
+    let scale = eig.iter().fold(0.0f64, |a, v| a.max(v.abs()));
+    let min = eig.iter().copied().fold(f64::INFINITY, f64::min);
+    if min < -1e-12 * scale {
+        return Err(HjbError::invalid(
+            field,
+            format!("must be positive semi-definite, has eigenvalue {min:e}"),
         ));
     }
     Ok(())
