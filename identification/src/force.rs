@@ -14,7 +14,7 @@ use serde::{Deserialize, Serialize};
 
 /// The structure of the force polynomial.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
-#[serde(rename_all = "snake_case", tag = "form")]
+#[serde(rename_all = "snake_case", tag = "form", deny_unknown_fields)]
 pub enum ForceForm {
     /// `F1(dl) p - F2(dl)` (seed 001 eq. 4).
     Separable {

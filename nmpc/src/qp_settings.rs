@@ -17,7 +17,7 @@ pub enum QpBackendKind {
 
 /// How many QPs per sample.
 #[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
-#[serde(rename_all = "kebab-case", tag = "kind")]
+#[serde(rename_all = "kebab-case", tag = "kind", deny_unknown_fields)]
 pub enum QpMode {
     /// Real-time iteration: one QP per sample, full step (the seed's one iteration per
     /// sample, with hard bounds).

@@ -4,7 +4,7 @@ use serde::{Deserialize, Serialize};
 
 /// How the regularisation `mu` of `S = J J^T + mu I` (seed 001 eq. 28) is chosen.
 #[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
-#[serde(rename_all = "kebab-case", tag = "kind")]
+#[serde(rename_all = "kebab-case", tag = "kind", deny_unknown_fields)]
 pub enum Regularisation {
     /// `mu = relative * max(diag S) + absolute`, every iteration.
     Fixed {
