@@ -395,3 +395,40 @@ fn the_real_bench_data_with_repeated_timestamps_still_fits() {
     ]);
     assert!(o.status.success(), "{}", stderr(&o));
 }
+
+#[test]
+fn outputs_that_cannot_be_written_leave_no_partial_file() {
+    let d = tempfile::tempdir().unwrap();
+    // The log's target is a non-empty folder: the rename onto it fails after the data was
+    // written to the temporary file, which must be removed again.
+    let busy = d.path().join("busy.csv");
+    std::fs::create_dir(&busy).unwrap();
+    std::fs::write(busy.join("keep"), "x").unwrap();
+    let o = pamkit(&["sim", "--duration", "0.05", "--log", s(&busy)]);
+    assert_clean_failure(&o, &["busy.csv"]);
+    let mut left: Vec<String> = std::fs::read_dir(d.path())
+        .unwrap()
+        .map(|e| e.unwrap().file_name().to_string_lossy().into_owned())
+        .collect();
+    left.sort();
+    assert_eq!(left, ["busy.csv"], "no temporary file may remain");
+    assert_eq!(std::fs::read_to_string(busy.join("keep")).unwrap(), "x");
+    // A plot that cannot be drawn (unknown extension) leaves nothing either.
+    let log = d.path().join("ok.csv");
+    let o = pamkit(&[
+        "sim",
+        "--duration",
+        "0.05",
+        "--log",
+        s(&log),
+        "--plot",
+        s(&d.path().join("plot.jpg")),
+    ]);
+    assert_clean_failure(&o, &["plot.jpg", ".png or .svg"]);
+    assert!(!d.path().join("plot.jpg").exists());
+    assert!(std::fs::read_dir(d.path()).unwrap().all(|e| !e
+        .unwrap()
+        .file_name()
+        .to_string_lossy()
+        .contains("partial")));
+}
