@@ -17,19 +17,9 @@ fn s(p: &Path) -> &str {
     p.to_str().unwrap()
 }
 
-/// `pamkit fit pma` on a log with `text`.
+/// `pamkit fit pma` on a log `log.csv` holding `text`.
 fn fit_pma(dir: &Path, text: &str) -> std::process::Output {
-    let log = write(dir, "log.csv", text);
-    pamkit(&[
-        "fit",
-        "pma",
-        "--log",
-        s(&log),
-        "--out",
-        s(&dir.join("m.json")),
-        "--report",
-        s(&dir.join("r.json")),
-    ])
+    common::fit_text(dir, "pma", "log.csv", text)
 }
 
 /// `pamkit reference` along a move list (the linear axis's `x_m, p_mean_bar`) with `text`.

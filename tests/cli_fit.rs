@@ -270,18 +270,7 @@ fn fit_ok(dir: &Path, kind: &str, log: &Path) -> (PathBuf, Value) {
 }
 
 fn fit_log(dir: &Path, kind: &str, text: &str) -> Output {
-    let log = dir.join("bad.csv");
-    std::fs::write(&log, text).unwrap();
-    pamkit(&[
-        "fit",
-        kind,
-        "--log",
-        s(&log),
-        "--out",
-        s(&dir.join("m.json")),
-        "--report",
-        s(&dir.join("r.json")),
-    ])
+    common::fit_text(dir, kind, "bad.csv", text)
 }
 
 #[test]

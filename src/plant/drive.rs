@@ -214,3 +214,18 @@ impl ContinuousModel<4, 2> for AntagonisticDrive {
         }
     }
 }
+
+/// Checks that `pressure_pa` (field `field`) lies between the valve's exhaust and supply
+/// pressures, the only pressures the valve can hold a muscle at.
+pub fn require_valve_range(
+    field: &str,
+    pressure_pa: f64,
+    valve: &crate::plant::valve::ValveParams,
+) -> Result<(), Error> {
+    crate::error::require_within(
+        field,
+        pressure_pa,
+        ("valve.exhaust_pa", valve.exhaust_pa),
+        ("valve.supply_pa", valve.supply_pa),
+    )
+}

@@ -31,10 +31,10 @@
 //!   provides it;
 //! - friction: viscous 10 N s/m, Coulomb 5 N (engineering estimate, as the linear axis).
 
-use crate::error::{require_non_negative, require_positive, require_within, Error};
+use crate::error::{require_non_negative, require_positive, Error};
 use crate::plant::datasheet::dmsp20_muscle;
 use crate::plant::disturbance::DisturbanceParams;
-use crate::plant::drive::{at_rest, AntagonisticDrive, Side};
+use crate::plant::drive::{at_rest, require_valve_range, AntagonisticDrive, Side};
 use crate::plant::friction::FrictionParams;
 use crate::plant::hysteresis::{Aspi, AspiParams};
 use crate::plant::muscle::{Muscle, MuscleParams};
@@ -133,19 +133,8 @@ impl HighSpeedAxisParams {
         require_positive("pulley_radius_m", self.pulley_radius_m)?;
         require_positive("pressure_max_pa", self.pressure_max_pa)?;
         require_positive("initial_pressure_pa", self.initial_pressure_pa)?;
-        let (exhaust, supply) = (self.valve.exhaust_pa, self.valve.supply_pa);
-        require_within(
-            "pressure_max_pa",
-            self.pressure_max_pa,
-            ("valve.exhaust_pa", exhaust),
-            ("valve.supply_pa", supply),
-        )?;
-        require_within(
-            "initial_pressure_pa",
-            self.initial_pressure_pa,
-            ("valve.exhaust_pa", exhaust),
-            ("valve.supply_pa", supply),
-        )?;
+        require_valve_range("pressure_max_pa", self.pressure_max_pa, &self.valve)?;
+        require_valve_range("initial_pressure_pa", self.initial_pressure_pa, &self.valve)?;
         if self.pulleys_per_tackle == 0 {
             return Err(Error::invalid("pulleys_per_tackle", "must be at least 1"));
         }

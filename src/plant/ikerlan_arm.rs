@@ -22,10 +22,10 @@
 //! - friction: viscous 0.1 N m s/rad, Coulomb 0.3 N m: engineering estimates of the
 //!   "significant influence of friction" the seed reports (section III); to be identified.
 
-use crate::error::{require_non_negative, require_positive, require_within, Error};
+use crate::error::{require_non_negative, require_positive, Error};
 use crate::plant::datasheet::dmsp20_muscle;
 use crate::plant::disturbance::DisturbanceParams;
-use crate::plant::drive::{at_rest, AntagonisticDrive, Side};
+use crate::plant::drive::{at_rest, require_valve_range, AntagonisticDrive, Side};
 use crate::plant::friction::FrictionParams;
 use crate::plant::ikerlan_models::IkerlanLinearModel;
 use crate::plant::muscle::{Muscle, MuscleParams};
@@ -139,12 +139,7 @@ impl IkerlanArmParams {
         require_positive("lever_radius_m", self.lever_radius_m)?;
         require_non_negative("centre_contraction_m", self.centre_contraction_m)?;
         require_positive("initial_pressure_pa", self.initial_pressure_pa)?;
-        require_within(
-            "initial_pressure_pa",
-            self.initial_pressure_pa,
-            ("valve.exhaust_pa", self.valve.exhaust_pa),
-            ("valve.supply_pa", self.valve.supply_pa),
-        )?;
+        require_valve_range("initial_pressure_pa", self.initial_pressure_pa, &self.valve)?;
         if !self.initial_angle_rad.is_finite() {
             return Err(Error::invalid("initial_angle_rad", "must be finite"));
         }

@@ -22,10 +22,10 @@
 //! - initial state: centre of the stroke at 4 bar in both muscles, valves closed: an
 //!   equilibrium by symmetry.
 
-use crate::error::{require_positive, require_within, Error};
+use crate::error::{require_positive, Error};
 use crate::plant::datasheet::dmsp20_muscle;
 use crate::plant::disturbance::DisturbanceParams;
-use crate::plant::drive::{at_rest, AntagonisticDrive, Side};
+use crate::plant::drive::{at_rest, require_valve_range, AntagonisticDrive, Side};
 use crate::plant::friction::FrictionParams;
 use crate::plant::muscle::{Muscle, MuscleParams};
 use crate::plant::pressure::GasParams;
@@ -125,12 +125,7 @@ impl LinearAxisParams {
                 format!("must exceed pressure_min_pa ({} Pa)", self.pressure_min_pa),
             ));
         }
-        require_within(
-            "initial_pressure_pa",
-            self.initial_pressure_pa,
-            ("valve.exhaust_pa", self.valve.exhaust_pa),
-            ("valve.supply_pa", self.valve.supply_pa),
-        )?;
+        require_valve_range("initial_pressure_pa", self.initial_pressure_pa, &self.valve)?;
         if !(0.0..=self.max_contraction_m).contains(&self.initial_position_m) {
             return Err(Error::invalid(
                 "initial_position_m",

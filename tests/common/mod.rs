@@ -27,6 +27,24 @@ pub fn assert_clean_failure(o: &Output, needles: &[&str]) {
     }
 }
 
+/// `pamkit fit KIND` on a log `dir/log_name` holding `text`, with the model and report
+/// written next to it.
+pub fn fit_text(dir: &std::path::Path, kind: &str, log_name: &str, text: &str) -> Output {
+    let log = dir.join(log_name);
+    std::fs::write(&log, text).unwrap();
+    let path = |p: std::path::PathBuf| p.to_str().unwrap().to_string();
+    pamkit(&[
+        "fit",
+        kind,
+        "--log",
+        &path(log.clone()),
+        "--out",
+        &path(dir.join("m.json")),
+        "--report",
+        &path(dir.join("r.json")),
+    ])
+}
+
 /// Standard output as text.
 pub fn stdout(o: &Output) -> String {
     String::from_utf8_lossy(&o.stdout).into_owned()
