@@ -116,6 +116,7 @@ pub struct TransferFunction {
 }
 
 #[derive(Deserialize)]
+#[serde(deny_unknown_fields)]
 struct RawTransferFunction {
     num: Vec<f64>,
     den: Vec<f64>,
