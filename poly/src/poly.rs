@@ -143,9 +143,10 @@ impl Poly {
         nvars: usize,
         terms: I,
     ) -> Result<Poly, PolyError> {
-        let iter = terms.into_iter();
-        let mut buf = TermBuf::with_capacity(nvars, iter.size_hint().0);
-        for (term, (exp, coef)) in iter.enumerate() {
+        // No capacity from `nvars` up front: it may come from a file (a huge `nvars` with
+        // short exponents is an arity error below, not an allocation of `nvars` entries).
+        let mut buf = TermBuf::new(nvars);
+        for (term, (exp, coef)) in terms.into_iter().enumerate() {
             if exp.len() != nvars {
                 return Err(PolyError::ExponentArity {
                     term,
