@@ -151,5 +151,8 @@ proptest! {
 fn a_huge_nvars_is_an_arity_error_not_an_allocation() {
     let text = r#"{"nvars": 999000000002, "terms": [{"exp": [0, 1], "coef": 1.0}]}"#;
     let e = serde_json::from_str::<Poly>(text).unwrap_err().to_string();
-    assert!(e.contains("exp has 2 entries, nvars is 999000000002"), "{e}");
+    assert!(
+        e.contains("exp has 2 entries, nvars is 999000000002"),
+        "{e}"
+    );
 }
