@@ -67,7 +67,10 @@ fn run(data: &[u8]) -> Result<()> {
     let Ok(mut nmpc) = nmpc else {
         return Ok(());
     };
-    assert!(s.validate().is_ok(), "an NMPC was built from invalid settings");
+    assert!(
+        s.validate().is_ok(),
+        "an NMPC was built from invalid settings"
+    );
     let intermediate: Vec<SVector<f64, 2>> = s
         .intermediate_points
         .iter()
@@ -86,7 +89,9 @@ fn run(data: &[u8]) -> Result<()> {
             outputs: &outputs,
             tail_input: SVector::from([any(&mut u)?, any(&mut u)?]),
         };
-        let (applied, info) = nmpc.solve(&x, &target).expect("the target matches the settings");
+        let (applied, info) = nmpc
+            .solve(&x, &target)
+            .expect("the target matches the settings");
         let nan_in = x.iter().any(|v| v.is_nan()) || !target.is_finite();
         if nan_in {
             assert_eq!(info.status, Status::NonFinite, "{x:?} {target:?}");

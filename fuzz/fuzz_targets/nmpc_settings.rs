@@ -25,7 +25,12 @@ fuzz_target!(|data: &[u8]| {
     };
     let p_mean = [4e5];
     let outputs = &p_mean[..nmpc.settings().input_outputs.len().min(1)];
-    let target = outer_target(&nmpc, (0.15, 0.0, 0.0, 4e5), &[4e5], pressure_bounds(&params));
+    let target = outer_target(
+        &nmpc,
+        (0.15, 0.0, 0.0, 4e5),
+        &[4e5],
+        pressure_bounds(&params),
+    );
     let target = pamkit_nmpc::target::Target { outputs, ..target };
     if let Ok((u, _)) = nmpc.solve(&SVector::from([0.1, 0.0]), &target) {
         assert!(u.iter().all(|v| v.is_finite()));

@@ -26,5 +26,9 @@ fuzz_target!(|data: &[u8]| {
     };
     let nominal = sim.excitation().nominal;
     // A run may end in `Error::Diverged`; it must not panic.
-    let _ = sim.run(&mut |_, u| u.copy_from_slice(&nominal), &options, &mut |_, _| {});
+    let _ = sim.run(
+        &mut |_, u| u.copy_from_slice(&nominal),
+        &options,
+        &mut |_, _| {},
+    );
 });
