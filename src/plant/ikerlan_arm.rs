@@ -25,7 +25,7 @@
 use crate::error::{require_non_negative, require_positive, Error};
 use crate::plant::datasheet::dmsp20_muscle;
 use crate::plant::disturbance::DisturbanceParams;
-use crate::plant::drive::{at_rest, AntagonisticDrive, Side};
+use crate::plant::drive::{at_rest, require_valve_range, AntagonisticDrive, Side};
 use crate::plant::friction::FrictionParams;
 use crate::plant::ikerlan_models::IkerlanLinearModel;
 use crate::plant::muscle::{Muscle, MuscleParams};
@@ -139,6 +139,7 @@ impl IkerlanArmParams {
         require_positive("lever_radius_m", self.lever_radius_m)?;
         require_non_negative("centre_contraction_m", self.centre_contraction_m)?;
         require_positive("initial_pressure_pa", self.initial_pressure_pa)?;
+        require_valve_range("initial_pressure_pa", self.initial_pressure_pa, &self.valve)?;
         if !self.initial_angle_rad.is_finite() {
             return Err(Error::invalid("initial_angle_rad", "must be finite"));
         }
