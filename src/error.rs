@@ -56,6 +56,12 @@ pub enum Error {
         /// The valid names, comma separated.
         valid: String,
     },
+    /// A SIGTERM or SIGINT stopped the simulation (`crate::interrupt`).
+    #[error("interrupted by a signal at t = {t_s} s; the log holds every sample before it")]
+    Interrupted {
+        /// Time of the first sample not simulated.
+        t_s: f64,
+    },
     /// A simulation produced a non-finite state.
     #[error("simulation diverged at t = {t_s} s: state is not finite ({detail})")]
     Diverged {

@@ -12,6 +12,7 @@ pub mod cascade;
 pub mod cli;
 pub mod control;
 pub mod error;
+pub mod interrupt;
 pub mod log;
 pub mod plant;
 pub mod plot;

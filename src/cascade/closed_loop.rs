@@ -144,6 +144,29 @@ impl<R: ContinuousModel<N, M>, const N: usize, const M: usize> ContinuousModel<N
     }
 }
 
+/// As [`run_closed_loop`], but on the linear axis the log is also streamed to `stream` as it
+/// is written, and an error in mid-run (divergence, a SIGTERM) is returned beside the run
+/// that stopped, whose log and summary hold every sample before it (the summary records the
+/// error). Other rigs run as [`run_closed_loop`] does (their log is written by the caller).
+pub fn run_closed_loop_streamed(
+    params: &RigParams,
+    scenario: &Scenario,
+    controller: &mut dyn Controller,
+    options: &SimOptions,
+    stream: Option<&std::path::Path>,
+    progress: &mut dyn FnMut(u64, u64),
+) -> Result<(ClosedLoopRun, Option<Error>), Error> {
+    if let RigParams::LinearAxis(p) = params {
+        options.validate()?;
+        let mut run = run_linear_axis(p, scenario, controller, options, stream, progress)?;
+        let error = run.error.take();
+        let mut done = linear_axis_run(run, scenario, &*controller, options);
+        done.summary.error = error.as_ref().map(|e| e.to_string());
+        return Ok((done, error));
+    }
+    run_closed_loop(params, scenario, controller, options, progress).map(|r| (r, None))
+}
+
 /// Runs `controller` on the rig `params` along `scenario`, from the scenario's initial state
 /// (or the rig's), calling `progress(done, total)` now and then.
 pub fn run_closed_loop(
@@ -155,7 +178,10 @@ pub fn run_closed_loop(
 ) -> Result<ClosedLoopRun, Error> {
     options.validate()?;
     if let RigParams::LinearAxis(p) = params {
-        let run = run_linear_axis(p, scenario, controller, options, progress)?;
+        let mut run = run_linear_axis(p, scenario, controller, options, None, progress)?;
+        if let Some(e) = run.error.take() {
+            return Err(e);
+        }
         return Ok(linear_axis_run(run, scenario, &*controller, options));
     }
     let initial = match params {
@@ -233,6 +259,7 @@ pub fn run_closed_loop(
         phases: None,
         failed_steps: None,
         faults: Vec::new(),
+        error: None,
     };
     Ok(ClosedLoopRun {
         log,
@@ -284,6 +311,7 @@ fn linear_axis_run(
         )),
         failed_steps: Some(run.failed_steps),
         faults: fault_reports(&run.log, &scenario.faults),
+        error: None,
     };
     ClosedLoopRun {
         log: run.log,

@@ -228,6 +228,7 @@ pub fn run_feedforward(
         phases: None,
         failed_steps: None,
         faults: Vec::new(),
+        error: None,
     };
     Ok(FeedforwardRun { log, summary })
 }

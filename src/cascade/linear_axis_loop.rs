@@ -17,7 +17,7 @@ use crate::cascade::scenario::Scenario;
 use crate::cascade::seed001_mismatch::{mismatch_plant, seed001_sensors};
 use crate::control::drive_inverse::DriveInverse;
 use crate::error::Error;
-use crate::log::Log;
+use crate::log::{Log, LogWriter};
 use crate::plant::disturbance::DisturbanceParams;
 use crate::plant::drive::at_rest;
 use crate::plant::linear_axis::LinearAxisParams;
@@ -28,6 +28,7 @@ use nalgebra::{SMatrix, SVector};
 use pamkit_flatness::JET_LEN;
 use pamkit_poly::Scalar;
 use std::cell::{Cell, RefCell};
+use std::path::Path;
 use std::time::Instant;
 
 /// The loop's own log columns (the controller's signals follow).
@@ -54,22 +55,29 @@ pub const COLUMNS: [&str; 19] = [
 ];
 
 /// A finished linear-axis run.
-#[derive(Clone, Debug)]
+#[derive(Debug)]
 pub struct LinearAxisRun {
-    /// The log (see the module docs).
+    /// The log (see the module docs), up to the last sample simulated.
     pub log: Log,
+    /// What stopped the simulation before its end (divergence, a signal), if anything; the
+    /// log and the streamed file then hold every sample before it.
+    pub error: Option<Error>,
     /// Wall time of every controller step, us.
     pub step_us: Vec<f64>,
     /// Steps the controller reported as failed.
     pub failed_steps: u64,
 }
 
-/// Closes `controller` around the linear axis `params` along `scenario`.
+/// Closes `controller` around the linear axis `params` along `scenario`; with `stream`, every
+/// row is also written and flushed to `<stream>.partial` as it is logged, and the file is
+/// renamed to `stream` at the end, also when the run stops early (`LinearAxisRun::error`).
+/// Errors before the first sample (bad parameters, an unwritable file) are `Err`.
 pub fn run_linear_axis(
     params: &LinearAxisParams,
     scenario: &Scenario,
     controller: &mut dyn Controller,
     options: &SimOptions,
+    stream: Option<&Path>,
     progress: &mut dyn FnMut(u64, u64),
 ) -> Result<LinearAxisRun, Error> {
     options.validate()?;
@@ -96,10 +104,17 @@ pub fn run_linear_axis(
         let (plant, degraded) = (mismatch_plant(params, x0)?, mismatch_plant(&low, x0)?);
         let state = plant.state(&x_rest);
         let sensors = Some(seed001_sensors());
-        loop_parts.run([plant, degraded], state, sensors, controller, progress)
+        loop_parts.run(
+            [plant, degraded],
+            state,
+            sensors,
+            controller,
+            stream,
+            progress,
+        )
     } else {
         let drives = [params.build()?, low.build()?];
-        loop_parts.run(drives, x_rest, None, controller, progress)
+        loop_parts.run(drives, x_rest, None, controller, stream, progress)
     }
 }
 
@@ -146,6 +161,7 @@ impl Parts<'_> {
         x0: SVector<f64, N>,
         mut sensors: Option<Sensors>,
         controller: &mut dyn Controller,
+        stream: Option<&Path>,
         progress: &mut dyn FnMut(u64, u64),
     ) -> Result<LinearAxisRun, Error> {
         let reference = &self.scenario.reference;
@@ -169,6 +185,11 @@ impl Parts<'_> {
         let mut columns: Vec<String> = COLUMNS.iter().map(|c| c.to_string()).collect();
         columns.extend(names.iter().map(|c| c.to_string()));
         let total = self.options.steps();
+        let mut writer = match stream {
+            Some(path) => Some(LogWriter::create(path, &columns)?),
+            None => None,
+        };
+        let mut write_error: Option<Error> = None;
         let mut log = Log::new(columns);
         log.reserve_rows(total as usize + 1);
         let mut row = vec![0.0; COLUMNS.len() + names.len()];
@@ -178,7 +199,7 @@ impl Parts<'_> {
         let mut failed_steps = 0u64;
         let mut y = [[0.0; JET_LEN]; 2];
         let disturbance = self.disturbance;
-        simulate(
+        let outcome = simulate(
             &mut plant,
             x0,
             self.options,
@@ -245,12 +266,18 @@ impl Parts<'_> {
                 ]);
                 row[COLUMNS.len()..].copy_from_slice(&signals.borrow());
                 log.push_row(&row);
+                if let (Some(w), None) = (writer.as_mut(), &write_error) {
+                    write_error = w.push_row(&row).err();
+                }
                 if k % 1000 == 0 {
                     progress(k, total);
                 }
             },
-        )?;
+        )
+        .err();
+        let finished = writer.map(LogWriter::finish).transpose().err();
         Ok(LinearAxisRun {
+            error: outcome.or(write_error).or(finished),
             log,
             step_us,
             failed_steps,

@@ -85,6 +85,10 @@ pub struct SimSummary {
     /// The injected faults and how the loop handled them (`crate::cascade::faults`).
     #[serde(skip_serializing_if = "Vec::is_empty")]
     pub faults: Vec<FaultReport>,
+    /// What stopped the run before its end (a divergence, a SIGTERM); the figures then cover
+    /// the samples before it.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub error: Option<String>,
 }
 
 impl SimSummary {

@@ -2,7 +2,7 @@
 //! controller, its log, plot and summary.
 
 use super::sim::{integrator, progress_bar, SimArgs};
-use crate::cascade::closed_loop::run_closed_loop;
+use crate::cascade::closed_loop::run_closed_loop_streamed;
 use crate::cascade::controllers::{controller_for_scenario, controller_names, controllers_for};
 use crate::cascade::faults::Fault;
 use crate::cascade::feedforward::run_feedforward;
@@ -106,6 +106,10 @@ pub(super) fn run(args: &SimArgs) -> Result<(), Error> {
              simulated with its closed-loop controllers",
         ));
     }
+    // The linear axis streams its log while it runs and stops cleanly on SIGTERM/SIGINT.
+    let streamed = rig == RigName::LinearAxis && controller != "feedforward";
+    crate::interrupt::install()?;
+    let mut stopped = None;
     let run = if controller == "feedforward" {
         run_feedforward(&params, &scenario, &options, &mut progress).map(|r| (r.log, r.summary))
     } else {
@@ -117,8 +121,19 @@ pub(super) fn run(args: &SimArgs) -> Result<(), Error> {
             args.outer_sample_time_s,
         )
         .and_then(|mut c| {
-            run_closed_loop(&params, &scenario, c.as_mut(), &options, &mut progress)
-                .map(|r| (r.log, r.summary))
+            let stream = args.log.as_deref().filter(|_| streamed);
+            run_closed_loop_streamed(
+                &params,
+                &scenario,
+                c.as_mut(),
+                &options,
+                stream,
+                &mut progress,
+            )
+            .map(|(r, error)| {
+                stopped = error;
+                (r.log, r.summary)
+            })
         })
     };
     bar.finish_and_clear();
@@ -129,12 +144,18 @@ pub(super) fn run(args: &SimArgs) -> Result<(), Error> {
         started.elapsed().as_secs_f64()
     );
     if let Some(path) = &args.log {
-        log.write_csv(path)?;
+        if !streamed {
+            log.write_csv(path)?;
+        }
         eprintln!("wrote {}", path.display());
     }
     if let Some(path) = &args.summary {
         summary.write_json(path)?;
         eprintln!("wrote {}", path.display());
+    }
+    if let Some(e) = stopped {
+        // The log and the summary hold every sample before the stop; report it as the error.
+        return Err(e);
     }
     let cascade = rig == RigName::LinearAxis && controller != "feedforward";
     if let Some(path) = &args.plot {

@@ -115,6 +115,9 @@ pub fn simulate<const N: usize, const M: usize, R: ContinuousModel<N, M>>(
     let mut u_arr = [0.0; M];
     for k in 0..=steps {
         let t = k as f64 * dt;
+        if crate::interrupt::requested() {
+            return Err(Error::Interrupted { t_s: t });
+        }
         input(t, &mut u_arr);
         let u = SVector::from(u_arr);
         on_sample(k, t, model, &x, &u);
