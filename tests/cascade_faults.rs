@@ -10,6 +10,7 @@ use pamkit::plant::integrate::FixedMethod;
 use pamkit::plant::simulate::{Integrator, SimOptions};
 use pamkit::plant::RigName;
 use pamkit::plant::RigParams;
+use std::sync::OnceLock;
 
 /// When every fault starts: the carriage rests at 0.02 m from 8 s to 13 s of seed001.
 const START_S: f64 = 9.0;
@@ -59,21 +60,31 @@ fn survives_and_recovers(fault: &str, clean: &ClosedLoopRun) -> (ClosedLoopRun, 
     (r, report)
 }
 
+/// The fault-free run, shared by the tests.
+fn clean() -> &'static ClosedLoopRun {
+    static CLEAN: OnceLock<ClosedLoopRun> = OnceLock::new();
+    CLEAN.get_or_init(|| {
+        let r = run(&[]);
+        assert!(r.summary.faults.is_empty());
+        r
+    })
+}
+
 #[test]
-fn the_cascade_survives_every_fault_and_recovers() {
-    let clean = run(&[]);
-    assert!(clean.summary.faults.is_empty());
-
-    // Dropout: the valves are held closed for every NaN sample, each counted as failed.
-    let (_, report) = survives_and_recovers("dropout@9:0.05", &clean);
+fn dropout_holds_the_valves_for_every_nan_sample_and_recovers() {
+    let (_, report) = survives_and_recovers("dropout@9:0.05", clean());
     assert_eq!(report.failed_steps, 50);
+}
 
-    // Spike: a +5 mm jump in the measured position for one sample; the error stays small.
-    let (_, report) = survives_and_recovers("spike@9", &clean);
+#[test]
+fn a_position_spike_barely_moves_the_carriage() {
+    let (_, report) = survives_and_recovers("spike@9", clean());
     assert!(report.max_error_during_m < 1e-3);
+}
 
-    // Stuck valves: the commands in the log are frozen for 100 ms.
-    let (r, _) = survives_and_recovers("valve-stuck@9:0.1", &clean);
+#[test]
+fn stuck_valves_are_frozen_in_the_log_and_the_loop_recovers() {
+    let (r, _) = survives_and_recovers("valve-stuck@9:0.1", clean());
     let (t, u) = (r.log.column("t_s").unwrap(), r.log.column("u_l_v").unwrap());
     let held: Vec<f64> = (0..t.len())
         .filter(|&k| t[k] >= START_S && t[k] < START_S + 0.1)
@@ -81,12 +92,28 @@ fn the_cascade_survives_every_fault_and_recovers() {
         .collect();
     assert_eq!(held.len(), 100);
     assert!(held.iter().all(|v| *v == held[0]));
+}
 
-    // Supply drop and doubled mass: the plant changes, the observer absorbs it.
-    survives_and_recovers("supply-drop@9:2", &clean);
-    survives_and_recovers("mass@9:2", &clean);
+#[test]
+fn a_supply_drop_is_survived() {
+    survives_and_recovers("supply-drop@9:2", clean());
+}
 
-    // Solver failure: every outer solve in the window falls back (100 ms = 20 solves).
-    let (_, report) = survives_and_recovers("solver-fail@9:0.1", &clean);
+#[test]
+fn a_doubled_carriage_mass_is_survived() {
+    survives_and_recovers("mass@9:2", clean());
+}
+
+#[test]
+fn solver_failures_fall_back_to_the_shifted_solution() {
+    // 100 ms = 20 outer solves, every one a fallback.
+    let (_, report) = survives_and_recovers("solver-fail@9:0.1", clean());
     assert_eq!(report.fallbacks, 20);
+}
+
+#[test]
+fn solver_overruns_apply_the_planned_input() {
+    let (r, report) = survives_and_recovers("solver-overrun@9:0.1", clean());
+    assert_eq!(report.fallbacks, 20);
+    assert_eq!(r.summary.solver.failures, 20);
 }

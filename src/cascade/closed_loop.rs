@@ -70,6 +70,10 @@ pub trait Controller {
     /// Fault injection (`crate::cascade::faults`): while `on`, every outer solve of a
     /// multi-rate controller fails, so that its fallback runs. Ignored by default.
     fn force_outer_failure(&mut self, _on: bool) {}
+    /// Fault injection: while `on`, every outer solve of a multi-rate controller overruns its
+    /// budget, so that its late result is discarded and the previously planned input applied.
+    /// Ignored by default.
+    fn force_outer_overrun(&mut self, _on: bool) {}
 }
 
 /// A memoryless single-input law `u = law(r, x)` of the first output's reference jet and the

@@ -9,6 +9,7 @@
 //! | `supply-drop` | the supply pressure is 30 % lower | 2 s |
 //! | `mass` | the carriage mass is doubled | to the end of the run |
 //! | `solver-fail` | every outer solve fails (it is handed a non-finite state), so the shifted previous solution is applied | 100 ms |
+//! | `solver-overrun` | every outer solve overruns its budget: its late result is discarded and the input the previous solve planned for the sample is applied (status `TimeLimit`) | 100 ms |
 //!
 //! The defaults are the (100 ms stuck valve, 30 % supply drop, doubled mass) or the
 //! engineering size of each event (a 20 ms bus dropout is four outer samples; a 5 mm spike is
@@ -41,17 +42,20 @@ pub enum FaultKind {
     Mass,
     /// Every outer solve fails.
     SolverFail,
+    /// Every outer solve overruns its budget.
+    SolverOverrun,
 }
 
 impl FaultKind {
     /// Every kind.
-    pub const ALL: [FaultKind; 6] = [
+    pub const ALL: [FaultKind; 7] = [
         FaultKind::Dropout,
         FaultKind::Spike,
         FaultKind::ValveStuck,
         FaultKind::SupplyDrop,
         FaultKind::Mass,
         FaultKind::SolverFail,
+        FaultKind::SolverOverrun,
     ];
 
     /// The name on the command line.
@@ -63,6 +67,7 @@ impl FaultKind {
             FaultKind::SupplyDrop => "supply-drop",
             FaultKind::Mass => "mass",
             FaultKind::SolverFail => "solver-fail",
+            FaultKind::SolverOverrun => "solver-overrun",
         }
     }
 
@@ -71,7 +76,7 @@ impl FaultKind {
         match self {
             FaultKind::Dropout => 0.02,
             FaultKind::Spike => sample_time_s,
-            FaultKind::ValveStuck | FaultKind::SolverFail => 0.1,
+            FaultKind::ValveStuck | FaultKind::SolverFail | FaultKind::SolverOverrun => 0.1,
             FaultKind::SupplyDrop => 2.0,
             FaultKind::Mass => f64::INFINITY,
         }
@@ -178,7 +183,8 @@ pub struct FaultReport {
     /// Controller steps that failed (a non-finite measurement: valves held closed) from the
     /// start to one second after the end.
     pub failed_steps: u64,
-    /// Outer solves that fell back to the shifted previous solution in the same window.
+    /// Outer solves that fell back (the shifted previous solution, or after an overrun the
+    /// planned input, status `TimeLimit`) in the same window.
     pub fallbacks: u64,
     /// Largest |position error| while the fault was active, m.
     pub max_error_during_m: f64,
@@ -205,7 +211,7 @@ pub fn fault_reports(log: &Log, schedule: &FaultSchedule) -> Vec<FaultReport> {
         code >= 0.0
             && Status::ALL
                 .get(code as usize)
-                .is_some_and(|s| s.is_fallback())
+                .is_some_and(|s| s.is_fallback() || *s == Status::TimeLimit)
     };
     schedule
         .faults

@@ -185,6 +185,7 @@ pub struct LinearAxisCascade {
     signals: [f64; CASCADE_SIGNALS.len()],
     record: OuterRecord,
     forced_failure: bool,
+    forced_overrun: bool,
 }
 
 impl LinearAxisCascade {
@@ -277,6 +278,7 @@ impl LinearAxisCascade {
             signals: [0.0; CASCADE_SIGNALS.len()],
             record: OuterRecord::default(),
             forced_failure: false,
+            forced_overrun: false,
             settings,
         })
     }
@@ -326,6 +328,11 @@ impl LinearAxisCascade {
             *x
         };
         let x = &x;
+        // What the previous solve planned for this sample (its shifted sequence).
+        let planned = match &self.outer {
+            Outer::Newton => self.nmpc.sequence()[0],
+            Outer::Qp(q) => q.sequence()[0],
+        };
         let clock = Instant::now();
         let solved = match &mut self.outer {
             Outer::Newton => self.nmpc.solve(x, &target),
@@ -336,6 +343,14 @@ impl LinearAxisCascade {
             self.record.solve_us.push(us);
         }
         self.signals[8] = us;
+        if self.forced_overrun {
+            // The result came too late for this sample: the planned input is applied, as a
+            // real-time guard would, and the solve counts as failed (its sequence still
+            // serves the next sample).
+            self.record.failures += 1;
+            self.p_nmpc = [planned[0], planned[1]];
+            return (Status::TimeLimit, true);
+        }
         match solved {
             Ok((u, info)) => {
                 let finite = u.iter().all(|v| v.is_finite());
@@ -484,6 +499,10 @@ impl Controller for LinearAxisCascade {
 
     fn force_outer_failure(&mut self, on: bool) {
         self.forced_failure = on;
+    }
+
+    fn force_outer_overrun(&mut self, on: bool) {
+        self.forced_overrun = on;
     }
 
     fn outer_solves(&self) -> Option<(&[f64], f64, u64)> {

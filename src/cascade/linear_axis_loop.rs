@@ -222,6 +222,7 @@ impl Parts<'_> {
                     1.0
                 });
                 controller.force_outer_failure(faults.active(FaultKind::SolverFail, t));
+                controller.force_outer_overrun(faults.active(FaultKind::SolverOverrun, t));
                 measured.set(m);
                 let clock = Instant::now();
                 let status = controller.step(t, &y, &m, u);

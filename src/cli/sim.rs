@@ -95,7 +95,8 @@ pub(crate) struct SimArgs {
     /// dropout (all measurements NaN, default 20 ms), spike (+5 mm on the measured position,
     /// one sample), valve-stuck (both valves frozen, 100 ms), supply-drop (supply pressure
     /// -30 %, 2 s), mass (carriage mass doubled, to the end), solver-fail (every outer solve
-    /// fails, 100 ms). The summary reports each fault's failures, fallbacks and recovery.
+    /// fails, 100 ms), solver-overrun (every outer solve is too late, 100 ms). The summary
+    /// reports each fault's failures, fallbacks and recovery.
     #[arg(long, value_name = "KIND@START[:DURATION]")]
     pub(super) fault: Vec<String>,
 }
