@@ -53,7 +53,7 @@ pub const OUTER_POLE: f64 = 40.0;
 /// valve's own pressure-mode bound of the rig (`AntagonisticDrive::fastest_pressure_rate`).
 pub const INNER_POLE: f64 = 200.0;
 
-/// The error at which the cubic terms equal the linear ones, m: 10 mm, so that the cubic
+/// The error at which the cubic terms equal the linear ones, m: 2 mm (the seed's error level), so that the cubic
 /// terms act on large transients only and leave the mm-level tracking to the linear design.
 pub const CUBIC_ERROR_M: f64 = 0.002;
 
@@ -61,9 +61,14 @@ impl OuterGains {
     /// The gains of `adaptive-backstepping-*` for a reduced mass `m`: `c_1 = c_3 =`
     /// [`OUTER_POLE`], `c_2 = c_1 / e_c^2` with `e_c =` [`CUBIC_ERROR_M`] and
     /// `c_4 = c_3 / (c_1 e_c)^2` (`e_2 ~ c_1 e_1`, so the same error scale for both cubics),
-    /// and `gamma = (m c_3 / 2)^2`: with `e_1` held, `e_2' = -c_3 e_2 + F~/m`,
+    /// and `gamma = (m c_3)^2`: with `e_1` held, `e_2' = -c_3 e_2 + F~/m`,
     /// `F~' = -gamma e_2 / m` has the characteristic polynomial `s^2 + c_3 s + gamma / m^2`,
-    /// critically damped (double pole at `-c_3/2`, a 50 ms estimate) for this `gamma`.
+    /// here `s^2 + c_3 s + c_3^2`: natural frequency `c_3` (the estimate as fast as the outer
+    /// poles), damping 0.5. The critically damped choice `(m c_3 / 2)^2` (double pole at
+    /// `-c_3/2`) settled too slowly at rest on `seed003-mismatch`: near rest the smooth Coulomb
+    /// friction acts as a steep viscous term (20 N per 5 mm/s, 4000 N s/m), the carriage then
+    /// creeps at the stiffness over that slope (about 2 1/s) and the integrating estimate must
+    /// build the remaining force; its steady-state error was 0.29 mm, with this `gamma` 0.13 mm.
     pub fn adaptive(mass_kg: f64) -> OuterGains {
         let c = OUTER_POLE;
         let cubic = c / (CUBIC_ERROR_M * CUBIC_ERROR_M);
@@ -72,7 +77,7 @@ impl OuterGains {
             c2: cubic,
             c3: c,
             c4: cubic / (c * c),
-            gamma: (mass_kg * c / 2.0).powi(2),
+            gamma: (mass_kg * c).powi(2),
         }
     }
 
