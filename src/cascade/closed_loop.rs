@@ -13,7 +13,7 @@ use crate::cascade::motion_metrics::motion_metrics;
 use crate::cascade::scenario::Scenario;
 use crate::cascade::summary::{error_stats, SimSummary, SolverSummary, Tracking};
 use crate::control::pma_inverse::PmaInverse;
-use crate::error::Error;
+use crate::error::{keep_log, Error};
 use crate::log::Log;
 use crate::plant::carbonell::CarbonellPma;
 use crate::plant::disturbance::DisturbanceParams;
@@ -355,7 +355,7 @@ fn run_model<const N: usize, const M: usize, R: ContinuousModel<N, M>>(
     let mut log = Log::new(columns.iter().map(|c| c.to_string()).collect());
     log.reserve_rows(total as usize + 1);
     let mut buffer = vec![0.0; columns.len()];
-    simulate(
+    let outcome = simulate(
         &mut plant,
         x0,
         options,
@@ -372,8 +372,8 @@ fn run_model<const N: usize, const M: usize, R: ContinuousModel<N, M>>(
                 progress(k, total);
             }
         },
-    )?;
-    Ok(log)
+    );
+    keep_log(outcome, log)
 }
 
 /// The single muscle in closed loop, from the scenario's initial state (or the rig's).
@@ -479,14 +479,15 @@ fn run_linear_arm(
             .map(|j| plant.c[(0, j)] * x[j])
             .sum::<f64>()
             .to_radians();
+        if crate::interrupt::requested() {
+            return keep_log(Err(Error::Interrupted { t_s: t }), log);
+        }
         reference.sample_si(t, &mut r);
         step(t, &r, &[theta], &mut u);
         plant.step(&mut x, u[0], &mut scratch);
         if !theta.is_finite() {
-            return Err(Error::Diverged {
-                t_s: t,
-                detail: format!("{} angle = {theta}", model.name()),
-            });
+            let detail = format!("{} angle = {theta}", model.name());
+            return keep_log(Err(Error::Diverged { t_s: t, detail }), log);
         }
         log.push_row(&[t, theta, u[0], r[0][0], r[0][0] - theta]);
         if k % 1000 == 0 {

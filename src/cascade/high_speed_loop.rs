@@ -9,7 +9,7 @@
 
 use crate::cascade::scenario::Scenario;
 use crate::cascade::seed003_mismatch::{mismatch_plant, seed003_sensors};
-use crate::error::Error;
+use crate::error::{keep_log, Error};
 use crate::log::Log;
 use crate::plant::drive::{at_rest, AntagonisticDrive};
 use crate::plant::high_speed_axis::HighSpeedAxisParams;
@@ -106,7 +106,7 @@ pub fn run_high_speed_axis(
     let mut r = [[0.0; JET_LEN]; 2];
     let mut slots = [0.0; 3];
     let estimate = Cell::new(0.0);
-    simulate(
+    let outcome = simulate(
         &mut plant,
         x0,
         options,
@@ -144,6 +144,6 @@ pub fn run_high_speed_axis(
                 progress(k, total);
             }
         },
-    )?;
-    Ok(log)
+    );
+    keep_log(outcome, log)
 }

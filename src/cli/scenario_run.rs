@@ -137,7 +137,35 @@ pub(super) fn run(args: &SimArgs) -> Result<(), Error> {
         })
     };
     bar.finish_and_clear();
-    let (log, summary) = run?;
+    let (log, summary) = match run {
+        Ok(done) => done,
+        // A run that keeps its log in memory stopped early: write what it has, then report.
+        Err(Error::Stopped { error, log }) => {
+            if let Some(path) = &args.log {
+                log.write_csv(path)?;
+                eprintln!(
+                    "wrote {} ({} samples before the stop)",
+                    path.display(),
+                    log.rows()
+                );
+            }
+            if let Some(path) = &args.summary {
+                // The figures need the whole run; the summary records what stopped it.
+                let stopped = serde_json::json!({
+                    "rig": rig.as_str(),
+                    "scenario": scenario.name,
+                    "controller": controller,
+                    "samples": log.rows(),
+                    "error": error.to_string(),
+                });
+                let text = serde_json::to_string_pretty(&stopped).expect("the summary serialises");
+                crate::table::write_atomically(path, |w| writeln!(w, "{text}"))?;
+                eprintln!("wrote {}", path.display());
+            }
+            return Err(*error);
+        }
+        Err(e) => return Err(e),
+    };
     eprintln!(
         "{:.1} s simulated in {:.3} s",
         options.duration_s,

@@ -171,10 +171,25 @@ pub(crate) fn run(args: SimArgs) -> Result<(), Error> {
     };
     let bar = progress_bar(options.steps());
     let started = std::time::Instant::now();
-    let log = sim.run(&mut |t, u| input.at(t, u), &options, &mut |done, _| {
+    crate::interrupt::install()?;
+    let run = sim.run(&mut |t, u| input.at(t, u), &options, &mut |done, _| {
         bar.set_position(done)
-    })?;
+    });
     bar.finish_and_clear();
+    let log = match run {
+        Ok(log) => log,
+        // Stopped early (a signal, a divergence): the samples before the stop are written.
+        Err(Error::Stopped { error, log }) => {
+            log.write_csv(&log_path)?;
+            eprintln!(
+                "wrote {} ({} samples before the stop)",
+                log_path.display(),
+                log.rows()
+            );
+            return Err(*error);
+        }
+        Err(e) => return Err(e),
+    };
     let elapsed = started.elapsed();
     log.write_csv(&log_path)?;
     eprintln!(

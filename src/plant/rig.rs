@@ -1,7 +1,7 @@
 //! The rig registry: names, default parameters, JSON parameter files, and the open-loop
 //! simulators behind `pamkit sim`.
 
-use crate::error::Error;
+use crate::error::{keep_log, Error};
 use crate::log::Log;
 use crate::plant::carbonell::{CarbonellParams, CarbonellPma};
 use crate::plant::disturbance::DisturbanceParams;
@@ -350,7 +350,7 @@ impl SimRig for DriveSim {
                 }
             },
         );
-        result.map(|_| log)
+        keep_log(result, log)
     }
 }
 
@@ -397,7 +397,7 @@ impl SimRig for CarbonellSim {
         let total = options.steps();
         log.reserve_rows(total as usize + 1);
         let d = self.disturbance;
-        simulate(
+        let outcome = simulate(
             &mut self.model,
             self.x0,
             options,
@@ -409,8 +409,8 @@ impl SimRig for CarbonellSim {
                     progress(k, total);
                 }
             },
-        )?;
-        Ok(log)
+        );
+        keep_log(outcome, log)
     }
 }
 
@@ -459,13 +459,14 @@ impl SimRig for LinearArmSim {
         let mut u = [0.0];
         for k in 0..=total {
             let t = k as f64 * options.sample_time_s;
+            if crate::interrupt::requested() {
+                return keep_log(Err(Error::Interrupted { t_s: t }), log);
+            }
             input(t, &mut u);
             let y = dss.step(&mut x, u[0], &mut scratch);
             if !y.is_finite() {
-                return Err(Error::Diverged {
-                    t_s: t,
-                    detail: format!("{} output = {y}", self.model.name()),
-                });
+                let detail = format!("{} output = {y}", self.model.name());
+                return keep_log(Err(Error::Diverged { t_s: t, detail }), log);
             }
             log.push_row(&[t, u[0], y]);
             if k % PROGRESS_EVERY == 0 {
