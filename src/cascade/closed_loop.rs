@@ -181,12 +181,13 @@ pub fn run_closed_loop(
     progress: &mut dyn FnMut(u64, u64),
 ) -> Result<ClosedLoopRun, Error> {
     options.validate()?;
-    if let RigParams::LinearAxis(p) = params {
-        let mut run = run_linear_axis(p, scenario, controller, options, None, progress)?;
-        if let Some(e) = run.error.take() {
-            return Err(e);
-        }
-        return Ok(linear_axis_run(run, scenario, &*controller, options));
+    if let RigParams::LinearAxis(_) = params {
+        return match run_closed_loop_streamed(
+            params, scenario, controller, options, None, progress,
+        )? {
+            (_, Some(e)) => Err(e),
+            (run, None) => Ok(run),
+        };
     }
     let initial = match params {
         RigParams::CarbonellPma(p) => scenario

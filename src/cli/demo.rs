@@ -4,6 +4,7 @@
 //! the Fig. 4 plot and the solve-time histogram into one folder.
 
 use super::sim::SimArgs;
+use crate::cascade::summary::SimSummary;
 use crate::error::Error;
 use clap::{Args, Parser};
 use std::path::PathBuf;
@@ -57,39 +58,37 @@ pub(crate) fn run(demo: DemoArgs) -> Result<(), Error> {
     let sim = SimCommand::try_parse_from(&argv)
         .map_err(|e| Error::invalid("demo", e.to_string().trim().to_string()))?;
     std::fs::create_dir_all(&demo.out).map_err(|e| Error::io(&demo.out, e))?;
-    super::sim::run(sim.args)?;
-    let path = demo.out.join("summary.json");
-    let text = std::fs::read_to_string(&path).map_err(|e| Error::io(&path, e))?;
-    let summary: serde_json::Value =
-        serde_json::from_str(&text).map_err(|e| Error::invalid("summary", e.to_string()))?;
+    let summary = super::scenario_run::run(&sim.args)?;
     say!("\n{}", figures_table(&summary, demo.scenario == "seed001"));
     Ok(())
 }
 
 /// The summary's figures against the targets and seed 001's real-rig figures
 /// (section 6: about 4 mm during the moves, negligible at rest, about 0.12 bar).
-fn figures_table(s: &serde_json::Value, nominal: bool) -> String {
-    let f = |v: &serde_json::Value| v.as_f64().unwrap_or(f64::NAN);
-    let (phases, tracking, solver) = (&s["phases"], &s["tracking"], &s["solver"]);
-    let budget = f(&solver["budget_us"]);
-    let p99 = f(&solver["p99_us"]);
+fn figures_table(s: &SimSummary, nominal: bool) -> String {
+    let solver = &s.solver;
+    let (moving, steady) = s.phases.map_or((f64::NAN, f64::NAN), |p| {
+        (p.max_error_moving_m, p.steady_state_error_m)
+    });
+    let pressure = s.tracking.mean_pressure_max_abs_bar.unwrap_or(f64::NAN);
+    let (budget, p99) = (solver.budget_us, solver.p99_us);
     let moving_target = if nominal { "<= 0.5 mm" } else { "<= 2 mm" };
     let rows = [
         (
             "max position error while moving",
-            format!("{:.3} mm", 1e3 * f(&phases["max_error_moving_m"])),
+            format!("{:.3} mm", 1e3 * moving),
             moving_target,
             "about 4 mm",
         ),
         (
             "steady-state position error",
-            format!("{:.3} mm", 1e3 * f(&phases["steady_state_error_m"])),
+            format!("{:.3} mm", 1e3 * steady),
             "< 0.1 mm",
             "negligible",
         ),
         (
             "max mean-pressure error",
-            format!("{:.3} bar", f(&tracking["mean_pressure_max_abs_bar"])),
+            format!("{pressure:.3} bar"),
             "<= 0.12 bar",
             "about 0.12 bar",
         ),
@@ -101,7 +100,7 @@ fn figures_table(s: &serde_json::Value, nominal: bool) -> String {
         ),
         (
             "deadline misses / failures",
-            format!("{} / {}", solver["deadline_misses"], solver["failures"]),
+            format!("{} / {}", solver.deadline_misses, solver.failures),
             "0 / 0",
             "-",
         ),

@@ -26,7 +26,8 @@ fn controllers(rig: &str) -> String {
         .join(", ")
 }
 
-pub(super) fn run(args: &SimArgs) -> Result<(), Error> {
+/// Runs the scenario of `args` and returns its summary (also written and printed).
+pub(super) fn run(args: &SimArgs) -> Result<SimSummary, Error> {
     let controller = args.controller.as_deref().ok_or_else(|| {
         Error::invalid(
             "controller",
@@ -219,7 +220,7 @@ pub(super) fn run(args: &SimArgs) -> Result<(), Error> {
             f.max_error_after_m.map_or("-".into(), length)
         );
     }
-    Ok(())
+    Ok(summary)
 }
 
 fn print_summary(s: &SimSummary) {

@@ -103,7 +103,7 @@ pub(crate) struct SimArgs {
 
 pub(crate) fn run(args: SimArgs) -> Result<(), Error> {
     if args.scenario.is_some() || args.controller.is_some() || args.reference.is_some() {
-        return super::scenario_run::run(&args);
+        return super::scenario_run::run(&args).map(|_| ());
     }
     let log_path = args
         .log
