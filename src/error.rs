@@ -46,6 +46,16 @@ pub enum Error {
         /// What is wrong.
         message: String,
     },
+    /// A MAT-file, or one of its variables, cannot be read as asked.
+    #[error("{}{}: {message}", path.display(), variable.as_ref().map_or(String::new(), |v| format!(": variable `{v}`")))]
+    Mat {
+        /// The file.
+        path: PathBuf,
+        /// The variable, when the error is about one.
+        variable: Option<String>,
+        /// What is wrong.
+        message: String,
+    },
     /// An unknown name was given (rig, input kind, column).
     #[error("unknown {what} `{name}`; valid: {valid}")]
     UnknownName {

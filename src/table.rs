@@ -1,25 +1,53 @@
-//! Reading numeric CSV tables with named columns, with errors that name the file, line and
-//! column; and writing files atomically (a temporary file renamed into place, so a failed run
+//! Reading numeric tables with named columns from CSV files or MAT-file v5 variables
+//! (`mat`), with errors that name the file, line (or variable and row) and column; and writing
+//! files atomically (a temporary file renamed into place, so a failed run
 //! never leaves a half-written output or destroys the previous one).
 
+pub mod mat;
+mod mat_table;
+mod mat_value;
 mod units;
 
 use crate::error::Error;
 use std::io::Write;
-use std::path::Path;
+use std::path::{Path, PathBuf};
 
-/// Selected numeric columns of a CSV file.
+pub use mat_table::LogSource;
+
+/// Selected numeric columns of a CSV file or of a MAT-file variable.
 #[derive(Clone, Debug, PartialEq)]
 pub struct Table {
     /// Column names, in the order asked for.
     pub names: Vec<String>,
     /// `columns[j][k]`: column `j`, data row `k`.
     pub columns: Vec<Vec<f64>>,
-    /// 1-based file line of each data row (the header is line 1).
+    /// 1-based file line of each data row (the header is line 1); for a MAT-file variable, the
+    /// 1-based matrix row.
     pub lines: Vec<usize>,
+    /// The MAT-file variable the columns come from (`None` for CSV).
+    pub variable: Option<String>,
+    /// What the reader skipped (MATLAB objects in the same MAT-file, ...).
+    pub notes: Vec<String>,
 }
 
 impl Table {
+    /// An error about `path` (the file this table was read from) at data row `index` (or the
+    /// last row): `file: line N: ...` for CSV, `file: variable V: row N: ...` for MAT.
+    pub fn error_at(&self, path: &Path, index: Option<usize>, message: String) -> Error {
+        let last = self.lines.last().copied().unwrap_or(1);
+        let line = index
+            .and_then(|i| self.lines.get(i).copied())
+            .unwrap_or(last);
+        match &self.variable {
+            Some(v) => mat::mat_error(path, Some(v), format!("row {line}: {message}")),
+            None => Error::Csv {
+                path: PathBuf::from(path),
+                line,
+                message,
+            },
+        }
+    }
+
     /// Reads the columns `wanted` (by header name) from `path`. Every value must parse as a
     /// finite number; at least one data row is required; each wanted column must appear once
     /// in the header; values must be plausible in the unit the column's name carries
@@ -39,7 +67,7 @@ impl Table {
             .headers()
             .map_err(|e| csv_err(1, format!("cannot read the header: {e}")))?
             .clone();
-        let index = locate_columns(&headers, wanted).map_err(|m| csv_err(1, m))?;
+        let index = locate_columns(headers.iter(), wanted).map_err(|m| csv_err(1, m))?;
         let mut columns = vec![Vec::new(); wanted.len()];
         let mut lines = Vec::new();
         for record in reader.records() {
@@ -80,22 +108,28 @@ impl Table {
             names: wanted.iter().map(|s| s.to_string()).collect(),
             columns,
             lines,
+            variable: None,
+            notes: Vec::new(),
         })
     }
 }
 
 /// The position of each `wanted` column in `headers`; the message says what is wrong with
 /// the header otherwise (empty file, a column missing or given twice, another delimiter).
-fn locate_columns(headers: &csv::StringRecord, wanted: &[&str]) -> Result<Vec<usize>, String> {
-    if headers.iter().all(str::is_empty) {
+fn locate_columns<'h>(
+    headers: impl IntoIterator<Item = &'h str>,
+    wanted: &[&str],
+) -> Result<Vec<usize>, String> {
+    let headers: Vec<&str> = headers.into_iter().collect();
+    if headers.iter().all(|h| h.is_empty()) {
         return Err("the file is empty: no header row".into());
     }
-    let found = || headers.iter().collect::<Vec<_>>().join(", ");
+    let found = || headers.join(", ");
     wanted
         .iter()
         .map(|name| {
             let at: Vec<usize> = (0..headers.len())
-                .filter(|&i| &headers[i] == *name)
+                .filter(|&i| headers[i] == *name)
                 .collect();
             match at[..] {
                 [i] => Ok(i),

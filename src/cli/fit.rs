@@ -1,13 +1,15 @@
-//! `pamkit fit KIND`: fit a model class of the seeds to a CSV log, write the model (JSON), a
+//! `pamkit fit KIND`: fit a model class of the seeds to a log (CSV or MAT-file v5 variable,
+//! several for a joint fit: `fit_log`), write the model (JSON), a
 //! report (the DESIGN.md fit-report contract) and a plot; `pamkit fit merge` writes a fitted
 //! model into a rig parameter file for `--rig-file`.
 
 use crate::cli::fit_kinds::{fit_kind, FitOutcome, KindArgs};
+use crate::cli::fit_log::{read_log, sources, LogData};
 use crate::error::Error;
 use crate::plot::plot_xy;
-use crate::table::{write_atomically, Table};
+use crate::table::{write_atomically, LogSource};
 use clap::{Args, Subcommand};
-use pamkit_identification::{residual_autocorrelation, train_count, FitError, FitMetrics};
+use pamkit_identification::{residual_autocorrelation, train_count, FitMetrics};
 use serde_json::{json, Value};
 use std::path::{Path, PathBuf};
 
@@ -38,9 +40,17 @@ pub(crate) enum FitAction {
 /// The arguments every fit shares.
 #[derive(Args, Debug)]
 pub(crate) struct FitArgs {
-    /// The log to fit (CSV with a header row).
-    #[arg(long, value_name = "FILE")]
-    log: PathBuf,
+    /// The log to fit: CSV with a header row, or a MAT-file v5 (`.mat`, with --variable).
+    /// Repeat for a joint fit of several runs.
+    #[arg(long, value_name = "FILE", required = true)]
+    log: Vec<PathBuf>,
+    /// MAT-file logs: the variable to read (once for every --log, or once per --log).
+    #[arg(long, value_name = "NAME")]
+    variable: Vec<String>,
+    /// MAT-file logs: names of an unnamed matrix's columns, comma separated, one per column
+    /// (once for every --log, or once per --log). A struct's fields name its own columns.
+    #[arg(long = "columns", value_name = "A,B,...")]
+    mat_columns: Vec<String>,
     /// Rename a column: ROLE=NAME (roles: see the kind's help), repeatable.
     #[arg(long = "column", value_name = "ROLE=NAME")]
     columns: Vec<String>,
@@ -53,6 +63,9 @@ pub(crate) struct FitArgs {
     /// A separate validation log (same columns): the report's `validation` is scored there.
     #[arg(long, value_name = "FILE")]
     validate: Option<PathBuf>,
+    /// A MAT-file validation log's variable (its columns are named as the first --log's).
+    #[arg(long, value_name = "NAME", requires = "validate")]
+    validate_variable: Option<String>,
     /// Fit on the leading FRACTION of the log and validate on the rest (instead of --validate).
     #[arg(long, value_name = "FRACTION", conflicts_with = "validate")]
     split: Option<f64>,
@@ -82,155 +95,8 @@ pub(crate) fn roles(kind: &str) -> &'static [(&'static str, &'static str)] {
 
 /// Trailing roles of `roles(kind)` that a log may lack (unless renamed by `--column`): the
 /// pressure log's valve command.
-fn optional_roles(kind: &str) -> usize {
+pub(crate) fn optional_roles(kind: &str) -> usize {
     usize::from(kind == "pressure")
-}
-
-/// One log read for a fit: the columns by role, their names, file and lines.
-pub(crate) struct LogData {
-    /// The file.
-    pub path: PathBuf,
-    /// Column names, in role order.
-    pub names: Vec<String>,
-    /// The table (columns in role order).
-    pub table: Table,
-    /// Warnings (repeated timestamps and the like).
-    pub warnings: Vec<String>,
-    /// Sample time when the kind has a time column.
-    pub dt: Option<f64>,
-}
-
-impl LogData {
-    /// Column of role index `j`.
-    pub fn col(&self, j: usize) -> &[f64] {
-        &self.table.columns[j]
-    }
-
-    /// Rows `range` of this log as a new log (for --split).
-    fn slice(&self, range: std::ops::Range<usize>) -> LogData {
-        LogData {
-            path: self.path.clone(),
-            names: self.names.clone(),
-            table: Table {
-                names: self.table.names.clone(),
-                columns: self
-                    .table
-                    .columns
-                    .iter()
-                    .map(|c| c[range.clone()].to_vec())
-                    .collect(),
-                lines: self.table.lines[range.clone()].to_vec(),
-            },
-            warnings: Vec::new(),
-            dt: self.dt,
-        }
-    }
-
-    /// An error about this log at sample `index` (or its last line).
-    pub fn error_at(&self, index: Option<usize>, message: String) -> Error {
-        let last = self.table.lines.last().copied().unwrap_or(1);
-        Error::Csv {
-            path: self.path.clone(),
-            line: index
-                .and_then(|i| self.table.lines.get(i).copied())
-                .unwrap_or(last),
-            message,
-        }
-    }
-
-    /// A fit error with this log's file and line.
-    pub fn fit_error(&self, e: FitError) -> Error {
-        match e {
-            FitError::NonFinite { index } => self.error_at(Some(index), e.to_string()),
-            FitError::TooFewSamples { .. } | FitError::RankDeficient { .. } => {
-                self.error_at(None, format!("{e} (the log ends here)"))
-            }
-            other => Error::Fit(other),
-        }
-    }
-}
-
-/// Reads the kind's columns (renamed by `--column`), checks time where there is one.
-pub(crate) fn read_log(path: &Path, kind: &str, renames: &[String]) -> Result<LogData, Error> {
-    let roles = roles(kind);
-    let mut names: Vec<String> = roles.iter().map(|(_, n)| n.to_string()).collect();
-    let required = roles.len() - optional_roles(kind);
-    let mut renamed = vec![false; roles.len()];
-    for r in renames {
-        let (role, name) = r
-            .split_once('=')
-            .ok_or_else(|| Error::invalid("--column", format!("`{r}` is not ROLE=NAME")))?;
-        let j = roles
-            .iter()
-            .position(|(ro, _)| *ro == role)
-            .ok_or_else(|| Error::UnknownName {
-                what: "column role",
-                name: role.to_string(),
-                valid: roles.iter().map(|(r, _)| *r).collect::<Vec<_>>().join(", "),
-            })?;
-        names[j] = name.to_string();
-        renamed[j] = true;
-    }
-    // Optional columns the header lacks are dropped (one at a time, from the last).
-    let table = loop {
-        let refs: Vec<&str> = names.iter().map(String::as_str).collect();
-        match Table::read_columns(path, &refs) {
-            Err(Error::Csv {
-                line: 1, message, ..
-            }) if names.len() > required
-                && !renamed[names.len() - 1]
-                && message.starts_with(&format!("missing column `{}`", names[names.len() - 1])) =>
-            {
-                names.pop();
-            }
-            other => break other?,
-        }
-    };
-    let mut data = LogData {
-        path: path.to_path_buf(),
-        names,
-        table,
-        warnings: Vec::new(),
-        dt: None,
-    };
-    if roles[0].0 == "t" {
-        check_time(&mut data)?;
-    }
-    Ok(data)
-}
-
-/// Time must not decrease; repeated timestamps are counted as a warning; the sample time is
-/// the mean step.
-fn check_time(data: &mut LogData) -> Result<(), Error> {
-    let t = data.col(0).to_vec();
-    let mut repeated = 0;
-    for k in 1..t.len() {
-        if t[k] < t[k - 1] {
-            return Err(data.error_at(
-                Some(k),
-                format!(
-                    "time goes backwards ({} after {}): the log must be in time order",
-                    t[k],
-                    t[k - 1]
-                ),
-            ));
-        }
-        if t[k] == t[k - 1] {
-            repeated += 1;
-        }
-    }
-    if repeated > 0 {
-        data.warnings.push(format!(
-            "{}: {repeated} repeated timestamps (kept; the sample time is the mean step)",
-            data.path.display()
-        ));
-    }
-    if t.len() >= 2 && t[t.len() - 1] > t[0] {
-        data.dt = Some((t[t.len() - 1] - t[0]) / (t.len() - 1) as f64);
-    } else {
-        return Err(data.error_at(None, "the time column does not advance".into()));
-    }
-    Ok(())
 }
 
 pub(crate) fn run(action: FitAction) -> Result<(), Error> {
@@ -243,9 +109,36 @@ pub(crate) fn run(action: FitAction) -> Result<(), Error> {
         FitAction::Pressure(a) => ("pressure", a),
         FitAction::Merge(m) => return crate::cli::fit_merge::run(*m),
     };
-    let full = read_log(&args.log, kind, &args.columns)?;
+    let logs = sources(&args.log, &args.variable, &args.mat_columns)?;
+    let mut runs = logs
+        .iter()
+        .map(|s| read_log(s, kind, &args.columns))
+        .collect::<Result<Vec<_>, Error>>()?;
+    if runs.len() > 1 && !matches!(kind, "force" | "volume" | "hysteresis" | "aspi") {
+        return Err(Error::invalid(
+            "--log",
+            format!(
+                "a {kind} fit reads one log (its derivatives need one time axis); got {}",
+                runs.len()
+            ),
+        ));
+    }
+    if runs.len() > 1 && matches!(kind, "hysteresis" | "aspi") {
+        let n = runs.len();
+        runs[0].warnings.push(format!(
+            "{n} logs fitted end to end: the operators' state runs on from one log into the next"
+        ));
+    }
+    let full = LogData::concat(runs);
     let (train, validation) = match (&args.validate, args.split) {
-        (Some(path), _) => (full, Some(read_log(path, kind, &args.columns)?)),
+        (Some(path), _) => {
+            let source = LogSource {
+                path: path.clone(),
+                variable: args.validate_variable.clone(),
+                columns: logs[0].columns.clone(),
+            };
+            (full, Some(read_log(&source, kind, &args.columns)?))
+        }
         (None, Some(fraction)) => {
             if !(fraction > 0.0 && fraction < 1.0) {
                 return Err(Error::invalid(
@@ -253,7 +146,7 @@ pub(crate) fn run(action: FitAction) -> Result<(), Error> {
                     format!("must be in (0, 1), got {fraction}"),
                 ));
             }
-            let n = full.table.lines.len();
+            let n = full.len();
             let k = train_count(n, fraction);
             let mut train = full.slice(0..k);
             train.warnings = full.warnings.clone();
@@ -301,7 +194,7 @@ fn report_json(kind: &str, train: &LogData, validation: Option<&LogData>, o: &Fi
     let acf = residual_autocorrelation(&o.residuals, 10);
     let validation = match (&o.validation, validation) {
         (Some(v), Some(log)) => json!({
-            "log": log.path.display().to_string(),
+            "log": log.label,
             "samples": v.samples,
             "nrmse": v.nrmse,
             "fit_percent": v.fit_percent,
@@ -312,7 +205,7 @@ fn report_json(kind: &str, train: &LogData, validation: Option<&LogData>, o: &Fi
     };
     json!({
         "kind": kind,
-        "log": train.path.display().to_string(),
+        "log": train.label,
         "columns": train.names,
         "samples": m.samples,
         "nrmse": m.nrmse,

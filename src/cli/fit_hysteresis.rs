@@ -1,8 +1,8 @@
 //! `pamkit fit hysteresis|aspi`: PI (with its inverse) and ASPI fits of an input/output log,
 //! scored, written and plotted the same way.
 
-use crate::cli::fit::LogData;
 use crate::cli::fit_kinds::{pairs, FitOutcome, KindArgs, PlotSpec};
+use crate::cli::fit_log::LogData;
 use crate::error::Error;
 use crate::plot::{XySeries, XyStyle};
 use pamkit_identification::aspi::{fit_aspi, AspiSettings};

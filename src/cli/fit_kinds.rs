@@ -1,7 +1,7 @@
 //! The model classes behind `pamkit fit KIND`: unit conversion at the edge, the fit, the
 //! validation score, the model file and the plot of each kind.
 
-use crate::cli::fit::LogData;
+use crate::cli::fit_log::LogData;
 use crate::error::Error;
 use crate::plant::muscle::P_ATM_PA;
 use crate::plot::{unit_of, XySeries, XyStyle};

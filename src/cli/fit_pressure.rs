@@ -15,10 +15,10 @@
 //! the nominal flow that gives this `C` at that `b` (the rig's parameterisation);
 //! `pamkit fit merge` writes both into the rig.
 
-use crate::cli::fit::LogData;
 use crate::cli::fit_kinds::{
     contraction_m, gauge_pa, pairs, savgol, FitOutcome, KindArgs, PlotSpec,
 };
+use crate::cli::fit_log::LogData;
 use crate::error::Error;
 use crate::plant::muscle::{Muscle, P_ATM_PA};
 use crate::plant::valve::{Valve, ValveParams};

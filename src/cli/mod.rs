@@ -18,8 +18,10 @@ mod demo;
 mod fit;
 mod fit_hysteresis;
 mod fit_kinds;
+mod fit_log;
 mod fit_merge;
 mod fit_pressure;
+mod inspect;
 mod reference;
 mod rigs;
 mod scenario_run;
@@ -58,6 +60,8 @@ enum Command {
         #[command(subcommand)]
         action: fit::FitAction,
     },
+    /// List the variables of a MAT-file log: names, shapes, classes, which are readable logs.
+    Inspect(inspect::InspectArgs),
     /// Run every controller of a scenario: Markdown table, comparison JSON, overlay plot.
     Compare(compare::CompareArgs),
     /// Measure controller solve times against the sampling budget.
@@ -88,6 +92,7 @@ pub fn main() -> ExitCode {
         Command::Eval(args) => synth::run_eval(args),
         Command::Fit { action } => fit::run(action),
         Command::Compare(args) => compare::run(args),
+        Command::Inspect(args) => inspect::run(args),
     };
     match result {
         Ok(()) => ExitCode::SUCCESS,
