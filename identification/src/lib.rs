@@ -20,6 +20,9 @@
 //! - the PMA spring and damper `K(x)`, `B(x')` per inflation/deflation mode of seed 000 eq. 1-3
 //!   from motion logs with Savitzky-Golay derivatives ([`pma`], [`savgol`]);
 //! - the polytropic exponent of seed 001 eq. 3 from pressure logs ([`pressure`]);
+//! - a dynamic hysteresis model: static cubic, plays and relaxation (Prony) states with poles
+//!   `exp(-dt/tau_i)` in `(0, 1)` by construction, time constants by Nelder-Mead (argmin) on
+//!   the variable-projection cost ([`dynamic`]);
 //! - separable fits `y = G(beta) c` with one nonlinear parameter by variable projection
 //!   ([`separable`]): the valve flow characteristic (ISO 6358 conductance `C`, critical ratio
 //!   `b`) is fitted through it in the pamkit package, which owns the valve model.
@@ -32,6 +35,7 @@
 
 pub mod aspi;
 mod design;
+pub mod dynamic;
 mod error;
 pub mod force;
 pub mod hysteresis;

@@ -26,6 +26,10 @@ pub(crate) enum FitAction {
     Hysteresis(Box<FitArgs>),
     /// Asymmetric shifted PI hysteresis (seed 003 eq. 6-10). Columns: input, output.
     Aspi(Box<FitArgs>),
+    /// Dynamic hysteresis, stable by construction: static cubic, plays and relaxation states
+    /// (`pamkit_identification::dynamic`); several --log are fitted jointly. Columns: input,
+    /// output, t (default time_s; or --sample-time-s).
+    DynamicHysteresis(Box<FitArgs>),
     /// Single-muscle M, K(x), B(x') per inflation/deflation mode (seed 000 eq. 1-3).
     /// Columns: t_s, x_m, u_n.
     Pma(Box<FitArgs>),
@@ -82,6 +86,7 @@ pub(crate) fn roles(kind: &str) -> &'static [(&'static str, &'static str)] {
         "force" => &[("dl", "dl_m"), ("p", "p_bar"), ("force", "force_n")],
         "volume" => &[("dl", "dl_m"), ("p", "p_bar"), ("volume", "volume_m3")],
         "hysteresis" | "aspi" => &[("input", "input"), ("output", "output")],
+        "dynamic-hysteresis" => &[("input", "input"), ("output", "output"), ("t", "time_s")],
         "pma" => &[("t", "t_s"), ("x", "x_m"), ("u", "u_n")],
         _ => &[
             ("t", "t_s"),
@@ -96,7 +101,7 @@ pub(crate) fn roles(kind: &str) -> &'static [(&'static str, &'static str)] {
 /// Trailing roles of `roles(kind)` that a log may lack (unless renamed by `--column`): the
 /// pressure log's valve command.
 pub(crate) fn optional_roles(kind: &str) -> usize {
-    usize::from(kind == "pressure")
+    usize::from(kind == "pressure" || kind == "dynamic-hysteresis")
 }
 
 pub(crate) fn run(action: FitAction) -> Result<(), Error> {
@@ -105,6 +110,7 @@ pub(crate) fn run(action: FitAction) -> Result<(), Error> {
         FitAction::Volume(a) => ("volume", a),
         FitAction::Hysteresis(a) => ("hysteresis", a),
         FitAction::Aspi(a) => ("aspi", a),
+        FitAction::DynamicHysteresis(a) => ("dynamic-hysteresis", a),
         FitAction::Pma(a) => ("pma", a),
         FitAction::Pressure(a) => ("pressure", a),
         FitAction::Merge(m) => return crate::cli::fit_merge::run(*m),
@@ -114,7 +120,12 @@ pub(crate) fn run(action: FitAction) -> Result<(), Error> {
         .iter()
         .map(|s| read_log(s, kind, &args.columns))
         .collect::<Result<Vec<_>, Error>>()?;
-    if runs.len() > 1 && !matches!(kind, "force" | "volume" | "hysteresis" | "aspi") {
+    if runs.len() > 1
+        && !matches!(
+            kind,
+            "force" | "volume" | "hysteresis" | "aspi" | "dynamic-hysteresis"
+        )
+    {
         return Err(Error::invalid(
             "--log",
             format!(
@@ -138,6 +149,12 @@ pub(crate) fn run(action: FitAction) -> Result<(), Error> {
                 columns: logs[0].columns.clone(),
             };
             (full, Some(read_log(&source, kind, &args.columns)?))
+        }
+        (None, Some(_)) if !full.parts.is_empty() && kind == "dynamic-hysteresis" => {
+            return Err(Error::invalid(
+                "--split",
+                "splits one log; with several --log, validate on another with --validate",
+            ));
         }
         (None, Some(fraction)) => {
             if !(fraction > 0.0 && fraction < 1.0) {

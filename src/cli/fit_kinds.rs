@@ -40,7 +40,7 @@ pub(crate) struct KindArgs {
     /// force double-sum: highest contraction power; volume: degree in dl.
     #[arg(long)]
     pub(crate) dl_degree: Option<u32>,
-    /// hysteresis: number of plays (default 10); aspi: number of plays (default 4).
+    /// hysteresis: number of plays (default 10); aspi, dynamic-hysteresis: (default 4).
     #[arg(long)]
     pub(crate) operators: Option<usize>,
     /// hysteresis/aspi: explicit play thresholds, comma separated (input units).
@@ -49,6 +49,12 @@ pub(crate) struct KindArgs {
     /// hysteresis/aspi: operator weights of either sign (plain least squares) instead of >= 0.
     #[arg(long)]
     pub(crate) free_weights: bool,
+    /// dynamic-hysteresis: initial relaxation time constants, s, comma separated (0.3,5).
+    #[arg(long, value_delimiter = ',')]
+    pub(crate) time_constants_s: Option<Vec<f64>>,
+    /// dynamic-hysteresis: sample time, s, for a log without time column.
+    #[arg(long, value_name = "S")]
+    pub(crate) sample_time_s: Option<f64>,
     /// hysteresis: no constant offset.
     #[arg(long)]
     pub(crate) no_offset: bool,
@@ -58,7 +64,7 @@ pub(crate) struct KindArgs {
     /// aspi: no shift operators (with `--operators 0`: the static polynomial g alone).
     #[arg(long, conflicts_with = "shift_factors")]
     pub(crate) no_shifts: bool,
-    /// aspi: degree of g(z) (default 3).
+    /// aspi, dynamic-hysteresis: degree of g(z) (default 3).
     #[arg(long)]
     pub(crate) g_degree: Option<usize>,
     /// pma: known driven mass, kg (default: estimated).
@@ -161,6 +167,7 @@ pub(crate) fn fit_kind(
     match kind {
         "force" | "volume" => fit_static(kind, args, train, validation),
         "hysteresis" | "aspi" => crate::cli::fit_hysteresis::fit(kind, args, train, validation),
+        "dynamic-hysteresis" => crate::cli::fit_dynamic::fit(args, train, validation),
         "pma" => fit_pma_kind(args, train, validation),
         _ => crate::cli::fit_pressure::fit_pressure_kind(args, train, validation),
     }

@@ -226,16 +226,18 @@ pub(crate) fn read_log(
         dt: None,
         parts: Vec::new(),
     };
-    if roles[0].0 == "t" {
-        check_time(&mut data)?;
+    if let Some(j) = roles.iter().position(|(r, _)| *r == "t") {
+        if j < data.names.len() {
+            check_time(&mut data, j)?;
+        }
     }
     Ok(data)
 }
 
 /// Time must not decrease; repeated timestamps are counted as a warning; the sample time is
 /// the mean step.
-fn check_time(data: &mut LogData) -> Result<(), Error> {
-    let t = data.col(0).to_vec();
+fn check_time(data: &mut LogData, column: usize) -> Result<(), Error> {
+    let t = data.col(column).to_vec();
     let mut repeated = 0;
     for k in 1..t.len() {
         if t[k] < t[k - 1] {

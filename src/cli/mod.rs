@@ -16,6 +16,7 @@ mod bench_cascade;
 mod compare;
 mod demo;
 mod fit;
+mod fit_dynamic;
 mod fit_hysteresis;
 mod fit_kinds;
 mod fit_log;

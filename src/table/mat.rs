@@ -201,10 +201,12 @@ fn check_header(bytes: &[u8]) -> Result<String, String> {
     let version = match endian {
         b"IM" => u16::from_le_bytes([bytes[124], bytes[125]]),
         b"MI" => u16::from_be_bytes([bytes[124], bytes[125]]),
-        _ => return Err(format!(
+        _ => {
+            return Err(format!(
             "not a MAT-file version 5: no endian indicator (IM/MI) at byte 126 (header text: {:?})",
             text.chars().take(40).collect::<String>()
-        )),
+        ))
+        }
     };
     match version {
         0x0100 => Ok(text),

@@ -1,0 +1,45 @@
+#!/usr/bin/env bash
+# Regenerates the run-to-run table of docs/identification-mat.md and docs/identification-mat.png:
+# on each MAT log (30 cm, 10 cm: ten runs each), every model is fitted on one run and scored in
+# free-run simulation on each of the other nine (fit% of DESIGN.md); mean and worst of the 90
+# scores per model and length. Also times one fit.
+# Usage: bash docs/identification-mat.sh [path/to/pamkit]   (run from the repository root)
+set -euo pipefail
+PAMKIT=${1:-target/release/pamkit}
+DATA=${DATA:-data/festo-dmsp20-static-mat}
+OUT=$(mktemp -d)
+declare -A FILE=([30]=2022JAN19_20mm_30cm_Unkinked_Data.mat [10]=2022FEB02_20mm_10cm_Unkinked_Data.mat)
+declare -A COLS=([30]=force_n,pressure_kpa,time_s [10]=force_n,pressure_kpa,time_s,phase)
+declare -A ARGS=(
+  [cubic]="aspi --operators 0 --no-shifts --g-degree 3"
+  [aspi]="aspi --free-weights"
+  [dynamic]="dynamic-hysteresis"
+)
+MODELS="cubic aspi dynamic"
+echo "| length | model | mean fit % | worst fit % | best fit % |"
+echo "| --- | --- | --- | --- | --- |"
+for len in 30 10; do
+  f="$DATA/${FILE[$len]}"
+  for model in $MODELS; do
+    for i in $(seq 1 10); do
+      for j in $(seq 1 10); do
+        [ "$i" = "$j" ] && continue
+        # shellcheck disable=SC2086
+        "$PAMKIT" fit ${ARGS[$model]} --log "$f" --variable "Test${i}Data" --columns "${COLS[$len]}" \
+          --column input=pressure_kpa --column output=force_n \
+          --validate "$f" --validate-variable "Test${j}Data" \
+          --out "$OUT/m.json" --report "$OUT/$model-$len-$i-$j.json" > /dev/null 2>&1
+      done
+    done
+    jq -s '[.[].validation.fit_percent] | "\(add / length) \(min) \(max)"' -r "$OUT"/$model-$len-*.json |
+      while read -r mean worst best; do
+        printf '| %s cm | %s | %.2f | %.2f | %.2f |\n' "$len" "$model" "$mean" "$worst" "$best"
+      done
+  done
+done
+# The plot: fitted on run 1 of the 30 cm log, validated on run 6 (measured, static cubic, dynamic).
+"$PAMKIT" fit dynamic-hysteresis --log "$DATA/${FILE[30]}" --variable Test1Data --columns "${COLS[30]}" \
+  --column input=pressure_kpa --column output=force_n --validate "$DATA/${FILE[30]}" \
+  --validate-variable Test6Data --out "$OUT/m.json" --report "$OUT/r.json" \
+  --plot docs/identification-mat.png > /dev/null
+rm -rf "$OUT"
