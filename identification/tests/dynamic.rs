@@ -148,7 +148,11 @@ fn free_run_is_bounded_with_poles_inside_the_unit_circle_for_any_parameters() {
             .map(|_| rng.random_range(-20.0f64..20.0).exp())
             .collect();
         for a in m.poles() {
-            assert!(a >= 0.0 && a < 1.0, "pole {a} for {:?}", m.time_constants_s);
+            assert!(
+                (0.0..1.0).contains(&a),
+                "pole {a} for {:?}",
+                m.time_constants_s
+            );
         }
         // Bound: |g(z)| + sum |w| (|z| + r) + sum |b| 2 max|z| / (1 - a), z = input / scale.
         let s = zmax / m.input_scale;

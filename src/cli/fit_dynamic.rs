@@ -37,7 +37,7 @@ pub(crate) fn fit(
     } else {
         train.parts.iter().map(|(_, p)| p).collect()
     };
-    let dt = sample_time(&runs[0], args)?;
+    let dt = sample_time(runs[0], args)?;
     for r in &runs[1..] {
         let d = sample_time(r, args)?;
         if (d - dt).abs() > 0.05 * dt {
