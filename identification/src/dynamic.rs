@@ -10,10 +10,11 @@
 //! ```
 //!
 //! **Why relaxation states** (the data, `docs/identification-mat.md`): on the DMSP-20 MAT logs
-//! the pressure is not a slow ramp but a fast rise (about 3 s), a hold near 855 kPa (10 cm) for
-//! about 13 s, a fast fall and a second hold. During the first hold the force of run 1 falls
-//! from 587 N to 576 N at constant pressure, and the residual of the cubic-plus-plays model
-//! fitted on run 10 decays on run 1 from 48 N to 12 N over 15 s. A rate-independent operator
+//! the pressure is not a slow ramp but a staircase rise (about 6 s on the 10 cm log, sampled
+//! every 1.94 ms), a hold near 855 kPa for about 25 s, a fast fall and a second hold. During
+//! the first hold the force of run 1 falls from 587 N to 576 N at constant pressure, and the
+//! residual of the cubic-plus-plays model fitted on run 10 decays on run 1 from 48 N to 12 N
+//! over about 29 s. A rate-independent operator
 //! (play, shift, Duhem in `dz`) is constant while its input is, so no number of them can make
 //! that decay; it is stress relaxation of the braid and bladder, a time effect. A Prony series
 //! (generalised Maxwell model) adds it: each state is the pressure step response of a first-
@@ -75,17 +76,17 @@ pub struct DynamicSettings {
     /// the lower half of the range, where the loops of the DMSP-20 logs open.
     pub plays: usize,
     /// Initial time constants, s, one relaxation state each: 0.3 s and 5 s, spanning the
-    /// fast settling after a pressure step and the slow relaxation over a 13 s hold.
+    /// fast settling after a pressure step and the slow relaxation over a 25 s hold.
     pub initial_time_constants_s: Vec<f64>,
     /// Nelder-Mead iterations (150: the cost settles within about 60 for two constants).
     pub max_iterations: u64,
     /// Time constants are kept within `[2 dt, max_time_constant_s]` (100 s: several times
-    /// the longest hold in the logs; longer is indistinguishable from a constant).
+    /// the longest hold in the logs (about 25 s); longer is indistinguishable from a constant).
     pub max_time_constant_s: f64,
     /// Samples at the start of each run from which the slowest state's initial value is
     /// estimated (a NARX free run, too, starts from measured outputs); 0 (default) starts every
     /// state at rest. The DMSP-20 runs start 14 N to 115 N apart at the same pressure, but on
-    /// their run-to-run validation 200 samples (0.2 s) lowered the mean fit (30 cm 98.15 % to
+    /// their run-to-run validation 200 samples (about 0.4 s) lowered the mean fit (30 cm 98.15 % to
     /// 97.72 %, 10 cm 97.10 % to 96.95 %): the start of a run does not tell its relaxation.
     pub start_samples: usize,
 }
