@@ -107,6 +107,44 @@ fn demo_writes_its_files_and_the_summary_matches_the_log() {
         phases["peak_estimate_n"].as_f64().unwrap(),
         max_abs(d_hat)
     ));
+    // Effort figures of each valve, recomputed from its command column by the definition
+    // (an O(N W) loop: centred 20-sample window, 100 samples left out at each end).
+    let effort = &summary["effort"];
+    let mut worst_hf = 0.0f64;
+    for (k, name) in ["u_l_v", "u_r_v"].iter().enumerate() {
+        let u = &log[*name];
+        let inner: Vec<usize> = (100..u.len() - 100).collect();
+        let hf = (inner
+            .iter()
+            .map(|&j| (u[j] - u[j - 10..j + 10].iter().sum::<f64>() / 20.0).powi(2))
+            .sum::<f64>()
+            / inner.len() as f64)
+            .sqrt();
+        let rate =
+            u.windows(2).map(|w| (w[1] - w[0]).abs()).sum::<f64>() / ((u.len() - 1) as f64 * 1e-3);
+        let saturated = u
+            .iter()
+            .filter(|v| **v <= 1e-8 || **v >= 10.0 - 1e-8)
+            .count() as f64
+            / u.len() as f64;
+        let row = &effort["inputs"][k];
+        assert_eq!(row["input"], *name);
+        assert!(
+            close(row["input_hf_rms"].as_f64().unwrap(), hf),
+            "{row} {hf}"
+        );
+        assert!(close(row["input_mean_abs_rate"].as_f64().unwrap(), rate));
+        assert!(close(
+            row["saturated_fraction"].as_f64().unwrap(),
+            saturated
+        ));
+        worst_hf = worst_hf.max(hf);
+    }
+    assert!(close(effort["input_hf_rms"].as_f64().unwrap(), worst_hf));
+    assert!(
+        printed.contains("| valve command HF RMS (worst valve) |"),
+        "{printed}"
+    );
 }
 
 #[test]

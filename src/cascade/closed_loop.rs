@@ -7,6 +7,7 @@
 //! check): the plant is wrapped so that committing a sample's final state publishes it as the
 //! next sample's measurement, so the controller sees `x(t_k)` without a sample of delay.
 
+use crate::cascade::effort::rig_effort;
 use crate::cascade::faults::fault_reports;
 use crate::cascade::linear_axis_loop::{run_linear_axis, LinearAxisRun};
 use crate::cascade::motion_metrics::motion_metrics;
@@ -164,7 +165,7 @@ pub fn run_closed_loop_streamed(
         options.validate()?;
         let mut run = run_linear_axis(p, scenario, controller, options, stream, progress)?;
         let error = run.error.take();
-        let mut done = linear_axis_run(run, scenario, &*controller, options);
+        let mut done = linear_axis_run(run, params, scenario, &*controller, options);
         done.summary.error = error.as_ref().map(|e| e.to_string());
         return Ok((done, error));
     }
@@ -261,6 +262,7 @@ pub fn run_closed_loop(
             options.sample_time_s * 1e6,
             failures,
         ),
+        effort: rig_effort(&log, params, options.sample_time_s),
         phases: None,
         failed_steps: None,
         faults: Vec::new(),
@@ -279,6 +281,7 @@ pub fn run_closed_loop(
 /// against its own budget when the controller has one.
 fn linear_axis_run(
     run: LinearAxisRun,
+    params: &RigParams,
     scenario: &Scenario,
     controller: &dyn Controller,
     options: &SimOptions,
@@ -308,6 +311,7 @@ fn linear_axis_run(
             mean_force_max_abs_n: None,
         },
         solver,
+        effort: rig_effort(&run.log, params, options.sample_time_s),
         phases: Some(motion_metrics(
             &run.log,
             &scenario.reference,

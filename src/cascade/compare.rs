@@ -39,6 +39,12 @@ pub struct Metrics {
     pub control_total_variation: f64,
     /// Largest |u| over the whole run.
     pub control_peak_abs: f64,
+    /// High-frequency RMS of the inputs, the worst input (`crate::cascade::effort`).
+    pub input_hf_rms: f64,
+    /// Mean absolute input change per second, the worst input.
+    pub input_mean_abs_rate: f64,
+    /// Fraction of samples at an input limit, the worst input (`null` without limits).
+    pub saturated_fraction: Option<f64>,
     /// Move scenarios: time from 10 % to 90 % of the move, s (`null` if never reached).
     #[serde(skip_serializing_if = "Option::is_none")]
     pub rise_time_s: Option<Option<f64>>,
@@ -118,6 +124,12 @@ pub fn metrics_of(run: &ClosedLoopRun, scenario: &Scenario) -> Metrics {
         column(run.input_column),
     );
     let step = single_move(scenario);
+    let effort = run
+        .summary
+        .effort
+        .as_ref()
+        .map(|e| e.worst)
+        .unwrap_or_default();
     // Moves are measured from their start (before it the loop may still settle its initial
     // state), tracking scenarios after the transient.
     let transient_s = step.map_or(TRANSIENT_S, |(t0, _, _)| t0);
@@ -141,6 +153,9 @@ pub fn metrics_of(run: &ClosedLoopRun, scenario: &Scenario) -> Metrics {
         steady_state_abs: max_abs(&e[k_last..]),
         control_total_variation: u[k0..].windows(2).map(|w| (w[1] - w[0]).abs()).sum(),
         control_peak_abs: max_abs(&u),
+        input_hf_rms: effort.input_hf_rms,
+        input_mean_abs_rate: effort.input_mean_abs_rate,
+        saturated_fraction: effort.saturated_fraction,
         rise_time_s: rise,
         settling_time_s: settling,
         overshoot_percent: overshoot,
@@ -238,24 +253,27 @@ impl Comparison {
         let moves = self.rows.iter().any(|r| r.metrics.rise_time_s.is_some());
         let (o, i) = (units.output, units.input);
         let mut s = format!(
-            "| controller | max error ({o}) | RMS error ({o}) | final error ({o}) | input TV ({i}) | peak input ({i}) |"
+            "| controller | max error ({o}) | RMS error ({o}) | final error ({o}) | input TV ({i}) | peak input ({i}) | input HF RMS ({i}) | input rate ({i}/s) | saturated (%) |"
         );
         s += if moves {
-            " rise (s) | settling (s) | overshoot (%) |\n|---|---|---|---|---|---|---|---|---|\n"
+            " rise (s) | settling (s) | overshoot (%) |\n|---|---|---|---|---|---|---|---|---|---|---|---|\n"
         } else {
-            "\n|---|---|---|---|---|---|\n"
+            "\n|---|---|---|---|---|---|---|---|---|\n"
         };
         for r in &self.rows {
             let m = &r.metrics;
             let k = units.output_scale;
             s += &format!(
-                "| {} | {:.4} | {:.4} | {:.4} | {:.4e} | {:.3} |",
+                "| {} | {:.4} | {:.4} | {:.4} | {:.4e} | {:.3} | {:.4} | {:.4} | {} |",
                 r.controller,
                 m.tracking_max_abs * k,
                 m.tracking_rms * k,
                 m.steady_state_abs * k,
                 m.control_total_variation,
-                m.control_peak_abs
+                m.control_peak_abs,
+                m.input_hf_rms,
+                m.input_mean_abs_rate,
+                crate::cascade::effort::percent_cell(m.saturated_fraction),
             );
             if moves {
                 s += &format!(

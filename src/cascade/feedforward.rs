@@ -225,6 +225,7 @@ pub fn run_feedforward(
             mean_force_max_abs_n: second_max("_n"),
         },
         solver: SolverSummary::from_durations(&mut durations_us, dt * 1e6, failures),
+        effort: crate::cascade::effort::rig_effort(&log, params, dt),
         phases: None,
         failed_steps: None,
         faults: Vec::new(),

@@ -3,6 +3,7 @@
 pub mod closed_loop;
 pub mod compare;
 pub mod controllers;
+pub mod effort;
 pub mod faults;
 pub mod feedforward;
 pub mod high_speed_loop;

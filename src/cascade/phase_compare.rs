@@ -42,9 +42,9 @@ pub fn phase_markdown(
         "| controller | max error moving (mm) | steady-state error (mm) | RMS error (mm) | final d^ (N) | peak d^ (N) |",
     );
     s += if pressure {
-        " max mean-pressure error (bar) | failures |\n|---|---|---|---|---|---|---|---|\n"
+        " max mean-pressure error (bar) | failures | input HF RMS (V) | input rate (V/s) | saturated (%) |\n|---|---|---|---|---|---|---|---|---|---|---|\n"
     } else {
-        " failures |\n|---|---|---|---|---|---|---|\n"
+        " failures | input HF RMS (V) | input rate (V/s) | saturated (%) |\n|---|---|---|---|---|---|---|---|---|---|\n"
     };
     for (row, run) in comparison.rows.iter().zip(runs) {
         let m = phase_metrics(run, reference);
@@ -60,7 +60,14 @@ pub fn phase_markdown(
         if let (true, Some(p)) = (pressure, run.summary.tracking.mean_pressure_max_abs_bar) {
             s += &format!(" {p:.4} |");
         }
-        s += &format!(" {} |\n", run.summary.solver.failures);
+        let e = row.metrics;
+        s += &format!(
+            " {} | {:.4} | {:.1} | {} |\n",
+            run.summary.solver.failures,
+            e.input_hf_rms,
+            e.input_mean_abs_rate,
+            crate::cascade::effort::percent_cell(e.saturated_fraction)
+        );
     }
     s
 }

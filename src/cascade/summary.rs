@@ -1,6 +1,7 @@
 //! The simulation summary JSON of DESIGN.md (`pamkit sim ... --summary FILE`): tracking
 //! errors of the flat outputs and the controller's computation time against its budget.
 
+use crate::cascade::effort::Effort;
 use crate::cascade::faults::FaultReport;
 use crate::cascade::motion_metrics::MotionMetrics;
 use crate::error::Error;
@@ -74,6 +75,9 @@ pub struct SimSummary {
     pub tracking: Tracking,
     /// Controller timing.
     pub solver: SolverSummary,
+    /// Input effort, the worst over the inputs and each input (`crate::cascade::effort`).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub effort: Option<Effort>,
     /// Errors by phase (moving, steady state) and the disturbance estimate, where the run
     /// has them (`crate::cascade::motion_metrics`).
     #[serde(skip_serializing_if = "Option::is_none")]

@@ -72,7 +72,8 @@ fn figures_table(s: &SimSummary, nominal: bool) -> String {
     });
     let pressure = s.tracking.mean_pressure_max_abs_bar.unwrap_or(f64::NAN);
     let (budget, p99) = (solver.budget_us, solver.p99_us);
-    let moving_target = if nominal { "<= 0.5 mm" } else { "<= 2 mm" };
+    let moving_target = if nominal { "<= 0.5 mm" } else { "<= 1 mm" };
+    let effort = s.effort.as_ref().map(|e| e.worst).unwrap_or_default();
     let rows = [
         (
             "max position error while moving",
@@ -91,6 +92,22 @@ fn figures_table(s: &SimSummary, nominal: bool) -> String {
             format!("{pressure:.3} bar"),
             "<= 0.12 bar",
             "about 0.12 bar",
+        ),
+        (
+            "valve command HF RMS (worst valve)",
+            format!("{:.3} V", effort.input_hf_rms),
+            "<= 0.1 V",
+            "-",
+        ),
+        (
+            "valve command mean rate / saturated",
+            format!(
+                "{:.1} V/s / {} %",
+                effort.input_mean_abs_rate,
+                crate::cascade::effort::percent_cell(effort.saturated_fraction)
+            ),
+            "-",
+            "-",
         ),
         (
             "outer solve time p99",

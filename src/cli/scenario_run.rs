@@ -256,6 +256,19 @@ fn print_summary(s: &SimSummary) {
             m.peak_estimate_n
         );
     }
+    if let Some(e) = &s.effort {
+        for n in &e.inputs {
+            let unit = n.input.rsplit('_').next().unwrap_or("");
+            let unit = if unit == "v" { "V" } else { "N" };
+            say!(
+                "  input effort {:<7} HF RMS {:.4} {unit}   mean rate {:.1} {unit}/s   saturated {} %",
+                n.input,
+                n.effort.input_hf_rms,
+                n.effort.input_mean_abs_rate,
+                crate::cascade::effort::percent_cell(n.effort.saturated_fraction)
+            );
+        }
+    }
     let c = &s.solver;
     let what = if s.rig == "linear-axis" && s.controller != "feedforward" {
         "outer solve time   "
