@@ -106,12 +106,44 @@ fn mismatch_cascade_meets_the_targets_and_ablations_move_errors_as_the_seed_argu
     println!("full {f:?}");
     println!("no observer {:?}", phases(&no_observer));
     println!("no feedforward {:?}", phases(&no_ff));
-    // The issue's targets on the mismatch plant.
-    assert!(f.max_error_moving_m <= 2e-3, "{f:?}");
-    assert!(f.steady_state_error_m < 0.1e-3, "{f:?}");
+    // The targets of the noise-robust cascade (issue 16) on the mismatch plant, with margin:
+    // moving <= 1 mm (0.41 measured), steady state <= 0.1 mm (0.070), <= 0.12 bar (0.011),
+    // valve HF RMS <= 0.1 V (0.082).
+    assert!(f.max_error_moving_m <= 0.8e-3, "{f:?}");
+    assert!(f.steady_state_error_m < 0.09e-3, "{f:?}");
     let p = full.summary.tracking.mean_pressure_max_abs_bar.unwrap();
-    assert!(p <= 0.12, "mean-pressure error {p} bar");
+    assert!(p <= 0.1, "mean-pressure error {p} bar");
     assert_eq!(full.summary.solver.failures, 0);
+    let effort = full.summary.effort.as_ref().unwrap().worst;
+    assert!(effort.input_hf_rms <= 0.095, "{effort:?}");
+    assert_eq!(effort.saturated_fraction, Some(0.0), "{effort:?}");
+    // The pressure estimate against the plant's true pressures: below the 1 kPa sensor noise,
+    // and better than the measurement itself, over the run after the start-up.
+    let column = |name: &str| full.log.column(name).unwrap();
+    let t = column("t_s");
+    for side in ["l", "r"] {
+        let truth = column(&format!("p_{side}_bar"));
+        let estimate = column(&format!("p_{side}_hat_bar"));
+        let measured = column(&format!("p_{side}_meas_bar"));
+        let rms = |v: &[f64]| {
+            let (sum, n) = t
+                .iter()
+                .zip(v.iter().zip(&truth))
+                .filter(|(t, _)| **t >= 0.1)
+                .fold((0.0, 0usize), |(s, n), (_, (v, p))| {
+                    (s + (v - p).powi(2), n + 1)
+                });
+            (sum / n as f64).sqrt()
+        };
+        let (e_est, e_meas) = (rms(&estimate), rms(&measured));
+        println!("p_{side}: estimate RMS error {e_est:.2e} bar, measured {e_meas:.2e} bar");
+        assert!((e_meas - 0.01).abs() < 0.001, "sensor noise {e_meas} bar");
+        assert!(e_est < 0.5 * e_meas, "{e_est} vs {e_meas}");
+    }
+    // Seed 001's own inner tuning on the raw measurements buys 0.07 mm with 17x the noise.
+    let stiff = run(ScenarioName::Seed001Mismatch, "nmpc-hjb-stiff", 0.0, 80.0);
+    let stiff_effort = stiff.summary.effort.as_ref().unwrap().worst;
+    assert!(stiff_effort.input_hf_rms > 10.0 * effort.input_hf_rms);
     // Seed 001 section 5.2: the observer removes the steady-state error of the model
     // mismatch; section 3.2: the feedforward reduces the error during the moves.
     assert!(phases(&no_observer).steady_state_error_m > 3.0 * f.steady_state_error_m);

@@ -201,9 +201,13 @@ fn mismatch_targets_and_the_fig5_ordering_hold() {
             substeps: 4,
         },
     };
-    let metrics = |name: &str| {
+    let mut hf_rms_v = f64::NAN;
+    let mut metrics = |name: &str| {
         let mut c = controller_for(name, &params, 1e-3).unwrap();
         let r = run_closed_loop(&params, &scenario, c.as_mut(), &options, &mut |_, _| {}).unwrap();
+        if name == "adaptive-backstepping-aspi" {
+            hf_rms_v = r.summary.effort.as_ref().unwrap().worst.input_hf_rms;
+        }
         phase_metrics(&r, &scenario.reference)
     };
     let (a, b, c) = (
@@ -211,6 +215,9 @@ fn mismatch_targets_and_the_fig5_ordering_hold() {
         metrics("backstepping-aspi"),
         metrics("backstepping"),
     );
+    // The pressure estimate halves the valve noise of the cascade on the measured pressures
+    // (0.64 V; 0.34 V measured, issue 16).
+    assert!(hf_rms_v < 0.45, "valve HF RMS {hf_rms_v} V");
     println!("a {a:?}\nb {b:?}\nc {c:?}");
     assert!(a.max_error_moving_m <= 2e-3, "{a:?}");
     assert!(a.steady_state_error_m < 0.2e-3, "{a:?}");

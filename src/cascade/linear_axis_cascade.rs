@@ -24,8 +24,16 @@
 //! - **Velocity filter** (every inner sample): the measured velocity through the model-based
 //!   filter of [`crate::control::velocity_filter`] before the NMPC and the inner loops see it
 //!   (the observer works on the measurement itself, as the seed's reduced-order design does).
+//! - **Pressure estimate** (every inner sample, not in the seed): the measured pressures
+//!   through the model-based estimator of [`crate::control::pressure_estimator`] (the pressure
+//!   equation driven by the commanded valve flow, corrected at 80 rad/s); the inner loops, the
+//!   observer and the velocity filter see the estimate, so the sensors' noise does not reach
+//!   the valves through the stiff inner laws.
 //! - **Inner loops** (section 3, every inner sample): eq. 16 with the synthesised HJB tables and
-//!   the inverse valve characteristic at the measured pressures.
+//!   the inverse valve characteristic at the (estimated) pressures. Their weight is a pressure
+//!   tolerance of 0.5 bar instead of the seed's Bryson 0.1 bar
+//!   ([`DEFAULT_INNER_TOLERANCE_BAR`] says why); `nmpc-hjb-stiff` keeps the seed's tuning on
+//!   the raw measurements.
 //!
 //! The ablations of `pamkit compare --scenario seed001-mismatch` switch pieces off: without the
 //! observer the compensation is zero; without feedforward the desired pressures are the NMPC's
@@ -46,6 +54,7 @@ use crate::control::linear_axis_nmpc::{
     linear_axis_nmpc, linear_axis_qp_nmpc, outer_loop_qp_settings, outer_loop_settings,
     outer_target, pressure_bounds, LinearAxisNmpc, LinearAxisQpNmpc, OUTER_SAMPLE_TIME_S,
 };
+use crate::control::pressure_estimator::{PressureEstimator, DEFAULT_ESTIMATOR_BANDWIDTH_RADPS};
 use crate::control::pressure_loop::PressureLoopSettings;
 use crate::control::velocity_filter::{VelocityFilter, DEFAULT_VELOCITY_GAIN};
 use crate::error::{require_positive, Error};
@@ -81,7 +90,30 @@ pub struct CascadeSettings {
     pub feedforward: bool,
     /// Degree of the inner HJB laws: 3 (seed 001 section 3.1).
     pub inner_degree: u32,
+    /// Pressure error worth a fully open valve in the inner laws' cost, bar
+    /// ([`DEFAULT_INNER_TOLERANCE_BAR`]; seed 001's Bryson value of 0.1 bar in `nmpc-hjb-stiff`).
+    pub pressure_tolerance_bar: f64,
+    /// Bandwidth of the model-based pressure estimate the inner loops, the observer and the
+    /// velocity filter use instead of the measured pressures, rad/s
+    /// ([`DEFAULT_ESTIMATOR_BANDWIDTH_RADPS`]); `None`: the measurements themselves.
+    pub pressure_estimator_bandwidth_radps: Option<f64>,
+    /// The disturbance observer reads the filtered velocity instead of the measured one: its
+    /// estimate contains `l m_s v`, so 3 mm/s of velocity noise is 4.5 N of estimate noise at
+    /// the default gain, passed to the valves through the compensation; the filtered velocity
+    /// carries a third of it and lags by the filter's 5 ms, a quarter of the observer's
+    /// 20 ms time constant. On (`nmpc-hjb-stiff`: off, as the seed).
+    pub observer_on_filtered_velocity: bool,
 }
+
+/// Default inner-loop tolerance, bar: 0.5. At seed 001's Bryson value of 0.1 bar the law's
+/// gain is about 140 V/bar on the default rig, and with the valve's flow gain (about 5 bar/s
+/// per volt in the 4 bar muscle) that closes the pressure loop near 700 rad/s: 0.7 rad per
+/// 1 ms sample, beyond what a 1 ms loop with a 1.6 ms spool lag carries, and 1 kPa of sensor
+/// noise becomes 1.4 V on the valve. The gain falls with the tolerance (a scalar LQR's gain is
+/// `sqrt(q / r)`, `q = 1 / tol^2`): 0.5 bar gives about 28 V/bar, a loop near 140 rad/s, a
+/// decade below the 1 ms Nyquist rate and ten times faster than the outer loop. The sweep of
+/// `examples/effort_tradeoff.rs` shows the trade against tracking.
+pub const DEFAULT_INNER_TOLERANCE_BAR: f64 = 0.5;
 
 impl Default for CascadeSettings {
     fn default() -> Self {
@@ -93,17 +125,21 @@ impl Default for CascadeSettings {
             observer_gain: DEFAULT_OBSERVER_GAIN,
             feedforward: true,
             inner_degree: 3,
+            pressure_tolerance_bar: DEFAULT_INNER_TOLERANCE_BAR,
+            pressure_estimator_bandwidth_radps: Some(DEFAULT_ESTIMATOR_BANDWIDTH_RADPS),
+            observer_on_filtered_velocity: true,
         }
     }
 }
 
 /// The controller names of the cascade and its ablations, with their settings.
-pub const CASCADE_NAMES: [&str; 5] = [
+pub const CASCADE_NAMES: [&str; 6] = [
     "nmpc-hjb",
     "nmpc-hjb-no-observer",
     "nmpc-hjb-no-feedforward",
     "nmpc-hjb-linear",
     "nmpc-qp-hjb",
+    "nmpc-hjb-stiff",
 ];
 
 /// The settings of the cascade named `name` (one of [`CASCADE_NAMES`]).
@@ -127,12 +163,19 @@ pub fn cascade_settings(name: &str) -> Option<CascadeSettings> {
             solver: OuterVariant::Qp,
             ..full
         },
+        // Seed 001's inner tuning on the raw measurements (the cascade before issue 16).
+        "nmpc-hjb-stiff" => CascadeSettings {
+            pressure_tolerance_bar: 0.1,
+            pressure_estimator_bandwidth_radps: None,
+            observer_on_filtered_velocity: false,
+            ..full
+        },
         _ => return None,
     })
 }
 
 /// Internal signals of the cascade written to the log, in this order.
-pub const CASCADE_SIGNALS: [&str; 13] = [
+pub const CASCADE_SIGNALS: [&str; 15] = [
     "p_l_d_bar",
     "p_r_d_bar",
     "p_l_nmpc_bar",
@@ -146,6 +189,8 @@ pub const CASCADE_SIGNALS: [&str; 13] = [
     "v_filt_mps",
     "u_fb_l_w",
     "u_fb_r_w",
+    "p_l_hat_bar",
+    "p_r_hat_bar",
 ];
 
 /// Per-solve records of the outer loop.
@@ -175,6 +220,7 @@ pub struct LinearAxisCascade {
     inner: InnerPressureLoops,
     observer: DisturbanceObserver,
     velocity: VelocityFilter,
+    pressures: Option<PressureEstimator>,
     bounds: (f64, f64),
     ratio: u64,
     samples: u64,
@@ -237,8 +283,13 @@ impl LinearAxisCascade {
         };
         let pressure_settings = PressureLoopSettings {
             degree: settings.inner_degree,
+            pressure_tolerance_bar: settings.pressure_tolerance_bar,
             ..PressureLoopSettings::default()
         };
+        let pressures = settings
+            .pressure_estimator_bandwidth_radps
+            .map(|w| PressureEstimator::new(params, w, inner_sample_time_s))
+            .transpose()?;
         let inner = InnerPressureLoops::synthesise(params, &pressure_settings, DEFAULT_TABLE_GRID)?;
         let observer =
             DisturbanceObserver::new(params, settings.observer_gain, inner_sample_time_s)?;
@@ -268,6 +319,7 @@ impl LinearAxisCascade {
                 params.carriage_mass_kg,
                 params.friction.viscous,
             )?,
+            pressures,
             bounds: pressure_bounds(params),
             ratio: ratio as u64,
             samples: 0,
@@ -412,6 +464,9 @@ impl Controller for LinearAxisCascade {
         self.p_ff_at_outer = [p0; 2];
         self.last_ff = ([p0; 2], [0.0; 2]);
         let v0 = measurement.get(1).copied().unwrap_or(0.0);
+        if let (Some(e), [_, _, p_l, p_r, ..]) = (&mut self.pressures, measurement) {
+            e.reset([*p_l, *p_r]);
+        }
         self.observer.reset(0.0, v0);
         self.velocity.reset(v0);
     }
@@ -428,16 +483,29 @@ impl Controller for LinearAxisCascade {
             u[..2].fill(neutral);
             return StepStatus::Failed;
         }
-        let (x, v_measured, p) = (m[0], m[1], [m[2], m[3]]);
+        let (x, v_measured) = (m[0], m[1]);
+        let p = match &mut self.pressures {
+            Some(e) => e.correct([m[2], m[3]]),
+            None => [m[2], m[3]],
+        };
+        // The observer works on the measured velocity (the seed's reduced-order design) or,
+        // noise-robust, on the filtered one, corrected first.
+        let v_filtered = self.velocity.correct(v_measured);
+        let v_observer = if self.settings.observer_on_filtered_velocity {
+            v_filtered
+        } else {
+            v_measured
+        };
         let estimate = if self.settings.observer {
             self.observer
-                .update(x, v_measured, p[0], p[1])
+                .update(x, v_observer, p[0], p[1])
                 .unwrap_or(0.0)
         } else {
             0.0
         };
         let mechanics = self.observer.mechanics();
-        let v = self.velocity.update(mechanics, v_measured, x, p, estimate);
+        self.velocity.predict(mechanics, x, p, estimate);
+        let v = v_filtered;
         let (p_ff, p_ff_rate) = self.feedforward(reference);
         let mut status = StepStatus::Ok;
         if self.samples.is_multiple_of(self.ratio) {
@@ -474,6 +542,9 @@ impl Controller for LinearAxisCascade {
             .inner
             .command(x, v, p, p_d, rate, self.settings.feedforward);
         u[..2].copy_from_slice(&c.valve_v);
+        if let Some(e) = &mut self.pressures {
+            e.predict(x, v, c.valve_v);
+        }
         let s = &mut self.signals;
         s[0] = p_d[0] * 1e-5;
         s[1] = p_d[1] * 1e-5;
@@ -486,6 +557,8 @@ impl Controller for LinearAxisCascade {
         s[10] = v;
         s[11] = c.feedback_w[0];
         s[12] = c.feedback_w[1];
+        s[13] = p[0] * 1e-5;
+        s[14] = p[1] * 1e-5;
         status
     }
 

@@ -17,6 +17,7 @@ pub mod open_peer;
 pub mod plant_dynamics;
 pub mod pma_bounds;
 pub mod pma_inverse;
+pub mod pressure_estimator;
 pub mod pressure_loop;
 pub mod seed003_cascade;
 pub mod sliding_mode;

@@ -15,6 +15,12 @@
 //!   dynamics and valve inversion is computed from the measured force (eq. 36), the static
 //!   characteristic solved for `p` at `F_i - F_hys,i`.
 //!
+//! The pressures the laws use are the model-based estimate of
+//! [`crate::control::pressure_estimator`] (the measured ones corrected through the pressure
+//! equation; not in the seed), so that the pressure sensors' noise does not reach the valves
+//! through the 200 1/s pressure law; [`Seed003Cascade::on_measured_pressures`] uses the
+//! measurements as the seed does.
+//!
 //! Measurement: `(z, z', p_l, p_r)` and, for force control, the measured forces `(F_l, F_r)` as
 //! entries 4 and 5 (without them the forces are the model's at the measured pressures). A third
 //! input slot, when the caller provides one, receives the disturbance estimate `F_U^` (N) for
@@ -23,6 +29,7 @@
 use crate::cascade::closed_loop::{Controller, StepStatus};
 use crate::control::adaptive_backstepping::{OuterGains, OuterLoop, INNER_POLE};
 use crate::control::drive_inverse::{DriveInverse, SecondFlatOutput};
+use crate::control::pressure_estimator::{PressureEstimator, DEFAULT_ESTIMATOR_BANDWIDTH_RADPS};
 use crate::error::Error;
 use crate::plant::drive::AntagonisticDrive;
 use crate::plant::high_speed_axis::HighSpeedAxisParams;
@@ -55,6 +62,7 @@ pub struct Seed003Cascade {
     inner_pole: f64,
     mean_force: (f64, f64),
     last_u: [f64; 2],
+    pressures: Option<PressureEstimator>,
 }
 
 /// The ASPI model removed: all weights zero, so the inverse dynamics see no hysteresis
@@ -101,6 +109,13 @@ impl Seed003Cascade {
             0.0,
         );
         let neutral = drive.valve.command_for_opening(0.0);
+        // The pressure equation has no hysteresis term: the estimator's model is the drive's.
+        let pressures = PressureEstimator::for_drive(
+            drive.clone(),
+            params.initial_pressure_pa,
+            DEFAULT_ESTIMATOR_BANDWIDTH_RADPS,
+            sample_time_s,
+        )?;
         Ok(Seed003Cascade {
             name,
             inner,
@@ -111,7 +126,14 @@ impl Seed003Cascade {
             inner_pole: INNER_POLE,
             mean_force,
             last_u: [neutral; 2],
+            pressures: Some(pressures),
         })
+    }
+
+    /// The cascade on the measured pressures, as the seed (no pressure estimate).
+    pub fn on_measured_pressures(mut self) -> Seed003Cascade {
+        self.pressures = None;
+        self
     }
 
     /// The outer loop (its gains and estimate).
@@ -256,6 +278,9 @@ impl Controller for Seed003Cascade {
 
     fn reset(&mut self, _t_s: f64, measurement: &[f64]) {
         self.outer.reset();
+        if let (Some(e), [_, _, p_l, p_r, ..]) = (&mut self.pressures, measurement) {
+            e.reset([*p_l, *p_r]);
+        }
         if let Some(&z) = measurement.first().filter(|z| z.is_finite()) {
             // Memory at rest at the initial position, as the plant's.
             let mut model = self.model.clone();
@@ -279,11 +304,23 @@ impl Controller for Seed003Cascade {
             return StepStatus::Failed;
         }
         u[..2].copy_from_slice(&self.last_u);
+        // The measurement with the estimated pressures in place of the measured ones.
+        let mut state = [0.0; 6];
+        let n = x.len().min(6);
+        state[..n].copy_from_slice(&x[..n]);
+        if let Some(e) = &mut self.pressures {
+            let p = e.correct([x[2], x[3]]);
+            state[2..4].copy_from_slice(&p);
+        }
+        let x = &state[..n];
         let s = self.outer.step(&reference[0], x[0], x[1]);
         let ok = match self.inner {
             InnerLoop::Pressure => self.pressure_inner(reference, x, s.u1, u),
             InnerLoop::Force => self.force_inner(reference, x, s.u1, u),
         };
+        if let Some(e) = &mut self.pressures {
+            e.predict(x[0], x[1], [u[0], u[1]]);
+        }
         self.commit(x[0]);
         if let Some(slot) = u.get_mut(2) {
             *slot = self.outer.estimate_n();

@@ -65,9 +65,9 @@ impl VelocityFilter {
         self.acceleration = 0.0;
     }
 
-    /// One sample: the filtered velocity from the measured `v_mps`, then the model's
-    /// acceleration at position `x_m`, pressures `p_pa` and disturbance estimate `d_hat_n`
-    /// for the next prediction.
+    /// One sample: the filtered velocity from the measured `v_mps` ([`VelocityFilter::correct`]),
+    /// then the model's acceleration at position `x_m`, pressures `p_pa` and disturbance
+    /// estimate `d_hat_n` for the next prediction ([`VelocityFilter::predict`]).
     #[inline]
     pub fn update(
         &mut self,
@@ -77,11 +77,31 @@ impl VelocityFilter {
         p_pa: [f64; 2],
         d_hat_n: f64,
     ) -> f64 {
+        self.correct(v_mps);
+        self.predict(mechanics, x_m, p_pa, d_hat_n);
+        self.estimate
+    }
+
+    /// The filtered velocity of this sample from the measured `v_mps`.
+    #[inline]
+    pub fn correct(&mut self, v_mps: f64) -> f64 {
         let predicted = self.estimate + self.step_s * self.acceleration;
         self.estimate = predicted + self.alpha * (v_mps - predicted);
+        self.estimate
+    }
+
+    /// The model's acceleration for the next prediction, at position `x_m`, pressures `p_pa`
+    /// and disturbance estimate `d_hat_n`.
+    #[inline]
+    pub fn predict(
+        &mut self,
+        mechanics: &LinearAxisMechanics,
+        x_m: f64,
+        p_pa: [f64; 2],
+        d_hat_n: f64,
+    ) {
         let net = mechanics.net_force(x_m, p_pa[0], p_pa[1]).0;
         self.acceleration = (net - self.viscous * self.estimate + d_hat_n) / self.mass_kg;
-        self.estimate
     }
 }
 

@@ -19,7 +19,21 @@
 //! inner diameter `D0` at rest and the rest braid angle `theta0`; the braid reaches its
 //! maximum-volume angle `arccos(1/sqrt 3) = 54.7 deg`, where the ideal muscle's force vanishes,
 //! at the maximum contraction `kappa_max`: `cos theta0 = cos(54.7 deg) / (1 - kappa_max)`.
-//! The rubber's radial compliance (`b_1`) is not modelled: no data for it.
+//!
+//! **Pressure dependence** ([`dmsp20_muscle_compliant`], the `linear-axis` default; seed 001
+//! eq. 2's `b_1`). The ideal braid is inextensible; a real one stretches under the pressure's
+//! tension, and at fixed length a longer braid encloses more volume:
+//! `dV/V = 2 b^2 / (b^2 - L^2) * eps` for a braid strain `eps` (differentiate
+//! `V = L (b^2 - L^2) / (4 pi N^2)` in `b` at fixed `L` and `N`). No datasheet gives the
+//! DMSP's braid strain, so it is an engineering estimate with its numbers: the DMSP's fibres
+//! are aramid (Festo's product description), whose strain at break is about 3.5 % (aramid
+//! yarn datasheets), and a braid at its rated 6 bar works at about a third of its breaking
+//! load (the usual safety factor of textile reinforcements): `eps = 1.2 %` at 6 bar gauge,
+//! proportional to the pressure. At the middle of the linear axis's stroke (10.3 %
+//! contraction) this is a volume change of 4.6 % between 0 and 6 bar, `b_1 = 7.6e-8 1/Pa`
+//! (0.76 % per bar); the product form of eq. 2 applies the same relative change at every
+//! contraction. The figure is a documented guess to be identified on a rig with
+//! `pamkit fit volume`, which recovers it from data (`tests`).
 
 use crate::error::Error;
 use crate::plant::muscle::MuscleParams;
@@ -110,6 +124,38 @@ pub fn braided_volume(l0_m: f64, d0_m: f64, max_contraction: f64) -> Result<Poly
     Ok(Poly::from_terms(2, terms)?)
 }
 
+/// Braid strain at the rated pressure: 1.2 %, about a third of aramid's 3.5 % strain at break
+/// (see the module docs).
+pub const BRAID_STRAIN_AT_RATED: f64 = 0.012;
+
+/// The DMSP's rated (maximum) gauge pressure, Pa: 6 bar (Festo datasheet).
+pub const DMSP_RATED_GAUGE_PA: f64 = 6e5;
+
+/// `b_1` (1/Pa) of a braid of rest angle `theta0` (from `max_contraction`) strained
+/// `strain` at gauge pressure `p_gauge_pa`, taken at the relative contraction `contraction`
+/// (see the module docs).
+pub fn braid_compliance_per_pa(
+    max_contraction: f64,
+    contraction: f64,
+    strain: f64,
+    p_gauge_pa: f64,
+) -> f64 {
+    let cos0 = (1.0f64 / 3.0).sqrt() / (1.0 - max_contraction);
+    // In units of the nominal length: b = 1 / cos(theta0), L = 1 - contraction.
+    let b2 = 1.0 / (cos0 * cos0);
+    let l = 1.0 - contraction;
+    2.0 * b2 / (b2 - l * l) * strain / p_gauge_pa
+}
+
+/// The volume `V(dl) (1 + b_1 p)` of seed 001 eq. 2 from a pressure-free `volume` and `b_1`.
+pub fn with_pressure_dependence(volume: &Poly, b1_per_pa: f64) -> Result<Poly, Error> {
+    let terms: Vec<(Vec<u32>, f64)> = volume
+        .terms()
+        .flat_map(|(e, c)| [(vec![e[0], 0], c), (vec![e[0], 1], c * b1_per_pa)])
+        .collect();
+    Ok(Poly::from_terms(2, terms)?)
+}
+
 /// The default DMSP-20 muscle of nominal length `l0_m`: datasheet force fit and braided volume.
 pub fn dmsp20_muscle(l0_m: f64) -> Result<MuscleParams, Error> {
     Ok(MuscleParams {
@@ -117,6 +163,20 @@ pub fn dmsp20_muscle(l0_m: f64) -> Result<MuscleParams, Error> {
         force_n: fit_datasheet_force(l0_m)?.0,
         volume_m3: braided_volume(l0_m, DMSP20_DIAMETER_M, DMSP_MAX_CONTRACTION)?,
     })
+}
+
+/// The DMSP-20 muscle of nominal length `l0_m` with the braid's compliance evaluated at the
+/// relative contraction `contraction` (the `linear-axis` default; see the module docs).
+pub fn dmsp20_muscle_compliant(l0_m: f64, contraction: f64) -> Result<MuscleParams, Error> {
+    let mut muscle = dmsp20_muscle(l0_m)?;
+    let b1 = braid_compliance_per_pa(
+        DMSP_MAX_CONTRACTION,
+        contraction,
+        BRAID_STRAIN_AT_RATED,
+        DMSP_RATED_GAUGE_PA,
+    );
+    muscle.volume_m3 = with_pressure_dependence(&muscle.volume_m3, b1)?;
+    Ok(muscle)
 }
 
 #[cfg(test)]

@@ -9,7 +9,8 @@
 //! Defaults and where they come from:
 //! - carriage mass 30 kg: seed 001 section 2.2;
 //! - muscle: Festo DMSP-20, force fitted to the datasheet (`data/`), volume from the braid
-//!   geometry (`crate::plant::datasheet`). Nominal length 1.5 m and `dl_max = 0.31 m` are an
+//!   geometry with the braid's compliance under pressure, seed 001 eq. 2 with `b_1 = 7.6e-8
+//!   1/Pa` (`crate::plant::datasheet::dmsp20_muscle_compliant`: 4.6 % more volume at 6 bar). Nominal length 1.5 m and `dl_max = 0.31 m` are an
 //!   engineering choice, the seed names neither: the seed's stroke 0.02-0.29 m is then the
 //!   symmetric range `[0.02, dl_max - 0.02]`, and at its ends the muscles work at 1.3 % and
 //!   19.3 % contraction, inside the datasheet's 0-25 % range, where a 4 bar mean pressure can
@@ -23,7 +24,7 @@
 //!   equilibrium by symmetry.
 
 use crate::error::{require_positive, Error};
-use crate::plant::datasheet::dmsp20_muscle;
+use crate::plant::datasheet::dmsp20_muscle_compliant;
 use crate::plant::disturbance::DisturbanceParams;
 use crate::plant::drive::{at_rest, require_valve_range, AntagonisticDrive, Side};
 use crate::plant::friction::FrictionParams;
@@ -69,8 +70,12 @@ impl Default for LinearAxisParams {
         LinearAxisParams {
             carriage_mass_kg: 30.0,
             max_contraction_m: 0.31,
-            muscle: dmsp20_muscle(LINEAR_AXIS_MUSCLE_LENGTH_M)
-                .expect("the embedded datasheet fits"),
+            // The braid's compliance taken at the middle of the stroke, x_s = dl_max / 2.
+            muscle: dmsp20_muscle_compliant(
+                LINEAR_AXIS_MUSCLE_LENGTH_M,
+                0.5 * 0.31 / LINEAR_AXIS_MUSCLE_LENGTH_M,
+            )
+            .expect("the embedded datasheet fits"),
             gas: GasParams::default(),
             valve: ValveParams::default(),
             friction: FrictionParams {
