@@ -17,6 +17,7 @@ use crate::error::{keep_log, Error};
 use crate::log::Log;
 use crate::plant::carbonell::CarbonellPma;
 use crate::plant::disturbance::DisturbanceParams;
+use crate::plant::ikerlan_arm::ArmModel;
 use crate::plant::ikerlan_models::IkerlanLinearModel;
 use crate::plant::linear_system::StateSpace;
 use crate::plant::model::ContinuousModel;
@@ -193,12 +194,18 @@ pub fn run_closed_loop(
         RigParams::CarbonellPma(p) => scenario
             .initial_state()
             .unwrap_or_else(|| vec![p.initial_contraction_m, 0.0]),
-        RigParams::IkerlanArm(p) => scenario
-            .initial_state()
-            .unwrap_or_else(|| p.initial_state().as_slice().to_vec()),
+        RigParams::IkerlanArm(p) => match (scenario.initial_state(), scenario.arm_model()) {
+            // Seed 002 on the nonlinear arm: at rest at the reference's start.
+            (Some(x), Some(ArmModel::Nonlinear)) => {
+                scenario.arm_params(p).rest_state(x[0])?.as_slice().to_vec()
+            }
+            (Some(x), _) => x,
+            (None, _) => p.initial_state().as_slice().to_vec(),
+        },
         _ => vec![0.0],
     };
     controller.reset(0.0, &initial);
+    let controller_name = controller.name().to_string();
     let mut durations_us = Vec::with_capacity(options.steps() as usize + 1);
     let mut failures = 0u64;
     let mut timed = |t: f64, y: &[Jet], x: &[f64], u: &mut [f64]| {
@@ -222,8 +229,11 @@ pub fn run_closed_loop(
                 }
                 None => {
                     let x0 = SVector::from_column_slice(&initial);
-                    let log = run_arm(p, x0, scenario, options, &mut timed, progress)?;
-                    (log, "theta_rad", "e_theta_rad", "u_1_v")
+                    let two = p.valves.two_valves_for(&controller_name)?;
+                    let p = &scenario.arm_params(p);
+                    let log = run_arm(p, two, x0, scenario, options, &mut timed, progress)?;
+                    let input = if two { "u_1_v" } else { "du_v" };
+                    (log, "theta_rad", "e_theta_rad", input)
                 }
             }
         }
@@ -411,42 +421,43 @@ fn run_pma(
     )
 }
 
-/// The nonlinear two-valve arm in closed loop from `x0`.
+/// The nonlinear arm in closed loop from `x0`, on two valves (`u_1_v, u_2_v`) or on one
+/// (`du_v`, `crate::plant::ikerlan_arm_circuit`).
 fn run_arm(
     p: &crate::plant::ikerlan_arm::IkerlanArmParams,
+    two_valves: bool,
     x0: SVector<f64, 4>,
     scenario: &Scenario,
     options: &SimOptions,
     step: &mut Step<'_>,
     progress: &mut dyn FnMut(u64, u64),
 ) -> Result<Log, Error> {
-    let mut drive = p.build()?;
-    drive.reset_hysteresis(x0[0]);
-    let columns = [
-        "t_s",
-        "theta_rad",
-        "omega_radps",
-        "p_1_bar",
-        "p_2_bar",
-        "u_1_v",
-        "u_2_v",
-        "theta_ref_rad",
-        "e_theta_rad",
-    ];
-    run_model(
-        drive,
-        x0,
-        scenario,
-        p.disturbance,
-        options,
-        step,
-        progress,
-        &columns,
-        |t, r, x, u, out| {
-            let (p1, p2) = (x[2] * 1e-5, x[3] * 1e-5);
-            out.copy_from_slice(&[t, x[0], x[1], p1, p2, u[0], u[1], r[0], r[0] - x[0]]);
-        },
-    )
+    use crate::plant::ikerlan_arm_circuit::{SingleValveArm, TwoValveArm};
+    let mut drive = p.build_profiled(!two_valves)?;
+    drive.drive.reset_hysteresis(x0[0]);
+    let inputs: &[&str] = if two_valves {
+        &["u_1_v", "u_2_v"]
+    } else {
+        &["du_v"]
+    };
+    let columns: Vec<&str> = ["t_s", "theta_rad", "omega_radps", "p_1_bar", "p_2_bar"]
+        .into_iter()
+        .chain(inputs.iter().copied())
+        .chain(["theta_ref_rad", "e_theta_rad"])
+        .collect();
+    fn row<const M: usize>(t: f64, r: &Jet, x: &SVector<f64, 4>, u: &SVector<f64, M>, out: &mut [f64]) {
+        out[..5].copy_from_slice(&[t, x[0], x[1], x[2] * 1e-5, x[3] * 1e-5]);
+        out[5..5 + M].copy_from_slice(u.as_slice());
+        out[5 + M..].copy_from_slice(&[r[0], r[0] - x[0]]);
+    }
+    let d = p.disturbance;
+    if two_valves {
+        let plant = TwoValveArm(drive);
+        run_model(plant, x0, scenario, d, options, step, progress, &columns, row::<2>)
+    } else {
+        let plant = SingleValveArm(drive);
+        run_model(plant, x0, scenario, d, options, step, progress, &columns, row::<1>)
+    }
 }
 
 /// A linear arm model (valve voltage to angle in degrees, seed 002 section III), discretised

@@ -27,24 +27,24 @@ use crate::control::linear_controller::{
 use crate::control::pma_bounds::PmaBounds;
 use crate::control::seed003_cascade::{InnerLoop, Seed003Cascade};
 use crate::control::sliding_mode::{SlidingMode, SlidingModeGains};
-use crate::control::sliding_mode_observer::{SlidingModeObserver, SlidingModeObserverDesign};
+use crate::control::sliding_mode_observer::{
+    SlidingModeObserver, SlidingModeObserverDesign, SlidingModeSpec,
+};
+use crate::plant::ikerlan_models::IkerlanLinearModel;
 use crate::error::Error;
-use crate::plant::ikerlan_arm::ArmModel;
+use crate::plant::ikerlan_arm_circuit::TWO_VALVE_CONTROLLERS;
 use crate::plant::simulate::SimOptions;
 use crate::plant::{RigName, RigParams};
 
-/// The controllers that fit `scenario`'s plant: on the arm, `pi` and `hinf` drive the one
-/// valve of the linear models (and so do `enhanced-pid` and
-/// `sliding-mode-observer`), `pressure-loops` the two valves of the nonlinear arm.
+/// The controllers that fit `scenario`'s plant: on the nonlinear arm all five of seed 002
+/// (each on its own valve circuit), on the linear models (`-linear` scenarios) the four
+/// single-valve ones, `pressure-loops` having no linear model.
 pub fn controllers_for(scenario: &Scenario) -> Vec<&'static str> {
-    let nonlinear_arm = scenario.arm_model() == Some(ArmModel::Nonlinear);
+    let linear_arm = scenario.arm_model().is_some_and(|m| m.linear().is_some());
     controller_names(scenario.rig)
         .iter()
         .copied()
-        .filter(|name| match scenario.rig {
-            RigName::IkerlanArm => (*name == "pressure-loops") == nonlinear_arm,
-            _ => true,
-        })
+        .filter(|name| !(linear_arm && TWO_VALVE_CONTROLLERS.contains(name)))
         .collect()
 }
 
@@ -212,8 +212,12 @@ pub fn controller_for(
                 )?));
             }
             if name == "sliding-mode-observer" {
+                let design = SlidingModeObserverDesign::derive(
+                    &IkerlanLinearModel::G3N.transfer_function(),
+                    &SlidingModeSpec::SEED,
+                )?;
                 return Ok(Box::new(SlidingModeObserver::new(
-                    SlidingModeObserverDesign::SEED,
+                    design,
                     sample_time_s,
                     p.valve.full_scale_v,
                 )?));

@@ -19,15 +19,22 @@
 //! - `seed000-slow` (Fig. 3): the same sine four times slower, 0.025 Hz, over one period (40 s)
 //!   (the seed does not give Fig. 3's frequency: an engineering choice).
 //!
-//! - `seed002-ramp-10deg` (Ikerlan arm, seed 002 section V, Fig. 6-8): a ramp of 10 degrees at
-//!   20 deg/s after 0.5 s, nominal 3 kg (the linear model G3N), 4 s.
-//! - `seed002-ramp-40deg-0kg`, `-3kg`, `-6kg` (Fig. 9-10): a 40 degree ramp in 2 s with 0, 3 or
-//!   6 kg at the tip (the linear models G0, G3N, G6), 6 s.
+//! Seed 002 (Ikerlan arm, section V), all on the nonlinear arm (each controller on its own
+//! valve circuit, `crate::plant::ikerlan_arm_circuit`), from rest at the reference's start at
+//! 3 bar gauge in both muscles (P0, section IV.D):
+//! - `seed002-ramp-10deg` (Fig. 6-8): a ramp of 10 degrees at 20 deg/s after 0.5 s from 0, the
+//!   rig file's tip mass (nominal 3 kg), 4 s.
+//! - `seed002-ramp-10deg-upper`, `-middle`, `-lower` (Fig. 6-8): 10 degree ramps at 20 deg/s
+//!   from 15, -5 and -25 degrees (the seed's arm spans about 60 degrees and Fig. 6 ends at 25
+//!   degrees; the other zones are placed symmetrically, an engineering choice), after a 1 s
+//!   hold, the rig file's tip mass; 4 s.
+//! - `seed002-ramp-40deg-0kg`, `-3kg`, `-6kg` (Fig. 9-10): a 40 degree ramp in 2 s (20 deg/s)
+//!   after 0.5 s with 0, 3 or 6 kg at the tip, from -20 to +20 degrees (centred in the
+//!   60 degree range; from 0 it would leave it), 6 s.
 //!
-//! - `seed002-ramp-10deg-upper`, `-middle`, `-lower` (Fig. 6-8) on the nonlinear two-valve
-//!   arm: 10 degree ramps at 20 deg/s from 15, -5 and -25 degrees (the seed's arm spans about
-//!   60 degrees and Fig. 6 ends at 25 degrees; the other zones are placed symmetrically, an
-//!   engineering choice), after a 1 s hold, from rest at 3 bar gauge in both muscles; 4 s.
+//! The suffix `-linear` (`seed002-ramp-10deg-linear`, `seed002-ramp-40deg-0kg-linear`, ...) runs
+//! the single-valve controllers on the seed's linear model of the load instead (G0, G3N, G6,
+//! section III), from 0 degrees; the pressure loops have no linear model and do not run there.
 //!
 //! `--reference FILE` replaces a scenario's reference (the reference CSV of DESIGN.md, or a
 //! waypoint list `.json`) and keeps its rig.
@@ -37,7 +44,7 @@ use crate::cascade::reference::{Reference, Sine};
 use crate::cascade::setpoints::Schedule;
 use crate::cascade::waypoint_file::read_waypoint_file;
 use crate::error::Error;
-use crate::plant::ikerlan_arm::ArmModel;
+use crate::plant::ikerlan_arm::{ArmModel, IkerlanArmParams};
 use crate::plant::RigName;
 use pamkit_flatness::{moves_from_waypoints, MotionBounds, MoveList, MoveShape, Waypoint};
 use std::path::Path;
@@ -63,6 +70,14 @@ pub enum ScenarioName {
     Seed002Ramp40Kg3,
     /// ... with 6 kg (G6).
     Seed002Ramp40Kg6,
+    /// `seed002-ramp-10deg` on the linear model G3N.
+    Seed002Ramp10Linear,
+    /// `seed002-ramp-40deg-0kg` on G0.
+    Seed002Ramp40Kg0Linear,
+    /// `seed002-ramp-40deg-3kg` on G3N.
+    Seed002Ramp40Kg3Linear,
+    /// `seed002-ramp-40deg-6kg` on G6.
+    Seed002Ramp40Kg6Linear,
     /// Seed 001's experiment on `linear-axis`.
     Seed001,
     /// The same on a plant that differs from the controller's model
@@ -77,7 +92,7 @@ pub enum ScenarioName {
 
 impl ScenarioName {
     /// Every built-in scenario.
-    pub const ALL: [ScenarioName; 13] = [
+    pub const ALL: [ScenarioName; 17] = [
         ScenarioName::Seed000,
         ScenarioName::Seed000Slow,
         ScenarioName::Seed002Ramp10,
@@ -87,6 +102,10 @@ impl ScenarioName {
         ScenarioName::Seed002Ramp40Kg0,
         ScenarioName::Seed002Ramp40Kg3,
         ScenarioName::Seed002Ramp40Kg6,
+        ScenarioName::Seed002Ramp10Linear,
+        ScenarioName::Seed002Ramp40Kg0Linear,
+        ScenarioName::Seed002Ramp40Kg3Linear,
+        ScenarioName::Seed002Ramp40Kg6Linear,
         ScenarioName::Seed001,
         ScenarioName::Seed001Mismatch,
         ScenarioName::Seed003,
@@ -105,6 +124,10 @@ impl ScenarioName {
             ScenarioName::Seed002Ramp40Kg0 => "seed002-ramp-40deg-0kg",
             ScenarioName::Seed002Ramp40Kg3 => "seed002-ramp-40deg-3kg",
             ScenarioName::Seed002Ramp40Kg6 => "seed002-ramp-40deg-6kg",
+            ScenarioName::Seed002Ramp10Linear => "seed002-ramp-10deg-linear",
+            ScenarioName::Seed002Ramp40Kg0Linear => "seed002-ramp-40deg-0kg-linear",
+            ScenarioName::Seed002Ramp40Kg3Linear => "seed002-ramp-40deg-3kg-linear",
+            ScenarioName::Seed002Ramp40Kg6Linear => "seed002-ramp-40deg-6kg-linear",
             ScenarioName::Seed001 => "seed001",
             ScenarioName::Seed001Mismatch => "seed001-mismatch",
             ScenarioName::Seed003 => "seed003",
@@ -179,13 +202,18 @@ impl Scenario {
         match name {
             ScenarioName::Seed000 => seed000(name, SEED000_FREQUENCY_HZ, 20.0),
             ScenarioName::Seed000Slow => seed000(name, SEED000_SLOW_FREQUENCY_HZ, 40.0),
-            ScenarioName::Seed002Ramp10 => seed002_ramp(name, 0.0, 10.0, 0.5, 4.0),
+            ScenarioName::Seed002Ramp10 | ScenarioName::Seed002Ramp10Linear => {
+                seed002_ramp(name, 0.0, 10.0, 0.5, 4.0)
+            }
             ScenarioName::Seed002Ramp10Upper => seed002_ramp(name, 15.0, 10.0, 1.0, 4.0),
             ScenarioName::Seed002Ramp10Middle => seed002_ramp(name, -5.0, 10.0, 1.0, 4.0),
             ScenarioName::Seed002Ramp10Lower => seed002_ramp(name, -25.0, 10.0, 1.0, 4.0),
             ScenarioName::Seed002Ramp40Kg0
             | ScenarioName::Seed002Ramp40Kg3
-            | ScenarioName::Seed002Ramp40Kg6 => seed002_ramp(name, 0.0, 40.0, 0.5, 6.0),
+            | ScenarioName::Seed002Ramp40Kg6 => seed002_ramp(name, -20.0, 40.0, 0.5, 6.0),
+            ScenarioName::Seed002Ramp40Kg0Linear
+            | ScenarioName::Seed002Ramp40Kg3Linear
+            | ScenarioName::Seed002Ramp40Kg6Linear => seed002_ramp(name, 0.0, 40.0, 0.5, 6.0),
             ScenarioName::Seed001 | ScenarioName::Seed001Mismatch => {
                 let schedule = Schedule::seed001_experiment();
                 Scenario {
@@ -238,9 +266,13 @@ impl Scenario {
                 Some(vec![SEED000_CENTRE_M + SEED000_UNIT_M, 0.0])
             }
             Ok(
-                ScenarioName::Seed002Ramp10Upper
+                ScenarioName::Seed002Ramp10
+                | ScenarioName::Seed002Ramp10Upper
                 | ScenarioName::Seed002Ramp10Middle
-                | ScenarioName::Seed002Ramp10Lower,
+                | ScenarioName::Seed002Ramp10Lower
+                | ScenarioName::Seed002Ramp40Kg0
+                | ScenarioName::Seed002Ramp40Kg3
+                | ScenarioName::Seed002Ramp40Kg6,
             ) => {
                 let mut y = [[0.0; pamkit_flatness::JET_LEN]; 1];
                 self.reference.sample_si(0.0, &mut y);
@@ -251,20 +283,40 @@ impl Scenario {
         }
     }
 
-    /// The arm model a seed 002 scenario runs on (its tip mass): G0, G3N or G6.
+    /// The arm model a seed 002 scenario runs on: the nonlinear arm, or with `-linear` the
+    /// linear model of its tip mass (G0, G3N or G6).
     pub fn arm_model(&self) -> Option<ArmModel> {
         match self.builtin_name() {
-            Some(ScenarioName::Seed002Ramp40Kg0) => Some(ArmModel::G0),
-            Some(ScenarioName::Seed002Ramp10 | ScenarioName::Seed002Ramp40Kg3) => {
+            Some(ScenarioName::Seed002Ramp40Kg0Linear) => Some(ArmModel::G0),
+            Some(ScenarioName::Seed002Ramp10Linear | ScenarioName::Seed002Ramp40Kg3Linear) => {
                 Some(ArmModel::G3n)
             }
-            Some(ScenarioName::Seed002Ramp40Kg6) => Some(ArmModel::G6),
+            Some(ScenarioName::Seed002Ramp40Kg6Linear) => Some(ArmModel::G6),
             Some(
-                ScenarioName::Seed002Ramp10Upper
+                ScenarioName::Seed002Ramp10
+                | ScenarioName::Seed002Ramp10Upper
                 | ScenarioName::Seed002Ramp10Middle
-                | ScenarioName::Seed002Ramp10Lower,
+                | ScenarioName::Seed002Ramp10Lower
+                | ScenarioName::Seed002Ramp40Kg0
+                | ScenarioName::Seed002Ramp40Kg3
+                | ScenarioName::Seed002Ramp40Kg6,
             ) => Some(ArmModel::Nonlinear),
             _ => None,
+        }
+    }
+
+    /// The nonlinear arm's parameters for this scenario: the 40 degree ramps set their tip
+    /// mass (0, 3 or 6 kg, seed 002 Fig. 9-10), every other scenario keeps `p`'s.
+    pub fn arm_params(&self, p: &IkerlanArmParams) -> IkerlanArmParams {
+        let tip_mass_kg = match self.builtin_name() {
+            Some(ScenarioName::Seed002Ramp40Kg0) => 0.0,
+            Some(ScenarioName::Seed002Ramp40Kg3) => 3.0,
+            Some(ScenarioName::Seed002Ramp40Kg6) => 6.0,
+            _ => p.tip_mass_kg,
+        };
+        IkerlanArmParams {
+            tip_mass_kg,
+            ..p.clone()
         }
     }
 

@@ -21,4 +21,5 @@ pub mod pressure_loop;
 pub mod seed003_cascade;
 pub mod sliding_mode;
 pub mod sliding_mode_observer;
+pub mod sliding_mode_observer_design;
 pub mod velocity_filter;

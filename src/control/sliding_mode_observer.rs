@@ -1,104 +1,41 @@
-//! Seed 002's sliding-mode controller with a sliding-mode observer (section IV.C, eq. 2-11,
-//! appendix matrices), designed on the nominal model G3N:
+//! Seed 002's sliding-mode controller with a sliding-mode observer (section IV.C, eq. 2-11),
+//! designed on the nominal model G3N
+//! ([`crate::control::sliding_mode_observer_design`] derives every number):
 //!
 //! ```text
 //!   x_r'  = r - y                                                  (eq. 3)
 //!   x~    = (x_r, x),  s = S x~ - S_r r                            (eq. 4)
 //!   u     = L x~ + L_r r + L_rdot r' - K sgn(s)                    (eq. 5, 6, 8)
-//!   L     = -(S B~)^-1 (S A~ - phi S),  A~ = [0 -C; 0 A],  B~ = (0, B)   (eq. 7)
-//!   L_r   = -(S B~)^-1 phi S_r,  L_rdot = (S B~)^-1 S_r            (eq. 7, S_2 M = 0)
 //!   x^'   = A x^ + B u - G (C x^ - y) + F B v,  v = K_obs sgn(C x^ - y)   (eq. 9)
 //! ```
 //!
-//! `A, B, C` are the appendix's controllable canonical form of G3N, `x = (xi'', xi', xi)`,
-//! `y = C x` in degrees, `u` in V (the appendix's `A` has `-0.0044` where G3N gives
-//! `-0.0438`: the printed value is kept, the pole it moves is at 3.5e-5 instead of 3.5e-4
-//! rad/s). With `S = (0, -1, -9.28, -33.64)`, `S B~ = -1`.
+//! The default design ([`SlidingModeObserverDesign::derive`] with [`SlidingModeSpec::SEED`])
+//! has the integral action of section IV.C: `S = (0.0830, -1, -14.84, -52.98)`,
+//! `S_r = -0.014315`, `L_r = -0.203`, sliding poles `-4.64 +- 3.48j` (the appendix's) and
+//! `-5.8` (the integral), reaching pole `phi = -20`, observer poles at G3N's zeros and eq. 11's
+//! `-20`.
 //!
-//! The appendix is not consistent as printed; this module uses the reading under which it is
-//! (`tests/sliding_mode_observer_control.rs` checks each point):
-//! - `phi = -20`, not the printed `-0.2`: eq. 7 with `phi = -20` reproduces the printed `L`
-//!   to all its digits except the sign of its third entry, and `L_r = -phi S_r = 0.2863` to
-//!   all four digits; `phi = -0.2` gives `L = (0, -3.7624, 90.1944, -6.7236)` and
-//!   `L_r = 0.0029`. The third entry of `L` is `-93.5496` (eq. 7); with the printed `+93.5496`
-//!   the state-feedback loop's poles move to `-0.15 +- 4.8j` and `-29` (the reaching and
-//!   surface dynamics mix) and the loop is all but undamped.
-//! - `F = B^T P = 0.025` (eq. 11 with the scalar `P = 0.025`, `|B| = 1`), not the printed
-//!   `F = 14.3243`: with the printed value the observer's switching injection
-//!   `F K_obs = -28.6` chatters at the 2 ms sampling (input total variation 2346 V on
-//!   `seed002-ramp-10deg`) and the ramp ends 1.7 degrees short of its target.
+//! The printed appendix ([`SlidingModeObserverDesign::PRINTED`]) is not consistent as printed;
+//! read with `phi = -20` (not `-0.2`: eq. 7 then reproduces the printed `L` to all its digits
+//! except the sign of its third entry, and `L_r = -phi S_r = 0.2863` to all four digits;
+//! `phi = -0.2` gives `L = (0, -3.7624, 90.1944, -6.7236)` and `L_r = 0.0029`) and
+//! `F = B^T P = 0.025` (eq. 11 with `P = 0.025`; the printed `F = 14.3243` chatters at 2 ms),
+//! it weighs the integral state by 0 in `S` and `L`, so it has no integral action, and its `G`
+//! puts the observer poles at G3N's zeros and at -0.10, not at eq. 11's -20. It tracks on the
+//! nominal linear model and leaves large errors off it (`seed002-ramp-40deg-0kg-linear`).
 //!
-//! What the reading does not repair (left as printed): `S` weighs the integral state `x_r`
-//! by 0 (and `L` too), so the integral action of eq. 3 has no effect, and the loop relies on
-//! the model for its steady state; the printed `G` places the observer's poles at G3N's two
-//! zeros (-139.1, -5.9) and at -0.10, not at the `A22s = -1/(2P) = -20` of eq. 11. The
-//! closed loop therefore tracks on the nominal G3N but leaves large errors on G0 and G6.
-//!
-//! Saturation: the command is limited to the valve's full scale (5 V about neutral).
+//! Saturation: the command is limited to the valve's full scale (5 V about neutral); the
+//! integral of the tracking error is held while the command saturates in the direction the
+//! error pushes it (conditional integration; the seed does not say).
 
 use crate::cascade::closed_loop::{Controller, StepStatus};
 use crate::error::{require_positive, Error};
 use crate::plant::linear_system::StateSpace;
 use nalgebra::{DMatrix, Matrix3, RowVector3, RowVector4, Vector3};
+
+pub use crate::control::sliding_mode_observer_design::{SlidingModeObserverDesign, SlidingModeSpec};
+
 use pamkit_flatness::Jet;
-
-/// The design of seed 002's appendix (module docs for the two corrected values).
-#[derive(Clone, Copy, Debug, PartialEq)]
-pub struct SlidingModeObserverDesign {
-    /// First row of the canonical `A` (the other rows shift), appendix.
-    pub a_row: [f64; 3],
-    /// `C`, deg per state unit, appendix.
-    pub c: [f64; 3],
-    /// Sliding surface `S` on `(x_r, x)`, appendix.
-    pub s: [f64; 4],
-    /// `S_r`, appendix.
-    pub s_r: f64,
-    /// Reaching rate `phi`, 1/s (-20: module docs; printed -0.2).
-    pub phi: f64,
-    /// Switching gain `K`, V, appendix.
-    pub k: f64,
-    /// Observer gain `G`, appendix.
-    pub g: [f64; 3],
-    /// Observer injection `F` (`B^T P = 0.025`: module docs; printed 14.3243).
-    pub f: f64,
-    /// Observer switching constant `K(obs)`, appendix.
-    pub k_obs: f64,
-}
-
-impl SlidingModeObserverDesign {
-    /// The appendix's values with `phi` and `F` as the module docs read them.
-    pub const SEED: SlidingModeObserverDesign = SlidingModeObserverDesign {
-        a_row: [-5.7176, -125.6904, -0.0044],
-        c: [2.9, 415.3, 2350.0],
-        s: [0.0, -1.0, -9.28, -33.64],
-        s_r: -0.0143,
-        phi: -20.0,
-        k: 0.02,
-        g: [-1.9609, 0.3491, 0.0],
-        f: 0.025,
-        k_obs: -2.0,
-    };
-
-    /// `A` of the appendix.
-    pub fn a(&self) -> Matrix3<f64> {
-        let r = self.a_row;
-        Matrix3::new(r[0], r[1], r[2], 1.0, 0.0, 0.0, 0.0, 1.0, 0.0)
-    }
-
-    /// The gains of eq. 7: `(L, L_r, L_rdot)`, with `B = (1, 0, 0)`.
-    pub fn gains(&self) -> (RowVector4<f64>, f64, f64) {
-        let s = RowVector4::from_row_slice(&self.s);
-        let sb = s[1]; // S B~ with B~ = (0, 1, 0, 0)
-        let (a, c) = (self.a(), self.c);
-        // S A~ = (0, -S_1 C + S_2 A) with S_1 the x_r weight, S_2 the x weights.
-        let s2 = RowVector3::new(s[1], s[2], s[3]);
-        let s2a = s2 * a;
-        let sa = RowVector4::new(0.0, s2a[0], s2a[1], s2a[2])
-            - RowVector4::new(0.0, c[0], c[1], c[2]) * s[0];
-        let l = -(sa - s * self.phi) / sb;
-        (l, -self.phi * self.s_r / sb, self.s_r / sb)
-    }
-}
 
 fn sgn(v: f64) -> f64 {
     if v == 0.0 {
@@ -176,7 +113,7 @@ impl Controller for SlidingModeObserver {
         let y = measurement.first().copied().unwrap_or(0.0).to_degrees();
         let y = if y.is_finite() { y } else { 0.0 };
         self.estimate = Vector3::new(0.0, 0.0, y / self.design.c[2]);
-        self.integral = 0.0;
+        self.integral = self.design.rest_integral(y);
     }
 
     fn step(&mut self, _t_s: f64, reference: &[Jet], y: &[f64], u: &mut [f64]) -> StepStatus {
@@ -194,7 +131,12 @@ impl Controller for SlidingModeObserver {
         let limited = command.clamp(-self.limit_v, self.limit_v);
         let v = d.k_obs * sgn(self.c.dot(&x.transpose()) - theta);
         self.estimate = self.ad * x + self.bd * Vector3::new(limited, theta, v);
-        self.integral += self.ts_s * (r - theta);
+        // Conditional integration: hold x_r while the saturated command would be pushed
+        // further by it (x_r enters u with the weight L_1).
+        let winding = limited != command && (r - theta) * self.l[0] * command > 0.0;
+        if !winding {
+            self.integral += self.ts_s * (r - theta);
+        }
         u[0] = limited;
         StepStatus::Ok
     }

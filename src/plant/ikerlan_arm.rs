@@ -19,20 +19,54 @@
 //!   datasheet's working range; an engineering choice, the seed gives no lever geometry;
 //! - valves Festo MPYE-5-1/8-HF (seed 002 section II), P0 = 3 bar gauge (section IV.D) as
 //!   the initial pressure of both muscles;
-//! - friction: viscous 0.1 N m s/rad, Coulomb 0.3 N m: engineering estimates of the
-//!   "significant influence of friction" the seed reports (section III); to be identified.
+//! - friction at the centre of the range: viscous 2.55 N m s/rad, identified from G3N's
+//!   damping ([`VISCOUS_FRICTION_NMS_PER_RAD`]), Coulomb 0.3 N m, an engineering estimate of the
+//!   "significant influence of friction" the seed reports (section III), to be identified. It is scaled over the range by `friction_profile`
+//!   ([`crate::plant::ikerlan_arm_circuit`], rising six-fold from the upper to the lower stop);
+//! - circuit `valves`: each controller on its own, as in the seed (one MPYE-5 for both muscles,
+//!   two for the pressure loops; [`crate::plant::ikerlan_arm_circuit`]).
+//!
+//! `pamkit sim` open loop drives the two valves of [`IkerlanArmParams::build`] (friction at its
+//! centre value); the closed loops run [`IkerlanArmParams::build_profiled`].
 
 use crate::error::{require_non_negative, require_positive, Error};
 use crate::plant::datasheet::dmsp20_muscle;
 use crate::plant::disturbance::DisturbanceParams;
 use crate::plant::drive::{at_rest, require_valve_range, AntagonisticDrive, Side};
 use crate::plant::friction::FrictionParams;
+use crate::plant::ikerlan_arm_circuit::{ArmValves, FrictionProfile, ProfiledDrive};
 use crate::plant::ikerlan_models::IkerlanLinearModel;
 use crate::plant::muscle::{Muscle, MuscleParams};
 use crate::plant::pressure::GasParams;
 use crate::plant::valve::{Valve, ValveParams};
 use nalgebra::SVector;
 use serde::{Deserialize, Serialize};
+
+/// Effective nominal flow of each port of the single-valve circuit, l/min: set so that the arm
+/// linearised at the centre at rest (3 bar gauge in both muscles, 3 kg) has the low-frequency
+/// velocity gain of the seed's nominal model G3N, `175.051 / 9.36255 = 18.70 deg/s per V`
+/// (section III; `tests/ikerlan_arm_single_valve.rs` checks it to 1 %). With the datasheet's
+/// 700 l/min the gain is 44 times G3N's and every controller tuned on G3N is unstable on the
+/// arm. The calibration lumps what the rig model lacks near the valve's mid position (the
+/// MPYE-5's spool overlap and its small-signal flow gain, far below the full-scale flow per
+/// volt, and the tubing). With it the linearised arm's resonance also lands on the seed's
+/// models without further fitting: 37 rad/s at 0 kg (G0: 38), 11.4 at 3 kg (G3N: 11.2),
+/// 8.2 at 6 kg. The two-valve circuit of the pressure loops keeps the datasheet's 700 l/min,
+/// which their printed gains need (a 4 V/bar pressure PI would be 44 times slower otherwise).
+pub const SINGLE_VALVE_FLOW_L_PER_MIN: f64 = 15.83;
+
+/// Viscous joint friction at the centre of the range, N m s/rad: G3N's resonance decays at
+/// `sigma = 2.859` 1/s (poles `-2.859 +- 10.84j`; twice that is the `s^2` coefficient
+/// `0.4259 / 0.074489 = 5.7176`), and on the arm at rest at the centre the valve's mid
+/// position adds no damping, so `c = 5.7176 J(3 kg) = 5.7176 * 0.44585 = 2.549`
+/// (`tests/ikerlan_arm_single_valve.rs` checks the linearised arm's decay rate against G3N's).
+/// The seed's other models decay at 3.2 (G0) and 2.0 1/s (G6); one viscous coefficient gives
+/// `c / 2J` = 30 and 1.5 1/s there, so the empty arm is better damped than G0.
+pub const VISCOUS_FRICTION_NMS_PER_RAD: f64 = 2.549;
+
+fn single_valve_flow() -> f64 {
+    SINGLE_VALVE_FLOW_L_PER_MIN
+}
 
 /// Which model of the arm to simulate.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
@@ -94,6 +128,17 @@ pub struct IkerlanArmParams {
     pub initial_angle_rad: f64,
     /// Initial pressure of both muscles, absolute Pa.
     pub initial_pressure_pa: f64,
+    /// Valve circuit of the nonlinear arm (default: each controller on its own, as in seed 002).
+    #[serde(default)]
+    pub valves: ArmValves,
+    /// Nominal flow of each port of the single 5/3 valve, l/min (ANR): calibrated to G3N
+    /// ([`SINGLE_VALVE_FLOW_L_PER_MIN`]).
+    #[serde(default = "single_valve_flow")]
+    pub single_valve_flow_l_per_min: f64,
+    /// Friction factor over the range of motion (default: the argued profile of
+    /// [`crate::plant::ikerlan_arm_circuit`]).
+    #[serde(default)]
+    pub friction_profile: FrictionProfile,
 }
 
 impl Default for IkerlanArmParams {
@@ -111,13 +156,16 @@ impl Default for IkerlanArmParams {
             gas: GasParams::default(),
             valve: ValveParams::default(),
             friction: FrictionParams {
-                viscous: 0.1,
+                viscous: VISCOUS_FRICTION_NMS_PER_RAD,
                 coulomb: 0.3,
                 smoothing_velocity: 0.01,
             },
             disturbance: DisturbanceParams::default(),
             initial_angle_rad: 0.0,
             initial_pressure_pa: 4.0e5,
+            valves: ArmValves::default(),
+            single_valve_flow_l_per_min: SINGLE_VALVE_FLOW_L_PER_MIN,
+            friction_profile: FrictionProfile::default(),
         }
     }
 }
@@ -166,6 +214,56 @@ impl IkerlanArmParams {
             self.inertia_kgm2(),
             [side(self.lever_radius_m), side(-self.lever_radius_m)],
         )
+    }
+
+    /// The drive with the friction profile over the range (the closed loops' plant), its
+    /// valves those of the two-valve circuit or, with `single_valve`, of the single one
+    /// ([`SINGLE_VALVE_FLOW_L_PER_MIN`]).
+    pub fn build_profiled(&self, single_valve: bool) -> Result<ProfiledDrive, Error> {
+        self.friction_profile.validate()?;
+        let mut params = self.clone();
+        if single_valve {
+            require_positive("single_valve_flow_l_per_min", self.single_valve_flow_l_per_min)?;
+            params.valve.nominal_flow_l_per_min = self.single_valve_flow_l_per_min;
+        }
+        Ok(ProfiledDrive {
+            drive: params.build()?,
+            profile: self.friction_profile.clone(),
+        })
+    }
+
+    /// The state at rest at `theta_rad` with the muscles' pressures `P0 +- dp` about the initial
+    /// pressure `P0` (eq. 12's co-contraction) and `dp` the one that balances their torques,
+    /// `F(dl_1, P0 + dp) = F(dl_2, P0 - dp)` (bisection to 1e-6 Pa); an error when no pressure
+    /// inside the valve's range holds the arm there.
+    pub fn rest_state(&self, theta_rad: f64) -> Result<SVector<f64, 4>, Error> {
+        self.validate()?;
+        let muscle = Muscle::new(self.muscle.clone()).map_err(|e| e.within("muscle"))?;
+        let p0 = self.initial_pressure_pa;
+        let r = self.lever_radius_m;
+        let (dl_1, dl_2) = (
+            self.centre_contraction_m + r * theta_rad,
+            self.centre_contraction_m - r * theta_rad,
+        );
+        let torque = |dp: f64| muscle.force(dl_1, p0 + dp) - muscle.force(dl_2, p0 - dp);
+        let reach = (self.valve.supply_pa - p0).min(p0 - self.valve.exhaust_pa);
+        let (mut lo, mut hi) = (-reach, reach);
+        if torque(lo) > 0.0 || torque(hi) < 0.0 {
+            return Err(Error::invalid(
+                "initial_angle_rad",
+                format!("no pressures within the valve's range hold the arm at rest at {theta_rad} rad"),
+            ));
+        }
+        while hi - lo > 1e-6 {
+            let mid = 0.5 * (lo + hi);
+            if torque(mid) > 0.0 {
+                hi = mid;
+            } else {
+                lo = mid;
+            }
+        }
+        let dp = 0.5 * (lo + hi);
+        Ok(SVector::from([theta_rad, 0.0, p0 + dp, p0 - dp]))
     }
 
     /// The initial state `(theta, theta', p_1, p_2)`.
