@@ -109,8 +109,8 @@ fn continuous_response(tf: &TransferFunction, scenario: &Scenario, samples: usiz
 #[test]
 fn the_sampled_loop_follows_its_continuous_transfer_function() {
     for (scenario, model) in [
-        (ScenarioName::Seed002Ramp10, IkerlanLinearModel::G3N),
-        (ScenarioName::Seed002Ramp40Kg6, IkerlanLinearModel::G6),
+        (ScenarioName::Seed002Ramp10Linear, IkerlanLinearModel::G3N),
+        (ScenarioName::Seed002Ramp40Kg6Linear, IkerlanLinearModel::G6),
     ] {
         let ArmRun {
             metrics,
@@ -152,7 +152,7 @@ fn the_nominal_and_heavy_arms_are_stable_and_the_empty_arm_is_not() {
     let g0 = pole_real_parts(&closed_loop(IkerlanLinearModel::G0));
     assert!(g0[0] > 1.0, "{g0:?}");
     // The sampled loop then runs into the valve's 5 V limit and does not settle.
-    let m = run(ScenarioName::Seed002Ramp40Kg0).metrics;
+    let m = run(ScenarioName::Seed002Ramp40Kg0Linear).metrics;
     assert!(m.control_peak_abs >= 4.999, "{m:?}");
     assert_eq!(m.settling_time_s, Some(None));
 }
@@ -160,9 +160,9 @@ fn the_nominal_and_heavy_arms_are_stable_and_the_empty_arm_is_not() {
 #[test]
 fn enhanced_pid_tracks_the_ramps_without_overshoot_but_settles_slowly() {
     for scenario in [
-        ScenarioName::Seed002Ramp10,
-        ScenarioName::Seed002Ramp40Kg3,
-        ScenarioName::Seed002Ramp40Kg6,
+        ScenarioName::Seed002Ramp10Linear,
+        ScenarioName::Seed002Ramp40Kg3Linear,
+        ScenarioName::Seed002Ramp40Kg6Linear,
     ] {
         let r = run(scenario);
         let (m, span) = (r.metrics, r.span());

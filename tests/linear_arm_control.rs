@@ -89,10 +89,10 @@ fn step_metrics_match_the_closed_form_second_order_response() {
 #[test]
 fn hinf_removes_the_steady_state_error_the_pi_leaves_on_every_load() {
     for scenario in [
-        ScenarioName::Seed002Ramp10,
-        ScenarioName::Seed002Ramp40Kg0,
-        ScenarioName::Seed002Ramp40Kg3,
-        ScenarioName::Seed002Ramp40Kg6,
+        ScenarioName::Seed002Ramp10Linear,
+        ScenarioName::Seed002Ramp40Kg0Linear,
+        ScenarioName::Seed002Ramp40Kg3Linear,
+        ScenarioName::Seed002Ramp40Kg6Linear,
     ] {
         let (hinf, s) = arm_run("hinf", scenario);
         let (pi, _) = arm_run("pi", scenario);
