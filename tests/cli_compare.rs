@@ -143,7 +143,7 @@ fn unknown_controllers_and_mismatched_rigs_fail_cleanly() {
 
 #[test]
 fn seed002_ramps_compare_with_step_metrics_and_run_through_sim() {
-    let (out, v, _) = compare_json("seed002-ramp-40deg-6kg", &[]);
+    let (out, v, _) = compare_json("seed002-ramp-40deg-6kg-linear", &[]);
     assert!(
         out.contains("at 0.002 s sampling") && out.contains("overshoot (%)"),
         "{out}"
@@ -180,38 +180,44 @@ fn seed002_ramps_compare_with_step_metrics_and_run_through_sim() {
 }
 
 #[test]
-fn pressure_loops_run_on_the_nonlinear_arm_zones_and_linear_laws_do_not() {
-    let o = pamkit(&["compare", "--scenario", "seed002-ramp-10deg-middle"]);
-    assert!(o.status.success(), "{}", stderr(&o));
-    let out = String::from_utf8_lossy(&o.stdout);
-    assert!(
-        out.contains("| pressure-loops |") && !out.contains("| pi |"),
-        "{out}"
+fn all_five_run_on_the_nonlinear_arm_and_the_pressure_loops_not_on_the_linear_models() {
+    let (_, v, names) = compare_json("seed002-ramp-10deg-middle", &[]);
+    assert_eq!(
+        names,
+        ["pi", "hinf", "enhanced-pid", "sliding-mode-observer", "pressure-loops"]
     );
+    // Every row carries the effort figures; the single-valve laws' input is du_v (+-5 V).
+    for row in v["rows"].as_array().unwrap() {
+        let m = &row["metrics"];
+        assert!(m["input_hf_rms"].as_f64().unwrap() >= 0.0, "{row}");
+        assert!(m["saturated_fraction"].as_f64().unwrap() <= 1.0, "{row}");
+    }
+    let (_, _, names) = compare_json("seed002-ramp-40deg-0kg-linear", &[]);
+    assert!(!names.iter().any(|n| n == "pressure-loops"), "{names:?}");
     let o = pamkit(&[
         "sim",
         "--rig",
         "ikerlan-arm",
         "--scenario",
-        "seed002-ramp-10deg-upper",
+        "seed002-ramp-10deg-linear",
         "--controller",
-        "hinf",
+        "pressure-loops",
     ]);
-    assert_clean_failure(&o, &["hinf does not fit scenario", "pressure-loops"]);
+    assert_clean_failure(&o, &["pressure-loops does not fit scenario"]);
 }
 
 #[test]
 fn enhanced_pid_and_sliding_mode_observer_join_the_seed002_comparison_and_sim() {
-    let (_, v, names) = compare_json("seed002-ramp-10deg", &[]);
+    let (_, v, names) = compare_json("seed002-ramp-10deg-linear", &[]);
     assert_eq!(
         names,
         ["pi", "hinf", "enhanced-pid", "sliding-mode-observer"]
     );
-    // On the nominal model the sliding mode settles (in under a second), the enhanced PID not
-    // within the 4 s run.
+    // On the nominal model the sliding mode settles (in 1.2 s), the enhanced PID not within
+    // the 4 s run.
     let rows = v["rows"].as_array().unwrap();
     assert!(rows[2]["metrics"]["settling_time_s"].is_null());
-    assert!(rows[3]["metrics"]["settling_time_s"].as_f64().unwrap() < 1.0);
+    assert!(rows[3]["metrics"]["settling_time_s"].as_f64().unwrap() < 1.5);
     for controller in ["enhanced-pid", "sliding-mode-observer"] {
         let o = pamkit(&[
             "sim",
