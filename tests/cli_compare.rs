@@ -184,7 +184,13 @@ fn all_five_run_on_the_nonlinear_arm_and_the_pressure_loops_not_on_the_linear_mo
     let (_, v, names) = compare_json("seed002-ramp-10deg-middle", &[]);
     assert_eq!(
         names,
-        ["pi", "hinf", "enhanced-pid", "sliding-mode-observer", "pressure-loops"]
+        [
+            "pi",
+            "hinf",
+            "enhanced-pid",
+            "sliding-mode-observer",
+            "pressure-loops"
+        ]
     );
     // Every row carries the effort figures; the single-valve laws' input is du_v (+-5 V).
     for row in v["rows"].as_array().unwrap() {

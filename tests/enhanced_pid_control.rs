@@ -178,3 +178,30 @@ fn enhanced_pid_tracks_the_ramps_without_overshoot_but_settles_slowly() {
         assert!(last < mid, "{scenario:?}: {mid} -> {last}");
     }
 }
+
+#[test]
+fn the_seeds_gains_hold_every_load_and_zone_of_the_nonlinear_arm() {
+    // On the nonlinear arm the empty arm's resonance (37 rad/s) is damped by the joint's
+    // viscous friction (c / 2J = 30 1/s), unlike G0's (3.2 1/s), so the 3 kg gains hold it.
+    for scenario in [
+        ScenarioName::Seed002Ramp10Upper,
+        ScenarioName::Seed002Ramp10Middle,
+        ScenarioName::Seed002Ramp10Lower,
+        ScenarioName::Seed002Ramp40Kg0,
+        ScenarioName::Seed002Ramp40Kg3,
+        ScenarioName::Seed002Ramp40Kg6,
+    ] {
+        let r = run(scenario);
+        let m = r.metrics;
+        // No limit cycle: never at the valve's limit, no chattering, the error decays.
+        assert!(m.control_peak_abs < 4.0, "{scenario:?}: {m:?}");
+        assert_eq!(m.saturated_fraction, Some(0.0), "{scenario:?}: {m:?}");
+        assert!(m.input_hf_rms < 0.05, "{scenario:?}: {m:?}");
+        let e = r.run.log.column("e_theta_rad").unwrap();
+        let (mid, last) = (e[e.len() / 2].abs(), e[e.len() - 1].abs());
+        assert!(
+            last < mid && m.overshoot_percent.unwrap() < 10.0,
+            "{scenario:?}: {m:?}"
+        );
+    }
+}

@@ -5,9 +5,7 @@
 
 use nalgebra::{DMatrix, SVector};
 use pamkit::plant::ikerlan_arm::IkerlanArmParams;
-use pamkit::plant::ikerlan_arm_circuit::{
-    ArmValves, FrictionProfile, SingleValveArm, TwoValveArm,
-};
+use pamkit::plant::ikerlan_arm_circuit::{ArmValves, FrictionProfile, SingleValveArm, TwoValveArm};
 use pamkit::plant::ikerlan_models::IkerlanLinearModel;
 use pamkit::plant::linear_system::StateSpace;
 use pamkit::plant::model::{dual_jacobians, max_relative_mismatch, ContinuousModel};
@@ -43,12 +41,21 @@ fn jacobians_match_automatic_differentiation_across_the_range() {
         let u = SVector::from([0.8]);
         let (a, b) = one.jacobians(&x, &u, 0.1);
         let (ad, bd) = dual_jacobians(&one, &x, &u, 0.1);
-        assert!(max_relative_mismatch(&a, &ad, ad.abs().max() * 1e-12) < 1e-8, "{theta_deg}");
-        assert!(max_relative_mismatch(&b, &bd, bd.abs().max() * 1e-12) < 1e-8, "{theta_deg}");
+        assert!(
+            max_relative_mismatch(&a, &ad, ad.abs().max() * 1e-12) < 1e-8,
+            "{theta_deg}"
+        );
+        assert!(
+            max_relative_mismatch(&b, &bd, bd.abs().max() * 1e-12) < 1e-8,
+            "{theta_deg}"
+        );
         let u2 = SVector::from([6.0, 3.5]);
         let (a, _) = two.jacobians(&x, &u2, 0.0);
         let (ad, _) = dual_jacobians(&two, &x, &u2, 0.0);
-        assert!(max_relative_mismatch(&a, &ad, ad.abs().max() * 1e-12) < 1e-8, "{theta_deg}");
+        assert!(
+            max_relative_mismatch(&a, &ad, ad.abs().max() * 1e-12) < 1e-8,
+            "{theta_deg}"
+        );
     }
 }
 
@@ -66,7 +73,13 @@ fn linearised(tip_mass_kg: f64) -> (StateSpace, Vec<nalgebra::Complex<f64>>) {
     let ss = StateSpace::new(
         DMatrix::from_fn(4, 4, |i, j| a[(i, j)]),
         DMatrix::from_fn(4, 1, |i, _| b[(i, 0)]),
-        DMatrix::from_fn(1, 4, |_, j| if j == 0 { 180.0 / std::f64::consts::PI } else { 0.0 }),
+        DMatrix::from_fn(1, 4, |_, j| {
+            if j == 0 {
+                180.0 / std::f64::consts::PI
+            } else {
+                0.0
+            }
+        }),
         DMatrix::zeros(1, 1),
     )
     .unwrap();
@@ -93,7 +106,11 @@ fn the_single_valve_arm_is_calibrated_to_g3n() {
     // G6 9.7 rad/s).
     let freq = |m| {
         let poles = linearised(m).1;
-        poles.iter().filter(|p| p.im > 1.0).map(|p| p.norm()).fold(0.0, f64::max)
+        poles
+            .iter()
+            .filter(|p| p.im > 1.0)
+            .map(|p| p.norm())
+            .fold(0.0, f64::max)
     };
     let (f0, f6) = (freq(0.0), freq(6.0));
     assert!(f0 > 30.0 && f0 < 45.0 && f6 > 7.0 && f6 < 10.0, "{f0} {f6}");
@@ -116,9 +133,18 @@ fn friction_rises_from_the_upper_to_the_lower_zone() {
     let fd = (k.factor(0.2 + h) - k.factor(0.2 - h)) / (2.0 * h);
     assert!((k.slope(0.2) - fd).abs() < 1e-6, "{} vs {fd}", k.slope(0.2));
     for bad in [
-        FrictionProfile { angles_deg: vec![0.0, 0.0], factors: vec![1.0, 1.0] },
-        FrictionProfile { angles_deg: vec![0.0], factors: vec![-1.0] },
-        FrictionProfile { angles_deg: vec![], factors: vec![] },
+        FrictionProfile {
+            angles_deg: vec![0.0, 0.0],
+            factors: vec![1.0, 1.0],
+        },
+        FrictionProfile {
+            angles_deg: vec![0.0],
+            factors: vec![-1.0],
+        },
+        FrictionProfile {
+            angles_deg: vec![],
+            factors: vec![],
+        },
     ] {
         let e = bad.validate().unwrap_err().to_string();
         assert!(e.contains("friction_profile"), "{e}");
@@ -143,11 +169,21 @@ fn the_rest_state_balances_the_muscles_at_any_angle_in_the_range() {
 
 #[test]
 fn the_circuit_follows_the_controller_unless_the_rig_file_fixes_it() {
-    assert!(ArmValves::PerController.two_valves_for("pressure-loops").unwrap());
-    assert!(!ArmValves::PerController.two_valves_for("sliding-mode-observer").unwrap());
+    assert!(ArmValves::PerController
+        .two_valves_for("pressure-loops")
+        .unwrap());
+    assert!(!ArmValves::PerController
+        .two_valves_for("sliding-mode-observer")
+        .unwrap());
     assert!(!ArmValves::Single.two_valves_for("pi").unwrap());
-    let e = ArmValves::Single.two_valves_for("pressure-loops").unwrap_err().to_string();
+    let e = ArmValves::Single
+        .two_valves_for("pressure-loops")
+        .unwrap_err()
+        .to_string();
     assert!(e.contains("valves") && e.contains("single"), "{e}");
-    let e = ArmValves::Two.two_valves_for("hinf").unwrap_err().to_string();
+    let e = ArmValves::Two
+        .two_valves_for("hinf")
+        .unwrap_err()
+        .to_string();
     assert!(e.contains("valves") && e.contains("two"), "{e}");
 }

@@ -145,7 +145,13 @@ fn the_derived_design_has_the_appendixs_lambda_poles_an_integral_pole_and_eq11s_
     assert!((d.s_r + 33.64 / d.c[2]).abs() < 1e-12 && (d.s_r + 0.0143).abs() < 5e-5);
     assert!(d.s[0] > 0.0);
     // Closed loop of the linear part: phi, the lambda pair, the integral pole -5.8.
-    let poles = sorted(closed_loop(&d).complex_eigenvalues().iter().copied().collect());
+    let poles = sorted(
+        closed_loop(&d)
+            .complex_eigenvalues()
+            .iter()
+            .copied()
+            .collect(),
+    );
     let mut expected = quadratic_roots(9.28, 33.64);
     expected.push(Complex::new(-20.0, 0.0));
     expected.push(Complex::new(-5.8, 0.0));
@@ -166,7 +172,10 @@ fn the_derived_design_has_the_appendixs_lambda_poles_an_integral_pole_and_eq11s_
     expected.push(Complex::new(-1.0 / (2.0 * 0.025), 0.0));
     let expected = sorted(expected);
     for (p, q) in observer.iter().zip(&expected) {
-        assert!((p - q).norm() < 1e-6 * q.norm(), "{observer:?} vs {expected:?}");
+        assert!(
+            (p - q).norm() < 1e-6 * q.norm(),
+            "{observer:?} vs {expected:?}"
+        );
     }
     // The reference sees the lambda pair only: the DC gain of r -> y is 1 and the zero of
     // k_r - S_r s cancels the integral pole (k_r / S_r = -5.8).
@@ -188,7 +197,10 @@ fn the_sliding_mode_meets_the_load_targets_on_the_nonlinear_arm() {
         let settled = m.settling_time_s.unwrap().expect("settles within 2 %");
         // From the start of the move (0.5 s) to the end of the 6 s run.
         assert!(settled < 5.5, "{scenario:?}: {m:?}");
-        assert!(m.steady_state_abs.to_degrees() <= 0.5, "{scenario:?}: {m:?}");
+        assert!(
+            m.steady_state_abs.to_degrees() <= 0.5,
+            "{scenario:?}: {m:?}"
+        );
         overshoots.push(overshoot);
     }
     let spread = overshoots.iter().fold(f64::NEG_INFINITY, |a, b| a.max(*b))

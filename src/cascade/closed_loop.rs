@@ -449,7 +449,13 @@ fn run_arm(
         .chain(inputs.iter().copied())
         .chain(["theta_ref_rad", "e_theta_rad"])
         .collect();
-    fn row<const M: usize>(t: f64, r: &Jet, x: &SVector<f64, 4>, u: &SVector<f64, M>, out: &mut [f64]) {
+    fn row<const M: usize>(
+        t: f64,
+        r: &Jet,
+        x: &SVector<f64, 4>,
+        u: &SVector<f64, M>,
+        out: &mut [f64],
+    ) {
         out[..5].copy_from_slice(&[t, x[0], x[1], x[2] * 1e-5, x[3] * 1e-5]);
         out[5..5 + M].copy_from_slice(u.as_slice());
         out[5 + M..].copy_from_slice(&[r[0], r[0] - x[0]]);
@@ -457,10 +463,14 @@ fn run_arm(
     let d = p.disturbance;
     if two_valves {
         let plant = TwoValveArm(drive);
-        run_model(plant, x0, scenario, d, options, step, progress, &columns, row::<2>)
+        run_model(
+            plant, x0, scenario, d, options, step, progress, &columns, row::<2>,
+        )
     } else {
         let plant = SingleValveArm(drive);
-        run_model(plant, x0, scenario, d, options, step, progress, &columns, row::<1>)
+        run_model(
+            plant, x0, scenario, d, options, step, progress, &columns, row::<1>,
+        )
     }
 }
 

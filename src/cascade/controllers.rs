@@ -30,9 +30,9 @@ use crate::control::sliding_mode::{SlidingMode, SlidingModeGains};
 use crate::control::sliding_mode_observer::{
     SlidingModeObserver, SlidingModeObserverDesign, SlidingModeSpec,
 };
-use crate::plant::ikerlan_models::IkerlanLinearModel;
 use crate::error::Error;
 use crate::plant::ikerlan_arm_circuit::TWO_VALVE_CONTROLLERS;
+use crate::plant::ikerlan_models::IkerlanLinearModel;
 use crate::plant::simulate::SimOptions;
 use crate::plant::{RigName, RigParams};
 

@@ -15,8 +15,10 @@ use std::path::PathBuf;
 
 #[derive(Args, Debug)]
 pub(crate) struct CompareArgs {
-    /// Built-in scenario: seed000, seed000-slow (carbonell-pma), seed002-ramp-10deg,
-    /// seed002-ramp-40deg-0kg, -3kg, -6kg (ikerlan-arm, on its linear models), seed001,
+    /// Built-in scenario: seed000, seed000-slow (carbonell-pma), seed002-ramp-10deg[-upper|
+    /// -middle|-lower], seed002-ramp-40deg-0kg, -3kg, -6kg (ikerlan-arm: all five controllers
+    /// on the nonlinear arm; add the suffix -linear, e.g. seed002-ramp-40deg-0kg-linear, for the
+    /// single-valve laws on the seed's linear models G0, G3N, G6), seed001,
     /// seed001-mismatch (linear-axis: the cascade and its ablations), seed003,
     /// seed003-mismatch (high-speed-axis).
     #[arg(long)]

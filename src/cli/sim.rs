@@ -26,7 +26,7 @@ pub(crate) struct SimArgs {
     pub(super) input: String,
     /// Built-in scenario (reference and rig): seed000, seed000-slow (carbonell-pma),
     /// seed001, seed001-mismatch (linear-axis), seed002-ramp-10deg, seed002-ramp-10deg-upper|middle|lower,
-    /// seed002-ramp-40deg-0kg|3kg|6kg (ikerlan-arm), seed003, seed003-mismatch
+    /// seed002-ramp-40deg-0kg|3kg|6kg (ikerlan-arm; suffix -linear: on the linear models), seed003, seed003-mismatch
     /// (high-speed-axis). Needs --controller.
     #[arg(long)]
     pub(super) scenario: Option<String>,

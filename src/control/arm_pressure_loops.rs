@@ -82,8 +82,18 @@ impl Controller for PressureLoops {
     fn name(&self) -> &str {
         "pressure-loops"
     }
-    fn reset(&mut self, t_s: f64, _measurement: &[f64]) {
-        self.position_integral = 0.0;
+    fn reset(&mut self, t_s: f64, measurement: &[f64]) {
+        // Bumpless start: the position integral holds the measured half-difference of the
+        // pressures (eq. 12, `p_1 - p_2 = 2 dP`), so an arm at rest off the centre stays there.
+        let dp_bar = match measurement {
+            [_, _, p1, p2, ..] if (p1 - p2).is_finite() => 0.5e-5 * (p1 - p2),
+            _ => 0.0,
+        };
+        self.position_integral = if self.gains.ki != 0.0 {
+            dp_bar / self.gains.ki
+        } else {
+            0.0
+        };
         self.pressure_integrals = [0.0; 2];
         self.last_error_deg = f64::NAN;
         self.last_t_s = t_s;

@@ -33,7 +33,9 @@ use crate::error::{require_positive, Error};
 use crate::plant::linear_system::StateSpace;
 use nalgebra::{DMatrix, Matrix3, RowVector3, RowVector4, Vector3};
 
-pub use crate::control::sliding_mode_observer_design::{SlidingModeObserverDesign, SlidingModeSpec};
+pub use crate::control::sliding_mode_observer_design::{
+    SlidingModeObserverDesign, SlidingModeSpec,
+};
 
 use pamkit_flatness::Jet;
 

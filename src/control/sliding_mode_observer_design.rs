@@ -118,8 +118,7 @@ pub struct SlidingModeObserverDesign {
 
 /// Coefficients `(c_2, c_1, c_0)` of `det(s I - M) = s^3 + c_2 s^2 + c_1 s + c_0`.
 pub fn char_poly3(m: &Matrix3<f64>) -> [f64; 3] {
-    let minors = m[(0, 0)] * m[(1, 1)] - m[(0, 1)] * m[(1, 0)]
-        + m[(0, 0)] * m[(2, 2)]
+    let minors = m[(0, 0)] * m[(1, 1)] - m[(0, 1)] * m[(1, 0)] + m[(0, 0)] * m[(2, 2)]
         - m[(0, 2)] * m[(2, 0)]
         + m[(1, 1)] * m[(2, 2)]
         - m[(1, 2)] * m[(2, 1)];
@@ -160,10 +159,17 @@ impl SlidingModeObserverDesign {
         let [a1, a0] = spec.lambda_pair;
         let p3 = spec.integral_pole_rad_s;
         if !(p3 > 0.0 && spec.p > 0.0 && spec.phi < 0.0 && a1 > 0.0 && a0 > 0.0) {
-            return Err(bad("needs p_3 > 0, P > 0, phi < 0 and a stable lambda pair"));
+            return Err(bad(
+                "needs p_3 > 0, P > 0, phi < 0 and a stable lambda pair",
+            ));
         }
         let k_r = a0 * p3 / c[2];
-        let s = [k_r, -1.0, -(a1 + p3 - k_r * c[0]), -(a0 + a1 * p3 - k_r * c[1])];
+        let s = [
+            k_r,
+            -1.0,
+            -(a1 + p3 - k_r * c[0]),
+            -(a0 + a1 * p3 - k_r * c[1]),
+        ];
         let mut design = SlidingModeObserverDesign {
             a_row,
             c,

@@ -223,7 +223,10 @@ impl IkerlanArmParams {
         self.friction_profile.validate()?;
         let mut params = self.clone();
         if single_valve {
-            require_positive("single_valve_flow_l_per_min", self.single_valve_flow_l_per_min)?;
+            require_positive(
+                "single_valve_flow_l_per_min",
+                self.single_valve_flow_l_per_min,
+            )?;
             params.valve.nominal_flow_l_per_min = self.single_valve_flow_l_per_min;
         }
         Ok(ProfiledDrive {
@@ -251,7 +254,9 @@ impl IkerlanArmParams {
         if torque(lo) > 0.0 || torque(hi) < 0.0 {
             return Err(Error::invalid(
                 "initial_angle_rad",
-                format!("no pressures within the valve's range hold the arm at rest at {theta_rad} rad"),
+                format!(
+                    "no pressures within the valve's range hold the arm at rest at {theta_rad} rad"
+                ),
             ));
         }
         while hi - lo > 1e-6 {

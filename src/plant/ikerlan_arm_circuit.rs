@@ -135,11 +135,13 @@ impl FrictionProfile {
                 ),
             ));
         }
-        if let Some(i) = (0..a.len()).find(|&i| !a[i].is_finite() || (i > 0 && a[i] <= a[i - 1]))
-        {
+        if let Some(i) = (0..a.len()).find(|&i| !a[i].is_finite() || (i > 0 && a[i] <= a[i - 1])) {
             return Err(Error::invalid(
                 "friction_profile.angles_deg",
-                format!("must be finite and strictly increasing (entry {i} = {})", a[i]),
+                format!(
+                    "must be finite and strictly increasing (entry {i} = {})",
+                    a[i]
+                ),
             ));
         }
         if let Some(i) = k.iter().position(|v| !(v.is_finite() && *v >= 0.0)) {
@@ -206,7 +208,9 @@ impl ProfiledDrive {
         u: &SVector<f64, 2>,
         d: f64,
     ) -> (SMatrix<f64, 4, 4>, SMatrix<f64, 4, 2>) {
-        let (mut a, b) = self.drive.jacobians(x, u, self.torque(&[x[0], x[1], x[2], x[3]], d));
+        let (mut a, b) = self
+            .drive
+            .jacobians(x, u, self.torque(&[x[0], x[1], x[2], x[3]], d));
         let f = &self.drive.friction;
         let j = self.drive.inertia;
         a[(1, 0)] -= self.profile.slope(x[0]) * f.force(x[1]) / j;
