@@ -251,7 +251,8 @@ fn seed001_mismatch_compares_the_cascade_with_its_ablations() {
             "nmpc-hjb-no-observer",
             "nmpc-hjb-no-feedforward",
             "nmpc-hjb-linear",
-            "nmpc-qp-hjb"
+            "nmpc-qp-hjb",
+            "nmpc-hjb-stiff"
         ]
     );
 }

@@ -5,17 +5,24 @@
 use pamkit::control::pressure_loop::{
     PressureLoop, PressureLoopSettings, PressureLoopTable, BAR_PA,
 };
-use pamkit::plant::linear_axis::LinearAxisParams;
+use pamkit::plant::datasheet::dmsp20_muscle;
+use pamkit::plant::linear_axis::{LinearAxisParams, LINEAR_AXIS_MUSCLE_LENGTH_M};
 use pamkit::plant::pressure::pressure_rate;
 use pamkit_hjb::{residual_check, synthesise};
 use pamkit_poly::Poly;
 
-/// The default rig with a pressure-dependent muscle volume `V(dl, p) (1 + β p_gauge)`,
-/// β = 2 % per bar (a test input, not a datasheet value): seed 001 eq. 2 has a volume
-/// affine in pressure, which makes eq. 13 rational in `p`; the default braided volume does
-/// not depend on pressure.
-fn setup() -> (LinearAxisParams, PressureLoop) {
+/// The default rig with the ideal braid's volume (no pressure term).
+fn rigid_braid() -> LinearAxisParams {
     let mut params = LinearAxisParams::default();
+    params.muscle = dmsp20_muscle(LINEAR_AXIS_MUSCLE_LENGTH_M).unwrap();
+    params
+}
+
+/// The ideal braid's volume made pressure-dependent, `V(dl) (1 + β p_gauge)`, β = 2 % per bar
+/// (a test input, larger than the default's 0.76 %): seed 001 eq. 2 has a volume affine in
+/// pressure, which makes eq. 13 rational in `p`.
+fn setup() -> (LinearAxisParams, PressureLoop) {
+    let mut params = rigid_braid();
     let swell = &Poly::constant(2, 1.0) + &Poly::variable(2, 1).scale(0.02 / BAR_PA);
     params.muscle.volume_m3 = &params.muscle.volume_m3 * &swell;
     let pl = PressureLoop::new(&params, PressureLoopSettings::default()).unwrap();
@@ -23,18 +30,53 @@ fn setup() -> (LinearAxisParams, PressureLoop) {
 }
 
 #[test]
-fn default_rig_has_a_linear_pressure_loop() {
-    // The braided volume does not depend on pressure: eq. 13 is affine in p and u, so the
-    // series stops at degree 1 (terms of degree 2 and 3 vanish to rounding).
+fn an_ideal_braid_has_a_linear_pressure_loop() {
+    // The ideal braided volume does not depend on pressure: eq. 13 is affine in p and u, so
+    // the series stops at degree 1 (terms of degree 2 and 3 vanish to rounding).
+    let pl = PressureLoop::new(&rigid_braid(), PressureLoopSettings::default()).unwrap();
+    let law = synthesise(&pl.problem(0.1, 0.1).unwrap(), 3).unwrap().law;
+    let c1 = law.feedback[0].coefficient(&[1]).abs();
+    for j in [2u32, 3] {
+        assert!(law.feedback[0].coefficient(&[j]).abs() < 1e-12 * c1);
+    }
+}
+
+#[test]
+fn default_rig_law_bends_as_the_scalar_hjb_closed_form_says() {
+    // The default volume has seed 001 eq. 2's pressure term, so the law has a degree-2 term.
+    // For xi' = f(xi) + g(xi) nu, J = 1/2 int (q xi^2 + nu^2), the HJB equation has the closed
+    // form nu = -(f + xi sqrt((f / xi)^2 + q g^2)) / g; its second derivative at 0 by central
+    // differences is twice the Lukes series' degree-2 coefficient (an independent algorithm).
     let pl = PressureLoop::new(
         &LinearAxisParams::default(),
         PressureLoopSettings::default(),
     )
     .unwrap();
-    let law = synthesise(&pl.problem(0.1, 0.1).unwrap(), 3).unwrap().law;
-    let c1 = law.feedback[0].coefficient(&[1]).abs();
-    for j in [2u32, 3] {
-        assert!(law.feedback[0].coefficient(&[j]).abs() < 1e-12 * c1);
+    for (x_s, v_s) in [(0.1, 0.1), (0.2, -0.3), (0.155, 0.0)] {
+        let sys = pl.problem(x_s, v_s).unwrap();
+        let law = synthesise(&sys, 3).unwrap().law;
+        let q = sys.q()[(0, 0)];
+        let rate = &sys.dynamics()[0];
+        let nu = |xi: f64| {
+            let f = rate.eval(&[xi, 0.0]);
+            let g = rate.eval(&[xi, 1.0]) - f;
+            -(f + xi * ((f / xi).powi(2) + q * g * g).sqrt()) / g
+        };
+        let h = 1e-2;
+        // nu(0) = 0: the origin is an equilibrium of the scaled problem.
+        let second = (nu(h) + nu(-h)) / (h * h);
+        let c1 = law.feedback[0].coefficient(&[1]);
+        let c2 = law.feedback[0].coefficient(&[2]);
+        assert!(
+            (0.5 * second - c2).abs() < 1e-3 * c2.abs() + 1e-9 * c1.abs(),
+            "({x_s}, {v_s}): closed form {} vs series {c2}",
+            0.5 * second
+        );
+        // Away from rest the drift bends the law, by little: |c2| at most 1e-4 |c1|.
+        assert!(c2.abs() < 1e-4 * c1.abs(), "{c2} vs {c1}");
+        if v_s != 0.0 {
+            assert!(c2.abs() > 1e-9 * c1.abs(), "no degree-2 term: {c2}");
+        }
     }
 }
 
