@@ -24,7 +24,7 @@ use pamkit::plot::{plot_xy_scaled, XySeries, XyStyle};
 use std::path::PathBuf;
 
 /// Inner-loop tolerances swept, bar: seed 001's Bryson 0.1 bar to seven times it (at 1 bar the
-/// loop is too slow for the moves: 1.7-5.4 mm while moving).
+/// loop lags the moves: above 1.5 mm while moving in every variant).
 const TOLERANCES_BAR: [f64; 6] = [0.1, 0.15, 0.2, 0.3, 0.5, 0.7];
 /// Estimator bandwidths swept, rad/s (`None`: the measured pressures).
 const BANDWIDTHS_RADPS: [Option<f64>; 5] = [None, Some(20.0), Some(40.0), Some(80.0), Some(160.0)];

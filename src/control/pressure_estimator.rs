@@ -45,9 +45,10 @@ use crate::plant::pressure::pressure_rate;
 /// what the model misses: the spool's lag (1.6 ms, i.e. 600 rad/s, seen as a short flow error
 /// during fast command changes) and slow flow errors, which the bias state removes. The sweep
 /// of `examples/effort_tradeoff.rs` on `seed001-mismatch` shows the trade: at the default
-/// inner tolerance 20-160 rad/s give the same valve noise within 15 %, and 80 rad/s keeps the
-/// tracking where the slower estimates lose it at a softer inner loop (0.49 mm at 0.7 bar
-/// against 0.90 mm at 40 rad/s).
+/// inner tolerance 20-80 rad/s give the same valve noise within 3 % (160 rad/s 12 % more), and
+/// 80 rad/s tracks best (0.411 mm while moving against 0.439 and 0.478 mm at 40 and 20 rad/s)
+/// and keeps the tracking where the slower estimates lose it at a softer inner loop (0.62 mm
+/// at 0.7 bar against 1.17 mm at 40 rad/s).
 pub const DEFAULT_ESTIMATOR_BANDWIDTH_RADPS: f64 = 80.0;
 
 /// The estimator of both muscles (see the module docs).
