@@ -13,9 +13,10 @@ use pamkit_poly::Poly;
 
 /// The default rig with the ideal braid's volume (no pressure term).
 fn rigid_braid() -> LinearAxisParams {
-    let mut params = LinearAxisParams::default();
-    params.muscle = dmsp20_muscle(LINEAR_AXIS_MUSCLE_LENGTH_M).unwrap();
-    params
+    LinearAxisParams {
+        muscle: dmsp20_muscle(LINEAR_AXIS_MUSCLE_LENGTH_M).unwrap(),
+        ..LinearAxisParams::default()
+    }
 }
 
 /// The ideal braid's volume made pressure-dependent, `V(dl) (1 + β p_gauge)`, β = 2 % per bar

@@ -123,8 +123,8 @@ impl PressureEstimator {
     /// The estimate at this sample from the measured pressures `p_measured_pa` (correction).
     #[inline]
     pub fn correct(&mut self, p_measured_pa: [f64; 2]) -> [f64; 2] {
-        for i in 0..2 {
-            let innovation = p_measured_pa[i] - self.prior[i];
+        for (i, measured) in p_measured_pa.into_iter().enumerate() {
+            let innovation = measured - self.prior[i];
             self.estimate[i] = self.prior[i] + self.gain_p * innovation;
             self.bias[i] += self.gain_b * innovation;
         }
@@ -136,10 +136,9 @@ impl PressureEstimator {
     #[inline]
     pub fn predict(&mut self, x_m: f64, v_mps: f64, u_v: [f64; 2]) {
         let d = &self.drive;
-        for i in 0..2 {
-            let side = &d.sides[i];
+        for (i, (side, u)) in d.sides.iter().zip(u_v).enumerate() {
             let p = self.estimate[i];
-            let mdot = d.valve.mass_flow(u_v[i], p);
+            let mdot = d.valve.mass_flow(u, p);
             let rate: f64 = pressure_rate(
                 &d.gas,
                 &d.muscle,
