@@ -30,13 +30,17 @@
 //! bounds (instead of the penalty of eq. 38-39), optional rate limits, state bounds along the
 //! horizon and terminal equalities, linearised through the same sensitivities; one QP per
 //! sample (real-time iteration) or several (SQP with Armijo on the merit). Back ends behind
-//! [`qp::QpSolver`]: a dense primal active set for bounds only, allocation-free, and Clarabel
-//! for general constraints.
+//! [`qp::QpSolver`]: on the condensed QP a dense primal active set for bounds only,
+//! allocation-free, and Clarabel for general constraints; on the same QP in its stage-wise
+//! (multiple-shooting) form [`qp::StageQp`], whose size is linear in the horizon, a Riccati
+//! recursion inside a primal active set for bounds only (allocation-free, `O(M)` per
+//! working-set change) and Clarabel on the banded KKT system for general constraints.
 //!
 //! Layout: [`dynamics`] (model traits, discretisations), [`settings`], [`target`], [`guess`]
 //! (initial sequences), `workspace` (prediction, error, chain-rule Jacobian), [`solver`] (the
 //! iteration), [`cholesky`], [`status`], [`timing`]; the QP variant: [`qp_settings`], `qp_assembly`
-//! (the condensed QP), [`qp`] (the QP and its back ends), [`qp_nmpc`] (the iteration).
+//! (the condensed QP), `stage_assembly` (the stage-wise QP), [`qp`] (the QPs and their back
+//! ends), [`qp_nmpc`] (the iteration).
 
 pub mod cholesky;
 pub mod dynamics;
@@ -47,6 +51,7 @@ pub mod qp_nmpc;
 pub mod qp_settings;
 pub mod settings;
 pub mod solver;
+mod stage_assembly;
 pub mod status;
 pub mod target;
 pub mod timing;
@@ -54,7 +59,10 @@ mod workspace;
 
 pub use dynamics::{AutoJacobian, ContinuousDynamics, DiscreteModel, Euler, GenericDynamics, Heun};
 pub use guess::{ConstantInput, InitialGuess};
-pub use qp::{BoxQp, ClarabelQp, ClarabelTuning, CondensedQp, QpOutcome, QpSolver, QpStatus};
+pub use qp::{
+    BoxQp, ClarabelQp, ClarabelTuning, CondensedQp, QpOutcome, QpSolver, QpStatus, RiccatiQp,
+    SparseClarabelQp, StageQp,
+};
 pub use qp_nmpc::{QpNmpc, QpReport};
 pub use qp_settings::{QpBackendKind, QpMode, QpSettings, StateBound};
 pub use settings::{InputOutput, LineSearch, NmpcSettings, Regularisation, SettingsError};

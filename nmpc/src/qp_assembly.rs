@@ -54,6 +54,18 @@ pub(crate) fn rate_merit<const M: usize>(
     0.5 * sum
 }
 
+/// `u_{i,j} - u_{i-1,j}`, the change of input `j` at step `i` (`u_{-1}` the input applied
+/// last).
+pub(crate) fn input_change<const M: usize>(
+    u: &[SVector<f64, M>],
+    previous: &SVector<f64, M>,
+    i: usize,
+    j: usize,
+) -> f64 {
+    let before = if i == 0 { previous[j] } else { u[i - 1][j] };
+    u[i][j] - before
+}
+
 /// Fills `qp` from the workspace (after `predict(.., true)`, `error` and `jacobian` at `u`).
 /// `sens` holds `(M + 1) n` rows of `M m` columns when state rows exist.
 #[allow(clippy::too_many_arguments)]
@@ -69,8 +81,14 @@ pub(crate) fn assemble<const N: usize, const M: usize>(
 ) {
     let (cols, rows, h) = (w.cols(), w.rows, w.horizon);
     let scale = s.input_scale;
-    // H = J^T J + R, g = J^T e.
+    // g = J^T e; H = J^T J + R (only in the condensed form: a stage-wise back end reads the
+    // gradient and the bounds alone).
+    let dense = !qp.hessian.is_empty();
     for i in 0..cols {
+        qp.gradient[i] = (0..rows).map(|r| w.jac[r * cols + i] * w.err[r]).sum();
+        if !dense {
+            continue;
+        }
         for j in 0..=i {
             let mut v = 0.0;
             for r in 0..rows {
@@ -80,24 +98,27 @@ pub(crate) fn assemble<const N: usize, const M: usize>(
             qp.hessian[j * cols + i] = v;
         }
         qp.hessian[i * cols + i] += q.step_weight;
-        qp.gradient[i] = (0..rows).map(|r| w.jac[r * cols + i] * w.err[r]).sum();
     }
     // Rate weights: r_{i,j} = w_j (u_{i,j} - u_{i-1,j}), dr/ddu_{i,j} = c_j, dr/ddu_{i-1,j} = -c_j.
     if !q.rate_weights.is_empty() {
         for i in 0..h {
             for j in 0..M {
                 let c = q.rate_weights[j] * scale[j];
-                let before = if i == 0 { previous[j] } else { u[i - 1][j] };
-                let r = q.rate_weights[j] * (u[i][j] - before);
+                let r = q.rate_weights[j] * input_change(u, previous, i, j);
                 let a = i * M + j;
-                qp.hessian[a * cols + a] += c * c;
                 qp.gradient[a] += c * r;
+                if i > 0 {
+                    qp.gradient[a - M] -= c * r;
+                }
+                if !dense {
+                    continue;
+                }
+                qp.hessian[a * cols + a] += c * c;
                 if i > 0 {
                     let b = a - M;
                     qp.hessian[b * cols + b] += c * c;
                     qp.hessian[a * cols + b] -= c * c;
                     qp.hessian[b * cols + a] -= c * c;
-                    qp.gradient[b] -= c * r;
                 }
             }
         }
@@ -107,12 +128,7 @@ pub(crate) fn assemble<const N: usize, const M: usize>(
         qp.factor[..rows * cols].copy_from_slice(&w.jac[..rows * cols]);
         qp.factor_residual[..rows].copy_from_slice(&w.err[..rows]);
     }
-    for (i, ui) in u.iter().enumerate().take(h) {
-        for j in 0..M {
-            qp.lower[i * M + j] = (s.input_lower[j] - ui[j]) / scale[j];
-            qp.upper[i * M + j] = (s.input_upper[j] - ui[j]) / scale[j];
-        }
-    }
+    input_bounds(s, u, h, &mut qp.lower, &mut qp.upper);
     if qp.rows == 0 {
         return;
     }
@@ -137,8 +153,7 @@ pub(crate) fn assemble<const N: usize, const M: usize>(
                 if i > 0 {
                     qp.a[row * cols + a - M] = -scale[j];
                 }
-                let before = if i == 0 { previous[j] } else { u[i - 1][j] };
-                let d = u[i][j] - before;
+                let d = input_change(u, previous, i, j);
                 qp.a_lower[row] = -q.rate_limit[j] - d;
                 qp.a_upper[row] = q.rate_limit[j] - d;
                 row += 1;
@@ -155,6 +170,22 @@ pub(crate) fn assemble<const N: usize, const M: usize>(
         }
     }
     debug_assert_eq!(row, qp.rows);
+}
+
+/// The bounds of the scaled input steps, `(bound - u) / scale`.
+pub(crate) fn input_bounds<const N: usize, const M: usize>(
+    s: &NmpcSettings<N, M>,
+    u: &[SVector<f64, M>],
+    horizon: usize,
+    lower: &mut [f64],
+    upper: &mut [f64],
+) {
+    for (i, ui) in u.iter().enumerate().take(horizon) {
+        for j in 0..M {
+            lower[i * M + j] = (s.input_lower[j] - ui[j]) / s.input_scale[j];
+            upper[i * M + j] = (s.input_upper[j] - ui[j]) / s.input_scale[j];
+        }
+    }
 }
 
 /// `S_p = d x_p / d du` for p = 0..=M into `sens` (row `p n + r`, `M m` columns).

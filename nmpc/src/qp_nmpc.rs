@@ -18,11 +18,15 @@
 
 use crate::dynamics::DiscreteModel;
 use crate::guess::InitialGuess;
-use crate::qp::{BoxQp, ClarabelQp, CondensedQp, QpSolver, QpStatus};
+use crate::qp::{
+    BoxQp, ClarabelQp, CondensedQp, QpOutcome, QpSolver, QpStatus, RiccatiQp, SparseClarabelQp,
+    StageQp,
+};
 use crate::qp_assembly::{assemble, general_rows, rate_merit};
 use crate::qp_settings::{QpBackendKind, QpMode, QpSettings};
 use crate::settings::{NmpcSettings, SettingsError};
 use crate::solver::{check_target, shift_sequence, TargetError};
+use crate::stage_assembly::{assemble_stages, stage_shape};
 use crate::status::{SolveInfo, Status};
 use crate::target::Target;
 use crate::workspace::Workspace;
@@ -65,13 +69,65 @@ impl QpReport {
 enum Backend {
     Box(BoxQp),
     Clarabel(Box<ClarabelQp>),
+    Riccati(Box<RiccatiQp>),
+    ClarabelSparse(Box<SparseClarabelQp>),
 }
 
 impl Backend {
-    fn solver(&mut self) -> &mut dyn QpSolver {
+    fn new(
+        kind: QpBackendKind,
+        qp: &CondensedQp,
+        stage: &StageQp,
+        q: &QpSettings,
+    ) -> Result<Backend, SettingsError> {
+        let clarabel = |e: &dyn std::fmt::Display| SettingsError {
+            field: "clarabel".into(),
+            reason: e.to_string(),
+        };
+        Ok(match kind {
+            QpBackendKind::Box => Backend::Box(BoxQp::new(qp.n, q.box_max_iterations)),
+            QpBackendKind::Clarabel => Backend::Clarabel(Box::new(
+                ClarabelQp::new(qp, q.clarabel).map_err(|e| clarabel(&e))?,
+            )),
+            QpBackendKind::Riccati => {
+                Backend::Riccati(Box::new(RiccatiQp::new(stage, q.box_max_iterations)))
+            }
+            QpBackendKind::ClarabelSparse => Backend::ClarabelSparse(Box::new(
+                SparseClarabelQp::new(stage, q.clarabel).map_err(|e| clarabel(&e))?,
+            )),
+        })
+    }
+
+    fn solve(
+        &mut self,
+        qp: &CondensedQp,
+        stage: &StageQp,
+        du: &mut [f64],
+        limit: f64,
+    ) -> QpOutcome {
         match self {
-            Backend::Box(b) => b,
-            Backend::Clarabel(c) => c.as_mut(),
+            Backend::Box(b) => b.solve(qp, du, limit),
+            Backend::Clarabel(c) => c.solve(qp, du, limit),
+            Backend::Riccati(r) => r.solve(stage, du, limit),
+            Backend::ClarabelSparse(c) => c.solve(stage, du, limit),
+        }
+    }
+
+    fn shift(&mut self, m: usize) {
+        match self {
+            Backend::Box(b) => b.shift(m),
+            Backend::Clarabel(c) => c.shift(m),
+            Backend::Riccati(r) => r.shift(m),
+            Backend::ClarabelSparse(c) => QpSolver::<StageQp>::shift(c.as_mut(), m),
+        }
+    }
+
+    fn reset(&mut self) {
+        match self {
+            Backend::Box(b) => b.reset(),
+            Backend::Clarabel(c) => c.reset(),
+            Backend::Riccati(r) => r.reset(),
+            Backend::ClarabelSparse(c) => QpSolver::<StageQp>::reset(c.as_mut()),
         }
     }
 }
@@ -83,6 +139,7 @@ pub struct QpNmpc<const N: usize, const M: usize, D> {
     qp_settings: QpSettings,
     work: Workspace<N, M>,
     qp: CondensedQp,
+    stage: StageQp,
     sens: Vec<f64>,
     backend: Backend,
     du: Vec<f64>,
@@ -127,8 +184,18 @@ impl<const N: usize, const M: usize, D: DiscreteModel<N, M>> QpNmpc<N, M, D> {
         let h = settings.horizon;
         let cols = h * M;
         let (rows, eq) = general_rows(&qp_settings, M, h);
-        let mut qp = CondensedQp::zeros(cols, rows, eq);
-        if qp_settings.backend == QpBackendKind::Clarabel && qp_settings.clarabel.lift {
+        let kind = qp_settings.backend;
+        let mut qp = if kind.is_stage_wise() {
+            CondensedQp::bounds_only(cols)
+        } else {
+            CondensedQp::zeros(cols, rows, eq)
+        };
+        let stage = if kind.is_stage_wise() {
+            stage_shape(&settings, &qp_settings)
+        } else {
+            StageQp::zeros(0, N, M, false, &[], &[], false)
+        };
+        if kind == QpBackendKind::Clarabel && qp_settings.clarabel.lift {
             // H = J^T J + H_rest: the error rows are the low-rank part; R is diagonal and the
             // rate weights couple u_i with u_{i-1} (offset M).
             let offsets: &[usize] = if qp_settings.rate_weights.is_empty() {
@@ -138,17 +205,10 @@ impl<const N: usize, const M: usize, D: DiscreteModel<N, M>> QpNmpc<N, M, D> {
             };
             qp = qp.with_lift(settings.base_error_rows(), offsets);
         }
-        let backend = match qp_settings.backend {
-            QpBackendKind::Box => Backend::Box(BoxQp::new(cols, qp_settings.box_max_iterations)),
-            QpBackendKind::Clarabel => Backend::Clarabel(Box::new(
-                ClarabelQp::new(&qp, qp_settings.clarabel).map_err(|e| SettingsError {
-                    field: "clarabel".into(),
-                    reason: e.to_string(),
-                })?,
-            )),
-        };
-        let needs_sens =
-            !qp_settings.state_bounds.is_empty() || !qp_settings.terminal_equalities.is_empty();
+        let backend = Backend::new(kind, &qp, &stage, &qp_settings)?;
+        let needs_sens = !kind.is_stage_wise()
+            && (!qp_settings.state_bounds.is_empty()
+                || !qp_settings.terminal_equalities.is_empty());
         let u0 = clamp(&settings, initial_input);
         Ok(QpNmpc {
             work: Workspace::new(&settings),
@@ -157,6 +217,7 @@ impl<const N: usize, const M: usize, D: DiscreteModel<N, M>> QpNmpc<N, M, D> {
             settings,
             qp_settings,
             qp,
+            stage,
             backend,
             du: vec![0.0; cols],
             sequence: vec![u0; h],
@@ -214,9 +275,19 @@ impl<const N: usize, const M: usize, D: DiscreteModel<N, M>> QpNmpc<N, M, D> {
         &self.report
     }
 
-    /// The QP of the last linearisation (diagnostics and tests).
+    /// The condensed QP of the last linearisation (diagnostics and tests); with a stage-wise
+    /// back end only its gradient and bounds are filled.
     pub fn last_problem(&self) -> &CondensedQp {
         &self.qp
+    }
+
+    /// The stage-wise QP of the last linearisation with a stage-wise back end (`None` with a
+    /// condensed one).
+    pub fn last_stage_problem(&self) -> Option<&StageQp> {
+        self.qp_settings
+            .backend
+            .is_stage_wise()
+            .then_some(&self.stage)
     }
 
     /// The scaled step `du` of the last QP (diagnostics and tests).
@@ -242,7 +313,7 @@ impl<const N: usize, const M: usize, D: DiscreteModel<N, M>> QpNmpc<N, M, D> {
             *s = clamp(&self.settings, *u);
         }
         self.previous_input = previous;
-        self.backend.solver().reset();
+        self.backend.reset();
         true
     }
 
@@ -254,7 +325,7 @@ impl<const N: usize, const M: usize, D: DiscreteModel<N, M>> QpNmpc<N, M, D> {
         }
         let u = clamp(&self.settings, u);
         self.sequence.iter_mut().for_each(|s| *s = u);
-        self.backend.solver().reset();
+        self.backend.reset();
         true
     }
 
@@ -306,7 +377,7 @@ impl<const N: usize, const M: usize, D: DiscreteModel<N, M>> QpNmpc<N, M, D> {
         self.previous_input = applied;
         let tail = clamp(&self.settings, target.tail_input);
         shift_sequence(&mut self.sequence, tail);
-        self.backend.solver().shift(M);
+        self.backend.shift(M);
         Ok((applied, info))
     }
 
@@ -378,11 +449,21 @@ impl<const N: usize, const M: usize, D: DiscreteModel<N, M>> QpNmpc<N, M, D> {
                 &mut self.sens,
                 &mut self.qp,
             );
+            if self.qp_settings.backend.is_stage_wise() {
+                assemble_stages(
+                    &self.work,
+                    &self.settings,
+                    &self.qp_settings,
+                    &self.sequence,
+                    &self.previous_input,
+                    target,
+                    &mut self.stage,
+                );
+            }
             self.du.iter_mut().for_each(|v| *v = 0.0);
-            let outcome = self
-                .backend
-                .solver()
-                .solve(&self.qp, &mut self.du, limit - elapsed());
+            let outcome =
+                self.backend
+                    .solve(&self.qp, &self.stage, &mut self.du, limit - elapsed());
             let r = &mut self.report;
             r.status = outcome.status;
             r.qps += 1;

@@ -11,8 +11,49 @@ use serde::{Deserialize, Serialize};
 pub enum QpBackendKind {
     /// Dense primal active set, input bounds only (allocation-free).
     Box,
-    /// Clarabel: input bounds and every general constraint.
+    /// Clarabel on the condensed QP: input bounds and every general constraint.
     Clarabel,
+    /// Riccati recursion inside a primal active set on the stage-wise QP, input bounds only
+    /// (linear in the horizon, allocation-free).
+    Riccati,
+    /// Clarabel on the stage-wise (sparse, multiple-shooting) QP: input bounds and every
+    /// general constraint, a banded KKT system.
+    ClarabelSparse,
+}
+
+impl QpBackendKind {
+    /// Whether the back end solves the stage-wise QP ([`crate::qp::StageQp`]) instead of the
+    /// condensed one.
+    pub fn is_stage_wise(self) -> bool {
+        matches!(self, QpBackendKind::Riccati | QpBackendKind::ClarabelSparse)
+    }
+
+    /// Whether the back end handles general rows (rate limits, state bounds, terminal
+    /// equalities).
+    pub fn has_general_rows(self) -> bool {
+        matches!(
+            self,
+            QpBackendKind::Clarabel | QpBackendKind::ClarabelSparse
+        )
+    }
+
+    /// The name of the `pamkit bench nmpc --variant` that uses it.
+    pub fn variant_name(self) -> &'static str {
+        match self {
+            QpBackendKind::Box => "qp-box",
+            QpBackendKind::Clarabel => "qp-clarabel",
+            QpBackendKind::Riccati => "qp-riccati",
+            QpBackendKind::ClarabelSparse => "qp-clarabel-sparse",
+        }
+    }
+
+    /// Every back end.
+    pub const ALL: [QpBackendKind; 4] = [
+        QpBackendKind::Box,
+        QpBackendKind::Clarabel,
+        QpBackendKind::Riccati,
+        QpBackendKind::ClarabelSparse,
+    ];
 }
 
 /// How many QPs per sample.
@@ -65,20 +106,21 @@ pub struct QpSettings {
     /// none; `u_{-1}` is the input applied last). Default none.
     pub rate_weights: Vec<f64>,
     /// Hard limits `|u_i - u_{i-1}| <= rate_limit` per sample (input units, one per input;
-    /// empty for none). Default none. Needs the Clarabel back end.
+    /// empty for none). Default none. Needs a Clarabel back end.
     pub rate_limit: Vec<f64>,
-    /// State bounds along the horizon. Default none. Needs the Clarabel back end.
+    /// State bounds along the horizon. Default none. Needs a Clarabel back end.
     pub state_bounds: Vec<StateBound>,
     /// States whose end-of-horizon value must equal the target's (linearised terminal
-    /// equalities). Default none. Needs the Clarabel back end.
+    /// equalities). Default none. Needs a Clarabel back end.
     pub terminal_equalities: Vec<usize>,
     /// Consecutive failed samples after which the sequence is reset to the target's tail
     /// input and the warm start forgotten. Default 3 (15 ms at the seed's 5 ms: long enough
     /// to ride out one bad measurement, short enough that a stale sequence does not drive the
     /// rig for long).
     pub failures_before_reset: u32,
-    /// Working-set changes per box QP at most. Default 200 (the QP has `M m` = 30 variables
-    /// at the seed's horizon; a cold start needs at most about one change per variable).
+    /// Working-set changes per QP of the active-set back ends (box and Riccati) at most.
+    /// Default 200 (the QP has `M m` = 30 variables at the seed's horizon; a cold start needs
+    /// at most about one change per variable).
     pub box_max_iterations: u32,
     /// Clarabel settings.
     pub clarabel: ClarabelTuning,
@@ -156,11 +198,11 @@ impl QpSettings {
                 format!("must be < {n}"),
             ));
         }
-        if self.backend == QpBackendKind::Box && self.has_general_rows() {
+        if !self.backend.has_general_rows() && self.has_general_rows() {
             return Err(bad(
                 "backend",
-                "the box back end handles input bounds only; rate limits, state bounds and \
-                 terminal equalities need `clarabel`",
+                "the box and riccati back ends handle input bounds only; rate limits, state \
+                 bounds and terminal equalities need `clarabel` or `clarabel-sparse`",
             ));
         }
         if let QpMode::Sqp {

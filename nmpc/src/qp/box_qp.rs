@@ -14,15 +14,8 @@
 //! The working set of the last solve is the warm start of the next (shifted with the
 //! horizon by [`QpSolver::shift`]). Every buffer is allocated in [`BoxQp::new`].
 
-use super::{CondensedQp, QpOutcome, QpSolver, QpStatus};
+use super::{reset_working, shift_working, Bound, CondensedQp, QpOutcome, QpSolver, QpStatus};
 use crate::cholesky::{dot, factor, solve};
-
-#[derive(Clone, Copy, Debug, PartialEq, Eq)]
-enum Bound {
-    Free,
-    Lower,
-    Upper,
-}
 
 /// The active-set solver for up to `capacity` variables.
 #[derive(Clone, Debug)]
@@ -38,8 +31,7 @@ pub struct BoxQp {
     step: Vec<f64>,
 }
 
-/// A multiplier or step below this (relative to the problem's scale) is zero.
-const RELATIVE_TOLERANCE: f64 = 1e-12;
+use super::RELATIVE_TOLERANCE;
 
 impl BoxQp {
     /// A solver for QPs with at most `capacity` variables and no general rows, stopping after
@@ -260,16 +252,10 @@ impl QpSolver for BoxQp {
     }
 
     fn shift(&mut self, m: usize) {
-        let n = self.capacity;
-        if m <= n {
-            self.working.rotate_left(m);
-            self.working[n - m..]
-                .iter_mut()
-                .for_each(|b| *b = Bound::Free);
-        }
+        shift_working(&mut self.working, m);
     }
 
     fn reset(&mut self) {
-        self.working.iter_mut().for_each(|b| *b = Bound::Free);
+        reset_working(&mut self.working);
     }
 }

@@ -18,13 +18,11 @@
 //! (`k` = 3 error rows against `n` = 30 inputs on the linear axis).
 //!
 //! The CSC patterns are built once in [`ClarabelQp::new`], with a map from every stored
-//! entry to the QP datum it holds; every solve overwrites the values with `update_P/q/A/b`
-//! (presolve off, structural zeros kept, so the updates are allowed), and Clarabel's time
-//! limit is set to what remains of the sample's budget.
+//! entry to the QP datum it holds; every solve overwrites the values (see
+//! `clarabel_core`).
 
-use super::{CondensedQp, QpOutcome, QpSolver, QpStatus};
-use clarabel::algebra::CscMatrix;
-use clarabel::solver::{DefaultSettings, DefaultSolver, IPSolver, SolverStatus, SupportedConeT};
+use super::clarabel_core::{ClarabelCore, ClarabelSetupError, Pattern};
+use super::{CondensedQp, QpOutcome, QpSolver};
 use serde::{Deserialize, Serialize};
 
 /// Clarabel settings the NMPC exposes, with defaults tuned for the condensed NMPC QP.
@@ -78,21 +76,13 @@ enum Entry {
 
 /// Clarabel on a QP of fixed shape.
 pub struct ClarabelQp {
-    solver: DefaultSolver<f64>,
-    settings: DefaultSettings<f64>,
+    core: ClarabelCore,
     n: usize,
     rows: usize,
     equalities: usize,
     lifted: usize,
     p_entries: Vec<Entry>,
     a_entries: Vec<Entry>,
-    a_colptr: Vec<usize>,
-    a_rowval: Vec<usize>,
-    p_values: Vec<f64>,
-    a_values: Vec<f64>,
-    q: Vec<f64>,
-    b: Vec<f64>,
-    dual: Vec<f64>,
 }
 
 impl std::fmt::Debug for ClarabelQp {
@@ -103,39 +93,6 @@ impl std::fmt::Debug for ClarabelQp {
             .field("equalities", &self.equalities)
             .field("lifted", &self.lifted)
             .finish_non_exhaustive()
-    }
-}
-
-/// Clarabel refused the problem at setup.
-#[derive(Debug, thiserror::Error)]
-#[error("Clarabel setup failed: {0}")]
-pub struct ClarabelSetupError(pub String);
-
-/// CSC pattern and entry map, column by column.
-struct Pattern {
-    colptr: Vec<usize>,
-    rowval: Vec<usize>,
-    entries: Vec<Entry>,
-}
-
-impl Pattern {
-    fn new() -> Pattern {
-        Pattern {
-            colptr: vec![0],
-            rowval: Vec::new(),
-            entries: Vec::new(),
-        }
-    }
-    fn push(&mut self, row: usize, entry: Entry) {
-        self.rowval.push(row);
-        self.entries.push(entry);
-    }
-    fn end_column(&mut self) {
-        self.colptr.push(self.rowval.len());
-    }
-    fn matrix(&self, m: usize, n: usize) -> CscMatrix<f64> {
-        let values = vec![1.0; self.rowval.len()];
-        CscMatrix::new(m, n, self.colptr.clone(), self.rowval.clone(), values)
     }
 }
 
@@ -188,50 +145,15 @@ impl ClarabelQp {
             a.push(eq + t, Entry::Constant(-1.0));
             a.end_column();
         }
-        let mut cones = Vec::new();
-        if zero_rows > 0 {
-            cones.push(SupportedConeT::ZeroConeT(zero_rows));
-        }
-        cones.push(SupportedConeT::NonnegativeConeT(2 * n + 2 * ineq));
-        let settings = DefaultSettings {
-            max_iter: tuning.max_iter,
-            tol_gap_abs: tuning.tolerance,
-            tol_gap_rel: tuning.tolerance,
-            tol_feas: tuning.tolerance,
-            equilibrate_enable: tuning.equilibrate,
-            iterative_refinement_enable: tuning.iterative_refinement,
-            presolve_enable: false,
-            input_sparse_dropzeros: false,
-            verbose: false,
-            ..DefaultSettings::default()
-        };
-        let q = vec![0.0; nv];
-        let b = vec![1.0; m];
-        let solver = DefaultSolver::new(
-            &p.matrix(nv, nv),
-            &q,
-            &a.matrix(m, nv),
-            &b,
-            &cones,
-            settings.clone(),
-        )
-        .map_err(|e| ClarabelSetupError(e.to_string()))?;
+        let core = ClarabelCore::new(&p, &a, nv, m, zero_rows, tuning)?;
         Ok(ClarabelQp {
-            solver,
-            settings,
+            core,
             n,
             rows,
             equalities: eq,
             lifted: k,
-            p_values: vec![0.0; p.entries.len()],
-            a_values: vec![0.0; a.entries.len()],
             p_entries: p.entries,
             a_entries: a.entries,
-            a_colptr: a.colptr,
-            a_rowval: a.rowval,
-            q,
-            b,
-            dual: vec![0.0; m],
         })
     }
 
@@ -253,118 +175,47 @@ impl ClarabelQp {
 
     fn fill(&mut self, qp: &CondensedQp) {
         let (n, eq, rows, k) = (self.n, self.equalities, self.rows, self.lifted);
-        for (v, e) in self.p_values.iter_mut().zip(&self.p_entries) {
+        let c = &mut self.core;
+        for (v, e) in c.p_values.iter_mut().zip(&self.p_entries) {
             *v = Self::value(qp, k, *e);
         }
-        for (v, e) in self.a_values.iter_mut().zip(&self.a_entries) {
+        for (v, e) in c.a_values.iter_mut().zip(&self.a_entries) {
             *v = Self::value(qp, k, *e);
         }
         for j in 0..n {
             let lifted: f64 = (0..k)
                 .map(|t| qp.factor[t * n + j] * qp.factor_residual[t])
                 .sum();
-            self.q[j] = qp.gradient[j] - lifted;
+            c.q[j] = qp.gradient[j] - lifted;
         }
-        self.q[n..].copy_from_slice(&qp.factor_residual[..k]);
+        c.q[n..].copy_from_slice(&qp.factor_residual[..k]);
         let ineq = rows - eq;
         let zero_rows = eq + k;
-        self.b[..eq].copy_from_slice(&qp.a_lower[..eq]);
-        self.b[eq..zero_rows].iter_mut().for_each(|v| *v = 0.0);
+        c.b[..eq].copy_from_slice(&qp.a_lower[..eq]);
+        c.b[eq..zero_rows].iter_mut().for_each(|v| *v = 0.0);
         for j in 0..n {
-            self.b[zero_rows + j] = qp.upper[j];
-            self.b[zero_rows + n + j] = -qp.lower[j];
+            c.b[zero_rows + j] = qp.upper[j];
+            c.b[zero_rows + n + j] = -qp.lower[j];
         }
         for r in 0..ineq {
-            self.b[zero_rows + 2 * n + r] = qp.a_upper[eq + r];
-            self.b[zero_rows + 2 * n + ineq + r] = -qp.a_lower[eq + r];
+            c.b[zero_rows + 2 * n + r] = qp.a_upper[eq + r];
+            c.b[zero_rows + 2 * n + ineq + r] = -qp.a_lower[eq + r];
         }
-    }
-
-    /// `||A^T z||_inf / |b^T z|` for the stacked conic data and the duals of the last solve.
-    fn certificate_residual(&self) -> f64 {
-        let mut worst: f64 = 0.0;
-        for c in 0..self.a_colptr.len() - 1 {
-            let range = self.a_colptr[c]..self.a_colptr[c + 1];
-            let v: f64 = range
-                .map(|e| self.a_values[e] * self.dual[self.a_rowval[e]])
-                .sum();
-            worst = worst.max(v.abs());
-        }
-        let btz: f64 = self.b.iter().zip(&self.dual).map(|(b, z)| b * z).sum();
-        worst / btz.abs().max(f64::MIN_POSITIVE)
-    }
-}
-
-/// Clarabel's status, one to one.
-fn map_status(s: SolverStatus) -> QpStatus {
-    match s {
-        SolverStatus::Solved => QpStatus::Solved,
-        SolverStatus::AlmostSolved => QpStatus::AlmostSolved,
-        SolverStatus::PrimalInfeasible => QpStatus::PrimalInfeasible,
-        SolverStatus::DualInfeasible => QpStatus::DualInfeasible,
-        SolverStatus::AlmostPrimalInfeasible => QpStatus::AlmostPrimalInfeasible,
-        SolverStatus::AlmostDualInfeasible => QpStatus::AlmostDualInfeasible,
-        SolverStatus::MaxIterations => QpStatus::MaxIterations,
-        SolverStatus::MaxTime => QpStatus::MaxTime,
-        SolverStatus::InsufficientProgress => QpStatus::InsufficientProgress,
-        SolverStatus::NumericalError
-        | SolverStatus::Unsolved
-        | SolverStatus::CallbackTerminated => QpStatus::NumericalError,
     }
 }
 
 impl QpSolver for ClarabelQp {
     fn solve(&mut self, qp: &CondensedQp, x: &mut [f64], time_limit_s: f64) -> QpOutcome {
-        let mut outcome = QpOutcome {
-            status: QpStatus::NumericalError,
-            iterations: 0,
-            certificate_residual: f64::NAN,
-        };
         if qp.n != self.n
             || qp.rows != self.rows
             || qp.equalities != self.equalities
             || (self.lifted > 0 && qp.lifted != self.lifted)
         {
-            return outcome;
+            return QpOutcome::FAILED;
         }
         self.fill(qp);
-        let finite = |v: &[f64]| v.iter().all(|a| a.is_finite());
-        if !(finite(&self.p_values) && finite(&self.a_values) && finite(&self.b) && finite(&self.q))
-        {
-            return outcome;
-        }
-        let updated = self
-            .solver
-            .update_P(&self.p_values)
-            .and_then(|_| self.solver.update_q(&self.q))
-            .and_then(|_| self.solver.update_A(&self.a_values))
-            .and_then(|_| self.solver.update_b(&self.b));
-        if updated.is_err() {
-            return outcome;
-        }
-        let limit = if time_limit_s > 0.0 {
-            time_limit_s
-        } else {
-            0.0
-        };
-        if self.settings.time_limit != limit {
-            self.settings.time_limit = limit;
-            if self.solver.update_settings(self.settings.clone()).is_err() {
-                return outcome;
-            }
-        }
-        self.solver.solve();
-        let solution = &self.solver.solution;
-        outcome.status = map_status(solution.status);
-        outcome.iterations = solution.iterations;
-        x[..self.n].copy_from_slice(&solution.x[..self.n]);
-        self.dual.copy_from_slice(&solution.z);
-        if matches!(
-            outcome.status,
-            QpStatus::PrimalInfeasible | QpStatus::AlmostPrimalInfeasible
-        ) {
-            outcome.certificate_residual = self.certificate_residual();
-        }
+        let outcome = self.core.solve(time_limit_s);
+        x[..self.n].copy_from_slice(&self.core.primal()[..self.n]);
         outcome
     }
 }

@@ -7,16 +7,56 @@
 //!                                                     rows have a_lower = a_upper)
 //! ```
 //!
-//! Two back ends implement [`QpSolver`]: [`BoxQp`] (variable bounds only: a primal
+//! Two back ends implement [`QpSolver`] on it: [`BoxQp`] (variable bounds only: a primal
 //! active-set method on the dense Hessian with Cholesky up/down-dates, warm-started from the
 //! previous working set, allocation-free) and [`ClarabelQp`] (general rows: Clarabel's
 //! interior-point method on a CSC structure built once and updated in place).
+//!
+//! The same QP before condensing, stage by stage ([`StageQp`], the multiple-shooting form
+//! whose size grows linearly with the horizon), has two more: [`RiccatiQp`] (input bounds: a
+//! primal active set whose equality-constrained subproblems are solved by the backward
+//! Riccati sweep and forward rollout, `O(M)` per working-set change, allocation-free) and
+//! [`SparseClarabelQp`] (every constraint: Clarabel on the banded KKT system of the stage
+//! variables).
 
 mod box_qp;
+mod clarabel_core;
 mod clarabel_qp;
+mod riccati_qp;
+mod sparse_clarabel_qp;
+mod stage_qp;
 
 pub use box_qp::BoxQp;
 pub use clarabel_qp::{ClarabelQp, ClarabelTuning};
+pub use riccati_qp::RiccatiQp;
+pub use sparse_clarabel_qp::SparseClarabelQp;
+pub use stage_qp::StageQp;
+
+/// Where a variable of an active-set method stands (its working-set entry).
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub(crate) enum Bound {
+    Free,
+    Lower,
+    Upper,
+}
+
+/// A multiplier or step below this (relative to the problem's scale) is zero in the
+/// active-set methods (a few hundred rounding errors of a well-scaled problem).
+pub(crate) const RELATIVE_TOLERANCE: f64 = 1e-12;
+
+/// Shifts a working set with the horizon by `m` entries; the new tail is free.
+pub(crate) fn shift_working(working: &mut [Bound], m: usize) {
+    let n = working.len();
+    if m <= n {
+        working.rotate_left(m);
+        working[n - m..].iter_mut().for_each(|b| *b = Bound::Free);
+    }
+}
+
+/// Frees every variable of a working set.
+pub(crate) fn reset_working(working: &mut [Bound]) {
+    working.iter_mut().for_each(|b| *b = Bound::Free);
+}
 
 /// A dense QP of fixed dimensions; the values change every sample, the shape never.
 #[derive(Clone, Debug, PartialEq)]
@@ -72,6 +112,18 @@ impl CondensedQp {
             factor: Vec::new(),
             factor_residual: Vec::new(),
             rest_offsets: vec![0],
+        }
+    }
+
+    /// The gradient and bounds of `n` variables only (no Hessian, no general rows): the part of
+    /// the condensed form the NMPC keeps when a stage-wise back end solves the QP.
+    pub fn bounds_only(n: usize) -> CondensedQp {
+        CondensedQp {
+            n,
+            gradient: vec![0.0; n],
+            lower: vec![0.0; n],
+            upper: vec![0.0; n],
+            ..CondensedQp::zeros(0, 0, 0)
         }
     }
 
@@ -147,11 +199,21 @@ pub struct QpOutcome {
     pub certificate_residual: f64,
 }
 
-/// A QP back end: solves [`CondensedQp`] from the start point in `x` (overwritten with the
-/// solution), within `time_limit_s` seconds (infinite for no limit).
-pub trait QpSolver {
+impl QpOutcome {
+    /// A solve that failed before any iteration (bad shape, non-finite data).
+    pub const FAILED: QpOutcome = QpOutcome {
+        status: QpStatus::NumericalError,
+        iterations: 0,
+        certificate_residual: f64::NAN,
+    };
+}
+
+/// A QP back end: solves a QP of form `P` ([`CondensedQp`] or [`StageQp`]) from the start
+/// point in `x` (overwritten with the solution; for a [`StageQp`] the inputs `du`, stage after
+/// stage), within `time_limit_s` seconds (infinite for no limit).
+pub trait QpSolver<P = CondensedQp> {
     /// Solves `qp`.
-    fn solve(&mut self, qp: &CondensedQp, x: &mut [f64], time_limit_s: f64) -> QpOutcome;
+    fn solve(&mut self, qp: &P, x: &mut [f64], time_limit_s: f64) -> QpOutcome;
     /// Called after the controller shifted its sequence by one step of `m` inputs: a back end
     /// with a working set shifts it the same way (the default does nothing).
     fn shift(&mut self, _m: usize) {}

@@ -1,0 +1,480 @@
+//! The stage-wise back ends (`riccati`, `clarabel-sparse`) against the condensed dense
+//! solution: on seeded random NMPC problems (proptest: horizon, weights, intermediate
+//! points, input outputs, rate weights, tight bounds, start sequence, state, target) the step
+//! of every back end equals the dense active set's to 1e-8, and the box KKT conditions
+//! recomputed here from the condensed QP (the chain-rule Jacobian path, a second assembly)
+//! hold at the Riccati step; general rows (terminal equalities, state bounds, rate limits)
+//! through the sparse and the condensed Clarabel agree; contradictory constraints give
+//! `Infeasible` and the fallback.
+
+// Index loops mirror the maths (x_i, H_ij) here.
+#![allow(clippy::needless_range_loop)]
+
+use nalgebra::SVector;
+use pamkit_nmpc::{
+    AutoJacobian, ClarabelTuning, CondensedQp, Euler, GenericDynamics, InputOutput, NmpcSettings,
+    QpBackendKind, QpNmpc, QpSettings, QpSolver, QpStatus, RiccatiQp, SparseClarabelQp, StageQp,
+    StateBound, Status, Target,
+};
+use pamkit_poly::Scalar;
+use proptest::prelude::*;
+use proptest::test_runner::{Config, RngAlgorithm, TestRng, TestRunner};
+
+/// A pendulum with a quadratic input channel (as in qp_nmpc.rs).
+#[derive(Clone, Debug)]
+struct Pendulum;
+
+impl GenericDynamics<2, 2> for Pendulum {
+    fn f_generic<T: Scalar>(&self, x: &[T; 2], u: &[T; 2]) -> [T; 2] {
+        [
+            x[1],
+            -(x[0].sin() * 9.81) - x[1] * 0.4 + u[0] + u[1] * u[1] * 0.3,
+        ]
+    }
+}
+
+fn model() -> Euler<AutoJacobian<Pendulum>> {
+    Euler {
+        dynamics: AutoJacobian(Pendulum),
+        step_s: 0.05,
+    }
+}
+
+fn tight() -> ClarabelTuning {
+    ClarabelTuning {
+        max_iter: 200,
+        tolerance: 1e-12,
+        equilibrate: true,
+        iterative_refinement: true,
+        lift: true,
+    }
+}
+
+/// Largest violation of the box KKT conditions of the condensed QP at `x`:
+/// `||x - clamp(x - (H x + g))||_inf` and the bound violation.
+fn box_kkt(qp: &CondensedQp, x: &[f64]) -> f64 {
+    let n = qp.n;
+    let mut worst: f64 = 0.0;
+    for i in 0..n {
+        let grad = qp.gradient[i] + (0..n).map(|j| qp.hessian[i * n + j] * x[j]).sum::<f64>();
+        let projected = (x[i] - grad).clamp(qp.lower[i], qp.upper[i]);
+        worst = worst
+            .max((x[i] - projected).abs())
+            .max(qp.lower[i] - x[i])
+            .max(x[i] - qp.upper[i]);
+    }
+    worst
+}
+
+/// One random problem: settings, QP settings (back end to be set), start sequence, state,
+/// target end state, target output.
+struct Case {
+    settings: NmpcSettings<2, 2>,
+    qp: QpSettings,
+    start: Vec<SVector<f64, 2>>,
+    x0: SVector<f64, 2>,
+    end: SVector<f64, 2>,
+    intermediate: Vec<SVector<f64, 2>>,
+    output: [f64; 1],
+}
+
+fn case(horizon: usize, v: &[f64], flags: u8) -> Case {
+    let bound = 0.2 + v[0].abs();
+    let mut s = NmpcSettings::new(
+        [0.5 + v[1].abs(), 0.1 + v[2].abs()],
+        [-bound, -0.5 * bound],
+        [bound, 1.5 * bound],
+    );
+    s.horizon = horizon;
+    if flags & 1 != 0 && horizon > 2 {
+        s.intermediate_points = vec![horizon / 2];
+    }
+    if flags & 2 != 0 {
+        s.input_outputs = vec![InputOutput {
+            coefficients: [0.5, 0.5 * v[3]],
+            weight: 1.0 + v[4].abs(),
+        }];
+        s.output_steps = vec![0, horizon - 1];
+    }
+    s.input_scale = [1.0 + 0.5 * v[5].abs(), 0.5 + v[6].abs()];
+    let qp = QpSettings {
+        step_weight: 1e-3 * (1.0 + 100.0 * v[7].abs()),
+        rate_weights: if flags & 4 != 0 {
+            vec![0.3 + v[8].abs(), 0.1]
+        } else {
+            Vec::new()
+        },
+        ..QpSettings::default()
+    };
+    let start = (0..horizon)
+        .map(|i| {
+            SVector::from([
+                v[(9 + i) % v.len()] * bound,
+                v[(10 + 2 * i) % v.len()] * bound,
+            ])
+        })
+        .collect();
+    Case {
+        settings: s,
+        qp,
+        start,
+        x0: SVector::from([v[11], v[12]]),
+        end: SVector::from([2.0 * v[13], v[14]]),
+        intermediate: vec![SVector::from([v[15], 0.0])],
+        output: [v[16]],
+    }
+}
+
+/// Solves one RTI sample of `c` with `backend`; returns the scaled step and the QP status.
+fn step(
+    c: &Case,
+    backend: QpBackendKind,
+) -> (
+    Vec<f64>,
+    QpStatus,
+    QpNmpc<2, 2, Euler<AutoJacobian<Pendulum>>>,
+) {
+    let q = QpSettings {
+        backend,
+        clarabel: tight(),
+        ..c.qp.clone()
+    };
+    let mut nmpc = QpNmpc::new(model(), c.settings.clone(), q, c.start[0]).unwrap();
+    assert!(nmpc.set_sequence(&c.start, SVector::from([0.05, -0.05])));
+    let n_inter = c.settings.intermediate_points.len();
+    let n_out = c.settings.input_outputs.len();
+    let target = Target {
+        end_state: c.end,
+        intermediate_states: &c.intermediate[..n_inter],
+        outputs: &c.output[..n_out],
+        tail_input: SVector::zeros(),
+    };
+    nmpc.solve(&c.x0, &target).unwrap();
+    (nmpc.last_step().to_vec(), nmpc.last_qp().status, nmpc)
+}
+
+#[test]
+fn stage_wise_steps_equal_the_condensed_dense_step_on_random_problems() {
+    let config = Config {
+        cases: 150,
+        failure_persistence: None,
+        ..Config::default()
+    };
+    let rng = TestRng::from_seed(RngAlgorithm::ChaCha, &[19; 32]);
+    let mut runner = TestRunner::new_with_rng(config, rng);
+    let strategy = (
+        1usize..=24,
+        prop::collection::vec(-1.0f64..1.0, 40),
+        any::<u8>(),
+    );
+    let active_total = std::cell::Cell::new(0usize);
+    runner
+        .run(&strategy, |(horizon, v, flags)| {
+            let c = case(horizon, &v, flags);
+            let (dense, status, box_nmpc) = step(&c, QpBackendKind::Box);
+            prop_assert_eq!(status, QpStatus::Solved);
+            let condensed = box_nmpc.last_problem();
+            let scale = 1.0 + dense.iter().fold(0.0f64, |m, d| m.max(d.abs()));
+            active_total.set(active_total.get() + box_nmpc.last_qp().active_bounds);
+            for backend in [QpBackendKind::Riccati, QpBackendKind::ClarabelSparse] {
+                let (x, status, nmpc) = step(&c, backend);
+                prop_assert!(status.is_usable(), "{:?}: {:?}", backend, status);
+                prop_assert!(nmpc.last_stage_problem().is_some());
+                let diff = x
+                    .iter()
+                    .zip(&dense)
+                    .fold(0.0f64, |m, (a, b)| m.max((a - b).abs()));
+                let kkt = box_kkt(condensed, &x);
+                let (f, f_dense) = (condensed.objective(&x), condensed.objective(&dense));
+                if backend == QpBackendKind::Riccati {
+                    // An active-set solution: exact to rounding.
+                    prop_assert!(
+                        diff <= 1e-8 * scale,
+                        "Riccati: |du - du_dense| = {:e}",
+                        diff
+                    );
+                    prop_assert!(kkt <= 1e-9 * scale, "Riccati: KKT residual {:e}", kkt);
+                } else {
+                    // An interior point approaches a bound only as sqrt(mu) (about 1e-6 at
+                    // the tolerance 1e-12, see qp_backends.rs); its objective to 1e-9.
+                    prop_assert!(diff <= 1e-6 * scale, "sparse: |du - du_dense| = {:e}", diff);
+                    prop_assert!(kkt <= 1e-5 * scale, "sparse: KKT residual {:e}", kkt);
+                }
+                prop_assert!(
+                    (f - f_dense).abs() <= 1e-9 * (1.0 + f_dense.abs()),
+                    "{:?}: objective {} vs {}",
+                    backend,
+                    f,
+                    f_dense
+                );
+                // The gradient and bounds the NMPC keeps are the condensed ones.
+                prop_assert_eq!(&nmpc.last_problem().lower, &condensed.lower);
+            }
+            Ok(())
+        })
+        .unwrap();
+    let active = active_total.get();
+    assert!(active > 100, "only {active} active bounds over the cases");
+}
+
+/// A random stage QP and its condensed form, built here from the definition (states
+/// eliminated by the forward recursion `S_{p+1} = A_p S_p + B_p E_p`).
+fn random_stage_qp(h: usize, v: &[f64]) -> (StageQp, CondensedQp) {
+    let (nx, nu) = (3, 2);
+    let mut sq = StageQp::zeros(h, nx, nu, true, &[], &[], false);
+    let at = |k: usize| v[k % v.len()];
+    for (k, a) in sq.a.iter_mut().enumerate() {
+        *a = 0.5 * at(k)
+            + if k % (nx * nx) % (nx + 1) == 0 {
+                0.7
+            } else {
+                0.0
+            };
+    }
+    for (k, b) in sq.b.iter_mut().enumerate() {
+        *b = at(3 * k + 1);
+    }
+    for p in 0..=h {
+        // Q_p = G G^T (positive semidefinite, rank 1 on some stages).
+        for r in 0..nx {
+            for c in 0..nx {
+                sq.q_hess[p * nx * nx + r * nx + c] = at(p + r) * at(p + c) * (p % 2) as f64;
+            }
+            sq.q_grad[p * nx + r] = at(5 * p + r);
+        }
+    }
+    for i in 0..h {
+        for j in 0..nu {
+            for l in 0..nu {
+                let g = at(i + j + 7) * at(i + l + 7);
+                sq.r_hess[i * nu * nu + j * nu + l] = g + if j == l { 0.05 } else { 0.0 };
+            }
+            sq.r_grad[i * nu + j] = at(11 * i + j);
+            sq.rate_residual[i * nu + j] = at(13 * i + j + 2);
+            sq.lower[i * nu + j] = -0.3 - at(i + j).abs();
+            sq.upper[i * nu + j] = 0.2 + at(i + 2 * j + 1).abs();
+        }
+    }
+    sq.rate.copy_from_slice(&[0.4, 0.2]);
+    let n = h * nu;
+    let mut qp = CondensedQp::zeros(n, 0, 0);
+    let mut sens = vec![0.0; nx * n]; // S_p, row-major nx x n
+    for p in 0..=h {
+        // Cost of dx_p = S_p du: 1/2 du^T S^T Q S du + q^T S du.
+        for a in 0..n {
+            for b in 0..n {
+                let mut v2 = 0.0;
+                for r in 0..nx {
+                    for c in 0..nx {
+                        v2 +=
+                            sens[r * n + a] * sq.q_hess[p * nx * nx + r * nx + c] * sens[c * n + b];
+                    }
+                }
+                qp.hessian[a * n + b] += v2;
+            }
+            qp.gradient[a] += (0..nx)
+                .map(|r| sq.q_grad[p * nx + r] * sens[r * n + a])
+                .sum::<f64>();
+        }
+        if p == h {
+            break;
+        }
+        let mut next = vec![0.0; nx * n];
+        for r in 0..nx {
+            for col in 0..n {
+                next[r * n + col] = (0..nx)
+                    .map(|k| sq.a[p * nx * nx + r * nx + k] * sens[k * n + col])
+                    .sum();
+            }
+            for j in 0..nu {
+                next[r * n + p * nu + j] = sq.b[p * nx * nu + r * nu + j];
+            }
+        }
+        sens = next;
+    }
+    for i in 0..h {
+        for j in 0..nu {
+            let a = i * nu + j;
+            for l in 0..nu {
+                qp.hessian[a * n + i * nu + l] += sq.r_hess[i * nu * nu + j * nu + l];
+            }
+            qp.gradient[a] += sq.r_grad[a];
+            // 1/2 (rho + c (du_i - du_{i-1}))^2.
+            let (c, rho) = (sq.rate[j], sq.rate_residual[a]);
+            qp.hessian[a * n + a] += c * c;
+            qp.gradient[a] += c * rho;
+            if i > 0 {
+                let b = a - nu;
+                qp.hessian[b * n + b] += c * c;
+                qp.hessian[a * n + b] -= c * c;
+                qp.hessian[b * n + a] -= c * c;
+                qp.gradient[b] -= c * rho;
+            }
+            qp.lower[a] = sq.lower[a];
+            qp.upper[a] = sq.upper[a];
+        }
+    }
+    (sq, qp)
+}
+
+#[test]
+fn riccati_and_sparse_clarabel_solve_random_stage_qps_condensed_here() {
+    let config = Config {
+        cases: 100,
+        failure_persistence: None,
+        ..Config::default()
+    };
+    let rng = TestRng::from_seed(RngAlgorithm::ChaCha, &[91; 32]);
+    let mut runner = TestRunner::new_with_rng(config, rng);
+    let strategy = (1usize..=30, prop::collection::vec(-1.0f64..1.0, 64));
+    runner
+        .run(&strategy, |(h, v)| {
+            let (sq, qp) = random_stage_qp(h, &v);
+            let scale = 1.0 + qp.gradient.iter().fold(0.0f64, |m, g| m.max(g.abs()));
+            let mut x = vec![0.0; h * 2];
+            let mut riccati = RiccatiQp::new(&sq, 500);
+            let out = riccati.solve(&sq, &mut x, f64::INFINITY);
+            prop_assert_eq!(out.status, QpStatus::Solved);
+            prop_assert!(
+                box_kkt(&qp, &x) <= 1e-9 * scale,
+                "KKT {:e}",
+                box_kkt(&qp, &x)
+            );
+            // The same QP again from the warm working set: the same point, one solve.
+            let mut again = x.clone();
+            let warm = riccati.solve(&sq, &mut again, f64::INFINITY);
+            prop_assert!(warm.iterations <= 1, "{:?}", warm);
+            let d = x
+                .iter()
+                .zip(&again)
+                .fold(0.0f64, |m, (a, b)| m.max((a - b).abs()));
+            prop_assert!(d <= 1e-12 * scale);
+            let mut z = vec![0.0; h * 2];
+            let mut sparse = SparseClarabelQp::new(&sq, tight()).unwrap();
+            let out = sparse.solve(&sq, &mut z, f64::INFINITY);
+            prop_assert!(out.status.is_usable(), "{:?}", out);
+            let d = x
+                .iter()
+                .zip(&z)
+                .fold(0.0f64, |m, (a, b)| m.max((a - b).abs()));
+            prop_assert!(d <= 1e-6 * scale, "sparse Clarabel vs Riccati {:e}", d);
+            let (f, f_z) = (qp.objective(&x), qp.objective(&z));
+            prop_assert!(
+                (f - f_z).abs() <= 1e-9 * (1.0 + f.abs()),
+                "objective {} vs {}",
+                f,
+                f_z
+            );
+            Ok(())
+        })
+        .unwrap();
+}
+
+#[test]
+fn general_rows_through_sparse_and_condensed_clarabel_agree() {
+    let mut s = NmpcSettings::new([1.0, 0.5], [-3.0, -3.0], [3.0, 3.0]);
+    s.horizon = 12;
+    let q = QpSettings {
+        rate_weights: vec![0.2, 0.2],
+        rate_limit: vec![0.3, 0.3],
+        state_bounds: vec![StateBound {
+            state: 1,
+            lower: -0.35,
+            upper: 0.35,
+        }],
+        terminal_equalities: vec![0],
+        clarabel: tight(),
+        ..QpSettings::default()
+    };
+    let target = Target {
+        end_state: SVector::from([0.12, 0.0]),
+        intermediate_states: &[],
+        outputs: &[],
+        tail_input: SVector::zeros(),
+    };
+    let mut steps = Vec::new();
+    for backend in [QpBackendKind::Clarabel, QpBackendKind::ClarabelSparse] {
+        let qs = QpSettings {
+            backend,
+            ..q.clone()
+        };
+        let mut nmpc = QpNmpc::new(model(), s.clone(), qs, SVector::from([0.1, 0.0])).unwrap();
+        let (_, info) = nmpc.solve(&SVector::from([0.05, 0.1]), &target).unwrap();
+        assert!(!info.status.is_fallback(), "{backend:?}: {info:?}");
+        steps.push(nmpc.last_step().to_vec());
+    }
+    let d = steps[0]
+        .iter()
+        .zip(&steps[1])
+        .fold(0.0f64, |m, (a, b)| m.max((a - b).abs()));
+    assert!(d < 1e-6, "sparse vs condensed Clarabel: {d:e}");
+    // The rate limit holds the first step (u_{-1} = 0.1, limit 0.3: du_0 = 0.3).
+    assert!((steps[1][0] - 0.3).abs() < 1e-6, "{:?}", steps[1]);
+}
+
+#[test]
+fn contradictory_constraints_are_infeasible_then_fallback_in_the_stage_wise_back_ends() {
+    // Riccati: a stage QP with lower > upper (the NMPC's clamped sequence cannot produce one,
+    // so the solver sees it directly).
+    let mut sq = StageQp::zeros(4, 2, 2, false, &[], &[], false);
+    for i in 0..4 {
+        sq.r_hess[i * 4] = 1.0;
+        sq.r_hess[i * 4 + 3] = 1.0;
+        sq.upper[2 * i] = 1.0;
+        sq.upper[2 * i + 1] = 1.0;
+    }
+    (sq.lower[5], sq.upper[5]) = (0.5, 0.25);
+    let mut x = vec![0.0; 8];
+    let out = RiccatiQp::new(&sq, 10).solve(&sq, &mut x, f64::INFINITY);
+    assert_eq!(out.status, QpStatus::PrimalInfeasible);
+    assert_eq!(out.certificate_residual, 0.0);
+    let out = SparseClarabelQp::new(&sq, ClarabelTuning::default())
+        .unwrap()
+        .solve(&sq, &mut x, f64::INFINITY);
+    assert_eq!(out.status, QpStatus::PrimalInfeasible, "{out:?}");
+    assert!(out.certificate_residual < 1e-6, "{out:?}");
+    // The NMPC with sparse Clarabel: a terminal equality out of reach of the +-1 box.
+    let mut s = NmpcSettings::new([1.0, 0.5], [-1.0, -1.0], [1.0, 1.0]);
+    s.horizon = 10;
+    let q = QpSettings {
+        backend: QpBackendKind::ClarabelSparse,
+        terminal_equalities: vec![0],
+        failures_before_reset: 3,
+        ..QpSettings::default()
+    };
+    let mut nmpc = QpNmpc::new(model(), s, q, SVector::from([0.5, -0.5])).unwrap();
+    let unreachable = Target {
+        end_state: SVector::from([40.0, 0.0]),
+        intermediate_states: &[],
+        outputs: &[],
+        tail_input: SVector::from([0.1, 0.2]),
+    };
+    let x = SVector::from([0.3, -0.2]);
+    for k in 0..4 {
+        let expected = nmpc.sequence()[0];
+        let (u, info) = nmpc.solve(&x, &unreachable).unwrap();
+        assert_eq!(info.status, Status::Infeasible, "sample {k}: {info:?}");
+        assert_eq!(nmpc.last_qp().status, QpStatus::PrimalInfeasible);
+        if !nmpc.last_qp().reset {
+            assert_eq!(
+                u, expected,
+                "sample {k}: the fallback is the shifted sequence"
+            );
+        }
+    }
+    assert_eq!((nmpc.fallbacks(), nmpc.resets()), (4, 1));
+    // Riccati refuses general rows at setup, naming the field.
+    let q = QpSettings {
+        backend: QpBackendKind::Riccati,
+        terminal_equalities: vec![0],
+        ..QpSettings::default()
+    };
+    let e = QpNmpc::new(
+        model(),
+        NmpcSettings::new([1.0, 0.5], [-1.0; 2], [1.0; 2]),
+        q,
+        SVector::zeros(),
+    )
+    .unwrap_err();
+    assert_eq!(e.field, "backend");
+}
