@@ -7,12 +7,16 @@
 //!   commands as inputs (n = 4, m = 2), 1 ms steps, towards a reachable state;
 //! - `nmpc_step/open-panoc/M`: the same outer-loop problem solved by OpEn PANOC (same merit,
 //!   box instead of penalty, same warm start), tolerance 1e-6 on its fixed-point residual;
-//! - `nmpc_step/qp-box/M` and `nmpc_step/qp-clarabel/M`: the constrained Gauss-Newton QP
-//!   variant (one RTI sample: linearisation, condensed QP, solve, step, shift) with the same
+//! - `nmpc_step/qp-box/M`, `nmpc_step/qp-clarabel/M`, `nmpc_step/qp-riccati/M` and
+//!   `nmpc_step/qp-clarabel-sparse/M`: the constrained Gauss-Newton QP variant (one RTI
+//!   sample: linearisation, QP condensed or stage-wise, solve, step, shift) with the same
 //!   pressure box as hard bounds, from the same warm start (copied in before each sample,
-//!   which also clears the box solver's working set: a cold working set, the all-free start);
-//!   Clarabel with the default tuning (`ClarabelTuning::default`, one solver built at setup and
-//!   updated in place).
+//!   which also clears the active-set solvers' working sets: a cold working set, the all-free
+//!   start); Clarabel with the default tuning (`ClarabelTuning::default`, one solver built at
+//!   setup and updated in place);
+//! - `nmpc_step/<qp variant>-4-state/M`: the same four back ends on the 4-state model
+//!   (pressures as states, valve commands in [0, 10] V as hard bounds, 1 ms steps), M in
+//!   {15, 30, 60, 120}.
 
 use criterion::{criterion_group, criterion_main, BatchSize, BenchmarkId, Criterion};
 use nalgebra::SVector;
@@ -25,7 +29,7 @@ use pamkit::control::linear_axis_nmpc::{
 use pamkit::control::open_peer::OpenPeerSettings;
 use pamkit::control::plant_dynamics::PlantDynamics;
 use pamkit::plant::linear_axis::LinearAxisParams;
-use pamkit_nmpc::{Euler, Nmpc, NmpcSettings, QpBackendKind, Target};
+use pamkit_nmpc::{Euler, Nmpc, NmpcSettings, QpBackendKind, QpNmpc, Target};
 use std::hint::black_box;
 
 /// Runs the loop (plant = model) for `warm` samples and returns the controller, the state and
@@ -69,47 +73,43 @@ fn nmpc_step(c: &mut Criterion) {
                 )
             },
         );
-        if horizon <= 30 {
-            for (name, backend) in [
-                ("qp-box", QpBackendKind::Box),
-                ("qp-clarabel", QpBackendKind::Clarabel),
-            ] {
-                let mut qp = linear_axis_qp_nmpc(
-                    &params,
-                    outer_loop_settings(&params, horizon),
-                    outer_loop_qp_settings(backend),
-                    x[0],
-                    target.outputs[0],
-                )
-                .unwrap();
-                let warm = nmpc.sequence().to_vec();
-                let previous = warm[0];
-                group.bench_with_input(BenchmarkId::new(name, horizon), &horizon, |b, _| {
-                    b.iter(|| {
-                        qp.set_sequence(&warm, previous);
-                        black_box(qp.solve(black_box(&x), &target).unwrap())
-                    })
-                });
-            }
-            group.bench_with_input(BenchmarkId::new("open-panoc", horizon), &horizon, |b, _| {
-                b.iter_batched_ref(
-                    || {
-                        let mut peer = OpenOuterSolver::new(
-                            &params,
-                            horizon,
-                            OpenPeerSettings::default(),
-                            x[0],
-                            target.outputs[0],
-                        )
-                        .unwrap();
-                        peer.set_sequence(nmpc.sequence());
-                        peer
-                    },
-                    |peer| black_box(peer.solve(black_box(&x), &target)),
-                    BatchSize::SmallInput,
-                )
+        for backend in QpBackendKind::ALL {
+            let name = backend.variant_name();
+            let mut qp = linear_axis_qp_nmpc(
+                &params,
+                outer_loop_settings(&params, horizon),
+                outer_loop_qp_settings(backend),
+                x[0],
+                target.outputs[0],
+            )
+            .unwrap();
+            let warm = nmpc.sequence().to_vec();
+            let previous = warm[0];
+            group.bench_with_input(BenchmarkId::new(name, horizon), &horizon, |b, _| {
+                b.iter(|| {
+                    qp.set_sequence(&warm, previous);
+                    black_box(qp.solve(black_box(&x), &target).unwrap())
+                })
             });
         }
+        group.bench_with_input(BenchmarkId::new("open-panoc", horizon), &horizon, |b, _| {
+            b.iter_batched_ref(
+                || {
+                    let mut peer = OpenOuterSolver::new(
+                        &params,
+                        horizon,
+                        OpenPeerSettings::default(),
+                        x[0],
+                        target.outputs[0],
+                    )
+                    .unwrap();
+                    peer.set_sequence(nmpc.sequence());
+                    peer
+                },
+                |peer| black_box(peer.solve(black_box(&x), &target)),
+                BatchSize::SmallInput,
+            )
+        });
     }
     // The 4-state model: pressures as states, valve commands as inputs, 1 ms steps.
     let drive = params.build().unwrap();
@@ -129,7 +129,7 @@ fn nmpc_step(c: &mut Criterion) {
     for _ in 0..15 {
         end4 = pamkit_nmpc::DiscreteModel::next(&model, &end4, &SVector::from([5.3, 4.7]));
     }
-    let nmpc4 = Nmpc::new(model, s4, SVector::from([5.0, 5.0])).unwrap();
+    let nmpc4 = Nmpc::new(model.clone(), s4.clone(), SVector::from([5.0, 5.0])).unwrap();
     let target4 = Target {
         end_state: end4,
         intermediate_states: &[],
@@ -143,6 +143,34 @@ fn nmpc_step(c: &mut Criterion) {
             BatchSize::SmallInput,
         )
     });
+    // The QP back ends on the 4-state model: the reachable target of the horizon, hard valve
+    // bounds, the start sequence (5.3 V, 4.7 V) everywhere.
+    for horizon in [15usize, 30, 60, 120] {
+        let mut s = s4.clone();
+        s.horizon = horizon;
+        let mut end = x4;
+        for _ in 0..horizon {
+            end = pamkit_nmpc::DiscreteModel::next(&model, &end, &SVector::from([5.3, 4.7]));
+        }
+        // Ask for a little more position than the held input gives, so that bounds can bite.
+        end[0] += 0.01;
+        let target = Target {
+            end_state: end,
+            ..target4
+        };
+        let warm = vec![SVector::from([5.3, 4.7]); horizon];
+        for backend in QpBackendKind::ALL {
+            let q = outer_loop_qp_settings(backend);
+            let mut qp = QpNmpc::new(model.clone(), s.clone(), q, warm[0]).unwrap();
+            let name = format!("{}-4-state", backend.variant_name());
+            group.bench_with_input(BenchmarkId::new(name, horizon), &horizon, |b, _| {
+                b.iter(|| {
+                    qp.set_sequence(&warm, warm[0]);
+                    black_box(qp.solve(black_box(&x4), &target).unwrap())
+                })
+            });
+        }
+    }
     group.finish();
 }
 

@@ -60,8 +60,8 @@ mod workspace;
 pub use dynamics::{AutoJacobian, ContinuousDynamics, DiscreteModel, Euler, GenericDynamics, Heun};
 pub use guess::{ConstantInput, InitialGuess};
 pub use qp::{
-    BoxQp, ClarabelQp, ClarabelTuning, CondensedQp, QpOutcome, QpSolver, QpStatus, RiccatiQp,
-    SparseClarabelQp, StageQp,
+    BoxQp, ClarabelQp, ClarabelTuning, CondensedQp, DynDims, FixedDims, QpOutcome, QpSolver,
+    QpStatus, RiccatiQp, SparseClarabelQp, StageDims, StageQp,
 };
 pub use qp_nmpc::{QpNmpc, QpReport};
 pub use qp_settings::{QpBackendKind, QpMode, QpSettings, StateBound};

@@ -19,8 +19,8 @@
 use crate::dynamics::DiscreteModel;
 use crate::guess::InitialGuess;
 use crate::qp::{
-    BoxQp, ClarabelQp, CondensedQp, QpOutcome, QpSolver, QpStatus, RiccatiQp, SparseClarabelQp,
-    StageQp,
+    BoxQp, ClarabelQp, CondensedQp, FixedDims, QpOutcome, QpSolver, QpStatus, RiccatiQp,
+    SparseClarabelQp, StageQp,
 };
 use crate::qp_assembly::{assemble, general_rows, rate_merit};
 use crate::qp_settings::{QpBackendKind, QpMode, QpSettings};
@@ -66,20 +66,23 @@ impl QpReport {
     };
 }
 
-enum Backend {
+enum Backend<const N: usize, const M: usize> {
     Box(BoxQp),
     Clarabel(Box<ClarabelQp>),
-    Riccati(Box<RiccatiQp>),
+    /// Without rate weights: compile-time stage dimensions.
+    Riccati(Box<RiccatiQp<FixedDims<N, M>>>),
+    /// With rate weights (augmented state of run-time size).
+    RiccatiRate(Box<RiccatiQp>),
     ClarabelSparse(Box<SparseClarabelQp>),
 }
 
-impl Backend {
+impl<const N: usize, const M: usize> Backend<N, M> {
     fn new(
         kind: QpBackendKind,
         qp: &CondensedQp,
         stage: &StageQp,
         q: &QpSettings,
-    ) -> Result<Backend, SettingsError> {
+    ) -> Result<Backend<N, M>, SettingsError> {
         let clarabel = |e: &dyn std::fmt::Display| SettingsError {
             field: "clarabel".into(),
             reason: e.to_string(),
@@ -89,9 +92,10 @@ impl Backend {
             QpBackendKind::Clarabel => Backend::Clarabel(Box::new(
                 ClarabelQp::new(qp, q.clarabel).map_err(|e| clarabel(&e))?,
             )),
-            QpBackendKind::Riccati => {
-                Backend::Riccati(Box::new(RiccatiQp::new(stage, q.box_max_iterations)))
-            }
+            QpBackendKind::Riccati => match RiccatiQp::fixed(stage, q.box_max_iterations) {
+                Some(r) => Backend::Riccati(Box::new(r)),
+                None => Backend::RiccatiRate(Box::new(RiccatiQp::new(stage, q.box_max_iterations))),
+            },
             QpBackendKind::ClarabelSparse => Backend::ClarabelSparse(Box::new(
                 SparseClarabelQp::new(stage, q.clarabel).map_err(|e| clarabel(&e))?,
             )),
@@ -109,6 +113,7 @@ impl Backend {
             Backend::Box(b) => b.solve(qp, du, limit),
             Backend::Clarabel(c) => c.solve(qp, du, limit),
             Backend::Riccati(r) => r.solve(stage, du, limit),
+            Backend::RiccatiRate(r) => r.solve(stage, du, limit),
             Backend::ClarabelSparse(c) => c.solve(stage, du, limit),
         }
     }
@@ -118,6 +123,7 @@ impl Backend {
             Backend::Box(b) => b.shift(m),
             Backend::Clarabel(c) => c.shift(m),
             Backend::Riccati(r) => r.shift(m),
+            Backend::RiccatiRate(r) => r.shift(m),
             Backend::ClarabelSparse(c) => QpSolver::<StageQp>::shift(c.as_mut(), m),
         }
     }
@@ -127,6 +133,7 @@ impl Backend {
             Backend::Box(b) => b.reset(),
             Backend::Clarabel(c) => c.reset(),
             Backend::Riccati(r) => r.reset(),
+            Backend::RiccatiRate(r) => r.reset(),
             Backend::ClarabelSparse(c) => QpSolver::<StageQp>::reset(c.as_mut()),
         }
     }
@@ -141,7 +148,7 @@ pub struct QpNmpc<const N: usize, const M: usize, D> {
     qp: CondensedQp,
     stage: StageQp,
     sens: Vec<f64>,
-    backend: Backend,
+    backend: Backend<N, M>,
     du: Vec<f64>,
     sequence: Vec<SVector<f64, M>>,
     trial: Vec<SVector<f64, M>>,

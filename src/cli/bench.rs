@@ -1,8 +1,9 @@
 //! `pamkit bench nmpc`: the outer-loop NMPC of the linear axis in closed loop, every solve
 //! timed against the 5 ms sampling budget, optionally the same problem solved by OpEn PANOC
 //! in the same run. `--variant` picks the Newton-Raphson NMPC (penalty on the pressure
-//! bounds, the default) or the constrained Gauss-Newton QP variant (hard bounds) with its
-//! dense box or Clarabel back end.
+//! bounds, the default) or the constrained Gauss-Newton QP variant (hard bounds) with one of
+//! its back ends: dense box or Clarabel on the condensed QP, Riccati or Clarabel on the
+//! stage-wise one.
 
 use crate::cascade::outer_loop::{
     run_outer_loop_qp, run_outer_loop_with, OuterLoopRun, OuterSolver,
@@ -27,6 +28,9 @@ pub(crate) enum BenchAction {
     /// Time the whole seed 001 cascade over its 80 s scenario: real-time factor and the
     /// outer solver against its budget.
     Cascade(super::bench_cascade::CascadeArgs),
+    /// Time every NMPC solver of the outer loop at several horizons (median against M, the
+    /// slope in log M, a log-log plot).
+    NmpcScaling(super::bench_scaling::ScalingArgs),
 }
 
 #[derive(Args, Debug)]
@@ -48,7 +52,9 @@ pub(crate) struct NmpcArgs {
     #[arg(long)]
     print_settings: bool,
     /// Solver: `newton` (Newton-Raphson, penalty bounds), `qp-box` (Gauss-Newton QP, hard
-    /// bounds, dense active set) or `qp-clarabel` (the same QP through Clarabel).
+    /// bounds, dense active set), `qp-clarabel` (the same QP through Clarabel), `qp-riccati`
+    /// (the QP stage-wise, Riccati recursion in an active set) or `qp-clarabel-sparse` (the
+    /// stage-wise QP through Clarabel).
     #[arg(long, default_value = "newton")]
     variant: String,
     /// QP settings file (JSON, the fields of pamkit_nmpc::QpSettings) for the qp variants;
@@ -76,6 +82,7 @@ pub(crate) fn run(action: BenchAction) -> Result<(), Error> {
     match action {
         BenchAction::Nmpc(args) => nmpc(args),
         BenchAction::Cascade(args) => super::bench_cascade::cascade(args),
+        BenchAction::NmpcScaling(args) => super::bench_scaling::scaling(args),
     }
 }
 
@@ -150,15 +157,19 @@ fn nmpc(args: NmpcArgs) -> Result<(), Error> {
     let horizon = settings.horizon;
     let backend = match args.variant.as_str() {
         "newton" => None,
-        "qp-box" => Some(QpBackendKind::Box),
-        "qp-clarabel" => Some(QpBackendKind::Clarabel),
-        other => {
-            return Err(Error::UnknownName {
-                what: "variant",
-                name: other.into(),
-                valid: "newton, qp-box, qp-clarabel".into(),
-            })
-        }
+        other => match QpBackendKind::ALL
+            .into_iter()
+            .find(|k| k.variant_name() == other)
+        {
+            Some(k) => Some(k),
+            None => {
+                return Err(Error::UnknownName {
+                    what: "variant",
+                    name: other.into(),
+                    valid: "newton, qp-box, qp-clarabel, qp-riccati, qp-clarabel-sparse".into(),
+                })
+            }
+        },
     };
     let qp_settings = match (backend, &args.qp_settings) {
         (None, _) => None,
@@ -174,11 +185,7 @@ fn nmpc(args: NmpcArgs) -> Result<(), Error> {
             Some(q)
         }
     };
-    let variant = match backend {
-        None => "newton-raphson",
-        Some(QpBackendKind::Box) => "qp-box",
-        Some(QpBackendKind::Clarabel) => "qp-clarabel",
-    };
+    let variant = backend.map_or("newton-raphson", QpBackendKind::variant_name);
     let peer = match args.peer.as_deref() {
         None => None,
         Some("open") => Some(OpenPeerSettings {

@@ -13,6 +13,7 @@ macro_rules! say {
 
 mod bench;
 mod bench_cascade;
+mod bench_scaling;
 mod compare;
 mod demo;
 mod fit;

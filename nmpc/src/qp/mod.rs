@@ -28,7 +28,7 @@ mod stage_qp;
 
 pub use box_qp::BoxQp;
 pub use clarabel_qp::{ClarabelQp, ClarabelTuning};
-pub use riccati_qp::RiccatiQp;
+pub use riccati_qp::{DynDims, FixedDims, RiccatiQp, StageDims};
 pub use sparse_clarabel_qp::SparseClarabelQp;
 pub use stage_qp::StageQp;
 

@@ -36,16 +36,64 @@
 
 use super::RELATIVE_TOLERANCE;
 use super::{reset_working, shift_working, Bound, QpOutcome, QpSolver, QpStatus, StageQp};
-use crate::cholesky::{factor, solve};
+use crate::cholesky::factor;
+
+/// The stage dimensions of a [`RiccatiQp`]: states `nx`, inputs `nu`, augmented state `na`
+/// (`nx`, or `nx + nu` with rate weights). [`FixedDims`] makes them compile-time constants
+/// (the small loops of every stage unroll), [`DynDims`] carries them at run time.
+pub trait StageDims: Clone + std::fmt::Debug {
+    /// States per stage.
+    fn nx(&self) -> usize;
+    /// Inputs per stage.
+    fn nu(&self) -> usize;
+    /// Augmented state size.
+    fn na(&self) -> usize;
+}
+
+/// `NX` states, `NU` inputs, no rate weights (`na = nx`), known at compile time.
+#[derive(Clone, Copy, Debug, Default)]
+pub struct FixedDims<const NX: usize, const NU: usize>;
+
+impl<const NX: usize, const NU: usize> StageDims for FixedDims<NX, NU> {
+    #[inline(always)]
+    fn nx(&self) -> usize {
+        NX
+    }
+    #[inline(always)]
+    fn nu(&self) -> usize {
+        NU
+    }
+    #[inline(always)]
+    fn na(&self) -> usize {
+        NX
+    }
+}
+
+/// Stage dimensions known at run time (any shape, rate weights allowed).
+#[derive(Clone, Copy, Debug)]
+pub struct DynDims {
+    nx: usize,
+    nu: usize,
+    na: usize,
+}
+
+impl StageDims for DynDims {
+    fn nx(&self) -> usize {
+        self.nx
+    }
+    fn nu(&self) -> usize {
+        self.nu
+    }
+    fn na(&self) -> usize {
+        self.na
+    }
+}
 
 /// The Riccati active-set solver for a fixed shape.
 #[derive(Clone, Debug)]
-pub struct RiccatiQp {
+pub struct RiccatiQp<D: StageDims = DynDims> {
     horizon: usize,
-    nx: usize,
-    nu: usize,
-    /// Augmented state size (`nx`, or `nx + nu` with rate weights).
-    na: usize,
+    dims: D,
     max_iterations: u32,
     working: Vec<Bound>,
     // Augmented stage data.
@@ -84,13 +132,28 @@ impl RiccatiQp {
     /// A solver for `shape`'s dimensions (its values are not used), stopping after
     /// `max_iterations` working-set changes (the feasible iterate is returned then).
     pub fn new(shape: &StageQp, max_iterations: u32) -> RiccatiQp {
-        let (h, nx, nu) = (shape.horizon, shape.nx, shape.nu);
+        let (nx, nu) = (shape.nx, shape.nu);
         let na = if shape.rate.is_empty() { nx } else { nx + nu };
+        RiccatiQp::build(shape, max_iterations, DynDims { nx, nu, na })
+    }
+}
+
+impl<const NX: usize, const NU: usize> RiccatiQp<FixedDims<NX, NU>> {
+    /// [`RiccatiQp::new`] with compile-time dimensions; `None` unless `shape` has `NX`
+    /// states, `NU` inputs and no rate weights.
+    pub fn fixed(shape: &StageQp, max_iterations: u32) -> Option<RiccatiQp<FixedDims<NX, NU>>> {
+        (shape.nx == NX && shape.nu == NU && shape.rate.is_empty())
+            .then(|| RiccatiQp::build(shape, max_iterations, FixedDims))
+    }
+}
+
+impl<D: StageDims> RiccatiQp<D> {
+    fn build(shape: &StageQp, max_iterations: u32, dims: D) -> RiccatiQp<D> {
+        let h = shape.horizon;
+        let (nu, na) = (dims.nu(), dims.na());
         RiccatiQp {
             horizon: h,
-            nx,
-            nu,
-            na,
+            dims,
             max_iterations,
             working: vec![Bound::Free; h * nu],
             aa: vec![0.0; h * na * na],
@@ -115,7 +178,7 @@ impl RiccatiQp {
             hus: vec![0.0; nu * na],
             hu: vec![0.0; nu],
             chol: vec![0.0; nu * nu],
-            rhs: vec![0.0; na.max(nu)],
+            rhs: vec![0.0; nu * (na + 1)],
             free: Vec::with_capacity(nu),
             valid_from: 0,
             curvature: 0.0,
@@ -129,7 +192,7 @@ impl RiccatiQp {
 
     /// The augmented stage data of `qp` (module docs).
     fn prepare(&mut self, qp: &StageQp) {
-        let (h, nx, nu, na) = (self.horizon, self.nx, self.nu, self.na);
+        let (h, nx, nu, na) = (self.horizon, self.dims.nx(), self.dims.nu(), self.dims.na());
         let rate = !qp.rate.is_empty();
         self.aa.iter_mut().for_each(|v| *v = 0.0);
         self.ba.iter_mut().for_each(|v| *v = 0.0);
@@ -180,7 +243,7 @@ impl RiccatiQp {
     /// Backward sweep over the stages below `valid_from` for the working set and the fixed
     /// values in `x`; `false` if a reduced Hessian is not positive definite.
     fn sweep(&mut self, x: &[f64]) -> bool {
-        let (nu, na) = (self.nu, self.na);
+        let (nu, na) = (self.dims.nu(), self.dims.na());
         let (nn, nm) = (na * na, na * nu);
         for i in (0..self.valid_from).rev() {
             let (pm_all, pm_next) = self.pm.split_at_mut((i + 1) * nn);
@@ -188,40 +251,28 @@ impl RiccatiQp {
             let (p, pvec) = (&pm_next[..nn], &pv_next[..na]);
             let a = &self.aa[i * nn..(i + 1) * nn];
             let b = &self.ba[i * nm..(i + 1) * nm];
-            // pb = P B, pa = P A.
-            for r in 0..na {
-                for j in 0..nu {
-                    self.pb[r * nu + j] = (0..na).map(|k| p[r * na + k] * b[k * nu + j]).sum();
-                }
-                for c in 0..na {
-                    self.pa[r * na + c] = (0..na).map(|k| p[r * na + k] * a[k * na + c]).sum();
-                }
-            }
-            let (ra, sa) = (&self.ra[i * nu * nu..], &self.sa[i * nu * na..]);
+            // pb = P B, pa = P A; H_uu, H_us, h_u; H_ss and h_s into this stage's P, p.
+            self.pb.iter_mut().for_each(|v| *v = 0.0);
+            self.pa.iter_mut().for_each(|v| *v = 0.0);
+            mul_add(&mut self.pb, p, b, na, na, nu);
+            mul_add(&mut self.pa, p, a, na, na, na);
+            self.huu
+                .copy_from_slice(&self.ra[i * nu * nu..(i + 1) * nu * nu]);
+            self.hus
+                .copy_from_slice(&self.sa[i * nu * na..(i + 1) * nu * na]);
+            self.hu.copy_from_slice(&self.rv[i * nu..(i + 1) * nu]);
+            tmul_add(&mut self.huu, b, &self.pb, nu, na, nu);
+            tmul_add(&mut self.hus, b, &self.pa, nu, na, na);
+            tmul_add(&mut self.hu, b, pvec, nu, na, 1);
             for j in 0..nu {
-                for l in 0..nu {
-                    let v: f64 = (0..na).map(|k| b[k * nu + j] * self.pb[k * nu + l]).sum();
-                    self.huu[j * nu + l] = ra[j * nu + l] + v;
-                }
-                for c in 0..na {
-                    let v: f64 = (0..na).map(|k| b[k * nu + j] * self.pa[k * na + c]).sum();
-                    self.hus[j * na + c] = sa[j * na + c] + v;
-                }
-                let v: f64 = (0..na).map(|k| b[k * nu + j] * pvec[k]).sum();
-                self.hu[j] = self.rv[i * nu + j] + v;
                 self.curvature = self.curvature.max(self.huu[j * nu + j].abs());
             }
-            // H_ss and h_s into this stage's P, p.
             let (pi, pvi) = (&mut pm_all[i * nn..], &mut pv_all[i * na..]);
-            let qa = &self.qa[i * nn..(i + 1) * nn];
-            for r in 0..na {
-                for c in 0..na {
-                    let v: f64 = (0..na).map(|k| a[k * na + r] * self.pa[k * na + c]).sum();
-                    pi[r * na + c] = qa[r * na + c] + v;
-                }
-                let v: f64 = (0..na).map(|k| a[k * na + r] * pvec[k]).sum();
-                pvi[r] = self.qv[i * na + r] + v;
-            }
+            let (pi, pvi) = (&mut pi[..nn], &mut pvi[..na]);
+            pi.copy_from_slice(&self.qa[i * nn..(i + 1) * nn]);
+            pvi.copy_from_slice(&self.qv[i * na..(i + 1) * na]);
+            tmul_add(pi, a, &self.pa, na, na, na);
+            tmul_add(pvi, a, pvec, na, na, 1);
             // Fixed inputs as known terms.
             self.free.clear();
             for j in 0..nu {
@@ -251,21 +302,19 @@ impl RiccatiQp {
                 gain[j * na..(j + 1) * na].iter_mut().for_each(|g| *g = 0.0);
                 feed[j] = x[i * nu + j];
             }
-            for c in 0..na {
-                for (a_, &j) in self.free.iter().enumerate() {
-                    self.rhs[a_] = self.hus[j * na + c];
-                }
-                solve(&self.chol, nf, nu, &mut self.rhs);
-                for (a_, &j) in self.free.iter().enumerate() {
-                    gain[j * na + c] = -self.rhs[a_];
-                }
-            }
+            // K_F = -H_FF^-1 H_us[F, :], k_F = -H_FF^-1 h_F: na + 1 right-hand sides.
+            let cols = na + 1;
             for (a_, &j) in self.free.iter().enumerate() {
-                self.rhs[a_] = self.hu[j];
+                self.rhs[a_ * cols..a_ * cols + na]
+                    .copy_from_slice(&self.hus[j * na..(j + 1) * na]);
+                self.rhs[a_ * cols + na] = self.hu[j];
             }
-            solve(&self.chol, nf, nu, &mut self.rhs);
+            solve_many(&self.chol, nf, nu, &mut self.rhs, cols);
             for (a_, &j) in self.free.iter().enumerate() {
-                feed[j] = -self.rhs[a_];
+                for c in 0..na {
+                    gain[j * na + c] = -self.rhs[a_ * cols + c];
+                }
+                feed[j] = -self.rhs[a_ * cols + na];
             }
             for &j in &self.free {
                 for r in 0..na {
@@ -283,23 +332,35 @@ impl RiccatiQp {
 
     /// The states along the inputs `u` (`s_0 = 0`).
     fn roll_out(&mut self, u: &[f64]) {
-        let (nu, na) = (self.nu, self.na);
+        let (nu, na) = (self.dims.nu(), self.dims.na());
         self.states[..na].iter_mut().for_each(|v| *v = 0.0);
         for i in 0..self.horizon {
             let (done, next) = self.states.split_at_mut((i + 1) * na);
             let s = &done[i * na..];
-            let (a, b) = (&self.aa[i * na * na..], &self.ba[i * na * nu..]);
-            for r in 0..na {
-                let ax: f64 = (0..na).map(|c| a[r * na + c] * s[c]).sum();
-                let bu: f64 = (0..nu).map(|j| b[r * nu + j] * u[i * nu + j]).sum();
-                next[r] = ax + bu;
-            }
+            let next = &mut next[..na];
+            next.iter_mut().for_each(|v| *v = 0.0);
+            mul_add(
+                next,
+                &self.aa[i * na * na..(i + 1) * na * na],
+                &s[..na],
+                na,
+                na,
+                1,
+            );
+            mul_add(
+                next,
+                &self.ba[i * na * nu..(i + 1) * na * nu],
+                &u[i * nu..(i + 1) * nu],
+                na,
+                nu,
+                1,
+            );
         }
     }
 
     /// The subspace minimiser into `trial`: `du_i = K_i s_i + k_i` along its own states.
     fn minimiser(&mut self) {
-        let (nu, na) = (self.nu, self.na);
+        let (nu, na) = (self.dims.nu(), self.dims.na());
         self.states[..na].iter_mut().for_each(|v| *v = 0.0);
         for i in 0..self.horizon {
             let (done, next) = self.states.split_at_mut((i + 1) * na);
@@ -322,7 +383,7 @@ impl RiccatiQp {
 
     /// The objective's gradient in the inputs at `u` by the adjoint recursion.
     fn gradient_at(&mut self, u: &[f64]) {
-        let (h, nu, na) = (self.horizon, self.nu, self.na);
+        let (h, nu, na) = (self.horizon, self.dims.nu(), self.dims.na());
         self.roll_out(u);
         let (qh, sh) = (&self.qa[h * na * na..], &self.states[h * na..]);
         for r in 0..na {
@@ -357,13 +418,13 @@ impl RiccatiQp {
 
     /// Marks stage `i`'s inputs changed: the sweep restarts there.
     fn touch(&mut self, variable: usize) {
-        self.valid_from = self.valid_from.max(variable / self.nu + 1);
+        self.valid_from = self.valid_from.max(variable / self.dims.nu() + 1);
     }
 }
 
-impl QpSolver<StageQp> for RiccatiQp {
+impl<D: StageDims> QpSolver<StageQp> for RiccatiQp<D> {
     fn solve(&mut self, qp: &StageQp, x: &mut [f64], _time_limit_s: f64) -> QpOutcome {
-        let (h, nu, na) = (self.horizon, self.nu, self.na);
+        let (h, nu, na) = (self.horizon, self.dims.nu(), self.dims.na());
         let n = h * nu;
         let mut outcome = QpOutcome::FAILED;
         let rate_na = if qp.rate.is_empty() {
@@ -371,7 +432,7 @@ impl QpSolver<StageQp> for RiccatiQp {
         } else {
             qp.nx + qp.nu
         };
-        if qp.horizon != h || qp.nu != nu || qp.nx != self.nx || rate_na != na {
+        if qp.horizon != h || qp.nu != nu || qp.nx != self.dims.nx() || rate_na != na {
             return outcome;
         }
         if qp.has_general_rows() || x.len() < n || !qp.is_finite() {
@@ -445,7 +506,11 @@ impl QpSolver<StageQp> for RiccatiQp {
                     continue;
                 }
             }
-            // Subspace minimiser: multipliers of the fixed inputs.
+            // Subspace minimiser: multipliers of the fixed inputs (none fixed: optimal).
+            if self.working.iter().all(|b| *b == Bound::Free) {
+                outcome.status = QpStatus::Solved;
+                return outcome;
+            }
             self.gradient_at(x);
             let scale =
                 1.0 + self.curvature + self.gradient.iter().fold(0.0f64, |m, g| m.max(g.abs()));
@@ -481,5 +546,62 @@ impl QpSolver<StageQp> for RiccatiQp {
 
     fn reset(&mut self) {
         reset_working(&mut self.working);
+    }
+}
+
+/// `out += a b` for row-major `a` (`m x k`), `b` (`k x n`), `out` (`m x n`).
+#[inline]
+fn mul_add(out: &mut [f64], a: &[f64], b: &[f64], m: usize, k: usize, n: usize) {
+    for (out_row, a_row) in out[..m * n]
+        .chunks_exact_mut(n)
+        .zip(a[..m * k].chunks_exact(k))
+    {
+        for (&a_il, b_row) in a_row.iter().zip(b[..k * n].chunks_exact(n)) {
+            for (o, &bv) in out_row.iter_mut().zip(b_row) {
+                *o += a_il * bv;
+            }
+        }
+    }
+}
+
+/// `out += a^T b` for row-major `a` (`k x m`), `b` (`k x n`), `out` (`m x n`).
+#[inline]
+fn tmul_add(out: &mut [f64], a: &[f64], b: &[f64], m: usize, k: usize, n: usize) {
+    for (a_row, b_row) in a[..k * m].chunks_exact(m).zip(b[..k * n].chunks_exact(n)) {
+        for (&a_li, out_row) in a_row.iter().zip(out[..m * n].chunks_exact_mut(n)) {
+            for (o, &bv) in out_row.iter_mut().zip(b_row) {
+                *o += a_li * bv;
+            }
+        }
+    }
+}
+
+/// Solves `L L^T X = B` in place for the `cols` columns of `b` (row-major `n x cols`), with
+/// the lower factor `l` of [`factor`] (leading dimension `ld`).
+#[inline]
+fn solve_many(l: &[f64], n: usize, ld: usize, b: &mut [f64], cols: usize) {
+    for i in 0..n {
+        for k in 0..i {
+            let lik = l[i * ld + k];
+            for c in 0..cols {
+                b[i * cols + c] -= lik * b[k * cols + c];
+            }
+        }
+        let inv = 1.0 / l[i * ld + i];
+        b[i * cols..(i + 1) * cols]
+            .iter_mut()
+            .for_each(|v| *v *= inv);
+    }
+    for i in (0..n).rev() {
+        for k in i + 1..n {
+            let lki = l[k * ld + i];
+            for c in 0..cols {
+                b[i * cols + c] -= lki * b[k * cols + c];
+            }
+        }
+        let inv = 1.0 / l[i * ld + i];
+        b[i * cols..(i + 1) * cols]
+            .iter_mut()
+            .for_each(|v| *v *= inv);
     }
 }
