@@ -1,8 +1,9 @@
 //! The per-sample NMPC path allocates nothing: a counting global allocator watches a run of
 //! solves (moving targets, active penalties, line-search backtracks, a NaN fallback) after
-//! setup, for the Newton-Raphson NMPC and the constrained QP variant's box back end (active
-//! bounds, working-set changes, infeasible QPs from contradictory runtime bounds are not
-//! possible there, so a NaN fallback and the reset after repeated failures stand in).
+//! setup, for the Newton-Raphson NMPC and the constrained QP variant's active-set back ends,
+//! dense box and Riccati (active bounds, working-set changes; infeasible QPs from
+//! contradictory runtime bounds are not possible there, so a NaN fallback and the reset after
+//! repeated failures stand in).
 //! Allocations are counted per thread, so the tests may run in parallel.
 
 use nalgebra::SVector;
@@ -68,7 +69,7 @@ fn solves_allocate_nothing() {
 }
 
 #[test]
-fn box_qp_solves_allocate_nothing() {
+fn active_set_qp_solves_allocate_nothing() {
     let params = LinearAxisParams::default();
     let bounds = pressure_bounds(&params);
     // The saturating move of nmpc_qp_linear_axis.rs (bounds active, working-set changes),
@@ -89,7 +90,7 @@ fn box_qp_solves_allocate_nothing() {
     ])
     .unwrap();
     let plant = pamkit::control::linear_axis_nmpc::LinearAxisMechanics::new(&params).unwrap();
-    for (schedule, mode, saturates) in [
+    let cases = [
         (saturating.clone(), QpMode::Rti, true),
         (Schedule::seed001_experiment(), QpMode::Rti, false),
         (
@@ -100,11 +101,26 @@ fn box_qp_solves_allocate_nothing() {
             },
             true,
         ),
-    ] {
-        let mut settings = outer_loop_settings(&params, 15);
+    ];
+    // The dense box back end; Riccati with compile-time stage sizes, and with rate weights
+    // (augmented stages of run-time size); horizons 15 and 60.
+    let backends = [
+        (QpBackendKind::Box, false, 15),
+        (QpBackendKind::Riccati, false, 15),
+        (QpBackendKind::Riccati, true, 15),
+        (QpBackendKind::Riccati, false, 60),
+    ];
+    for ((schedule, mode, saturates), (backend, rates, horizon)) in backends
+        .iter()
+        .flat_map(|b| cases.iter().map(move |c| (c.clone(), *b)))
+    {
+        let mut settings = outer_loop_settings(&params, horizon);
         settings.time_limit_s = Some(1.0);
         let newton = linear_axis_nmpc(&params, settings.clone(), 0.155, 4e5).unwrap();
-        let mut q = outer_loop_qp_settings(QpBackendKind::Box);
+        let mut q = outer_loop_qp_settings(backend);
+        if rates {
+            q.rate_weights = vec![1e-5, 1e-5];
+        }
         q.mode = mode;
         q.failures_before_reset = 2;
         let mut qp = linear_axis_qp_nmpc(&params, settings, q, 0.155, 4e5).unwrap();
@@ -131,15 +147,18 @@ fn box_qp_solves_allocate_nothing() {
         assert_eq!(
             after - before,
             0,
-            "{mode:?}: {} allocations",
+            "{backend:?} (rates {rates}, M = {horizon}) {mode:?}: {} allocations",
             after - before
         );
         assert!(
             fallbacks >= 6 && qp.resets() >= 3,
-            "{mode:?}: {fallbacks} fallbacks"
+            "{backend:?} {mode:?}: {fallbacks} fallbacks"
         );
         if saturates {
-            assert!(active > 1000, "{mode:?}: only {active} active bounds");
+            assert!(
+                active > 1000,
+                "{backend:?} {mode:?}: only {active} active bounds"
+            );
         }
     }
 }

@@ -211,3 +211,22 @@ fn sensitivities<const N: usize, const M: usize>(
         }
     }
 }
+
+/// `(||e + J du||^2, g^T du)`: the squared linearised error after the step `du` and the
+/// merit's slope along it.
+pub(crate) fn linearised<const N: usize, const M: usize>(
+    w: &Workspace<N, M>,
+    qp: &CondensedQp,
+    du: &[f64],
+) -> (f64, f64) {
+    let cols = w.cols();
+    let error: f64 = (0..w.rows)
+        .map(|r| {
+            let row = &w.jac[r * cols..(r + 1) * cols];
+            let jd: f64 = row.iter().zip(du).map(|(j, d)| j * d).sum();
+            (w.err[r] + jd).powi(2)
+        })
+        .sum();
+    let slope = qp.gradient.iter().zip(du).map(|(g, d)| g * d).sum();
+    (error, slope)
+}

@@ -22,11 +22,11 @@ use crate::qp::{
     BoxQp, ClarabelQp, CondensedQp, FixedDims, QpOutcome, QpSolver, QpStatus, RiccatiQp,
     SparseClarabelQp, StageQp,
 };
-use crate::qp_assembly::{assemble, general_rows, rate_merit};
+use crate::qp_assembly::{assemble, general_rows, input_bounds, linearised, rate_merit};
 use crate::qp_settings::{QpBackendKind, QpMode, QpSettings};
 use crate::settings::{NmpcSettings, SettingsError};
 use crate::solver::{check_target, shift_sequence, TargetError};
-use crate::stage_assembly::{assemble_stages, stage_shape};
+use crate::stage_assembly::{assemble_stages, linearised_stages, stage_shape};
 use crate::status::{SolveInfo, Status};
 use crate::target::Target;
 use crate::workspace::Workspace;
@@ -147,6 +147,8 @@ pub struct QpNmpc<const N: usize, const M: usize, D> {
     work: Workspace<N, M>,
     qp: CondensedQp,
     stage: StageQp,
+    /// State steps of the stage-wise rollout, `(M + 1) n`.
+    dx: Vec<f64>,
     sens: Vec<f64>,
     backend: Backend<N, M>,
     du: Vec<f64>,
@@ -224,6 +226,7 @@ impl<const N: usize, const M: usize, D: DiscreteModel<N, M>> QpNmpc<N, M, D> {
             settings,
             qp_settings,
             qp,
+            dx: vec![0.0; if kind.is_stage_wise() { (h + 1) * N } else { 0 }],
             stage,
             backend,
             du: vec![0.0; cols],
@@ -445,18 +448,18 @@ impl<const N: usize, const M: usize, D: DiscreteModel<N, M>> QpNmpc<N, M, D> {
                 break;
             }
             info.iterations = iteration + 1;
-            self.work.jacobian(&self.settings);
-            assemble(
-                &self.work,
-                &self.settings,
-                &self.qp_settings,
-                &self.sequence,
-                &self.previous_input,
-                target,
-                &mut self.sens,
-                &mut self.qp,
-            );
-            if self.qp_settings.backend.is_stage_wise() {
+            let stage_wise = self.qp_settings.backend.is_stage_wise();
+            if stage_wise {
+                // The stage-wise form needs no chain-rule Jacobian; the condensed QP keeps
+                // the bounds only.
+                let (lower, upper) = (&mut self.qp.lower, &mut self.qp.upper);
+                input_bounds(
+                    &self.settings,
+                    &self.sequence,
+                    self.work.horizon,
+                    lower,
+                    upper,
+                );
                 assemble_stages(
                     &self.work,
                     &self.settings,
@@ -465,6 +468,18 @@ impl<const N: usize, const M: usize, D: DiscreteModel<N, M>> QpNmpc<N, M, D> {
                     &self.previous_input,
                     target,
                     &mut self.stage,
+                );
+            } else {
+                self.work.jacobian(&self.settings);
+                assemble(
+                    &self.work,
+                    &self.settings,
+                    &self.qp_settings,
+                    &self.sequence,
+                    &self.previous_input,
+                    target,
+                    &mut self.sens,
+                    &mut self.qp,
                 );
             }
             self.du.iter_mut().for_each(|v| *v = 0.0);
@@ -503,7 +518,17 @@ impl<const N: usize, const M: usize, D: DiscreteModel<N, M>> QpNmpc<N, M, D> {
                     **d - **lo <= near || **hi - **d <= near
                 })
                 .count();
-            let slope: f64 = qp.gradient.iter().zip(&self.du).map(|(g, d)| g * d).sum();
+            let (linearised, slope) = if stage_wise {
+                linearised_stages(
+                    &self.work,
+                    &self.settings,
+                    &self.stage,
+                    &self.du,
+                    &mut self.dx,
+                )
+            } else {
+                linearised(&self.work, qp, &self.du)
+            };
             let step_norm = self.du.iter().fold(0.0f64, |m, d| m.max(d.abs()));
             let qp_status = Status::from_qp(outcome.status, Status::IterationLimit);
             if self.qp_settings.mode == QpMode::Rti {
@@ -514,15 +539,6 @@ impl<const N: usize, const M: usize, D: DiscreteModel<N, M>> QpNmpc<N, M, D> {
                     *u = clamp(&self.settings, *u);
                 }
                 // The linearised error ||e + J du|| (no second prediction in RTI).
-                let w = &self.work;
-                let cols = w.cols();
-                let linearised: f64 = (0..w.rows)
-                    .map(|r| {
-                        let row = &w.jac[r * cols..(r + 1) * cols];
-                        let jd: f64 = row.iter().zip(&self.du).map(|(j, d)| j * d).sum();
-                        (w.err[r] + jd).powi(2)
-                    })
-                    .sum();
                 info.final_error = linearised.sqrt();
                 info.step_width = 1.0;
                 info.status = qp_status;

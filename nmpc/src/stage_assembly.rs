@@ -130,3 +130,57 @@ pub(crate) fn assemble_stages<const N: usize, const M: usize>(
         }
     }
 }
+
+/// `(||e + J du||^2, g^T du)` of the condensed QP from the stage-wise data, without the
+/// chain-rule Jacobian: the state steps by the rollout `dx_{i+1} = A_i dx_i + B_i du_i` into
+/// `dx` (`(H + 1) n` entries), each error row `e + (J du)_row` from its stage, and the slope
+/// `g^T du = e^T (J du) + rho^T C (du_i - du_{i-1})`.
+pub(crate) fn linearised_stages<const N: usize, const M: usize>(
+    w: &Workspace<N, M>,
+    s: &NmpcSettings<N, M>,
+    sq: &StageQp,
+    du: &[f64],
+    dx: &mut [f64],
+) -> (f64, f64) {
+    let h = w.horizon;
+    dx[..N].iter_mut().for_each(|v| *v = 0.0);
+    for i in 0..h {
+        let (done, next) = dx.split_at_mut((i + 1) * N);
+        let (x, a, b) = (&done[i * N..], sq.a_block(i), sq.b_block(i));
+        for r in 0..N {
+            let ax: f64 = (0..N).map(|c| a[r * N + c] * x[c]).sum();
+            let bu: f64 = (0..M).map(|j| b[r * M + j] * du[i * M + j]).sum();
+            next[r] = ax + bu;
+        }
+    }
+    let (mut error, mut slope) = (0.0, 0.0);
+    let mut add = |e: f64, jd: f64| {
+        error += (e + jd) * (e + jd);
+        slope += e * jd;
+    };
+    let mut row = 0;
+    for p in std::iter::once(h).chain(s.intermediate_points.iter().copied()) {
+        for r in 0..N {
+            add(w.err[row], s.state_weights[r] * dx[p * N + r]);
+            row += 1;
+        }
+    }
+    for out in &s.input_outputs {
+        for &step in &s.output_steps {
+            let jd: f64 = (0..M)
+                .map(|j| out.weight * out.coefficients[j] * s.input_scale[j] * du[step * M + j])
+                .sum();
+            add(w.err[row], jd);
+            row += 1;
+        }
+    }
+    if !sq.rate.is_empty() {
+        for i in 0..h {
+            for j in 0..M {
+                let before = if i == 0 { 0.0 } else { du[(i - 1) * M + j] };
+                slope += sq.rate_residual[i * M + j] * sq.rate[j] * (du[i * M + j] - before);
+            }
+        }
+    }
+    (error, slope)
+}

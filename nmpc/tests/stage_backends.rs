@@ -13,8 +13,8 @@
 use nalgebra::SVector;
 use pamkit_nmpc::{
     AutoJacobian, ClarabelTuning, CondensedQp, Euler, GenericDynamics, InputOutput, NmpcSettings,
-    QpBackendKind, QpNmpc, QpSettings, QpSolver, QpStatus, RiccatiQp, SparseClarabelQp, StageQp,
-    StateBound, Status, Target,
+    QpBackendKind, QpMode, QpNmpc, QpSettings, QpSolver, QpStatus, RiccatiQp, SparseClarabelQp,
+    StageQp, StateBound, Status, Target,
 };
 use pamkit_poly::Scalar;
 use proptest::prelude::*;
@@ -125,17 +125,14 @@ fn case(horizon: usize, v: &[f64], flags: u8) -> Case {
     }
 }
 
-/// Solves one RTI sample of `c` with `backend`; returns the scaled step and the QP status.
-fn step(
-    c: &Case,
-    backend: QpBackendKind,
-) -> (
-    Vec<f64>,
-    QpStatus,
-    QpNmpc<2, 2, Euler<AutoJacobian<Pendulum>>>,
-) {
+type Nmpc2 = QpNmpc<2, 2, Euler<AutoJacobian<Pendulum>>>;
+
+/// Solves one sample of `c` with `backend` in `mode`; returns the scaled step, the QP status,
+/// the controller and the reported final error.
+fn step(c: &Case, backend: QpBackendKind, mode: QpMode) -> (Vec<f64>, QpStatus, Nmpc2, f64) {
     let q = QpSettings {
         backend,
+        mode,
         clarabel: tight(),
         ..c.qp.clone()
     };
@@ -149,8 +146,13 @@ fn step(
         outputs: &c.output[..n_out],
         tail_input: SVector::zeros(),
     };
-    nmpc.solve(&c.x0, &target).unwrap();
-    (nmpc.last_step().to_vec(), nmpc.last_qp().status, nmpc)
+    let (_, info) = nmpc.solve(&c.x0, &target).unwrap();
+    (
+        nmpc.last_step().to_vec(),
+        nmpc.last_qp().status,
+        nmpc,
+        info.final_error,
+    )
 }
 
 #[test]
@@ -171,13 +173,13 @@ fn stage_wise_steps_equal_the_condensed_dense_step_on_random_problems() {
     runner
         .run(&strategy, |(horizon, v, flags)| {
             let c = case(horizon, &v, flags);
-            let (dense, status, box_nmpc) = step(&c, QpBackendKind::Box);
+            let (dense, status, box_nmpc, error_dense) = step(&c, QpBackendKind::Box, QpMode::Rti);
             prop_assert_eq!(status, QpStatus::Solved);
             let condensed = box_nmpc.last_problem();
             let scale = 1.0 + dense.iter().fold(0.0f64, |m, d| m.max(d.abs()));
             active_total.set(active_total.get() + box_nmpc.last_qp().active_bounds);
             for backend in [QpBackendKind::Riccati, QpBackendKind::ClarabelSparse] {
-                let (x, status, nmpc) = step(&c, backend);
+                let (x, status, nmpc, error) = step(&c, backend, QpMode::Rti);
                 prop_assert!(status.is_usable(), "{:?}: {:?}", backend, status);
                 prop_assert!(nmpc.last_stage_problem().is_some());
                 let diff = x
@@ -207,8 +209,37 @@ fn stage_wise_steps_equal_the_condensed_dense_step_on_random_problems() {
                     f,
                     f_dense
                 );
-                // The gradient and bounds the NMPC keeps are the condensed ones.
+                // The bounds the NMPC keeps are the condensed ones; the linearised error
+                // ||e + J du|| from the stage-wise rollout is the chain-rule one.
                 prop_assert_eq!(&nmpc.last_problem().lower, &condensed.lower);
+                let error_tol = if backend == QpBackendKind::Riccati {
+                    1e-9
+                } else {
+                    1e-5
+                };
+                prop_assert!(
+                    (error - error_dense).abs() <= error_tol * (1.0 + error_dense),
+                    "{:?}: final error {} vs {}",
+                    backend,
+                    error,
+                    error_dense
+                );
+            }
+            // SQP (Armijo on the merit along the step, whose slope the stage-wise path
+            // computes without the Jacobian): the same sequence after three QPs.
+            let sqp = QpMode::Sqp {
+                iterations: 3,
+                tolerance: 0.0,
+            };
+            let (_, _, box_sqp, _) = step(&c, QpBackendKind::Box, sqp);
+            let (_, _, riccati_sqp, _) = step(&c, QpBackendKind::Riccati, sqp);
+            for (a, b) in box_sqp.sequence().iter().zip(riccati_sqp.sequence()) {
+                prop_assert!(
+                    (a - b).norm() <= 1e-7 * (1.0 + a.norm()),
+                    "SQP: {} vs {}",
+                    a,
+                    b
+                );
             }
             Ok(())
         })
