@@ -11,7 +11,8 @@
 //! ```
 //!
 //! - **Outer loop** (section 5.1, every `outer_sample_time_s`): the NMPC of position and mean
-//!   pressure (Newton-Raphson, or the constrained Gauss-Newton QP with the dense box back end)
+//!   pressure (Newton-Raphson, or the constrained Gauss-Newton QP with the back end its settings
+//!   name, dense box by default)
 //!   from the measured carriage state to the reference at the end of its horizon, its tail
 //!   input from the inverse model (eq. 47). Its first input is the pair of desired pressures.
 //! - **Flatness feedforward** (section 3.2): the inverse dynamics along the reference give
@@ -60,7 +61,8 @@ use std::time::Instant;
 pub enum OuterVariant {
     /// Newton-Raphson NMPC, bounds by penalty (seed 001 section 4).
     Newton,
-    /// Constrained Gauss-Newton QP NMPC, hard pressure bounds, dense box back end.
+    /// Constrained Gauss-Newton QP NMPC, hard pressure bounds, the back end
+    /// [`CascadeSettings::qp_backend`].
     Qp,
 }
 
@@ -73,6 +75,10 @@ pub struct CascadeSettings {
     pub horizon: usize,
     /// The outer solver: Newton-Raphson (seed 001).
     pub solver: OuterVariant,
+    /// The QP back end of [`OuterVariant::Qp`]: the dense box active set (the pressure box is
+    /// the only constraint, and at `M = 15` it is as fast as the Riccati one; `riccati` grows
+    /// linearly with a longer horizon, see docs/nmpc-sparse.md).
+    pub qp_backend: QpBackendKind,
     /// Disturbance observer and its compensation on (seed 001 section 5.2).
     pub observer: bool,
     /// Observer gain, 1/s ([`DEFAULT_OBSERVER_GAIN`]).
@@ -89,6 +95,7 @@ impl Default for CascadeSettings {
             outer_sample_time_s: OUTER_SAMPLE_TIME_S,
             horizon: 15,
             solver: OuterVariant::Newton,
+            qp_backend: QpBackendKind::Box,
             observer: true,
             observer_gain: DEFAULT_OBSERVER_GAIN,
             feedforward: true,
@@ -229,7 +236,7 @@ impl LinearAxisCascade {
         let outer = match settings.solver {
             OuterVariant::Newton => Outer::Newton,
             OuterVariant::Qp => {
-                let qp = outer_loop_qp_settings(QpBackendKind::Box);
+                let qp = outer_loop_qp_settings(settings.qp_backend);
                 let mut q = linear_axis_qp_nmpc(params, nmpc_settings, qp, x0, p0)?;
                 q.model_mut().step_s = settings.outer_sample_time_s;
                 Outer::Qp(Box::new(q))

@@ -15,7 +15,7 @@ use crate::plant::linear_axis::LinearAxisParams;
 use crate::plot::{plot_xy, XySeries, XyStyle};
 use crate::table::write_atomically;
 use clap::Args;
-use pamkit_nmpc::{QpBackendKind, TimingStats};
+use pamkit_nmpc::{QpBackendKind, QpSettings, TimingStats};
 use serde_json::json;
 use std::path::PathBuf;
 
@@ -35,6 +35,11 @@ pub(crate) struct ScalingArgs {
         default_value = "newton,qp-box,qp-clarabel,qp-riccati,qp-clarabel-sparse,open-panoc"
     )]
     variants: Vec<String>,
+    /// QP settings file (JSON, the fields of pamkit_nmpc::QpSettings) for the qp variants,
+    /// its `backend` overridden by each variant; variants whose back end cannot take its
+    /// general rows (qp-box, qp-riccati with state bounds, say) are skipped.
+    #[arg(long, value_name = "FILE")]
+    qp_settings: Option<PathBuf>,
     /// Write the figures as JSON.
     #[arg(long, value_name = "FILE")]
     json: Option<PathBuf>,
@@ -83,6 +88,31 @@ pub(crate) fn scaling(args: ScalingArgs) -> Result<(), Error> {
         .iter()
         .map(|v| solver(v))
         .collect::<Result<Vec<_>, _>>()?;
+    let base_qp = match &args.qp_settings {
+        None => None,
+        Some(path) => {
+            let text = std::fs::read_to_string(path).map_err(|e| Error::io(path, e))?;
+            let q: QpSettings = serde_json::from_str(&text).map_err(|e| Error::json(path, &e))?;
+            Some(q)
+        }
+    };
+    let qp_settings = |kind: QpBackendKind| -> Result<Option<QpSettings>, Error> {
+        let Some(base) = &base_qp else {
+            return Ok(Some(outer_loop_qp_settings(kind)));
+        };
+        let q = QpSettings {
+            backend: kind,
+            ..base.clone()
+        };
+        if q.has_general_rows() && !kind.has_general_rows() {
+            return Ok(None);
+        }
+        q.validate(2, 2).map_err(|e| {
+            let path = args.qp_settings.as_ref().expect("a file was read");
+            Error::invalid(format!("{}: {}", path.display(), e.field), e.reason)
+        })?;
+        Ok(Some(q))
+    };
     let params = LinearAxisParams::default();
     let schedule = Schedule::seed001_experiment();
     let budget_us = OUTER_SAMPLE_TIME_S * 1e6;
@@ -90,6 +120,16 @@ pub(crate) fn scaling(args: ScalingArgs) -> Result<(), Error> {
     let mut series = Vec::new();
     say!("variant               M   median us    p99 us    max us  misses  failures");
     for (name, &s) in args.variants.iter().zip(&solvers) {
+        let qp = match s {
+            Solver::Qp(kind) => match qp_settings(kind)? {
+                Some(q) => Some(q),
+                None => {
+                    say!("{name:<20} skipped: its back end takes input bounds only");
+                    continue;
+                }
+            },
+            _ => None,
+        };
         let mut medians = Vec::new();
         for &m in &args.horizons {
             let settings = outer_loop_settings(&params, m);
@@ -108,11 +148,11 @@ pub(crate) fn scaling(args: ScalingArgs) -> Result<(), Error> {
                     args.steps,
                     OuterSolver::Open(OpenPeerSettings::default()),
                 )?,
-                Solver::Qp(kind) => run_outer_loop_qp(
+                Solver::Qp(_) => run_outer_loop_qp(
                     &params,
                     &schedule,
                     settings,
-                    outer_loop_qp_settings(kind),
+                    qp.clone().expect("a qp variant has QP settings"),
                     args.steps,
                 )?,
             };
