@@ -103,7 +103,7 @@ pub(crate) fn assemble<const N: usize, const M: usize>(
     if !q.rate_weights.is_empty() {
         for i in 0..h {
             for j in 0..M {
-                let c = q.rate_weights[j] * scale[j];
+                let c = q.rate_weights[j] * s.input_scale[j];
                 let r = q.rate_weights[j] * input_change(u, previous, i, j);
                 let a = i * M + j;
                 qp.gradient[a] += c * r;
@@ -149,9 +149,9 @@ pub(crate) fn assemble<const N: usize, const M: usize>(
         for i in 0..h {
             for j in 0..M {
                 let a = i * M + j;
-                qp.a[row * cols + a] = scale[j];
+                qp.a[row * cols + a] = s.input_scale[j];
                 if i > 0 {
-                    qp.a[row * cols + a - M] = -scale[j];
+                    qp.a[row * cols + a - M] = -s.input_scale[j];
                 }
                 let d = input_change(u, previous, i, j);
                 qp.a_lower[row] = -q.rate_limit[j] - d;

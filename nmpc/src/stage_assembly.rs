@@ -58,7 +58,7 @@ pub(crate) fn assemble_stages<const N: usize, const M: usize>(
                 sq.a[i * nn + r * N + c] = w.a[i][(r, c)];
             }
             for j in 0..M {
-                sq.b[i * nm + r * M + j] = w.b[i][(r, j)] * scale[j];
+                sq.b[i * nm + r * M + j] = w.b[i][(r, j)] * s.input_scale[j];
             }
         }
     }
@@ -99,7 +99,7 @@ pub(crate) fn assemble_stages<const N: usize, const M: usize>(
     );
     if !sq.rate.is_empty() {
         for j in 0..M {
-            sq.rate[j] = q.rate_weights[j] * scale[j];
+            sq.rate[j] = q.rate_weights[j] * s.input_scale[j];
         }
         for i in 0..h {
             for j in 0..M {

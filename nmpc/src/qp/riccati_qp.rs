@@ -284,8 +284,8 @@ impl<D: StageDims> RiccatiQp<D> {
                 for l in 0..nu {
                     self.hu[l] += self.huu[l * nu + j] * v;
                 }
-                for c in 0..na {
-                    pvi[c] += self.hus[j * na + c] * v;
+                for (pc, h) in pvi.iter_mut().zip(&self.hus[j * na..(j + 1) * na]) {
+                    *pc += h * v;
                 }
             }
             let nf = self.free.len();
@@ -467,10 +467,10 @@ impl<D: StageDims> QpSolver<StageQp> for RiccatiQp<D> {
             self.minimiser();
             let mut step_norm: f64 = 0.0;
             let mut x_norm: f64 = 1.0;
-            for i in 0..n {
-                x_norm = x_norm.max(x[i].abs());
-                if self.working[i] == Bound::Free {
-                    step_norm = step_norm.max((self.trial[i] - x[i]).abs());
+            for ((xi, ti), wi) in x[..n].iter().zip(&self.trial).zip(&self.working) {
+                x_norm = x_norm.max(xi.abs());
+                if *wi == Bound::Free {
+                    step_norm = step_norm.max((ti - xi).abs());
                 }
             }
             if step_norm > RELATIVE_TOLERANCE * x_norm {
