@@ -147,7 +147,7 @@ fn bench_nmpc_qp_variants_write_the_same_report() {
     let newton: serde_json::Value =
         serde_json::from_str(&std::fs::read_to_string(&newton_json).unwrap()).unwrap();
     assert_eq!(newton["variant"], "newton-raphson");
-    for variant in ["qp-box", "qp-clarabel"] {
+    for variant in ["qp-box", "qp-clarabel", "qp-riccati", "qp-clarabel-sparse"] {
         let json = dir.path().join(format!("{variant}.json"));
         let o = pamkit(&[
             "bench",
@@ -225,4 +225,67 @@ fn bench_nmpc_rejects_unknown_variants_and_box_with_general_rows() {
         "50",
     ]);
     assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+}
+
+#[test]
+fn bench_nmpc_scaling_writes_every_variant_horizon_and_slope() {
+    let dir = tempfile::tempdir().unwrap();
+    let json = dir.path().join("scaling.json");
+    let plot = dir.path().join("scaling.png");
+    let o = pamkit(&[
+        "bench",
+        "nmpc-scaling",
+        "--steps",
+        "40",
+        "--horizons",
+        "5,10",
+        "--variants",
+        "newton,qp-riccati,qp-clarabel-sparse",
+        "--json",
+        json.to_str().unwrap(),
+        "--plot",
+        plot.to_str().unwrap(),
+    ]);
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    let report: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(&json).unwrap()).unwrap();
+    let runs = report["runs"].as_array().unwrap();
+    assert_eq!(runs.len(), 6);
+    for r in runs {
+        assert!(r["median_us"].as_f64().unwrap() > 0.0, "{r}");
+        assert_eq!(r["samples"], 40);
+        assert_eq!(r["failures"], 0, "{r}");
+    }
+    let slopes = report["slopes"].as_array().unwrap();
+    assert_eq!(slopes.len(), 3);
+    assert!(slopes
+        .iter()
+        .all(|s| s["slope"].as_f64().unwrap().is_finite()));
+    assert!(std::fs::metadata(&plot).unwrap().len() > 1000);
+    // A state bound: the input-bound-only variants are skipped, the Clarabel ones run.
+    let file = dir.path().join("qp.json");
+    let mut q = serde_json::to_value(pamkit_nmpc::QpSettings::default()).unwrap();
+    q["state_bounds"] = serde_json::json!([{"state": 1, "lower": -0.5, "upper": 0.5}]);
+    std::fs::write(&file, q.to_string()).unwrap();
+    let o = pamkit(&[
+        "bench",
+        "nmpc-scaling",
+        "--steps",
+        "20",
+        "--horizons",
+        "5",
+        "--variants",
+        "qp-riccati,qp-clarabel-sparse",
+        "--qp-settings",
+        file.to_str().unwrap(),
+    ]);
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    let out = String::from_utf8_lossy(&o.stdout);
+    assert!(
+        out.contains("qp-riccati") && out.contains("skipped"),
+        "{out}"
+    );
+    let o = pamkit(&["bench", "nmpc-scaling", "--variants", "qp-osqp"]);
+    assert_eq!(o.status.code(), Some(1));
+    assert!(String::from_utf8_lossy(&o.stderr).contains("qp-riccati"));
 }
