@@ -109,8 +109,8 @@ fn continuous_response(tf: &TransferFunction, scenario: &Scenario, samples: usiz
 #[test]
 fn the_sampled_loop_follows_its_continuous_transfer_function() {
     for (scenario, model) in [
-        (ScenarioName::Seed002Ramp10, IkerlanLinearModel::G3N),
-        (ScenarioName::Seed002Ramp40Kg6, IkerlanLinearModel::G6),
+        (ScenarioName::Seed002Ramp10Linear, IkerlanLinearModel::G3N),
+        (ScenarioName::Seed002Ramp40Kg6Linear, IkerlanLinearModel::G6),
     ] {
         let ArmRun {
             metrics,
@@ -152,7 +152,7 @@ fn the_nominal_and_heavy_arms_are_stable_and_the_empty_arm_is_not() {
     let g0 = pole_real_parts(&closed_loop(IkerlanLinearModel::G0));
     assert!(g0[0] > 1.0, "{g0:?}");
     // The sampled loop then runs into the valve's 5 V limit and does not settle.
-    let m = run(ScenarioName::Seed002Ramp40Kg0).metrics;
+    let m = run(ScenarioName::Seed002Ramp40Kg0Linear).metrics;
     assert!(m.control_peak_abs >= 4.999, "{m:?}");
     assert_eq!(m.settling_time_s, Some(None));
 }
@@ -160,9 +160,9 @@ fn the_nominal_and_heavy_arms_are_stable_and_the_empty_arm_is_not() {
 #[test]
 fn enhanced_pid_tracks_the_ramps_without_overshoot_but_settles_slowly() {
     for scenario in [
-        ScenarioName::Seed002Ramp10,
-        ScenarioName::Seed002Ramp40Kg3,
-        ScenarioName::Seed002Ramp40Kg6,
+        ScenarioName::Seed002Ramp10Linear,
+        ScenarioName::Seed002Ramp40Kg3Linear,
+        ScenarioName::Seed002Ramp40Kg6Linear,
     ] {
         let r = run(scenario);
         let (m, span) = (r.metrics, r.span());
@@ -176,5 +176,32 @@ fn enhanced_pid_tracks_the_ramps_without_overshoot_but_settles_slowly() {
         let e = r.run.log.column("e_theta_rad").unwrap();
         let (mid, last) = (e[e.len() / 2].abs(), e[e.len() - 1].abs());
         assert!(last < mid, "{scenario:?}: {mid} -> {last}");
+    }
+}
+
+#[test]
+fn the_seeds_gains_hold_every_load_and_zone_of_the_nonlinear_arm() {
+    // On the nonlinear arm the empty arm's resonance (37 rad/s) is damped by the joint's
+    // viscous friction (c / 2J = 30 1/s), unlike G0's (3.2 1/s), so the 3 kg gains hold it.
+    for scenario in [
+        ScenarioName::Seed002Ramp10Upper,
+        ScenarioName::Seed002Ramp10Middle,
+        ScenarioName::Seed002Ramp10Lower,
+        ScenarioName::Seed002Ramp40Kg0,
+        ScenarioName::Seed002Ramp40Kg3,
+        ScenarioName::Seed002Ramp40Kg6,
+    ] {
+        let r = run(scenario);
+        let m = r.metrics;
+        // No limit cycle: never at the valve's limit, no chattering, the error decays.
+        assert!(m.control_peak_abs < 4.0, "{scenario:?}: {m:?}");
+        assert_eq!(m.saturated_fraction, Some(0.0), "{scenario:?}: {m:?}");
+        assert!(m.input_hf_rms < 0.05, "{scenario:?}: {m:?}");
+        let e = r.run.log.column("e_theta_rad").unwrap();
+        let (mid, last) = (e[e.len() / 2].abs(), e[e.len() - 1].abs());
+        assert!(
+            last < mid && m.overshoot_percent.unwrap() < 10.0,
+            "{scenario:?}: {m:?}"
+        );
     }
 }
