@@ -18,11 +18,15 @@
 
 use crate::dynamics::DiscreteModel;
 use crate::guess::InitialGuess;
-use crate::qp::{BoxQp, ClarabelQp, CondensedQp, QpSolver, QpStatus};
-use crate::qp_assembly::{assemble, general_rows, rate_merit};
+use crate::qp::{
+    BoxQp, ClarabelQp, CondensedQp, FixedDims, QpOutcome, QpSolver, QpStatus, RiccatiQp,
+    SparseClarabelQp, StageQp,
+};
+use crate::qp_assembly::{assemble, general_rows, input_bounds, linearised, rate_merit};
 use crate::qp_settings::{QpBackendKind, QpMode, QpSettings};
 use crate::settings::{NmpcSettings, SettingsError};
 use crate::solver::{check_target, shift_sequence, TargetError};
+use crate::stage_assembly::{assemble_stages, linearised_stages, stage_shape};
 use crate::status::{SolveInfo, Status};
 use crate::target::Target;
 use crate::workspace::Workspace;
@@ -62,16 +66,75 @@ impl QpReport {
     };
 }
 
-enum Backend {
+enum Backend<const N: usize, const M: usize> {
     Box(BoxQp),
     Clarabel(Box<ClarabelQp>),
+    /// Without rate weights: compile-time stage dimensions.
+    Riccati(Box<RiccatiQp<FixedDims<N, M>>>),
+    /// With rate weights (augmented state of run-time size).
+    RiccatiRate(Box<RiccatiQp>),
+    ClarabelSparse(Box<SparseClarabelQp>),
 }
 
-impl Backend {
-    fn solver(&mut self) -> &mut dyn QpSolver {
+impl<const N: usize, const M: usize> Backend<N, M> {
+    fn new(
+        kind: QpBackendKind,
+        qp: &CondensedQp,
+        stage: &StageQp,
+        q: &QpSettings,
+    ) -> Result<Backend<N, M>, SettingsError> {
+        let clarabel = |e: &dyn std::fmt::Display| SettingsError {
+            field: "clarabel".into(),
+            reason: e.to_string(),
+        };
+        Ok(match kind {
+            QpBackendKind::Box => Backend::Box(BoxQp::new(qp.n, q.box_max_iterations)),
+            QpBackendKind::Clarabel => Backend::Clarabel(Box::new(
+                ClarabelQp::new(qp, q.clarabel).map_err(|e| clarabel(&e))?,
+            )),
+            QpBackendKind::Riccati => match RiccatiQp::fixed(stage, q.box_max_iterations) {
+                Some(r) => Backend::Riccati(Box::new(r)),
+                None => Backend::RiccatiRate(Box::new(RiccatiQp::new(stage, q.box_max_iterations))),
+            },
+            QpBackendKind::ClarabelSparse => Backend::ClarabelSparse(Box::new(
+                SparseClarabelQp::new(stage, q.clarabel).map_err(|e| clarabel(&e))?,
+            )),
+        })
+    }
+
+    fn solve(
+        &mut self,
+        qp: &CondensedQp,
+        stage: &StageQp,
+        du: &mut [f64],
+        limit: f64,
+    ) -> QpOutcome {
         match self {
-            Backend::Box(b) => b,
-            Backend::Clarabel(c) => c.as_mut(),
+            Backend::Box(b) => b.solve(qp, du, limit),
+            Backend::Clarabel(c) => c.solve(qp, du, limit),
+            Backend::Riccati(r) => r.solve(stage, du, limit),
+            Backend::RiccatiRate(r) => r.solve(stage, du, limit),
+            Backend::ClarabelSparse(c) => c.solve(stage, du, limit),
+        }
+    }
+
+    fn shift(&mut self, m: usize) {
+        match self {
+            Backend::Box(b) => b.shift(m),
+            Backend::Clarabel(c) => c.shift(m),
+            Backend::Riccati(r) => r.shift(m),
+            Backend::RiccatiRate(r) => r.shift(m),
+            Backend::ClarabelSparse(c) => QpSolver::<StageQp>::shift(c.as_mut(), m),
+        }
+    }
+
+    fn reset(&mut self) {
+        match self {
+            Backend::Box(b) => b.reset(),
+            Backend::Clarabel(c) => c.reset(),
+            Backend::Riccati(r) => r.reset(),
+            Backend::RiccatiRate(r) => r.reset(),
+            Backend::ClarabelSparse(c) => QpSolver::<StageQp>::reset(c.as_mut()),
         }
     }
 }
@@ -83,8 +146,11 @@ pub struct QpNmpc<const N: usize, const M: usize, D> {
     qp_settings: QpSettings,
     work: Workspace<N, M>,
     qp: CondensedQp,
+    stage: StageQp,
+    /// State steps of the stage-wise rollout, `(M + 1) n`.
+    dx: Vec<f64>,
     sens: Vec<f64>,
-    backend: Backend,
+    backend: Backend<N, M>,
     du: Vec<f64>,
     sequence: Vec<SVector<f64, M>>,
     trial: Vec<SVector<f64, M>>,
@@ -127,8 +193,18 @@ impl<const N: usize, const M: usize, D: DiscreteModel<N, M>> QpNmpc<N, M, D> {
         let h = settings.horizon;
         let cols = h * M;
         let (rows, eq) = general_rows(&qp_settings, M, h);
-        let mut qp = CondensedQp::zeros(cols, rows, eq);
-        if qp_settings.backend == QpBackendKind::Clarabel && qp_settings.clarabel.lift {
+        let kind = qp_settings.backend;
+        let mut qp = if kind.is_stage_wise() {
+            CondensedQp::bounds_only(cols)
+        } else {
+            CondensedQp::zeros(cols, rows, eq)
+        };
+        let stage = if kind.is_stage_wise() {
+            stage_shape(&settings, &qp_settings)
+        } else {
+            StageQp::zeros(0, N, M, false, &[], &[], false)
+        };
+        if kind == QpBackendKind::Clarabel && qp_settings.clarabel.lift {
             // H = J^T J + H_rest: the error rows are the low-rank part; R is diagonal and the
             // rate weights couple u_i with u_{i-1} (offset M).
             let offsets: &[usize] = if qp_settings.rate_weights.is_empty() {
@@ -138,17 +214,10 @@ impl<const N: usize, const M: usize, D: DiscreteModel<N, M>> QpNmpc<N, M, D> {
             };
             qp = qp.with_lift(settings.base_error_rows(), offsets);
         }
-        let backend = match qp_settings.backend {
-            QpBackendKind::Box => Backend::Box(BoxQp::new(cols, qp_settings.box_max_iterations)),
-            QpBackendKind::Clarabel => Backend::Clarabel(Box::new(
-                ClarabelQp::new(&qp, qp_settings.clarabel).map_err(|e| SettingsError {
-                    field: "clarabel".into(),
-                    reason: e.to_string(),
-                })?,
-            )),
-        };
-        let needs_sens =
-            !qp_settings.state_bounds.is_empty() || !qp_settings.terminal_equalities.is_empty();
+        let backend = Backend::new(kind, &qp, &stage, &qp_settings)?;
+        let needs_sens = !kind.is_stage_wise()
+            && (!qp_settings.state_bounds.is_empty()
+                || !qp_settings.terminal_equalities.is_empty());
         let u0 = clamp(&settings, initial_input);
         Ok(QpNmpc {
             work: Workspace::new(&settings),
@@ -157,6 +226,8 @@ impl<const N: usize, const M: usize, D: DiscreteModel<N, M>> QpNmpc<N, M, D> {
             settings,
             qp_settings,
             qp,
+            dx: vec![0.0; if kind.is_stage_wise() { (h + 1) * N } else { 0 }],
+            stage,
             backend,
             du: vec![0.0; cols],
             sequence: vec![u0; h],
@@ -214,9 +285,19 @@ impl<const N: usize, const M: usize, D: DiscreteModel<N, M>> QpNmpc<N, M, D> {
         &self.report
     }
 
-    /// The QP of the last linearisation (diagnostics and tests).
+    /// The condensed QP of the last linearisation (diagnostics and tests); with a stage-wise
+    /// back end only its gradient and bounds are filled.
     pub fn last_problem(&self) -> &CondensedQp {
         &self.qp
+    }
+
+    /// The stage-wise QP of the last linearisation with a stage-wise back end (`None` with a
+    /// condensed one).
+    pub fn last_stage_problem(&self) -> Option<&StageQp> {
+        self.qp_settings
+            .backend
+            .is_stage_wise()
+            .then_some(&self.stage)
     }
 
     /// The scaled step `du` of the last QP (diagnostics and tests).
@@ -242,7 +323,7 @@ impl<const N: usize, const M: usize, D: DiscreteModel<N, M>> QpNmpc<N, M, D> {
             *s = clamp(&self.settings, *u);
         }
         self.previous_input = previous;
-        self.backend.solver().reset();
+        self.backend.reset();
         true
     }
 
@@ -254,7 +335,7 @@ impl<const N: usize, const M: usize, D: DiscreteModel<N, M>> QpNmpc<N, M, D> {
         }
         let u = clamp(&self.settings, u);
         self.sequence.iter_mut().for_each(|s| *s = u);
-        self.backend.solver().reset();
+        self.backend.reset();
         true
     }
 
@@ -306,7 +387,7 @@ impl<const N: usize, const M: usize, D: DiscreteModel<N, M>> QpNmpc<N, M, D> {
         self.previous_input = applied;
         let tail = clamp(&self.settings, target.tail_input);
         shift_sequence(&mut self.sequence, tail);
-        self.backend.solver().shift(M);
+        self.backend.shift(M);
         Ok((applied, info))
     }
 
@@ -367,22 +448,44 @@ impl<const N: usize, const M: usize, D: DiscreteModel<N, M>> QpNmpc<N, M, D> {
                 break;
             }
             info.iterations = iteration + 1;
-            self.work.jacobian(&self.settings);
-            assemble(
-                &self.work,
-                &self.settings,
-                &self.qp_settings,
-                &self.sequence,
-                &self.previous_input,
-                target,
-                &mut self.sens,
-                &mut self.qp,
-            );
+            let stage_wise = self.qp_settings.backend.is_stage_wise();
+            if stage_wise {
+                // The stage-wise form needs no chain-rule Jacobian; the condensed QP keeps
+                // the bounds only.
+                let (lower, upper) = (&mut self.qp.lower, &mut self.qp.upper);
+                input_bounds(
+                    &self.settings,
+                    &self.sequence,
+                    self.work.horizon,
+                    lower,
+                    upper,
+                );
+                assemble_stages(
+                    &self.work,
+                    &self.settings,
+                    &self.qp_settings,
+                    &self.sequence,
+                    &self.previous_input,
+                    target,
+                    &mut self.stage,
+                );
+            } else {
+                self.work.jacobian(&self.settings);
+                assemble(
+                    &self.work,
+                    &self.settings,
+                    &self.qp_settings,
+                    &self.sequence,
+                    &self.previous_input,
+                    target,
+                    &mut self.sens,
+                    &mut self.qp,
+                );
+            }
             self.du.iter_mut().for_each(|v| *v = 0.0);
-            let outcome = self
-                .backend
-                .solver()
-                .solve(&self.qp, &mut self.du, limit - elapsed());
+            let outcome =
+                self.backend
+                    .solve(&self.qp, &self.stage, &mut self.du, limit - elapsed());
             let r = &mut self.report;
             r.status = outcome.status;
             r.qps += 1;
@@ -415,7 +518,17 @@ impl<const N: usize, const M: usize, D: DiscreteModel<N, M>> QpNmpc<N, M, D> {
                     **d - **lo <= near || **hi - **d <= near
                 })
                 .count();
-            let slope: f64 = qp.gradient.iter().zip(&self.du).map(|(g, d)| g * d).sum();
+            let (linearised, slope) = if stage_wise {
+                linearised_stages(
+                    &self.work,
+                    &self.settings,
+                    &self.stage,
+                    &self.du,
+                    &mut self.dx,
+                )
+            } else {
+                linearised(&self.work, qp, &self.du)
+            };
             let step_norm = self.du.iter().fold(0.0f64, |m, d| m.max(d.abs()));
             let qp_status = Status::from_qp(outcome.status, Status::IterationLimit);
             if self.qp_settings.mode == QpMode::Rti {
@@ -426,15 +539,6 @@ impl<const N: usize, const M: usize, D: DiscreteModel<N, M>> QpNmpc<N, M, D> {
                     *u = clamp(&self.settings, *u);
                 }
                 // The linearised error ||e + J du|| (no second prediction in RTI).
-                let w = &self.work;
-                let cols = w.cols();
-                let linearised: f64 = (0..w.rows)
-                    .map(|r| {
-                        let row = &w.jac[r * cols..(r + 1) * cols];
-                        let jd: f64 = row.iter().zip(&self.du).map(|(j, d)| j * d).sum();
-                        (w.err[r] + jd).powi(2)
-                    })
-                    .sum();
                 info.final_error = linearised.sqrt();
                 info.step_width = 1.0;
                 info.status = qp_status;

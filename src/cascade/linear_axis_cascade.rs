@@ -11,7 +11,8 @@
 //! ```
 //!
 //! - **Outer loop** (section 5.1, every `outer_sample_time_s`): the NMPC of position and mean
-//!   pressure (Newton-Raphson, or the constrained Gauss-Newton QP with the dense box back end)
+//!   pressure (Newton-Raphson, or the constrained Gauss-Newton QP with the back end its settings
+//!   name, dense box by default)
 //!   from the measured carriage state to the reference at the end of its horizon, its tail
 //!   input from the inverse model (eq. 47). Its first input is the pair of desired pressures.
 //! - **Flatness feedforward** (section 3.2): the inverse dynamics along the reference give
@@ -24,8 +25,16 @@
 //! - **Velocity filter** (every inner sample): the measured velocity through the model-based
 //!   filter of [`crate::control::velocity_filter`] before the NMPC and the inner loops see it
 //!   (the observer works on the measurement itself, as the seed's reduced-order design does).
+//! - **Pressure estimate** (every inner sample, not in the seed): the measured pressures
+//!   through the model-based estimator of [`crate::control::pressure_estimator`] (the pressure
+//!   equation driven by the commanded valve flow, corrected at 80 rad/s); the inner loops, the
+//!   observer and the velocity filter see the estimate, so the sensors' noise does not reach
+//!   the valves through the stiff inner laws.
 //! - **Inner loops** (section 3, every inner sample): eq. 16 with the synthesised HJB tables and
-//!   the inverse valve characteristic at the measured pressures.
+//!   the inverse valve characteristic at the (estimated) pressures. Their weight is a pressure
+//!   tolerance of 0.5 bar instead of the seed's Bryson 0.1 bar
+//!   ([`DEFAULT_INNER_TOLERANCE_BAR`] says why); `nmpc-hjb-stiff` keeps the seed's tuning on
+//!   the raw measurements.
 //!
 //! The ablations of `pamkit compare --scenario seed001-mismatch` switch pieces off: without the
 //! observer the compensation is zero; without feedforward the desired pressures are the NMPC's
@@ -46,6 +55,7 @@ use crate::control::linear_axis_nmpc::{
     linear_axis_nmpc, linear_axis_qp_nmpc, outer_loop_qp_settings, outer_loop_settings,
     outer_target, pressure_bounds, LinearAxisNmpc, LinearAxisQpNmpc, OUTER_SAMPLE_TIME_S,
 };
+use crate::control::pressure_estimator::{PressureEstimator, DEFAULT_ESTIMATOR_BANDWIDTH_RADPS};
 use crate::control::pressure_loop::PressureLoopSettings;
 use crate::control::velocity_filter::{VelocityFilter, DEFAULT_VELOCITY_GAIN};
 use crate::error::{require_positive, Error};
@@ -60,7 +70,8 @@ use std::time::Instant;
 pub enum OuterVariant {
     /// Newton-Raphson NMPC, bounds by penalty (seed 001 section 4).
     Newton,
-    /// Constrained Gauss-Newton QP NMPC, hard pressure bounds, dense box back end.
+    /// Constrained Gauss-Newton QP NMPC, hard pressure bounds, the back end
+    /// [`CascadeSettings::qp_backend`].
     Qp,
 }
 
@@ -73,6 +84,10 @@ pub struct CascadeSettings {
     pub horizon: usize,
     /// The outer solver: Newton-Raphson (seed 001).
     pub solver: OuterVariant,
+    /// The QP back end of [`OuterVariant::Qp`]: the dense box active set (the pressure box is
+    /// the only constraint, and at `M = 15` it is as fast as the Riccati one; `riccati` grows
+    /// linearly with a longer horizon, see docs/nmpc-sparse.md).
+    pub qp_backend: QpBackendKind,
     /// Disturbance observer and its compensation on (seed 001 section 5.2).
     pub observer: bool,
     /// Observer gain, 1/s ([`DEFAULT_OBSERVER_GAIN`]).
@@ -81,7 +96,30 @@ pub struct CascadeSettings {
     pub feedforward: bool,
     /// Degree of the inner HJB laws: 3 (seed 001 section 3.1).
     pub inner_degree: u32,
+    /// Pressure error worth a fully open valve in the inner laws' cost, bar
+    /// ([`DEFAULT_INNER_TOLERANCE_BAR`]; seed 001's Bryson value of 0.1 bar in `nmpc-hjb-stiff`).
+    pub pressure_tolerance_bar: f64,
+    /// Bandwidth of the model-based pressure estimate the inner loops, the observer and the
+    /// velocity filter use instead of the measured pressures, rad/s
+    /// ([`DEFAULT_ESTIMATOR_BANDWIDTH_RADPS`]); `None`: the measurements themselves.
+    pub pressure_estimator_bandwidth_radps: Option<f64>,
+    /// The disturbance observer reads the filtered velocity instead of the measured one: its
+    /// estimate contains `l m_s v`, so 3 mm/s of velocity noise is 4.5 N of estimate noise at
+    /// the default gain, passed to the valves through the compensation; the filtered velocity
+    /// carries a third of it and lags by the filter's 5 ms, a quarter of the observer's
+    /// 20 ms time constant. On (`nmpc-hjb-stiff`: off, as the seed).
+    pub observer_on_filtered_velocity: bool,
 }
+
+/// Default inner-loop tolerance, bar: 0.5. At seed 001's Bryson value of 0.1 bar the law's
+/// gain is about 140 V/bar on the default rig, and with the valve's flow gain (about 5 bar/s
+/// per volt in the 4 bar muscle) that closes the pressure loop near 700 rad/s: 0.7 rad per
+/// 1 ms sample, beyond what a 1 ms loop with a 1.6 ms spool lag carries, and 1 kPa of sensor
+/// noise becomes 1.4 V on the valve. The gain falls with the tolerance (a scalar LQR's gain is
+/// `sqrt(q / r)`, `q = 1 / tol^2`): 0.5 bar gives about 28 V/bar, a loop near 140 rad/s, a
+/// decade below the 1 ms Nyquist rate and ten times faster than the outer loop. The sweep of
+/// `examples/effort_tradeoff.rs` shows the trade against tracking.
+pub const DEFAULT_INNER_TOLERANCE_BAR: f64 = 0.5;
 
 impl Default for CascadeSettings {
     fn default() -> Self {
@@ -89,21 +127,26 @@ impl Default for CascadeSettings {
             outer_sample_time_s: OUTER_SAMPLE_TIME_S,
             horizon: 15,
             solver: OuterVariant::Newton,
+            qp_backend: QpBackendKind::Box,
             observer: true,
             observer_gain: DEFAULT_OBSERVER_GAIN,
             feedforward: true,
             inner_degree: 3,
+            pressure_tolerance_bar: DEFAULT_INNER_TOLERANCE_BAR,
+            pressure_estimator_bandwidth_radps: Some(DEFAULT_ESTIMATOR_BANDWIDTH_RADPS),
+            observer_on_filtered_velocity: true,
         }
     }
 }
 
 /// The controller names of the cascade and its ablations, with their settings.
-pub const CASCADE_NAMES: [&str; 5] = [
+pub const CASCADE_NAMES: [&str; 6] = [
     "nmpc-hjb",
     "nmpc-hjb-no-observer",
     "nmpc-hjb-no-feedforward",
     "nmpc-hjb-linear",
     "nmpc-qp-hjb",
+    "nmpc-hjb-stiff",
 ];
 
 /// The settings of the cascade named `name` (one of [`CASCADE_NAMES`]).
@@ -127,12 +170,19 @@ pub fn cascade_settings(name: &str) -> Option<CascadeSettings> {
             solver: OuterVariant::Qp,
             ..full
         },
+        // Seed 001's inner tuning on the raw measurements (the cascade before issue 16).
+        "nmpc-hjb-stiff" => CascadeSettings {
+            pressure_tolerance_bar: 0.1,
+            pressure_estimator_bandwidth_radps: None,
+            observer_on_filtered_velocity: false,
+            ..full
+        },
         _ => return None,
     })
 }
 
 /// Internal signals of the cascade written to the log, in this order.
-pub const CASCADE_SIGNALS: [&str; 13] = [
+pub const CASCADE_SIGNALS: [&str; 15] = [
     "p_l_d_bar",
     "p_r_d_bar",
     "p_l_nmpc_bar",
@@ -146,6 +196,8 @@ pub const CASCADE_SIGNALS: [&str; 13] = [
     "v_filt_mps",
     "u_fb_l_w",
     "u_fb_r_w",
+    "p_l_hat_bar",
+    "p_r_hat_bar",
 ];
 
 /// Per-solve records of the outer loop.
@@ -175,6 +227,7 @@ pub struct LinearAxisCascade {
     inner: InnerPressureLoops,
     observer: DisturbanceObserver,
     velocity: VelocityFilter,
+    pressures: Option<PressureEstimator>,
     bounds: (f64, f64),
     ratio: u64,
     samples: u64,
@@ -229,7 +282,7 @@ impl LinearAxisCascade {
         let outer = match settings.solver {
             OuterVariant::Newton => Outer::Newton,
             OuterVariant::Qp => {
-                let qp = outer_loop_qp_settings(QpBackendKind::Box);
+                let qp = outer_loop_qp_settings(settings.qp_backend);
                 let mut q = linear_axis_qp_nmpc(params, nmpc_settings, qp, x0, p0)?;
                 q.model_mut().step_s = settings.outer_sample_time_s;
                 Outer::Qp(Box::new(q))
@@ -237,8 +290,13 @@ impl LinearAxisCascade {
         };
         let pressure_settings = PressureLoopSettings {
             degree: settings.inner_degree,
+            pressure_tolerance_bar: settings.pressure_tolerance_bar,
             ..PressureLoopSettings::default()
         };
+        let pressures = settings
+            .pressure_estimator_bandwidth_radps
+            .map(|w| PressureEstimator::new(params, w, inner_sample_time_s))
+            .transpose()?;
         let inner = InnerPressureLoops::synthesise(params, &pressure_settings, DEFAULT_TABLE_GRID)?;
         let observer =
             DisturbanceObserver::new(params, settings.observer_gain, inner_sample_time_s)?;
@@ -268,6 +326,7 @@ impl LinearAxisCascade {
                 params.carriage_mass_kg,
                 params.friction.viscous,
             )?,
+            pressures,
             bounds: pressure_bounds(params),
             ratio: ratio as u64,
             samples: 0,
@@ -412,6 +471,9 @@ impl Controller for LinearAxisCascade {
         self.p_ff_at_outer = [p0; 2];
         self.last_ff = ([p0; 2], [0.0; 2]);
         let v0 = measurement.get(1).copied().unwrap_or(0.0);
+        if let (Some(e), [_, _, p_l, p_r, ..]) = (&mut self.pressures, measurement) {
+            e.reset([*p_l, *p_r]);
+        }
         self.observer.reset(0.0, v0);
         self.velocity.reset(v0);
     }
@@ -428,16 +490,29 @@ impl Controller for LinearAxisCascade {
             u[..2].fill(neutral);
             return StepStatus::Failed;
         }
-        let (x, v_measured, p) = (m[0], m[1], [m[2], m[3]]);
+        let (x, v_measured) = (m[0], m[1]);
+        let p = match &mut self.pressures {
+            Some(e) => e.correct([m[2], m[3]]),
+            None => [m[2], m[3]],
+        };
+        // The observer works on the measured velocity (the seed's reduced-order design) or,
+        // noise-robust, on the filtered one, corrected first.
+        let v_filtered = self.velocity.correct(v_measured);
+        let v_observer = if self.settings.observer_on_filtered_velocity {
+            v_filtered
+        } else {
+            v_measured
+        };
         let estimate = if self.settings.observer {
             self.observer
-                .update(x, v_measured, p[0], p[1])
+                .update(x, v_observer, p[0], p[1])
                 .unwrap_or(0.0)
         } else {
             0.0
         };
         let mechanics = self.observer.mechanics();
-        let v = self.velocity.update(mechanics, v_measured, x, p, estimate);
+        self.velocity.predict(mechanics, x, p, estimate);
+        let v = v_filtered;
         let (p_ff, p_ff_rate) = self.feedforward(reference);
         let mut status = StepStatus::Ok;
         if self.samples.is_multiple_of(self.ratio) {
@@ -474,6 +549,9 @@ impl Controller for LinearAxisCascade {
             .inner
             .command(x, v, p, p_d, rate, self.settings.feedforward);
         u[..2].copy_from_slice(&c.valve_v);
+        if let Some(e) = &mut self.pressures {
+            e.predict(x, v, c.valve_v);
+        }
         let s = &mut self.signals;
         s[0] = p_d[0] * 1e-5;
         s[1] = p_d[1] * 1e-5;
@@ -486,6 +564,8 @@ impl Controller for LinearAxisCascade {
         s[10] = v;
         s[11] = c.feedback_w[0];
         s[12] = c.feedback_w[1];
+        s[13] = p[0] * 1e-5;
+        s[14] = p[1] * 1e-5;
         status
     }
 
