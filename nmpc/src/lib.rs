@@ -41,6 +41,7 @@
 pub mod cholesky;
 pub mod dynamics;
 pub mod guess;
+pub mod limits;
 pub mod qp;
 mod qp_assembly;
 pub mod qp_nmpc;

@@ -119,6 +119,24 @@ impl QpSettings {
     /// Checks every field for a model with `n` states and `m` inputs; the message names the
     /// offending one.
     pub fn validate(&self, n: usize, m: usize) -> Result<(), SettingsError> {
+        {
+            use crate::limits::{check, ITERATIONS, QP_ITERATIONS, QP_STATE_ROWS};
+            check(&QP_STATE_ROWS, "state_bounds", self.state_bounds.len())?;
+            check(
+                &QP_STATE_ROWS,
+                "terminal_equalities",
+                self.terminal_equalities.len(),
+            )?;
+            if let QpMode::Sqp { iterations, .. } = self.mode {
+                check(&ITERATIONS, "mode.iterations", iterations)?;
+            }
+            check(
+                &QP_ITERATIONS,
+                "box_max_iterations",
+                self.box_max_iterations,
+            )?;
+            check(&QP_ITERATIONS, "clarabel.max_iter", self.clarabel.max_iter)?;
+        }
         if !(self.step_weight > 0.0 && self.step_weight.is_finite()) {
             return Err(bad("step_weight", "must be finite and > 0"));
         }

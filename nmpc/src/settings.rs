@@ -217,6 +217,7 @@ impl<const N: usize, const M: usize> NmpcSettings<N, M> {
         if self.iterations == 0 {
             return Err(bad("iterations", "must be at least 1"));
         }
+        self.validate_sizes()?;
         if self.tolerance.is_nan() || self.tolerance < 0.0 {
             return Err(bad("tolerance", "must be >= 0"));
         }
@@ -316,6 +317,41 @@ impl<const N: usize, const M: usize> NmpcSettings<N, M> {
             return Err(bad("line_search.backtrack", "must lie in (0, 1)"));
         }
         Ok(())
+    }
+
+    /// The bounds of [`crate::limits`] on the horizon, the iterations and the error rows,
+    /// checked before any of them sizes an allocation.
+    fn validate_sizes(&self) -> Result<(), SettingsError> {
+        use crate::limits::{check, error_rows, ERROR_ROWS, HORIZON, ITERATIONS, MAX_BACKTRACKS};
+        check(&HORIZON, "horizon", self.horizon)?;
+        check(&ITERATIONS, "iterations", self.iterations)?;
+        check(
+            &MAX_BACKTRACKS,
+            "line_search.max_backtracks",
+            self.line_search.max_backtracks,
+        )?;
+        let rows = error_rows(
+            N,
+            M,
+            self.horizon,
+            self.intermediate_points.len(),
+            self.input_outputs.len(),
+            self.output_steps.len(),
+        );
+        match pamkit_poly::limits::exceeded(&ERROR_ROWS, rows) {
+            Some(reason) => Err(bad(
+                ERROR_ROWS.field,
+                format!(
+                    "{} intermediate points, {} input outputs x {} output steps, horizon {}: \
+                     {reason}",
+                    self.intermediate_points.len(),
+                    self.input_outputs.len(),
+                    self.output_steps.len(),
+                    self.horizon
+                ),
+            )),
+            None => Ok(()),
+        }
     }
 
     /// Rows of the weighted error vector without penalties.

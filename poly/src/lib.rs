@@ -112,6 +112,7 @@ mod compose;
 mod display;
 mod error;
 mod json;
+pub mod limits;
 mod linear_map;
 mod monomial;
 mod poly;
