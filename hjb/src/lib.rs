@@ -134,6 +134,7 @@
 
 mod error;
 mod hjb_error;
+pub mod limits;
 mod lukes;
 mod lyapunov;
 mod riccati;

@@ -106,6 +106,7 @@ impl ScheduledTable {
     {
         axes[0].validate("axes[0]")?;
         axes[1].validate("axes[1]")?;
+        check_cells(&axes)?;
         let (n0, n1) = (axes[0].points, axes[1].points);
         let laws: Vec<Law> = (0..n0 * n1)
             .into_par_iter()
@@ -175,6 +176,9 @@ impl ScheduledTable {
                 "nstates, ninputs and degree must be >= 1",
             ));
         }
+        // The bases below and the coefficient counts are sized by these fields.
+        check_cells(&self.axes)?;
+        crate::limits::check_degree("degree", self.nstates, self.degree)?;
         if self.feedback_exponents != monomial_basis(self.nstates, 1, self.degree) {
             return Err(HjbError::invalid(
                 "feedback_exponents",
@@ -188,7 +192,11 @@ impl ScheduledTable {
             ));
         }
         let points = self.axes[0].points * self.axes[1].points;
-        let want = points * self.ninputs * self.feedback_exponents.len();
+        // Checked: `ninputs` comes from the file (a wrong one is reported, not wrapped).
+        let want = points
+            .checked_mul(self.ninputs)
+            .and_then(|c| c.checked_mul(self.feedback_exponents.len()))
+            .unwrap_or(usize::MAX);
         if self.feedback_coefficients.len() != want {
             return Err(HjbError::invalid(
                 "feedback_coefficients",
@@ -317,4 +325,10 @@ fn poly_from(n: usize, exps: &[Vec<u32>], coefs: &[f64]) -> Poly {
 #[inline]
 fn monomial(e: &[u32], x: &[f64]) -> f64 {
     e.iter().zip(x).map(|(&a, &v)| v.powi(a as i32)).product()
+}
+
+/// The grid's points against [`crate::limits::GRID_CELLS`] (multiplied without overflow).
+fn check_cells(axes: &[GridAxis; 2]) -> Result<(), HjbError> {
+    let cells = axes[0].points as u128 * axes[1].points as u128;
+    crate::limits::check(&crate::limits::GRID_CELLS, "axes.points", cells)
 }

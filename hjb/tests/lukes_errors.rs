@@ -125,7 +125,11 @@ fn indefinite_q_is_rejected_naming_q_and_its_eigenvalue() {
 #[test]
 fn an_absurd_degree_is_an_error_not_an_overflow() {
     let sys = SystemFile::from_json(GOOD).unwrap().into_system().unwrap();
-    // C(2 + 100001, 2) = 5.0e9 value-function monomials.
+    // Far past the degree bound (pamkit_hjb::limits::DEGREE); C(2 + 100001, 2) = 5.0e9
+    // value-function monomials would follow.
     let e = synthesise(&sys, 100_000).unwrap_err().to_string();
-    assert!(e.contains("`degree`") && e.contains("5.000e9"), "{e}");
+    assert!(
+        e.contains("`degree`") && e.contains("100000 degree; at most 32"),
+        "{e}"
+    );
 }

@@ -51,6 +51,7 @@ impl Law {
         if n == 0 {
             return Err(HjbError::invalid("value", "needs at least one variable"));
         }
+        crate::limits::check_degree("degree", n, self.degree)?;
         for (j, p) in self.feedback.iter().enumerate() {
             if p.nvars() != n {
                 return Err(HjbError::invalid(

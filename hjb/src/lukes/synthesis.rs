@@ -19,17 +19,6 @@ pub struct Synthesis {
     pub closed_loop_spectral_abscissa: f64,
 }
 
-/// Most monomials (all degrees up to `k + 1`) a synthesis may have: each degree's equation is
-/// a dense linear solve in its monomials, so 1e5 is already hours and gigabytes; beyond it a
-/// degree is a typo (the seeds use 3).
-const MAX_MONOMIALS: f64 = 1e5;
-
-/// `C(n + d, n)`, the number of monomials of degree `<= d` in `n` variables, as f64 (no
-/// overflow).
-fn monomials_up_to(n: usize, d: u32) -> f64 {
-    (1..=n).fold(1.0, |c, i| c * (f64::from(d) + i as f64) / i as f64)
-}
-
 /// Synthesises the optimal feedback of `system` to degree `degree` (`k ≥ 1`) by Lukes'
 /// method (see the crate docs for the equations and the cost convention).
 ///
@@ -41,17 +30,8 @@ pub fn synthesise(system: &PolySystem, degree: u32) -> Result<Synthesis, HjbErro
     if degree == 0 {
         return Err(HjbError::invalid("degree", "must be at least 1"));
     }
-    let unknowns = monomials_up_to(system.nstates(), degree + 1);
-    if unknowns > MAX_MONOMIALS {
-        return Err(HjbError::invalid(
-            "degree",
-            format!(
-                "degree {degree} in {} states needs {unknowns:.3e} value-function monomials; \
-                 at most {MAX_MONOMIALS:e}",
-                system.nstates()
-            ),
-        ));
-    }
+    // The degree and the monomials it implies (crate::limits), before any basis is built.
+    crate::limits::check_degree("degree", system.nstates(), degree)?;
     let (n, m) = (system.nstates(), system.ninputs());
     let (a, b) = system.linearisation();
     let riccati = care(&a, &b, system.q(), system.r(), Some(system.cross()))?;
