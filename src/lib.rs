@@ -13,6 +13,7 @@ pub mod cli;
 pub mod control;
 pub mod error;
 pub mod interrupt;
+pub mod limits;
 pub mod log;
 pub mod plant;
 pub mod plot;

@@ -31,6 +31,13 @@ impl Table {
             message,
         };
         let file = std::fs::File::open(path).map_err(|e| Error::io(path, e))?;
+        // Read whole into memory: bounded by its size before the first row is parsed.
+        let bytes = file.metadata().map_err(|e| Error::io(path, e))?.len();
+        crate::limits::check(
+            &crate::limits::CSV_BYTES,
+            &format!("{}: size", path.display()),
+            bytes,
+        )?;
         let mut reader = csv::ReaderBuilder::new()
             .trim(csv::Trim::All)
             .comment(Some(b'#'))

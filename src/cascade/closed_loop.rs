@@ -166,9 +166,19 @@ pub fn run_closed_loop_streamed(
         let error = run.error.take();
         let mut done = linear_axis_run(run, scenario, &*controller, options);
         done.summary.error = error.as_ref().map(|e| e.to_string());
+        if error.is_some() {
+            // Honest about a stopped run: the time its logged samples cover, not the request.
+            done.summary.duration_s = simulated_s(done.summary.samples, options);
+        }
         return Ok((done, error));
     }
     run_closed_loop(params, scenario, controller, options, progress).map(|r| (r, None))
+}
+
+/// Simulated time covered by `samples` logged samples (each holds its input for one sample
+/// time): the duration a stopped run reached.
+pub fn simulated_s(samples: u64, options: &SimOptions) -> f64 {
+    samples as f64 * options.sample_time_s
 }
 
 /// Runs `controller` on the rig `params` along `scenario`, from the scenario's initial state

@@ -92,6 +92,9 @@ pub struct OuterLoopRun {
     /// Mean QP iterations per sample (working-set changes or interior-point iterations; QP
     /// variants only).
     pub mean_qp_iterations: f64,
+    /// Time of the first sample not run when a SIGINT/SIGTERM stopped the loop early
+    /// ([`crate::interrupt`]); the figures then cover the samples before it.
+    pub stopped_at_s: Option<f64>,
 }
 
 /// Runs `steps` outer-loop samples along `schedule` with the default settings for `horizon`
@@ -128,7 +131,16 @@ pub fn run_outer_loop_with(
     };
     match qp {
         Some(q) => run_outer_loop_qp(params, schedule, settings, q, steps),
-        None => run_loop(params, schedule, settings, steps, solver, None, false),
+        None => run_loop(
+            params,
+            schedule,
+            settings,
+            steps,
+            solver,
+            None,
+            false,
+            &mut |_, _| {},
+        ),
     }
 }
 
@@ -149,6 +161,7 @@ pub fn run_outer_loop_warm_started(
         OuterSolver::Newton,
         None,
         true,
+        &mut |_, _| {},
     )
 }
 
@@ -169,11 +182,36 @@ pub fn run_outer_loop_qp(
         OuterSolver::Newton,
         Some(qp_settings),
         false,
+        &mut |_, _| {},
+    )
+}
+
+/// As [`run_outer_loop_with`] (`qp: None`) or [`run_outer_loop_qp`], calling
+/// `progress(done, steps)` every 100 samples: `pamkit bench nmpc`.
+pub fn run_outer_loop_with_progress(
+    params: &LinearAxisParams,
+    schedule: &Schedule,
+    settings: NmpcSettings<2, 2>,
+    qp: Option<QpSettings>,
+    steps: usize,
+    solver: OuterSolver,
+    progress: &mut dyn FnMut(u64, u64),
+) -> Result<OuterLoopRun, Error> {
+    let solver = if qp.is_some() {
+        OuterSolver::Newton
+    } else {
+        solver
+    };
+    run_loop(
+        params, schedule, settings, steps, solver, qp, false, progress,
     )
 }
 
 /// The loop; `qp` replaces the Newton solver by the QP variant; `warm_start` starts every
-/// Newton solve from the inverse model along the reference.
+/// Newton solve from the inverse model along the reference. `steps` is bounded by
+/// [`crate::limits::BENCH_STEPS`]; a SIGINT/SIGTERM ends the loop between samples with the
+/// figures of the samples run (`stopped_at_s`).
+#[allow(clippy::too_many_arguments)]
 fn run_loop(
     params: &LinearAxisParams,
     schedule: &Schedule,
@@ -182,7 +220,9 @@ fn run_loop(
     solver: OuterSolver,
     qp: Option<QpSettings>,
     warm_start: bool,
+    progress: &mut dyn FnMut(u64, u64),
 ) -> Result<OuterLoopRun, Error> {
+    crate::limits::check(&crate::limits::BENCH_STEPS, "steps", steps)?;
     let start = schedule.at(0.0);
     let guess: FlatGuess<_, 2, 2> = FlatGuess {
         system: MechanicsInverse::new(params)?,
@@ -231,8 +271,16 @@ fn run_loop(
     let (mut failures, mut e_x, mut e_p) = (0u64, 0.0f64, 0.0f64);
     let (mut penalties, mut full_steps, mut trials) = (0usize, 0usize, 0u64);
     let ts = OUTER_SAMPLE_TIME_S;
+    let mut stopped_at_s = None;
     for k in 0..steps {
         let t = k as f64 * ts;
+        if crate::interrupt::requested() {
+            stopped_at_s = Some(t);
+            break;
+        }
+        if k % 100 == 0 {
+            progress(k as u64, steps as u64);
+        }
         let now = schedule.at(t);
         let mut p_mean = [0.0];
         let target = schedule_target(&nmpc, schedule, t, &mut p_mean, bounds);
@@ -291,6 +339,8 @@ fn run_loop(
             });
         }
     }
+    // Means over the samples run (all of them unless a signal stopped the loop).
+    let done = solve_us.len().max(1) as f64;
     Ok(OuterLoopRun {
         log,
         solve_us,
@@ -298,12 +348,13 @@ fn run_loop(
         failures,
         position_max_abs_m: e_x,
         mean_pressure_max_abs_bar: e_p,
-        mean_active_penalties: penalties as f64 / steps.max(1) as f64,
-        full_step_fraction: full_steps as f64 / steps.max(1) as f64,
-        mean_trials: trials as f64 / steps.max(1) as f64,
-        mean_active_bounds: active_bounds as f64 / steps.max(1) as f64,
+        mean_active_penalties: penalties as f64 / done,
+        full_step_fraction: full_steps as f64 / done,
+        mean_trials: trials as f64 / done,
+        mean_active_bounds: active_bounds as f64 / done,
         infeasible,
-        mean_qp_iterations: qp_iterations as f64 / steps.max(1) as f64,
+        mean_qp_iterations: qp_iterations as f64 / done,
+        stopped_at_s,
     })
 }
 

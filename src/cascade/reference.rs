@@ -108,6 +108,11 @@ impl Reference {
                 "the first row sets the initial values: its duration_s must be 0".into(),
             ));
         }
+        crate::limits::check(
+            &crate::limits::MOVES,
+            &format!("{}: rows", path.display()),
+            table.lines.len() - 1,
+        )?;
         let moves = (1..table.lines.len())
             .map(|k| Move {
                 t_s: table.columns[0][k],

@@ -93,6 +93,11 @@ pub fn read_waypoint_file(path: &Path, columns: &[&str]) -> Result<Reference, Er
             ),
         ));
     }
+    crate::limits::check(
+        &crate::limits::MOVES,
+        &format!("{}: waypoints", path.display()),
+        file.waypoints.len(),
+    )?;
     let waypoints: Vec<Waypoint> = file
         .waypoints
         .iter()

@@ -4,9 +4,7 @@
 //! bounds, the default) or the constrained Gauss-Newton QP variant (hard bounds) with its
 //! dense box or Clarabel back end.
 
-use crate::cascade::outer_loop::{
-    run_outer_loop_qp, run_outer_loop_with, OuterLoopRun, OuterSolver,
-};
+use crate::cascade::outer_loop::{run_outer_loop_with_progress, OuterLoopRun, OuterSolver};
 use crate::cascade::setpoints::Schedule;
 use crate::control::linear_axis_nmpc::OUTER_SAMPLE_TIME_S;
 use crate::control::linear_axis_nmpc::{outer_loop_qp_settings, outer_loop_settings};
@@ -126,6 +124,8 @@ fn nmpc(args: NmpcArgs) -> Result<(), Error> {
     };
     if args.print_settings {
         let s = outer_loop_settings(&params, args.horizon);
+        s.validate()
+            .map_err(|e| Error::invalid(e.field.clone(), e.reason))?;
         say!(
             "{}",
             serde_json::to_string_pretty(&s).expect("settings serialise")
@@ -135,6 +135,7 @@ fn nmpc(args: NmpcArgs) -> Result<(), Error> {
     if args.steps == 0 {
         return Err(Error::invalid("steps", "must be at least 1"));
     }
+    crate::limits::check(&crate::limits::BENCH_STEPS, "steps", args.steps)?;
     let settings = match &args.settings {
         Some(path) => {
             let text = std::fs::read_to_string(path).map_err(|e| Error::io(path, e))?;
@@ -145,7 +146,12 @@ fn nmpc(args: NmpcArgs) -> Result<(), Error> {
             })?;
             s
         }
-        None => outer_loop_settings(&params, args.horizon),
+        None => {
+            let s = outer_loop_settings(&params, args.horizon);
+            s.validate()
+                .map_err(|e| Error::invalid(e.field.clone(), e.reason))?;
+            s
+        }
     };
     let horizon = settings.horizon;
     let backend = match args.variant.as_str() {
@@ -195,16 +201,30 @@ fn nmpc(args: NmpcArgs) -> Result<(), Error> {
     };
     let schedule = Schedule::seed001_experiment();
     let budget_us = OUTER_SAMPLE_TIME_S * 1e6;
-    let ours = match &qp_settings {
-        None => run_outer_loop_with(
+    crate::interrupt::install()?;
+    // One timed closed loop with its progress bar (a SIGINT/SIGTERM ends it early).
+    let timed = |qp: Option<QpSettings>, solver: OuterSolver| {
+        let bar = super::sim::progress_bar(args.steps as u64);
+        let run = run_outer_loop_with_progress(
             &params,
             &schedule,
             settings.clone(),
+            qp,
             args.steps,
-            OuterSolver::Newton,
-        )?,
-        Some(q) => run_outer_loop_qp(&params, &schedule, settings.clone(), q.clone(), args.steps)?,
+            solver,
+            &mut |done, _| bar.set_position(done),
+        );
+        bar.finish_and_clear();
+        run
     };
+    let ours = timed(qp_settings.clone(), OuterSolver::Newton)?;
+    if let Some(t_s) = ours.stopped_at_s {
+        eprintln!(
+            "stopped by a signal after {} of {} samples (t = {t_s} s); the figures cover those",
+            ours.solve_us.len(),
+            args.steps
+        );
+    }
     let t = timing(&ours)?;
     let misses = ours.solve_us.iter().filter(|&&d| d > budget_us).count();
     let ours_moving = iterating_median(&ours);
@@ -212,7 +232,7 @@ fn nmpc(args: NmpcArgs) -> Result<(), Error> {
     say!(
         "{variant} NMPC, M = {}, {} samples: median {:.2} us, p99 {:.2} us, max {:.1} us; \
          {misses} deadline misses of {budget_us} us; {} failures",
-        args.horizon,
+        horizon,
         t.samples,
         t.median_us,
         t.p99_us,
@@ -266,16 +286,11 @@ fn nmpc(args: NmpcArgs) -> Result<(), Error> {
         "infeasible_qps": ours.infeasible,
         "mean_qp_iterations": ours.mean_qp_iterations,
         "pressure_range_bar": pressure_range(&ours),
+        "stopped_at_s": ours.stopped_at_s,
     });
     let mut peer_run = None;
-    if let Some(peer_settings) = peer {
-        let theirs = run_outer_loop_with(
-            &params,
-            &schedule,
-            settings.clone(),
-            args.steps,
-            OuterSolver::Open(peer_settings),
-        )?;
+    if let Some(peer_settings) = peer.filter(|_| ours.stopped_at_s.is_none()) {
+        let theirs = timed(None, OuterSolver::Open(peer_settings))?;
         let tp = timing(&theirs)?;
         let speedup = tp.median_us / t.median_us;
         let theirs_moving = iterating_median(&theirs);
@@ -328,5 +343,9 @@ fn nmpc(args: NmpcArgs) -> Result<(), Error> {
         )?;
         eprintln!("wrote {}", path.display());
     }
-    Ok(())
+    match ours.stopped_at_s {
+        // The figures above are the run's partial output; the exit status tells the stop.
+        Some(t_s) => Err(Error::Interrupted { t_s }),
+        None => Ok(()),
+    }
 }

@@ -42,6 +42,9 @@ pub(crate) fn cascade(args: CascadeArgs) -> Result<(), Error> {
             "bench cascade runs a linear-axis scenario (seed001, seed001-mismatch) at least once",
         ));
     }
+    crate::limits::check(&crate::limits::BENCH_RUNS, "runs", args.runs)?;
+    // Every run is a simulation that stops between samples on SIGINT/SIGTERM.
+    crate::interrupt::install()?;
     let params = RigParams::default_for(RigName::LinearAxis);
     let sample_time_s = 1e-3;
     let options = SimOptions {

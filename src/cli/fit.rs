@@ -243,6 +243,7 @@ pub(crate) fn run(action: FitAction) -> Result<(), Error> {
         FitAction::Pressure(a) => ("pressure", a),
         FitAction::Merge(m) => return crate::cli::fit_merge::run(*m),
     };
+    args.kind.check_sizes()?;
     let full = read_log(&args.log, kind, &args.columns)?;
     let (train, validation) = match (&args.validate, args.split) {
         (Some(path), _) => (full, Some(read_log(path, kind, &args.columns)?)),

@@ -108,6 +108,33 @@ pub(crate) fn pairs(x: &[f64], y: &[f64]) -> Vec<(f64, f64)> {
     x.iter().copied().zip(y.iter().copied()).collect()
 }
 
+impl KindArgs {
+    /// The degrees and operator counts against [`crate::limits::FIT_DEGREE`] and
+    /// [`crate::limits::FIT_OPERATORS`], before a log is read or a basis built.
+    pub(crate) fn check_sizes(&self) -> Result<(), Error> {
+        use crate::limits::{check, FIT_DEGREE, FIT_OPERATORS};
+        let degrees = [
+            ("f1_degree", Some(self.f1_degree as usize)),
+            ("f2_degree", Some(self.f2_degree as usize)),
+            ("p_degree", self.p_degree.map(|d| d as usize)),
+            ("dl_degree", self.dl_degree.map(|d| d as usize)),
+            ("g_degree", self.g_degree),
+        ];
+        for (field, d) in degrees {
+            check(&FIT_DEGREE, field, d.unwrap_or(0))?;
+        }
+        let counts = [
+            ("operators", self.operators),
+            ("thresholds", self.thresholds.as_ref().map(Vec::len)),
+            ("shift_factors", self.shift_factors.as_ref().map(Vec::len)),
+        ];
+        for (field, n) in counts {
+            check(&FIT_OPERATORS, field, n.unwrap_or(0))?;
+        }
+        Ok(())
+    }
+}
+
 /// Gauge pressure in Pa from a column whose unit is its name's suffix.
 pub(crate) fn gauge_pa(log: &LogData, j: usize, reference: &str) -> Result<Vec<f64>, Error> {
     let name = &log.names[j];

@@ -2,7 +2,7 @@
 //! controller, its log, plot and summary.
 
 use super::sim::{integrator, progress_bar, SimArgs};
-use crate::cascade::closed_loop::run_closed_loop_streamed;
+use crate::cascade::closed_loop::{run_closed_loop_streamed, simulated_s};
 use crate::cascade::controllers::{controller_for_scenario, controller_names, controllers_for};
 use crate::cascade::faults::Fault;
 use crate::cascade::feedforward::run_feedforward;
@@ -65,6 +65,7 @@ pub(super) fn run(args: &SimArgs) -> Result<SimSummary, Error> {
         }
     };
     let mut scenario = scenario;
+    crate::limits::check(&crate::limits::FAULTS, "fault", args.fault.len())?;
     for text in &args.fault {
         if rig != RigName::LinearAxis {
             return Err(Error::invalid(
@@ -156,6 +157,7 @@ pub(super) fn run(args: &SimArgs) -> Result<SimSummary, Error> {
                     "rig": rig.as_str(),
                     "scenario": scenario.name,
                     "controller": controller,
+                    "duration_s": simulated_s(log.rows() as u64, &options),
                     "samples": log.rows(),
                     "error": error.to_string(),
                 });
@@ -168,9 +170,13 @@ pub(super) fn run(args: &SimArgs) -> Result<SimSummary, Error> {
         Err(e) => return Err(e),
     };
     eprintln!(
-        "{:.1} s simulated in {:.3} s",
-        options.duration_s,
-        started.elapsed().as_secs_f64()
+        "{} s simulated in {:.3} s{}",
+        summary.duration_s,
+        started.elapsed().as_secs_f64(),
+        match stopped {
+            Some(_) => format!(" (stopped; {} s were asked for)", options.duration_s),
+            None => String::new(),
+        }
     );
     if let Some(path) = &args.log {
         if !streamed {

@@ -147,7 +147,7 @@ pub(crate) fn run_eval(args: EvalArgs) -> Result<(), Error> {
 
 /// Largest grid side: 10^4 x 10^4 = 10^8 syntheses is far beyond any scheduling need (the
 /// seed's table is 101 x 51), and it keeps the product of the sides far from overflow.
-const MAX_GRID_SIDE: usize = 10_000;
+const MAX_GRID_SIDE: usize = crate::limits::GRID_SIDE.max as usize;
 
 fn parse_grid(text: &str) -> Result<[usize; 2], Error> {
     let bad = || {

@@ -230,9 +230,10 @@ fn set_state<const N: usize>(x0: &mut SVector<f64, N>, x: &[f64]) -> Result<(), 
     Ok(())
 }
 
-/// Steps per sample so that `rate * h <= 1`.
+/// Steps per sample so that `rate * h <= 1`, within [`crate::limits::SUBSTEPS`].
 fn substeps_for(rate_per_s: f64, sample_time_s: f64) -> u32 {
-    (rate_per_s * sample_time_s).ceil().clamp(1.0, 1e6) as u32
+    let most = crate::limits::SUBSTEPS.max as f64;
+    (rate_per_s * sample_time_s).ceil().clamp(1.0, most) as u32
 }
 
 /// Column labels of a drive rig.

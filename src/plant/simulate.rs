@@ -83,7 +83,9 @@ impl SimOptions {
             Integrator::Fixed { substeps: 0, .. } => {
                 return Err(Error::invalid("substeps", "must be at least 1"))
             }
-            Integrator::Fixed { .. } => {}
+            Integrator::Fixed { substeps, .. } => {
+                crate::limits::check(&crate::limits::SUBSTEPS, "substeps", *substeps)?
+            }
         }
         Ok(())
     }
