@@ -121,8 +121,8 @@ pub const HALF_WINDOW: Limit = Limit {
     field: "half_window (fit pressure --half-window)",
     max: pamkit_identification::savgol::MAX_HALF_WINDOW as u64,
     unit: "samples",
-    reason: "a million samples each side is longer than any log the fits take, and keeps \
-             2 m + 1 far from overflow",
+    reason: "memory and time: the filter keeps (2 m + 1)^2 coefficients (8 MB at 500, 32 TB at \
+             the million allowed before); a 1 s window at 1 kHz, the default is 10",
 };
 
 /// The bounds of this crate, for the docs table.

@@ -9,9 +9,10 @@ use crate::error::FitError;
 use faer::Mat;
 use serde::{Deserialize, Serialize};
 
-/// Largest half window: a million samples each side is longer than any log the fits take, and
-/// it keeps `2 m + 1` far from overflow.
-pub const MAX_HALF_WINDOW: usize = 1_000_000;
+/// Largest half window (issue 22): the filter keeps `(2 m + 1)^2` coefficients, 8 MB at 500
+/// (a million, the bound before, asked for 32 TB and aborted); a 1001-sample window is 1 s at
+/// 1 kHz, far longer than a derivative filter needs (the default is 10).
+pub const MAX_HALF_WINDOW: usize = 500;
 /// Window and degree of the Savitzky-Golay filter.
 #[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields, default)]
