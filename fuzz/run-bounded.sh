@@ -9,7 +9,7 @@ set -eu
 cd "$(dirname "$0")"
 SECONDS_PER_TARGET="${1:-30}"
 export RUSTC_BOOTSTRAP=1
-TARGETS="csv_table rig_params hjb_system hjb_law hjb_table nmpc_settings nmpc_sample"
+TARGETS="csv_table rig_params hjb_system hjb_law hjb_table nmpc_settings nmpc_sample sizes_json"
 nice -n 19 cargo fuzz build -O
 for t in $TARGETS; do
     scratch="$(mktemp -d)"
