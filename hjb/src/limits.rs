@@ -88,9 +88,9 @@ mod tests {
                 pascal[i][j] = pascal[i - 1][j] + pascal[i][j - 1];
             }
         }
-        for n in 0..20 {
-            for d in 0..20u32 {
-                assert_eq!(monomials_up_to(n, d), pascal[n][d as usize], "n {n} d {d}");
+        for (n, row) in pascal.iter().enumerate().take(20) {
+            for (d, &c) in row.iter().enumerate().take(20) {
+                assert_eq!(monomials_up_to(n, d as u32), c, "n {n} d {d}");
             }
         }
         assert_eq!(monomials_up_to(usize::MAX, u32::MAX), u128::MAX);
