@@ -59,6 +59,26 @@ pub const GRID_SIDE: Limit = Limit {
              by `axes.points` below, the seed's table is 101 x 51",
 };
 
+/// Taylor degree of the pressure-loop problem (`synth pressure-table --settings`
+/// `taylor_degree`).
+pub const TAYLOR_DEGREE: Limit = Limit {
+    field: "taylor_degree (pressure-loop settings)",
+    max: 40,
+    unit: "degree",
+    reason: "time: the expansion in (xi, nu) truncated at degree d has (d + 1)(d + 2) / 2 terms \
+             and each product costs their square, at every grid point; the seed uses 5 and the \
+             synthesis needs at most degree + 1 = 33",
+};
+
+/// Scheduling points of the gain-scheduled LQR (`GainScheduleSettings::points`).
+pub const SCHEDULE_POINTS: Limit = Limit {
+    field: "points (GainScheduleSettings)",
+    max: 100_000,
+    unit: "scheduling points",
+    reason: "time and memory: one Riccati solve (milliseconds) and a gain of a few hundred \
+             bytes per point; seed 000 schedules 13",
+};
+
 /// Faults injected into one run (`--fault`, repeated).
 pub const FAULTS: Limit = Limit {
     field: "fault (--fault)",
@@ -132,6 +152,8 @@ pub const LIMITS: &[Limit] = &[
     BENCH_STEPS,
     BENCH_RUNS,
     GRID_SIDE,
+    TAYLOR_DEGREE,
+    SCHEDULE_POINTS,
     FAULTS,
     MOVES,
     CSV_BYTES,

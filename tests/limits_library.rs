@@ -99,3 +99,49 @@ fn smoothness_and_half_window_at_and_past_the_bound() {
     let e = filter(HALF_WINDOW.max + 1).unwrap_err().to_string();
     assert!(e.contains("half_window <= 500") && e.contains("501"), "{e}");
 }
+
+#[test]
+fn pressure_loop_degrees_at_and_past_the_bound() {
+    use pamkit::control::pressure_loop::{PressureLoop, PressureLoopSettings};
+    use pamkit::limits::TAYLOR_DEGREE;
+    use pamkit::plant::linear_axis::LinearAxisParams;
+    let params = LinearAxisParams::default();
+    let with = |taylor_degree: u64, degree: u32| {
+        PressureLoop::new(
+            &params,
+            PressureLoopSettings {
+                taylor_degree: taylor_degree as u32,
+                degree,
+                ..PressureLoopSettings::default()
+            },
+        )
+    };
+    assert!(with(TAYLOR_DEGREE.max, 3).is_ok());
+    let e = with(TAYLOR_DEGREE.max + 1, 3).unwrap_err().to_string();
+    assert!(
+        e.contains("taylor_degree`") && e.contains("41 degree; at most 40"),
+        "{e}"
+    );
+    // `degree + 1` overflowed (a panic in debug builds) before the bound was checked.
+    let e = with(5, u32::MAX).unwrap_err().to_string();
+    assert!(e.contains("degree`") && e.contains("at most 32"), "{e}");
+}
+
+#[test]
+fn gain_schedule_points_at_and_past_the_bound() {
+    use pamkit::control::gain_scheduled_lqr::GainScheduleSettings;
+    use pamkit::limits::SCHEDULE_POINTS;
+    let with = |points: u64| GainScheduleSettings {
+        points: points as usize,
+        ..GainScheduleSettings::default()
+    };
+    assert!(with(SCHEDULE_POINTS.max).validate().is_ok());
+    let e = with(SCHEDULE_POINTS.max + 1)
+        .validate()
+        .unwrap_err()
+        .to_string();
+    assert!(
+        e.contains("points`") && e.contains("100001 scheduling points"),
+        "{e}"
+    );
+}

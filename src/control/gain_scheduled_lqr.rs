@@ -80,7 +80,7 @@ impl GainScheduleSettings {
                 "needs schedule_max_m > schedule_min_m and at least 2 points",
             ));
         }
-        Ok(())
+        crate::limits::check(&crate::limits::SCHEDULE_POINTS, "points", self.points)
     }
 }
 

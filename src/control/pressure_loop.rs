@@ -107,6 +107,13 @@ impl PressureLoop {
         let drive = params.build()?;
         require_positive("expansion_pressure_bar", settings.expansion_pressure_bar)?;
         require_positive("pressure_tolerance_bar", settings.pressure_tolerance_bar)?;
+        // Both degrees size every grid point's polynomials (and `degree + 1` must not overflow).
+        crate::limits::check(&pamkit_hjb::limits::DEGREE, "degree", settings.degree)?;
+        crate::limits::check(
+            &crate::limits::TAYLOR_DEGREE,
+            "taylor_degree",
+            settings.taylor_degree,
+        )?;
         if settings.taylor_degree < settings.degree + 1 {
             return Err(Error::invalid(
                 "taylor_degree",
