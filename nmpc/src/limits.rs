@@ -28,10 +28,11 @@ pub const ERROR_ROWS: Limit = Limit {
 /// Newton iterations per sample (and SQP iterations of the QP variant).
 pub const ITERATIONS: Limit = Limit {
     field: "iterations, mode.iterations",
-    max: 100,
+    max: 1000,
     unit: "iterations per sample",
-    reason: "time: each is a full Gauss-Newton step (up to a second at the largest horizon); \
-             Newton converges in a few, the seed performs one",
+    reason: "time: each is a full Gauss-Newton step (about 0.1 ms at the seed's horizon 15, \
+             so 1000 stay within a 5 ms sample's order; `time_limit_s` caps the wall time); \
+             the seed performs one",
 };
 
 /// Armijo step halvings per iteration.
