@@ -115,6 +115,7 @@ pub(crate) fn run(action: FitAction) -> Result<(), Error> {
         FitAction::Pressure(a) => ("pressure", a),
         FitAction::Merge(m) => return crate::cli::fit_merge::run(*m),
     };
+    args.kind.check_sizes()?;
     let logs = sources(&args.log, &args.variable, &args.mat_columns)?;
     let mut runs = logs
         .iter()
