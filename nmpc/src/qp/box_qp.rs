@@ -14,7 +14,10 @@
 //! The working set of the last solve is the warm start of the next (shifted with the
 //! horizon by [`QpSolver::shift`]). Every buffer is allocated in [`BoxQp::new`].
 
-use super::{reset_working, shift_working, Bound, CondensedQp, QpOutcome, QpSolver, QpStatus};
+use super::{
+    bounds_cross, reset_working, shift_working, start_in_box, Bound, CondensedQp, QpOutcome,
+    QpSolver, QpStatus,
+};
 use crate::cholesky::{dot, factor, solve};
 
 /// The active-set solver for up to `capacity` variables.
@@ -146,25 +149,18 @@ impl QpSolver for BoxQp {
         {
             return outcome;
         }
-        if (0..n).any(|i| qp.lower[i] > qp.upper[i]) {
-            // z = (+1 on x_i <= upper_i, +1 on -x_i <= -lower_i): A^T z = 0 exactly and
-            // b^T z = upper_i - lower_i < 0.
+        if bounds_cross(&qp.lower[..n], &qp.upper[..n]) {
             outcome.status = QpStatus::PrimalInfeasible;
             outcome.certificate_residual = 0.0;
             return outcome;
         }
         // Start: the previous working set, everything else clamped into the box.
-        for (i, xi) in x.iter_mut().enumerate().take(n) {
-            let (lo, hi) = (qp.lower[i], qp.upper[i]);
-            if lo == hi {
-                self.working[i] = Bound::Lower;
-            }
-            *xi = match self.working[i] {
-                Bound::Lower => lo,
-                Bound::Upper => hi,
-                Bound::Free => xi.clamp(lo, hi),
-            };
-        }
+        start_in_box(
+            &mut x[..n],
+            &mut self.working[..n],
+            &qp.lower[..n],
+            &qp.upper[..n],
+        );
         if !self.refactor(&qp.hessian, n) {
             // A degenerate warm start cannot make H_FF singular (H > 0): H itself is not
             // positive definite.

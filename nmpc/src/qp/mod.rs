@@ -53,6 +53,29 @@ pub(crate) fn shift_working(working: &mut [Bound], m: usize) {
     }
 }
 
+/// Whether some variable's bounds cross (`lower_i > upper_i`): the box is empty, with the
+/// certificate `z = (+1 on x_i <= upper_i, +1 on -x_i <= -lower_i)`, for which `A^T z = 0`
+/// exactly and `b^T z = upper_i - lower_i < 0`.
+pub(crate) fn bounds_cross(lower: &[f64], upper: &[f64]) -> bool {
+    lower.iter().zip(upper).any(|(lo, hi)| lo > hi)
+}
+
+/// The active-set start: variables in the working set on their bound (a fixed variable,
+/// `lower_i == upper_i`, enters it at its lower bound), every other one clamped into the box.
+pub(crate) fn start_in_box(x: &mut [f64], working: &mut [Bound], lower: &[f64], upper: &[f64]) {
+    for (i, xi) in x.iter_mut().enumerate() {
+        let (lo, hi) = (lower[i], upper[i]);
+        if lo == hi {
+            working[i] = Bound::Lower;
+        }
+        *xi = match working[i] {
+            Bound::Lower => lo,
+            Bound::Upper => hi,
+            Bound::Free => xi.clamp(lo, hi),
+        };
+    }
+}
+
 /// Frees every variable of a working set.
 pub(crate) fn reset_working(working: &mut [Bound]) {
     working.iter_mut().for_each(|b| *b = Bound::Free);

@@ -35,7 +35,10 @@
 //! [`RiccatiQp::new`].
 
 use super::RELATIVE_TOLERANCE;
-use super::{reset_working, shift_working, Bound, QpOutcome, QpSolver, QpStatus, StageQp};
+use super::{
+    bounds_cross, reset_working, shift_working, start_in_box, Bound, QpOutcome, QpSolver, QpStatus,
+    StageQp,
+};
 use crate::cholesky::factor;
 
 /// The stage dimensions of a [`RiccatiQp`]: states `nx`, inputs `nu`, augmented state `na`
@@ -438,23 +441,17 @@ impl<D: StageDims> QpSolver<StageQp> for RiccatiQp<D> {
         if qp.has_general_rows() || x.len() < n || !qp.is_finite() {
             return outcome;
         }
-        if (0..n).any(|i| qp.lower[i] > qp.upper[i]) {
-            // The certificate of `BoxQp`: A^T z = 0 exactly, b^T z = upper_i - lower_i < 0.
+        if bounds_cross(&qp.lower[..n], &qp.upper[..n]) {
             outcome.status = QpStatus::PrimalInfeasible;
             outcome.certificate_residual = 0.0;
             return outcome;
         }
-        for (i, xi) in x.iter_mut().enumerate().take(n) {
-            let (lo, hi) = (qp.lower[i], qp.upper[i]);
-            if lo == hi {
-                self.working[i] = Bound::Lower;
-            }
-            *xi = match self.working[i] {
-                Bound::Lower => lo,
-                Bound::Upper => hi,
-                Bound::Free => xi.clamp(lo, hi),
-            };
-        }
+        start_in_box(
+            &mut x[..n],
+            &mut self.working[..n],
+            &qp.lower[..n],
+            &qp.upper[..n],
+        );
         self.prepare(qp);
         self.pm[h * na * na..].copy_from_slice(&self.qa[h * na * na..]);
         self.pv[h * na..].copy_from_slice(&self.qv[h * na..]);
