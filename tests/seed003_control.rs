@@ -6,6 +6,7 @@ use pamkit::cascade::closed_loop::{run_closed_loop, ClosedLoopRun};
 use pamkit::cascade::controllers::controller_for;
 use pamkit::cascade::scenario::{Scenario, ScenarioName};
 use pamkit::control::adaptive_backstepping::OuterGains;
+use pamkit::control::seed003_cascade::{InnerLoop, Seed003Cascade};
 use pamkit::plant::high_speed_axis::HighSpeedAxisParams;
 use pamkit::plant::integrate::FixedMethod;
 use pamkit::plant::simulate::{Integrator, SimOptions};
@@ -218,6 +219,20 @@ fn mismatch_targets_and_the_fig5_ordering_hold() {
     // The pressure estimate halves the valve noise of the cascade on the measured pressures
     // (0.64 V; 0.34 V measured, issue 16).
     assert!(hf_rms_v < 0.45, "valve HF RMS {hf_rms_v} V");
+    // The same cascade on the measured pressures, as the seed: at least 1.5x the noise.
+    let mut seed = Seed003Cascade::new(
+        "adaptive-backstepping-aspi",
+        &HighSpeedAxisParams::default(),
+        InnerLoop::Pressure,
+        true,
+        true,
+        1e-3,
+    )
+    .unwrap()
+    .on_measured_pressures();
+    let raw = run_closed_loop(&params, &scenario, &mut seed, &options, &mut |_, _| {}).unwrap();
+    let raw_hf = raw.summary.effort.as_ref().unwrap().worst.input_hf_rms;
+    assert!(raw_hf > 1.5 * hf_rms_v, "{raw_hf} V against {hf_rms_v} V");
     println!("a {a:?}\nb {b:?}\nc {c:?}");
     assert!(a.max_error_moving_m <= 2e-3, "{a:?}");
     assert!(a.steady_state_error_m < 0.2e-3, "{a:?}");
