@@ -177,6 +177,17 @@ pub fn write_atomically(
         _ => std::path::PathBuf::from("."),
     };
     std::fs::create_dir_all(&parent).map_err(|e| Error::io(&parent, e))?;
+    if std::fs::metadata(path).is_ok_and(|m| !m.is_file() && !m.is_dir()) {
+        // A device or a FIFO (`--report /dev/null`): written in place. A file renamed over it
+        // would replace the device itself (as root, /dev/null became a regular file).
+        let result = (|| {
+            let file = std::fs::OpenOptions::new().write(true).open(path)?;
+            let mut buf = std::io::BufWriter::new(file);
+            write(&mut buf)?;
+            buf.flush()
+        })();
+        return result.map_err(|e| Error::io(path, e));
+    }
     let file_name = path
         .file_name()
         .ok_or_else(|| Error::io(path, std::io::Error::other("not a file path")))?;
@@ -198,6 +209,18 @@ pub fn write_atomically(
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[cfg(unix)]
+    #[test]
+    fn writing_to_a_device_writes_in_place_and_keeps_the_device() {
+        // Regression: the temporary file was renamed over /dev/null, replacing the device.
+        use std::os::unix::fs::FileTypeExt;
+        let null = Path::new("/dev/null");
+        write_atomically(null, |w| writeln!(w, "discarded")).unwrap();
+        let kind = std::fs::metadata(null).unwrap().file_type();
+        assert!(kind.is_char_device(), "/dev/null is no longer a device");
+        assert!(!Path::new("/dev/.null.partial").exists());
+    }
 
     #[test]
     fn errors_name_the_line_and_column() {
