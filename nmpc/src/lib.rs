@@ -37,11 +37,13 @@
 //! working-set change) and Clarabel on the banded KKT system for general constraints.
 //!
 //! Layout: [`dynamics`] (model traits, discretisations), [`settings`], [`target`], [`guess`]
-//! (initial sequences), `workspace` (prediction, error, chain-rule Jacobian), [`solver`] (the
-//! iteration), [`cholesky`], [`status`], [`timing`]; the QP variant: [`qp_settings`], `qp_assembly`
+//! (initial sequences), `workspace` (prediction, error, chain-rule Jacobian), `sequence` (the
+//! input sequence's upkeep shared by both iterations: reset, warm start, trial, shift,
+//! fallback), [`solver`] (the iteration), [`cholesky`], [`status`], [`timing`]; the QP variant: [`qp_settings`], `qp_assembly`
 //! (the condensed QP), `stage_assembly` (the stage-wise QP), [`qp`] (the QPs and their back
 //! ends), [`qp_nmpc`] (the iteration).
 
+mod accessors;
 pub mod cholesky;
 pub mod dynamics;
 pub mod guess;
@@ -50,6 +52,7 @@ pub mod qp;
 mod qp_assembly;
 pub mod qp_nmpc;
 pub mod qp_settings;
+mod sequence;
 pub mod settings;
 pub mod solver;
 mod stage_assembly;

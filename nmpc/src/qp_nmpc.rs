@@ -16,6 +16,7 @@
 //! input and the QP warm start forgotten. With no active constraint and `R = mu I` the step
 //! is the regularised Newton step `-J^T (J J^T + mu I)^-1 e` of eq. 27-29.
 
+use crate::accessors::shared_accessors;
 use crate::dynamics::DiscreteModel;
 use crate::guess::InitialGuess;
 use crate::qp::{
@@ -24,8 +25,9 @@ use crate::qp::{
 };
 use crate::qp_assembly::{assemble, general_rows, input_bounds, linearised, rate_merit};
 use crate::qp_settings::{QpBackendKind, QpMode, QpSettings};
+use crate::sequence::{after_failure, InputSequence};
 use crate::settings::{NmpcSettings, SettingsError};
-use crate::solver::{check_target, shift_sequence, TargetError};
+use crate::solver::{check_target, TargetError};
 use crate::stage_assembly::{assemble_stages, linearised_stages, stage_shape};
 use crate::status::{SolveInfo, Status};
 use crate::target::Target;
@@ -152,12 +154,8 @@ pub struct QpNmpc<const N: usize, const M: usize, D> {
     sens: Vec<f64>,
     backend: Backend<N, M>,
     du: Vec<f64>,
-    sequence: Vec<SVector<f64, M>>,
-    trial: Vec<SVector<f64, M>>,
+    inputs: InputSequence<M>,
     previous_input: SVector<f64, M>,
-    consecutive_failures: u32,
-    fallbacks: u64,
-    resets: u64,
     report: QpReport,
 }
 
@@ -165,8 +163,8 @@ impl<const N: usize, const M: usize, D> std::fmt::Debug for QpNmpc<N, M, D> {
     fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
         f.debug_struct("QpNmpc")
             .field("qp_settings", &self.qp_settings)
-            .field("fallbacks", &self.fallbacks)
-            .field("resets", &self.resets)
+            .field("fallbacks", &self.inputs.fallbacks())
+            .field("resets", &self.inputs.resets())
             .finish_non_exhaustive()
     }
 }
@@ -230,12 +228,8 @@ impl<const N: usize, const M: usize, D: DiscreteModel<N, M>> QpNmpc<N, M, D> {
             stage,
             backend,
             du: vec![0.0; cols],
-            sequence: vec![u0; h],
-            trial: vec![u0; h],
+            inputs: InputSequence::new(u0, h),
             previous_input: u0,
-            consecutive_failures: 0,
-            fallbacks: 0,
-            resets: 0,
             report: QpReport::NONE,
         })
     }
@@ -250,34 +244,16 @@ impl<const N: usize, const M: usize, D: DiscreteModel<N, M>> QpNmpc<N, M, D> {
         &self.qp_settings
     }
 
-    /// The model.
-    pub fn model(&self) -> &D {
-        &self.model
-    }
-
-    /// The model, mutable (e.g. to update a disturbance estimate it carries).
-    pub fn model_mut(&mut self) -> &mut D {
-        &mut self.model
-    }
-
-    /// The current (already shifted) input sequence.
-    pub fn sequence(&self) -> &[SVector<f64, M>] {
-        &self.sequence
-    }
+    shared_accessors!();
 
     /// The states predicted along the sequence by the last linearisation.
     pub fn predicted_states(&self) -> &[SVector<f64, N>] {
         &self.work.states
     }
 
-    /// Samples that fell back to the previous sequence so far.
-    pub fn fallbacks(&self) -> u64 {
-        self.fallbacks
-    }
-
     /// Resets after repeated failures so far.
     pub fn resets(&self) -> u64 {
-        self.resets
+        self.inputs.resets()
     }
 
     /// What the QP did in the last solve.
@@ -312,15 +288,11 @@ impl<const N: usize, const M: usize, D: DiscreteModel<N, M>> QpNmpc<N, M, D> {
         sequence: &[SVector<f64, M>],
         previous: SVector<f64, M>,
     ) -> bool {
-        let finite = |u: &SVector<f64, M>| u.iter().all(|v| v.is_finite());
-        if sequence.len() != self.sequence.len()
-            || !sequence.iter().all(finite)
-            || !finite(&previous)
+        let settings = &self.settings;
+        if !previous.iter().all(|v| v.is_finite())
+            || !self.inputs.replace(sequence, |u| clamp(settings, u))
         {
             return false;
-        }
-        for (s, u) in self.sequence.iter_mut().zip(sequence) {
-            *s = clamp(&self.settings, *u);
         }
         self.previous_input = previous;
         self.backend.reset();
@@ -330,31 +302,17 @@ impl<const N: usize, const M: usize, D: DiscreteModel<N, M>> QpNmpc<N, M, D> {
     /// Sets every element of the sequence to `u` (clamped into the bounds) and forgets the
     /// warm start (refused, `false`, if `u` is not finite).
     pub fn reset(&mut self, u: SVector<f64, M>) -> bool {
-        if !u.iter().all(|v| v.is_finite()) {
-            return false;
+        let settings = &self.settings;
+        let done = self.inputs.reset(u, |u| clamp(settings, u));
+        if done {
+            self.backend.reset();
         }
-        let u = clamp(&self.settings, u);
-        self.sequence.iter_mut().for_each(|s| *s = u);
-        self.backend.reset();
-        true
+        done
     }
 
-    /// Replaces the sequence by an inverse-model guess (seed 001 modification 2), clamped into
-    /// the bounds; a guess with a non-finite entry is refused and `false` returned.
-    pub fn warm_start(
-        &mut self,
-        guess: &dyn InitialGuess<M>,
-        t_s: f64,
-        sample_time_s: f64,
-    ) -> bool {
-        guess.fill(t_s, sample_time_s, &mut self.trial);
-        if !self.trial.iter().all(|u| u.iter().all(|v| v.is_finite())) {
-            return false;
-        }
-        for (s, u) in self.sequence.iter_mut().zip(&self.trial) {
-            *s = clamp(&self.settings, *u);
-        }
-        true
+    /// The QP form's inputs are clamped into the hard bounds.
+    fn project(settings: &NmpcSettings<N, M>, u: SVector<f64, M>) -> SVector<f64, M> {
+        clamp(settings, u)
     }
 
     /// One sample: improves the sequence from state `x`, returns the input to apply and what
@@ -370,29 +328,29 @@ impl<const N: usize, const M: usize, D: DiscreteModel<N, M>> QpNmpc<N, M, D> {
         let started = self.settings.time_limit_s.map(|_| Instant::now());
         self.report = QpReport::NONE;
         let info = self.iterate(x, target, started);
-        if info.status.is_fallback() {
-            self.fallbacks += 1;
-            self.consecutive_failures += 1;
-            if self.consecutive_failures >= self.qp_settings.failures_before_reset
-                && self.reset(target.tail_input)
-            {
-                self.resets += 1;
-                self.consecutive_failures = 0;
-                self.report.reset = true;
-            }
-        } else {
-            self.consecutive_failures = 0;
+        let (settings, reset_after) = (&self.settings, self.qp_settings.failures_before_reset);
+        let done = self.inputs.finish(
+            info.status,
+            target.tail_input,
+            Some(reset_after),
+            |u| clamp(settings, u),
+        );
+        if done.reset {
+            // Repeated failures: the QP warm start is forgotten with the sequence.
+            self.backend.reset();
+            self.report.reset = true;
         }
-        let applied = self.sequence[0];
-        self.previous_input = applied;
-        let tail = clamp(&self.settings, target.tail_input);
-        shift_sequence(&mut self.sequence, tail);
+        self.previous_input = done.applied;
         self.backend.shift(M);
-        Ok((applied, info))
+        Ok((done.applied, info))
     }
 
     fn merit(&mut self, target: &Target<'_, N, M>, trial: bool) -> f64 {
-        let u = if trial { &self.trial } else { &self.sequence };
+        let u = if trial {
+            &self.inputs.trial
+        } else {
+            &self.inputs.current
+        };
         self.work.error(&self.settings, target, u)
             + rate_merit(&self.qp_settings, u, &self.previous_input)
     }
@@ -403,26 +361,13 @@ impl<const N: usize, const M: usize, D: DiscreteModel<N, M>> QpNmpc<N, M, D> {
         target: &Target<'_, N, M>,
         started: Option<Instant>,
     ) -> SolveInfo {
-        let mut info = SolveInfo {
-            status: Status::NonFinite,
-            iterations: 0,
-            initial_error: f64::NAN,
-            final_error: f64::NAN,
-            regularisation: self.qp_settings.step_weight,
-            step_width: 0.0,
-            active_penalties: 0,
-            trials: 0,
-        };
-        let finite_inputs = self
-            .sequence
-            .iter()
-            .all(|u| u.iter().all(|v| v.is_finite()));
-        if !x.iter().all(|v| v.is_finite()) || !target.is_finite() || !finite_inputs {
+        let mut info = SolveInfo::not_started(self.qp_settings.step_weight);
+        if !self.inputs.can_start(x, target) {
             return info;
         }
         if self
             .work
-            .predict(&self.model, x, &self.sequence, true)
+            .predict(&self.model, x, &self.inputs.current, true)
             .is_err()
         {
             return info;
@@ -455,7 +400,7 @@ impl<const N: usize, const M: usize, D: DiscreteModel<N, M>> QpNmpc<N, M, D> {
                 let (lower, upper) = (&mut self.qp.lower, &mut self.qp.upper);
                 input_bounds(
                     &self.settings,
-                    &self.sequence,
+                    &self.inputs.current,
                     self.work.horizon,
                     lower,
                     upper,
@@ -464,7 +409,7 @@ impl<const N: usize, const M: usize, D: DiscreteModel<N, M>> QpNmpc<N, M, D> {
                     &self.work,
                     &self.settings,
                     &self.qp_settings,
-                    &self.sequence,
+                    &self.inputs.current,
                     &self.previous_input,
                     target,
                     &mut self.stage,
@@ -475,7 +420,7 @@ impl<const N: usize, const M: usize, D: DiscreteModel<N, M>> QpNmpc<N, M, D> {
                     &self.work,
                     &self.settings,
                     &self.qp_settings,
-                    &self.sequence,
+                    &self.inputs.current,
                     &self.previous_input,
                     target,
                     &mut self.sens,
@@ -498,11 +443,7 @@ impl<const N: usize, const M: usize, D: DiscreteModel<N, M>> QpNmpc<N, M, D> {
                 } else {
                     Status::NumericalError
                 };
-                info.status = if improved {
-                    Status::IterationLimit
-                } else {
-                    failed
-                };
+                info.status = after_failure(improved, failed);
                 break;
             }
             let qp = &self.qp;
@@ -532,7 +473,7 @@ impl<const N: usize, const M: usize, D: DiscreteModel<N, M>> QpNmpc<N, M, D> {
             let step_norm = self.du.iter().fold(0.0f64, |m, d| m.max(d.abs()));
             let qp_status = Status::from_qp(outcome.status, Status::IterationLimit);
             if self.qp_settings.mode == QpMode::Rti {
-                for (i, u) in self.sequence.iter_mut().enumerate() {
+                for (i, u) in self.inputs.current.iter_mut().enumerate() {
                     for j in 0..M {
                         u[j] += scale[j] * self.du[i * M + j];
                     }
@@ -546,15 +487,11 @@ impl<const N: usize, const M: usize, D: DiscreteModel<N, M>> QpNmpc<N, M, D> {
             }
             // SQP: Armijo on the merit (seed 001 eq. 30).
             let (work, model, settings) = (&mut self.work, &self.model, &self.settings);
-            let (trial, sequence, du) = (&mut self.trial, &self.sequence, &self.du);
+            let (inputs, du) = (&mut self.inputs, &self.du);
             let (q, previous) = (&self.qp_settings, &self.previous_input);
             let (accepted, evaluations) = settings.line_search.search(merit, slope, |eta| {
-                for (i, (t, u)) in trial.iter_mut().zip(sequence).enumerate() {
-                    for j in 0..M {
-                        t[j] = u[j] + eta * scale[j] * du[i * M + j];
-                    }
-                    *t = clamp(settings, *t);
-                }
+                inputs.set_trial(eta, &scale, du, |u| clamp(settings, u));
+                let trial = &inputs.trial;
                 if work.predict(model, x, trial, false).is_ok() {
                     work.error(settings, target, trial) + rate_merit(q, trial, previous)
                 } else {
@@ -563,15 +500,11 @@ impl<const N: usize, const M: usize, D: DiscreteModel<N, M>> QpNmpc<N, M, D> {
             });
             info.trials += evaluations;
             let Some((eta, trial_merit)) = accepted else {
-                info.status = if improved {
-                    Status::IterationLimit
-                } else {
-                    Status::LineSearchFailed
-                };
+                info.status = after_failure(improved, Status::LineSearchFailed);
                 break;
             };
             improved = true;
-            std::mem::swap(&mut self.sequence, &mut self.trial);
+            self.inputs.accept_trial();
             merit = trial_merit;
             info.step_width = eta;
             info.final_error = (2.0 * merit).sqrt();
@@ -585,7 +518,7 @@ impl<const N: usize, const M: usize, D: DiscreteModel<N, M>> QpNmpc<N, M, D> {
             if iteration + 1 < iterations {
                 if self
                     .work
-                    .predict(&self.model, x, &self.sequence, true)
+                    .predict(&self.model, x, &self.inputs.current, true)
                     .is_err()
                 {
                     info.status = Status::NonFinite;

@@ -9,9 +9,11 @@
 //!   u_k = first M elements of v;  shift v, insert u_d at the tail  (eq. 31-33)
 //! ```
 
+use crate::accessors::shared_accessors;
 use crate::cholesky::{factor, solve};
 use crate::dynamics::DiscreteModel;
 use crate::guess::InitialGuess;
+use crate::sequence::{after_failure, InputSequence};
 use crate::settings::{NmpcSettings, Regularisation, SettingsError};
 use crate::status::{SolveInfo, Status};
 use crate::target::Target;
@@ -25,10 +27,8 @@ pub struct Nmpc<const N: usize, const M: usize, D> {
     model: D,
     settings: NmpcSettings<N, M>,
     work: Workspace<N, M>,
-    sequence: Vec<SVector<f64, M>>,
-    trial: Vec<SVector<f64, M>>,
+    inputs: InputSequence<M>,
     mu_relative: f64,
-    fallbacks: u64,
 }
 
 /// A target does not match the settings (a slice of the wrong length).
@@ -88,10 +88,8 @@ impl<const N: usize, const M: usize, D: DiscreteModel<N, M>> Nmpc<N, M, D> {
             work: Workspace::new(&settings),
             model,
             settings,
-            sequence: vec![initial_input; h],
-            trial: vec![initial_input; h],
+            inputs: InputSequence::new(initial_input, h),
             mu_relative,
-            fallbacks: 0,
         })
     }
 
@@ -100,29 +98,11 @@ impl<const N: usize, const M: usize, D: DiscreteModel<N, M>> Nmpc<N, M, D> {
         &self.settings
     }
 
-    /// The model (for example to update a disturbance estimate it carries).
-    pub fn model_mut(&mut self) -> &mut D {
-        &mut self.model
-    }
-
-    /// The model.
-    pub fn model(&self) -> &D {
-        &self.model
-    }
-
-    /// The current (already shifted) input sequence: the warm start of the next solve.
-    pub fn sequence(&self) -> &[SVector<f64, M>] {
-        &self.sequence
-    }
+    shared_accessors!();
 
     /// The states predicted along the sequence by the last solve's final evaluation.
     pub fn predicted_states(&self) -> &[SVector<f64, N>] {
         &self.work.states
-    }
-
-    /// How many solves fell back to the previous sequence so far.
-    pub fn fallbacks(&self) -> u64 {
-        self.fallbacks
     }
 
     /// The weighted error `e` and its Jacobian `J` (row-major, `rows x cols`, with respect to
@@ -135,8 +115,9 @@ impl<const N: usize, const M: usize, D: DiscreteModel<N, M>> Nmpc<N, M, D> {
     ) -> Option<Linearisation> {
         self.check_target(target).ok()?;
         let w = &mut self.work;
-        w.predict(&self.model, x, &self.sequence, true).ok()?;
-        w.error(&self.settings, target, &self.sequence);
+        let u = &self.inputs.current;
+        w.predict(&self.model, x, u, true).ok()?;
+        w.error(&self.settings, target, u);
         w.jacobian(&self.settings);
         let (rows, cols) = (w.rows, w.cols());
         Some(Linearisation {
@@ -167,15 +148,15 @@ impl<const N: usize, const M: usize, D: DiscreteModel<N, M>> Nmpc<N, M, D> {
             return None;
         }
         let scale = self.settings.input_scale;
-        for (i, t) in self.trial.iter_mut().enumerate() {
+        let trial = &mut self.inputs.trial;
+        for (i, t) in trial.iter_mut().enumerate() {
             for j in 0..M {
                 t[j] = u_scaled[i * M + j] * scale[j];
             }
         }
         let w = &mut self.work;
-        w.predict(&self.model, x, &self.trial, gradient.is_some())
-            .ok()?;
-        let merit = w.error(&self.settings, target, &self.trial);
+        w.predict(&self.model, x, trial, gradient.is_some()).ok()?;
+        let merit = w.error(&self.settings, target, trial);
         if let Some(g) = gradient {
             w.jacobian(&self.settings);
             let err = std::mem::take(&mut w.err);
@@ -188,31 +169,12 @@ impl<const N: usize, const M: usize, D: DiscreteModel<N, M>> Nmpc<N, M, D> {
     /// Sets every element of the sequence to `u` (refused, returning `false`, if `u` is not
     /// finite).
     pub fn reset(&mut self, u: SVector<f64, M>) -> bool {
-        let finite = u.iter().all(|v| v.is_finite());
-        if finite {
-            self.sequence.iter_mut().for_each(|s| *s = u);
-        }
-        finite
+        self.inputs.reset(u, |u| u)
     }
 
-    /// Replaces the sequence by an inverse-model guess (seed 001 modification 2). A guess with
-    /// a non-finite entry is refused (the sequence is kept) and `false` returned.
-    pub fn warm_start(
-        &mut self,
-        guess: &dyn InitialGuess<M>,
-        t_s: f64,
-        sample_time_s: f64,
-    ) -> bool {
-        self.trial.copy_from_slice(&self.sequence);
-        guess.fill(t_s, sample_time_s, &mut self.sequence);
-        let finite = self
-            .sequence
-            .iter()
-            .all(|u| u.iter().all(|v| v.is_finite()));
-        if !finite {
-            self.sequence.copy_from_slice(&self.trial);
-        }
-        finite
+    /// The penalty form keeps inputs as they are (the bounds are penalties, eq. 38-39).
+    fn project(_settings: &NmpcSettings<N, M>, u: SVector<f64, M>) -> SVector<f64, M> {
+        u
     }
 
     /// One NMPC sample: improves the sequence from state `x`, returns the input to apply now
@@ -228,20 +190,14 @@ impl<const N: usize, const M: usize, D: DiscreteModel<N, M>> Nmpc<N, M, D> {
         self.check_target(target)?;
         let started = self.settings.time_limit_s.map(|_| Instant::now());
         let info = self.iterate(x, target, started);
-        if info.status.is_fallback() {
-            self.fallbacks += 1;
-        }
-        let applied = self.sequence[0];
-        self.shift(target.tail_input);
-        Ok((applied, info))
+        let done = self
+            .inputs
+            .finish(info.status, target.tail_input, None, |u| u);
+        Ok((done.applied, info))
     }
 
     fn check_target(&self, target: &Target<'_, N, M>) -> Result<(), TargetError> {
         check_target(&self.settings, target)
-    }
-
-    fn shift(&mut self, tail: SVector<f64, M>) {
-        shift_sequence(&mut self.sequence, tail);
     }
 
     fn iterate(
@@ -250,30 +206,17 @@ impl<const N: usize, const M: usize, D: DiscreteModel<N, M>> Nmpc<N, M, D> {
         target: &Target<'_, N, M>,
         started: Option<Instant>,
     ) -> SolveInfo {
-        let mut info = SolveInfo {
-            status: Status::NonFinite,
-            iterations: 0,
-            initial_error: f64::NAN,
-            final_error: f64::NAN,
-            regularisation: 0.0,
-            step_width: 0.0,
-            active_penalties: 0,
-            trials: 0,
-        };
+        let mut info = SolveInfo::not_started(0.0);
         // Inputs: the sequence is checked here once; trials stay finite because the step is
         // checked before the line search.
-        let finite_inputs = self
-            .sequence
-            .iter()
-            .all(|u| u.iter().all(|v| v.is_finite()));
-        if !x.iter().all(|v| v.is_finite()) || !target.is_finite() || !finite_inputs {
+        if !self.inputs.can_start(x, target) {
             return info;
         }
-        let (s, w) = (&self.settings, &mut self.work);
-        if w.predict(&self.model, x, &self.sequence, true).is_err() {
+        let (s, w, inputs) = (&self.settings, &mut self.work, &mut self.inputs);
+        if w.predict(&self.model, x, &inputs.current, true).is_err() {
             return info;
         }
-        let mut merit = w.error(s, target, &self.sequence);
+        let mut merit = w.error(s, target, &inputs.current);
         info.initial_error = (2.0 * merit).sqrt();
         info.final_error = info.initial_error;
         info.status = Status::IterationLimit;
@@ -298,11 +241,7 @@ impl<const N: usize, const M: usize, D: DiscreteModel<N, M>> Nmpc<N, M, D> {
             // Newton direction (eq. 27-29).
             w.jacobian(s);
             let Some(mu) = factor_regularised(w, s, self.mu_relative) else {
-                info.status = if improved {
-                    Status::IterationLimit
-                } else {
-                    Status::FactorizationFailed
-                };
+                info.status = after_failure(improved, Status::FactorizationFailed);
                 break;
             };
             info.regularisation = mu;
@@ -323,23 +262,15 @@ impl<const N: usize, const M: usize, D: DiscreteModel<N, M>> Nmpc<N, M, D> {
             w.lambda = lambda;
             w.step = step;
             if !slope.is_finite() || w.step.iter().any(|v| !v.is_finite()) {
-                info.status = if improved {
-                    Status::IterationLimit
-                } else {
-                    Status::FactorizationFailed
-                };
+                info.status = after_failure(improved, Status::FactorizationFailed);
                 break;
             }
             // Step width (eq. 30).
             current = false;
             let (accepted, evaluations) = s.line_search.search(merit, slope, |eta| {
-                for (i, (t, u)) in self.trial.iter_mut().zip(&self.sequence).enumerate() {
-                    for j in 0..M {
-                        t[j] = u[j] + eta * s.input_scale[j] * w.step[i * M + j];
-                    }
-                }
-                if w.predict(&self.model, x, &self.trial, false).is_ok() {
-                    w.error(s, target, &self.trial)
+                inputs.set_trial(eta, &s.input_scale, &w.step, |u| u);
+                if w.predict(&self.model, x, &inputs.trial, false).is_ok() {
+                    w.error(s, target, &inputs.trial)
                 } else {
                     f64::INFINITY
                 }
@@ -347,27 +278,23 @@ impl<const N: usize, const M: usize, D: DiscreteModel<N, M>> Nmpc<N, M, D> {
             info.trials += evaluations;
             let Some((eta, trial_merit)) = accepted else {
                 adapt_mu(&s.regularisation, &mut self.mu_relative, false);
-                info.status = if improved {
-                    Status::IterationLimit
-                } else {
-                    Status::LineSearchFailed
-                };
+                info.status = after_failure(improved, Status::LineSearchFailed);
                 break;
             };
             improved = true;
             adapt_mu(&s.regularisation, &mut self.mu_relative, eta == 1.0);
-            std::mem::swap(&mut self.sequence, &mut self.trial);
+            inputs.accept_trial();
             current = true;
             merit = trial_merit;
             info.step_width = eta;
             info.final_error = (2.0 * merit).sqrt();
             if iteration + 1 < s.iterations {
                 // Re-linearise at the new sequence for the next iteration.
-                if w.predict(&self.model, x, &self.sequence, true).is_err() {
+                if w.predict(&self.model, x, &inputs.current, true).is_err() {
                     info.status = Status::NonFinite;
                     break;
                 }
-                merit = w.error(s, target, &self.sequence);
+                merit = w.error(s, target, &inputs.current);
             }
             if info.final_error <= tolerance {
                 info.status = Status::Converged;
@@ -376,8 +303,8 @@ impl<const N: usize, const M: usize, D: DiscreteModel<N, M>> Nmpc<N, M, D> {
         // `sequence` is the best iterate (OpEn's rule): it changes only by accepted steps, which
         // lower the merit. Leave the workspace describing it (after a failed line search it
         // holds the last trial).
-        if !current && w.predict(&self.model, x, &self.sequence, false).is_ok() {
-            w.error(s, target, &self.sequence);
+        if !current && w.predict(&self.model, x, &inputs.current, false).is_ok() {
+            w.error(s, target, &inputs.current);
         }
         info
     }
@@ -403,23 +330,6 @@ pub(crate) fn check_target<const N: usize, const M: usize>(
         });
     }
     Ok(())
-}
-
-/// Shifts the sequence by one step with `tail` at its end (the previous last input repeated
-/// if the tail is not finite) (seed 001 eq. 31-33).
-pub(crate) fn shift_sequence<const M: usize>(
-    sequence: &mut [SVector<f64, M>],
-    tail: SVector<f64, M>,
-) {
-    let previous_last = sequence[sequence.len() - 1];
-    sequence.rotate_left(1);
-    if let Some(last) = sequence.last_mut() {
-        *last = if tail.iter().all(|v| v.is_finite()) {
-            tail
-        } else {
-            previous_last
-        };
-    }
 }
 
 /// Levenberg-Marquardt update of the relative regularisation (no-op for a fixed one).

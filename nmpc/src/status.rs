@@ -122,6 +122,24 @@ pub struct SolveInfo {
     pub trials: u32,
 }
 
+impl SolveInfo {
+    /// The report of a solve that has not evaluated anything yet: status
+    /// [`Status::NonFinite`] (what it stays if the state, target or prediction is not finite),
+    /// no iteration, NaN errors, regularisation `regularisation`.
+    pub(crate) fn not_started(regularisation: f64) -> SolveInfo {
+        SolveInfo {
+            status: Status::NonFinite,
+            iterations: 0,
+            initial_error: f64::NAN,
+            final_error: f64::NAN,
+            regularisation,
+            step_width: 0.0,
+            active_penalties: 0,
+            trials: 0,
+        }
+    }
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
