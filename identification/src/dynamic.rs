@@ -134,6 +134,10 @@ pub struct DynamicFit {
     pub iterations: u64,
     /// Cost function evaluations.
     pub evaluations: u64,
+    /// argmin's termination reason of the Nelder-Mead search, as it words it (`"Solver
+    /// converged"`, `"Maximum number of iterations reached"`), or `"not run"` without time
+    /// constants.
+    pub termination: String,
 }
 
 impl DynamicHysteresisModel {
@@ -486,8 +490,8 @@ pub fn fit_dynamic_hysteresis(
     let log_bounds = ((2.0 * dt_s).ln(), s.max_time_constant_s.ln());
     let problem = Projected::new(&cols, &y, dt_s, start, log_bounds);
     let theta0: Vec<f64> = taus0.iter().map(|t| t.ln()).collect();
-    let (theta, iterations, evaluations) = if theta0.is_empty() {
-        (theta0, 0, 0)
+    let (theta, iterations, evaluations, termination) = if theta0.is_empty() {
+        (theta0, 0, 0, "not run".to_string())
     } else {
         minimise(problem, theta0, s.max_iterations)?
     };
@@ -501,6 +505,7 @@ pub fn fit_dynamic_hysteresis(
         start,
         (iterations, evaluations),
     )?;
+    fit.termination = termination;
     fit.model.start_samples = if start { s.start_samples } else { 0 };
     Ok(fit)
 }
@@ -511,7 +516,7 @@ fn minimise(
     problem: Projected<'_>,
     theta0: Vec<f64>,
     iterations: u64,
-) -> Result<(Vec<f64>, u64, u64), FitError> {
+) -> Result<(Vec<f64>, u64, u64, String), FitError> {
     let mut simplex = vec![theta0.clone()];
     for i in 0..theta0.len() {
         let mut v = theta0.clone();
@@ -541,7 +546,11 @@ fn minimise(
         .ok_or(FitError::NoConvergence {
             what: "Nelder-Mead on the time constants",
         })?;
-    Ok((best, st.get_iter(), evals))
+    let termination = st
+        .get_termination_reason()
+        .map_or("undefined", |r| r.text())
+        .to_string();
+    Ok((best, st.get_iter(), evals, termination))
 }
 
 /// The linear solution at `theta`, the model, metrics and standard errors.
@@ -617,5 +626,6 @@ fn finish(
         condition: ls.condition,
         iterations,
         evaluations,
+        termination: String::new(),
     })
 }

@@ -12,8 +12,9 @@
 //! **Models**:
 //! - force `F(dl, p) = F1(dl) p - F2(dl)` (seed 001 eq. 4) and the double sum of seed 003 eq. 4,
 //!   on the samples with `F > 0` ([`force`]);
-//! - volume `V = (sum_j a_j dl^j)(sum_k b_k p^k)` (seed 001 eq. 2) by Gauss-Newton, and the
-//!   general bivariate polynomial ([`volume`]);
+//! - volume `V = (sum_j a_j dl^j)(sum_k b_k p^k)` (seed 001 eq. 2) by Gauss-Newton with step
+//!   halving ([`gauss_newton`]: an argmin solver with a QR step), and the general bivariate
+//!   polynomial ([`volume`]);
 //! - Prandtl-Ishlinskii hysteresis with its exact inverse ([`hysteresis`]) and the asymmetric
 //!   shifted PI model of seed 003 eq. 6-10 ([`aspi`]), on the play and shift operators of
 //!   [`operators`];
@@ -23,8 +24,8 @@
 //! - a dynamic hysteresis model: static cubic, plays and relaxation (Prony) states with poles
 //!   `exp(-dt/tau_i)` in `(0, 1)` by construction, time constants by Nelder-Mead (argmin) on
 //!   the variable-projection cost ([`dynamic`]);
-//! - separable fits `y = G(beta) c` with one nonlinear parameter by variable projection
-//!   ([`separable`]): the valve flow characteristic (ISO 6358 conductance `C`, critical ratio
+//! - separable fits `y = G(beta) c` with one nonlinear parameter by variable projection, a
+//!   grid then argmin's golden-section search ([`separable`]): the valve flow characteristic (ISO 6358 conductance `C`, critical ratio
 //!   `b`) is fitted through it in the pamkit package, which owns the valve model.
 //!
 //! Metrics (the pamkit fit-report contract, DESIGN.md):
@@ -32,12 +33,17 @@
 //! - fit% = 100 (1 - ||y - yhat|| / ||y - mean y||);
 //! - R^2 = 1 - ||y - yhat||^2 / ||y - mean y||^2;
 //! - residual autocorrelation `rho_k` ([`residual_autocorrelation`]).
+//!
+//! The iterative fits run on argmin (plain-vector backend) and report its termination reason
+//! as a `termination` text (`"Solver converged"`, `"Maximum number of iterations reached"`, or
+//! the solver's own reason).
 
 pub mod aspi;
 mod design;
 pub mod dynamic;
 mod error;
 pub mod force;
+pub mod gauss_newton;
 pub mod hysteresis;
 mod least_squares;
 mod metrics;

@@ -7,8 +7,12 @@
 //! `S(beta) = ||y - G(beta) c(beta)||^2` is searched over `beta`:
 //!
 //! 1. a grid of `grid_points` cell centres over `(lo, hi)` (guards against local minima);
-//! 2. golden-section refinement on the two cells around the best grid point, down to
-//!    `tolerance (hi - lo)`.
+//! 2. golden-section refinement (argmin's [`GoldenSectionSearch`], started at the best grid
+//!    point) on the two cells around it, until the bracket is at most `tolerance (hi - lo)`
+//!    wide. argmin's stopping rule is relative to the iterates' magnitude,
+//!    `x3 - x0 <= tol (|x1| + |x2|)`; the search runs in `s = 1 + (beta - a) / (b - a)` on the
+//!    bracket `[a, b]`, where `|x1| + |x2|` lies in `[2, 4]`, with `tol` a quarter of the
+//!    relative target width, so the final bracket is between half and all of it.
 //!
 //! Uncertainty: the Jacobian of the full model in `(c, beta)` at the solution is
 //! `J = [G | (dG/dbeta) c]`; `Cov = sigma^2 (J^T J)^-1` with `sigma^2 = S / (N - q - 1)`. It is
@@ -17,10 +21,14 @@
 //! covariance is exactly this).
 
 use crate::error::FitError;
+use crate::gauss_newton::argmin_failure;
 use crate::least_squares::{least_squares, LeastSquares, LsSettings};
 use crate::metrics::FitMetrics;
+use argmin::core::{CostFunction, Executor, State};
+use argmin::solver::goldensectionsearch::GoldenSectionSearch;
 use faer::{Mat, MatRef};
 use serde::{Deserialize, Serialize};
+use std::cell::RefCell;
 
 /// Settings of [`fit_separable`].
 #[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
@@ -70,6 +78,31 @@ pub struct SeparableFit {
     pub status: SeparableStatus,
     /// Evaluations of `S(beta)`.
     pub evaluations: usize,
+    /// argmin's termination reason of the golden-section refinement, as it words it
+    /// (`"Solver converged"` or `"Maximum number of iterations reached"`).
+    pub termination: String,
+}
+
+/// Golden-section iterations at most: 200 (each shrinks the bracket by 0.618, so 200 reach
+/// 1e-41 of it, far below any tolerance the settings accept).
+const GOLDEN_ITERATIONS: u64 = 200;
+
+/// `S` on the bracket `[a, a + width]` in the coordinate `s = 1 + (beta - a) / width` (module
+/// docs); a `beta` where the least squares fail costs infinity.
+struct Refinement<F> {
+    sse: RefCell<F>,
+    a: f64,
+    width: f64,
+}
+
+impl<F: FnMut(f64) -> Result<f64, FitError>> CostFunction for Refinement<F> {
+    type Param = f64;
+    type Output = f64;
+
+    fn cost(&self, s: &f64) -> Result<f64, argmin::core::Error> {
+        let beta = self.a + (s - 1.0) * self.width;
+        Ok((self.sse.borrow_mut())(beta).unwrap_or(f64::INFINITY))
+    }
 }
 
 /// A column-major `n x q` slice as a matrix view.
@@ -140,34 +173,39 @@ where
         SeparableStatus::Converged
     };
     // Golden section on [centre(k-1), centre(k+1)] (clamped into the open interval).
-    let (mut a, mut b) = (
+    let (a, b) = (
         (centre(k) - width).max(lo + 0.5 * width * settings.tolerance),
         (centre(k) + width).min(hi - 0.5 * width * settings.tolerance),
     );
-    let ratio = (5f64.sqrt() - 1.0) / 2.0;
-    let (mut x1, mut x2) = (b - ratio * (b - a), a + ratio * (b - a));
-    let big = |r: Result<f64, FitError>| r.unwrap_or(f64::INFINITY);
-    let (mut f1, mut f2) = (big(sse(x1, &mut g, &mut dg)), big(sse(x2, &mut g, &mut dg)));
-    while b - a > settings.tolerance * (hi - lo) {
-        if f1 <= f2 {
-            (b, x2, f2) = (x2, x1, f1);
-            x1 = b - ratio * (b - a);
-            f1 = big(sse(x1, &mut g, &mut dg));
-        } else {
-            (a, x1, f1) = (x1, x2, f2);
-            x2 = a + ratio * (b - a);
-            f2 = big(sse(x2, &mut g, &mut dg));
-        }
-    }
-    let beta = if f1.min(f2) <= best.1 {
-        if f1 <= f2 {
-            x1
-        } else {
-            x2
-        }
-    } else {
-        centre(k)
+    let relative_width = settings.tolerance * (hi - lo) / (b - a);
+    let golden = GoldenSectionSearch::new(1.0, 2.0)
+        .and_then(|g| g.with_tolerance(0.25 * relative_width))
+        .map_err(argmin_failure("separable settings"))?;
+    let refinement = Refinement {
+        sse: RefCell::new(|beta: f64| sse(beta, &mut g, &mut dg)),
+        a,
+        width: b - a,
     };
+    let run = Executor::new(refinement, golden)
+        .configure(|st| {
+            // The golden point 1 + (1 - ratio): argmin then places its second point at
+            // 1 + ratio, the classical symmetric start.
+            st.param(2.0 - (5f64.sqrt() - 1.0) / 2.0)
+                .max_iters(GOLDEN_ITERATIONS)
+        })
+        .run()
+        .map_err(argmin_failure("golden section"))?;
+    let state = run.state();
+    let termination = state
+        .get_termination_reason()
+        .map_or("undefined", |r| r.text())
+        .to_string();
+    let refined = state.get_best_param().map(|s| a + (s - 1.0) * (b - a));
+    let beta = match refined {
+        Some(beta) if state.get_best_cost() <= best.1 => beta,
+        _ => centre(k),
+    };
+    drop(run);
     g.fill(0.0);
     dg.fill(0.0);
     model(beta, &mut g, &mut dg);
@@ -192,6 +230,7 @@ where
         metrics,
         status,
         evaluations,
+        termination,
     })
 }
 
@@ -217,6 +256,7 @@ mod tests {
         assert!((fit.beta - 0.7).abs() < 1e-8, "{}", fit.beta);
         assert!((fit.linear[0] - 2.5).abs() < 1e-8);
         assert_eq!(fit.status, SeparableStatus::Converged);
+        assert_eq!(fit.termination, "Solver converged");
     }
 
     #[test]

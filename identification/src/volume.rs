@@ -2,17 +2,20 @@
 //!
 //! **Product form** (seed 001 eq. 2): `V = (sum_(j<=J) a_j dl^j)(sum_(k<=K) b_k p^k)`; the
 //! product's scale is fixed by `b_0 = 1`. The model is separable nonlinear (bilinear in `a`
-//! and `b`); it is fitted by Gauss-Newton with step halving, each step a least-squares solve
-//! ([`least_squares`], QR of the column-scaled Jacobian `[dl^j B(p) | A(dl) p^k]`), started from
-//! `b = 0` with `a` the least-squares fit of `V` alone. The standard errors come from the
-//! Jacobian at the solution. Default `J = 3`, `K = 1` (seed 001 eq. 2).
+//! and `b`); it is fitted by Gauss-Newton with step halving ([`crate::gauss_newton`], an argmin
+//! solver), each step a least-squares solve ([`least_squares`], QR of the column-scaled
+//! Jacobian `[dl^j B(p) | A(dl) p^k]`), started from `b = 0` with `a` the least-squares fit of
+//! `V` alone. The standard errors come from the Jacobian at the solution. Default `J = 3`,
+//! `K = 1` (seed 001 eq. 2).
 //!
 //! **General bivariate**: `V = sum_(j<=J, k<=K) c_jk dl^j p^k`, linear ([`fit_polynomial`]).
 
 use crate::error::FitError;
+use crate::gauss_newton::{gauss_newton, Residuals, STALLED};
 use crate::least_squares::{least_squares, LeastSquares, LsSettings};
 use crate::metrics::FitMetrics;
 use crate::polynomial::{check_columns, fit_polynomial, PolynomialFit};
+use argmin::core::TerminationReason;
 use faer::Mat;
 use pamkit_poly::Poly;
 use serde::{Deserialize, Serialize};
@@ -47,10 +50,51 @@ pub struct ProductVolumeFit {
     pub status: GaussNewtonStatus,
     /// Gauss-Newton iterations taken.
     pub iterations: usize,
+    /// argmin's termination reason, as it words it (`"Solver converged"`, `"Maximum number of
+    /// iterations reached"`, or [`STALLED`]).
+    pub termination: String,
 }
 
 fn horner(c: &[f64], x: f64) -> f64 {
     c.iter().rev().fold(0.0, |acc, &v| acc * x + v)
+}
+
+/// The product form on the samples: `theta = [a_0..a_J, b_1..b_K]`.
+struct ProductVolume<'a> {
+    dl_m: &'a [f64],
+    p_gauge_pa: &'a [f64],
+    volume_m3: &'a [f64],
+    /// `J + 1`.
+    na: usize,
+    /// `K`.
+    nb: usize,
+}
+
+impl ProductVolume<'_> {
+    fn model(&self, t: &[f64], i: usize) -> f64 {
+        let p = self.p_gauge_pa[i];
+        horner(&t[..self.na], self.dl_m[i]) * (1.0 + p * horner(&t[self.na..], p))
+    }
+}
+
+impl Residuals for ProductVolume<'_> {
+    fn residuals(&self, t: &[f64]) -> Vec<f64> {
+        (0..self.volume_m3.len())
+            .map(|i| self.volume_m3[i] - self.model(t, i))
+            .collect()
+    }
+
+    fn jacobian(&self, t: &[f64]) -> Mat<f64> {
+        let na = self.na;
+        Mat::<f64>::from_fn(self.volume_m3.len(), na + self.nb, |i, j| {
+            let (dl, p) = (self.dl_m[i], self.p_gauge_pa[i]);
+            if j < na {
+                dl.powi(j as i32) * (1.0 + p * horner(&t[na..], p))
+            } else {
+                horner(&t[..na], dl) * p.powi((j - na + 1) as i32)
+            }
+        })
+    }
 }
 
 /// Fits the product form (module docs) with `J = a_degree`, `K = b_degree`.
@@ -70,74 +114,29 @@ pub fn fit_volume_product(
         &(0..=a_degree).map(|j| vec![j]).collect::<Vec<_>>(),
         &settings,
     )?;
-    let mut theta: Vec<f64> = a0.ls.theta.clone();
-    theta.extend(std::iter::repeat_n(0.0, nb));
-    let model = |t: &[f64], i: usize| {
-        let b = 1.0 + p_gauge_pa[i] * horner(&t[na..], p_gauge_pa[i]);
-        horner(&t[..na], dl_m[i]) * b
-    };
-    let sse = |t: &[f64]| {
-        (0..n)
-            .map(|i| (volume_m3[i] - model(t, i)).powi(2))
-            .sum::<f64>()
-    };
-    let jacobian = |t: &[f64]| {
-        Mat::<f64>::from_fn(n, na + nb, |i, j| {
-            let (dl, p) = (dl_m[i], p_gauge_pa[i]);
-            if j < na {
-                dl.powi(j as i32) * (1.0 + p * horner(&t[na..], p))
-            } else {
-                horner(&t[..na], dl) * p.powi((j - na + 1) as i32)
-            }
-        })
+    let mut theta0: Vec<f64> = a0.ls.theta.clone();
+    theta0.extend(std::iter::repeat_n(0.0, nb));
+    let problem = ProductVolume {
+        dl_m,
+        p_gauge_pa,
+        volume_m3,
+        na,
+        nb,
     };
     // Gauss-Newton: 100 iterations and a 1e-12 relative step are far beyond what a bilinear
     // model needs (it converges in a handful of steps from the b = 0 start).
-    let (max_iter, tol) = (100, 1e-12);
-    let mut status = GaussNewtonStatus::MaxIterations;
-    let mut iterations = 0;
-    let mut current = sse(&theta);
-    for it in 0..max_iter {
-        iterations = it + 1;
-        let r: Vec<f64> = (0..n).map(|i| volume_m3[i] - model(&theta, i)).collect();
-        let step = least_squares(jacobian(&theta).as_ref(), &r, None, &settings)?;
-        let mut alpha = 1.0;
-        let mut accepted = None;
-        for _ in 0..30 {
-            let trial: Vec<f64> = theta
-                .iter()
-                .zip(&step.theta)
-                .map(|(t, d)| t + alpha * d)
-                .collect();
-            let s = sse(&trial);
-            if s <= current {
-                accepted = Some((trial, s));
-                break;
-            }
-            alpha *= 0.5;
-        }
-        let Some((trial, s)) = accepted else {
-            status = GaussNewtonStatus::Stalled;
-            break;
-        };
-        let rel = step
-            .theta
-            .iter()
-            .zip(&theta)
-            .map(|(d, t)| (alpha * d).abs() / t.abs().max(f64::MIN_POSITIVE))
-            .fold(0.0, f64::max);
-        theta = trial;
-        current = s;
-        if rel < tol || current == 0.0 {
-            status = GaussNewtonStatus::Converged;
-            break;
-        }
-    }
+    let run = gauss_newton(&problem, theta0, 100, 1e-12)?;
+    let status = match &run.termination {
+        TerminationReason::SolverConverged => GaussNewtonStatus::Converged,
+        TerminationReason::SolverExit(why) if why == STALLED => GaussNewtonStatus::Stalled,
+        _ => GaussNewtonStatus::MaxIterations,
+    };
+    let theta = run.theta;
     // Covariance from the Jacobian at the solution.
-    let r: Vec<f64> = (0..n).map(|i| volume_m3[i] - model(&theta, i)).collect();
-    let mut ls = least_squares(jacobian(&theta).as_ref(), &r, None, &settings)?;
+    let r = problem.residuals(&theta);
+    let mut ls = least_squares(problem.jacobian(&theta).as_ref(), &r, None, &settings)?;
     ls.theta.clone_from(&theta);
-    ls.fitted = (0..n).map(|i| model(&theta, i)).collect();
+    ls.fitted = (0..n).map(|i| problem.model(&theta, i)).collect();
     ls.residuals = r;
     let a = theta[..na].to_vec();
     let b: Vec<f64> = std::iter::once(1.0)
@@ -158,7 +157,8 @@ pub fn fit_volume_product(
         ls,
         metrics,
         status,
-        iterations,
+        iterations: run.iterations,
+        termination: run.termination.text().to_string(),
     })
 }
 
@@ -200,6 +200,7 @@ mod tests {
         }
         let fit = fit_volume_product(&dl, &p, &v, 2, 1).unwrap();
         assert_eq!(fit.status, GaussNewtonStatus::Converged);
+        assert_eq!(fit.termination, "Solver converged");
         assert_relative_eq!(fit.a[0], 1e-4, max_relative = 1e-9);
         assert_relative_eq!(fit.a[2], -5e-2, max_relative = 1e-9);
         assert_relative_eq!(fit.b[1], 2e-7, max_relative = 1e-9);

@@ -127,7 +127,7 @@ pub(crate) fn fit(
         condition: fit.condition,
         residuals: fit.residuals,
         solver: json!({"method": "variable projection: Nelder-Mead (argmin) on ln tau, QR least squares on the rest",
-                       "iterations": fit.iterations, "cost_evaluations": fit.evaluations,
+                       "iterations": fit.iterations, "cost_evaluations": fit.evaluations, "termination": fit.termination,
                        "runs": runs.len(), "sample_time_s": dt, "poles": poles,
                        "free_run": "no output feedback: the fitted values are the free-run simulation"}),
         warnings: Vec::new(),

@@ -243,7 +243,7 @@ fn fit_static(
         match form.unwrap_or("product") {
             "product" => {
                 let f = fit_volume_product(&dl, &p, &y, jd, kd).map_err(|e| train.fit_error(e))?;
-                solver["gauss_newton"] = json!({"status": f.status, "iterations": f.iterations});
+                solver["gauss_newton"] = json!({"status": f.status, "iterations": f.iterations, "termination": f.termination});
                 let names = (0..=jd)
                     .map(|j| format!("a_{j}"))
                     .chain((1..=kd).map(|k| format!("b_{k}")))

@@ -105,9 +105,10 @@ fn valve_json(
         "fit_percent": m.fit_percent, "r2": m.r2, "rmse": m.rmse})
     };
     let solver = json!({
-        "method": "variable projection in b (grid + golden section), least squares in C",
+        "method": "variable projection in b (grid + argmin golden section), least squares in C",
         "status": fit.status,
         "evaluations": fit.evaluations,
+        "termination": fit.termination,
         "condition_number": fit.ls.condition,
         "metrics": metrics(m),
         "validation": validation.map(metrics),
