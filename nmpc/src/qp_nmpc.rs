@@ -19,127 +19,25 @@
 use crate::accessors::shared_accessors;
 use crate::dynamics::DiscreteModel;
 use crate::guess::InitialGuess;
-use crate::qp::{
-    BoxQp, ClarabelQp, CondensedQp, FixedDims, QpOutcome, QpSolver, QpStatus, RiccatiQp,
-    SparseClarabelQp, StageQp,
-};
-use crate::qp_assembly::{assemble, general_rows, input_bounds, linearised, rate_merit};
-use crate::qp_settings::{QpBackendKind, QpMode, QpSettings};
-use crate::sequence::{after_failure, InputSequence};
+use crate::qp::{CondensedQp, StageQp};
+use crate::qp_assembly::general_rows;
+use crate::qp_settings::{QpBackendKind, QpSettings};
+use crate::sequence::InputSequence;
 use crate::settings::{NmpcSettings, SettingsError};
 use crate::solver::{check_target, TargetError};
-use crate::stage_assembly::{assemble_stages, linearised_stages, stage_shape};
-use crate::status::{SolveInfo, Status};
+use crate::stage_assembly::stage_shape;
+use crate::status::SolveInfo;
 use crate::target::Target;
 use crate::workspace::Workspace;
+use backend::Backend;
 use nalgebra::SVector;
 use std::time::Instant;
 
-/// A step within this fraction of its bound range from a bound counts as active (an
-/// interior-point solution approaches its active bounds to about its tolerance).
-const ACTIVE_TOLERANCE: f64 = 1e-6;
+mod backend;
+mod iteration;
+mod report;
 
-/// What the QP did in the last solve.
-#[derive(Clone, Copy, Debug, PartialEq)]
-pub struct QpReport {
-    /// Status of the last QP solved.
-    pub status: QpStatus,
-    /// QPs solved.
-    pub qps: u32,
-    /// QP iterations over all of them.
-    pub qp_iterations: u32,
-    /// Input bounds active at the last step.
-    pub active_bounds: usize,
-    /// Residual of the infeasibility certificate when the QP was infeasible (NaN otherwise).
-    pub certificate_residual: f64,
-    /// Whether this sample reset the sequence after repeated failures.
-    pub reset: bool,
-}
-
-impl QpReport {
-    /// The report before any QP: no QP solved, no bound active.
-    pub const NONE: QpReport = QpReport {
-        status: QpStatus::Solved,
-        qps: 0,
-        qp_iterations: 0,
-        active_bounds: 0,
-        certificate_residual: f64::NAN,
-        reset: false,
-    };
-}
-
-enum Backend<const N: usize, const M: usize> {
-    Box(BoxQp),
-    Clarabel(Box<ClarabelQp>),
-    /// Without rate weights: compile-time stage dimensions.
-    Riccati(Box<RiccatiQp<FixedDims<N, M>>>),
-    /// With rate weights (augmented state of run-time size).
-    RiccatiRate(Box<RiccatiQp>),
-    ClarabelSparse(Box<SparseClarabelQp>),
-}
-
-impl<const N: usize, const M: usize> Backend<N, M> {
-    fn new(
-        kind: QpBackendKind,
-        qp: &CondensedQp,
-        stage: &StageQp,
-        q: &QpSettings,
-    ) -> Result<Backend<N, M>, SettingsError> {
-        let clarabel = |e: &dyn std::fmt::Display| SettingsError {
-            field: "clarabel".into(),
-            reason: e.to_string(),
-        };
-        Ok(match kind {
-            QpBackendKind::Box => Backend::Box(BoxQp::new(qp.n, q.box_max_iterations)),
-            QpBackendKind::Clarabel => Backend::Clarabel(Box::new(
-                ClarabelQp::new(qp, q.clarabel).map_err(|e| clarabel(&e))?,
-            )),
-            QpBackendKind::Riccati => match RiccatiQp::fixed(stage, q.box_max_iterations) {
-                Some(r) => Backend::Riccati(Box::new(r)),
-                None => Backend::RiccatiRate(Box::new(RiccatiQp::new(stage, q.box_max_iterations))),
-            },
-            QpBackendKind::ClarabelSparse => Backend::ClarabelSparse(Box::new(
-                SparseClarabelQp::new(stage, q.clarabel).map_err(|e| clarabel(&e))?,
-            )),
-        })
-    }
-
-    fn solve(
-        &mut self,
-        qp: &CondensedQp,
-        stage: &StageQp,
-        du: &mut [f64],
-        limit: f64,
-    ) -> QpOutcome {
-        match self {
-            Backend::Box(b) => b.solve(qp, du, limit),
-            Backend::Clarabel(c) => c.solve(qp, du, limit),
-            Backend::Riccati(r) => r.solve(stage, du, limit),
-            Backend::RiccatiRate(r) => r.solve(stage, du, limit),
-            Backend::ClarabelSparse(c) => c.solve(stage, du, limit),
-        }
-    }
-
-    fn shift(&mut self, m: usize) {
-        match self {
-            Backend::Box(b) => b.shift(m),
-            Backend::Clarabel(c) => c.shift(m),
-            Backend::Riccati(r) => r.shift(m),
-            Backend::RiccatiRate(r) => r.shift(m),
-            Backend::ClarabelSparse(c) => QpSolver::<StageQp>::shift(c.as_mut(), m),
-        }
-    }
-
-    fn reset(&mut self) {
-        match self {
-            Backend::Box(b) => b.reset(),
-            Backend::Clarabel(c) => c.reset(),
-            Backend::Riccati(r) => r.reset(),
-            Backend::RiccatiRate(r) => r.reset(),
-            Backend::ClarabelSparse(c) => QpSolver::<StageQp>::reset(c.as_mut()),
-        }
-    }
-}
+pub use report::QpReport;
 
 /// The constrained NMPC: model, settings, workspace, QP and its back end, the sequence.
 pub struct QpNmpc<const N: usize, const M: usize, D> {
@@ -329,12 +227,11 @@ impl<const N: usize, const M: usize, D: DiscreteModel<N, M>> QpNmpc<N, M, D> {
         self.report = QpReport::NONE;
         let info = self.iterate(x, target, started);
         let (settings, reset_after) = (&self.settings, self.qp_settings.failures_before_reset);
-        let done = self.inputs.finish(
-            info.status,
-            target.tail_input,
-            Some(reset_after),
-            |u| clamp(settings, u),
-        );
+        let done = self
+            .inputs
+            .finish(info.status, target.tail_input, Some(reset_after), |u| {
+                clamp(settings, u)
+            });
         if done.reset {
             // Repeated failures: the QP warm start is forgotten with the sequence.
             self.backend.reset();
@@ -343,191 +240,6 @@ impl<const N: usize, const M: usize, D: DiscreteModel<N, M>> QpNmpc<N, M, D> {
         self.previous_input = done.applied;
         self.backend.shift(M);
         Ok((done.applied, info))
-    }
-
-    fn merit(&mut self, target: &Target<'_, N, M>, trial: bool) -> f64 {
-        let u = if trial {
-            &self.inputs.trial
-        } else {
-            &self.inputs.current
-        };
-        self.work.error(&self.settings, target, u)
-            + rate_merit(&self.qp_settings, u, &self.previous_input)
-    }
-
-    fn iterate(
-        &mut self,
-        x: &SVector<f64, N>,
-        target: &Target<'_, N, M>,
-        started: Option<Instant>,
-    ) -> SolveInfo {
-        let mut info = SolveInfo::not_started(self.qp_settings.step_weight);
-        if !self.inputs.can_start(x, target) {
-            return info;
-        }
-        if self
-            .work
-            .predict(&self.model, x, &self.inputs.current, true)
-            .is_err()
-        {
-            return info;
-        }
-        let mut merit = self.merit(target, false);
-        info.initial_error = (2.0 * merit).sqrt();
-        info.final_error = info.initial_error;
-        info.status = Status::IterationLimit;
-        let (iterations, tolerance) = match self.qp_settings.mode {
-            QpMode::Rti => (1, 0.0),
-            QpMode::Sqp {
-                iterations,
-                tolerance,
-            } => (iterations, tolerance),
-        };
-        let limit = self.settings.time_limit_s.unwrap_or(f64::INFINITY);
-        let elapsed = || started.map_or(0.0, |t| t.elapsed().as_secs_f64());
-        let scale = self.settings.input_scale;
-        let mut improved = false;
-        for iteration in 0..iterations {
-            if iteration > 0 && elapsed() >= limit {
-                info.status = Status::TimeLimit;
-                break;
-            }
-            info.iterations = iteration + 1;
-            let stage_wise = self.qp_settings.backend.is_stage_wise();
-            if stage_wise {
-                // The stage-wise form needs no chain-rule Jacobian; the condensed QP keeps
-                // the bounds only.
-                let (lower, upper) = (&mut self.qp.lower, &mut self.qp.upper);
-                input_bounds(
-                    &self.settings,
-                    &self.inputs.current,
-                    self.work.horizon,
-                    lower,
-                    upper,
-                );
-                assemble_stages(
-                    &self.work,
-                    &self.settings,
-                    &self.qp_settings,
-                    &self.inputs.current,
-                    &self.previous_input,
-                    target,
-                    &mut self.stage,
-                );
-            } else {
-                self.work.jacobian(&self.settings);
-                assemble(
-                    &self.work,
-                    &self.settings,
-                    &self.qp_settings,
-                    &self.inputs.current,
-                    &self.previous_input,
-                    target,
-                    &mut self.sens,
-                    &mut self.qp,
-                );
-            }
-            self.du.iter_mut().for_each(|v| *v = 0.0);
-            let outcome =
-                self.backend
-                    .solve(&self.qp, &self.stage, &mut self.du, limit - elapsed());
-            let r = &mut self.report;
-            r.status = outcome.status;
-            r.qps += 1;
-            r.qp_iterations += outcome.iterations;
-            r.certificate_residual = outcome.certificate_residual;
-            let finite_step = self.du.iter().all(|v| v.is_finite());
-            if !outcome.status.is_usable() || !finite_step {
-                let failed = if finite_step {
-                    Status::from_qp(outcome.status, Status::IterationLimit)
-                } else {
-                    Status::NumericalError
-                };
-                info.status = after_failure(improved, failed);
-                break;
-            }
-            let qp = &self.qp;
-            for (d, (lo, hi)) in self.du.iter_mut().zip(qp.lower.iter().zip(&qp.upper)) {
-                *d = d.clamp(*lo, *hi);
-            }
-            r.active_bounds = self
-                .du
-                .iter()
-                .zip(qp.lower.iter().zip(&qp.upper))
-                .filter(|(d, (lo, hi))| {
-                    let near = ACTIVE_TOLERANCE * (**hi - **lo);
-                    **d - **lo <= near || **hi - **d <= near
-                })
-                .count();
-            let (linearised, slope) = if stage_wise {
-                linearised_stages(
-                    &self.work,
-                    &self.settings,
-                    &self.stage,
-                    &self.du,
-                    &mut self.dx,
-                )
-            } else {
-                linearised(&self.work, qp, &self.du)
-            };
-            let step_norm = self.du.iter().fold(0.0f64, |m, d| m.max(d.abs()));
-            let qp_status = Status::from_qp(outcome.status, Status::IterationLimit);
-            if self.qp_settings.mode == QpMode::Rti {
-                for (i, u) in self.inputs.current.iter_mut().enumerate() {
-                    for j in 0..M {
-                        u[j] += scale[j] * self.du[i * M + j];
-                    }
-                    *u = clamp(&self.settings, *u);
-                }
-                // The linearised error ||e + J du|| (no second prediction in RTI).
-                info.final_error = linearised.sqrt();
-                info.step_width = 1.0;
-                info.status = qp_status;
-                break;
-            }
-            // SQP: Armijo on the merit (seed 001 eq. 30).
-            let (work, model, settings) = (&mut self.work, &self.model, &self.settings);
-            let (inputs, du) = (&mut self.inputs, &self.du);
-            let (q, previous) = (&self.qp_settings, &self.previous_input);
-            let (accepted, evaluations) = settings.line_search.search(merit, slope, |eta| {
-                inputs.set_trial(eta, &scale, du, |u| clamp(settings, u));
-                let trial = &inputs.trial;
-                if work.predict(model, x, trial, false).is_ok() {
-                    work.error(settings, target, trial) + rate_merit(q, trial, previous)
-                } else {
-                    f64::INFINITY
-                }
-            });
-            info.trials += evaluations;
-            let Some((eta, trial_merit)) = accepted else {
-                info.status = after_failure(improved, Status::LineSearchFailed);
-                break;
-            };
-            improved = true;
-            self.inputs.accept_trial();
-            merit = trial_merit;
-            info.step_width = eta;
-            info.final_error = (2.0 * merit).sqrt();
-            info.status = qp_status;
-            if step_norm * eta <= tolerance {
-                if qp_status == Status::IterationLimit {
-                    info.status = Status::Converged;
-                }
-                break;
-            }
-            if iteration + 1 < iterations {
-                if self
-                    .work
-                    .predict(&self.model, x, &self.inputs.current, true)
-                    .is_err()
-                {
-                    info.status = Status::NonFinite;
-                    break;
-                }
-                merit = self.merit(target, false);
-            }
-        }
-        info
     }
 }
 

@@ -10,7 +10,7 @@
 //! ```
 
 use crate::accessors::shared_accessors;
-use crate::cholesky::{factor, solve};
+use crate::cholesky::solve;
 use crate::dynamics::DiscreteModel;
 use crate::guess::InitialGuess;
 use crate::sequence::{after_failure, InputSequence};
@@ -19,7 +19,13 @@ use crate::status::{SolveInfo, Status};
 use crate::target::Target;
 use crate::workspace::Workspace;
 use nalgebra::SVector;
+use regularisation::{adapt_mu, factor_regularised};
 use std::time::Instant;
+
+mod diagnostics;
+mod regularisation;
+
+pub use diagnostics::Linearisation;
 
 /// The NMPC controller: model, settings, workspace and the current input sequence.
 #[derive(Clone, Debug)]
@@ -43,26 +49,10 @@ pub struct TargetError {
     pub found: usize,
 }
 
-/// A copy of the weighted error and its Jacobian (see [`Nmpc::linearisation`]).
-#[derive(Clone, Debug, PartialEq)]
-pub struct Linearisation {
-    /// Weighted error rows.
-    pub error: Vec<f64>,
-    /// Row-major Jacobian with respect to the scaled input sequence.
-    pub jacobian: Vec<f64>,
-    /// Number of rows.
-    pub rows: usize,
-    /// Number of columns (`horizon * M`).
-    pub cols: usize,
-}
-
 /// A weighted error below this is rounding noise (weights make one unit the resolution that
 /// matters, e.g. 1 mm): no Newton step can improve it, and the Armijo test would only
 /// compare rounding errors.
 const ROUNDING_FLOOR: f64 = 1e-12;
-
-/// Raising the regularisation this many times (x100 each) before giving up on `S`.
-const FACTOR_RETRIES: u32 = 4;
 
 impl<const N: usize, const M: usize, D: DiscreteModel<N, M>> Nmpc<N, M, D> {
     /// Validates the settings and allocates the workspace; the input sequence starts at
@@ -103,67 +93,6 @@ impl<const N: usize, const M: usize, D: DiscreteModel<N, M>> Nmpc<N, M, D> {
     /// The states predicted along the sequence by the last solve's final evaluation.
     pub fn predicted_states(&self) -> &[SVector<f64, N>] {
         &self.work.states
-    }
-
-    /// The weighted error `e` and its Jacobian `J` (row-major, `rows x cols`, with respect to
-    /// the scaled input sequence) at the current sequence, without changing it: diagnostics
-    /// and tests (allocates the returned copies). `None` if the prediction is not finite.
-    pub fn linearisation(
-        &mut self,
-        x: &SVector<f64, N>,
-        target: &Target<'_, N, M>,
-    ) -> Option<Linearisation> {
-        self.check_target(target).ok()?;
-        let w = &mut self.work;
-        let u = &self.inputs.current;
-        w.predict(&self.model, x, u, true).ok()?;
-        w.error(&self.settings, target, u);
-        w.jacobian(&self.settings);
-        let (rows, cols) = (w.rows, w.cols());
-        Some(Linearisation {
-            error: w.err[..rows].to_vec(),
-            jacobian: w.jac[..rows * cols].to_vec(),
-            rows,
-            cols,
-        })
-    }
-
-    /// The merit `1/2 ||e_w||^2` of the flat scaled sequence `u_scaled` (input-major,
-    /// `horizon * M` entries) and, if `gradient` is given, its gradient `J^T e_w` with respect
-    /// to it: for peer solvers that minimise the same cost. Allocates nothing; `None` if the
-    /// prediction is not finite or a length does not match.
-    pub fn merit(
-        &mut self,
-        x: &SVector<f64, N>,
-        target: &Target<'_, N, M>,
-        u_scaled: &[f64],
-        gradient: Option<&mut [f64]>,
-    ) -> Option<f64> {
-        self.check_target(target).ok()?;
-        let cols = self.work.cols();
-        if u_scaled.len() != cols
-            || gradient.as_ref().is_some_and(|g| g.len() != cols)
-            || u_scaled.iter().any(|v| !v.is_finite())
-        {
-            return None;
-        }
-        let scale = self.settings.input_scale;
-        let trial = &mut self.inputs.trial;
-        for (i, t) in trial.iter_mut().enumerate() {
-            for j in 0..M {
-                t[j] = u_scaled[i * M + j] * scale[j];
-            }
-        }
-        let w = &mut self.work;
-        w.predict(&self.model, x, trial, gradient.is_some()).ok()?;
-        let merit = w.error(&self.settings, target, trial);
-        if let Some(g) = gradient {
-            w.jacobian(&self.settings);
-            let err = std::mem::take(&mut w.err);
-            w.transpose_times(&err, g);
-            w.err = err;
-        }
-        Some(merit)
     }
 
     /// Sets every element of the sequence to `u` (refused, returning `false`, if `u` is not
@@ -330,52 +259,4 @@ pub(crate) fn check_target<const N: usize, const M: usize>(
         });
     }
     Ok(())
-}
-
-/// Levenberg-Marquardt update of the relative regularisation (no-op for a fixed one).
-fn adapt_mu(regularisation: &Regularisation, mu_relative: &mut f64, full_step: bool) {
-    if let Regularisation::Adaptive {
-        min,
-        max,
-        decrease,
-        increase,
-        ..
-    } = *regularisation
-    {
-        *mu_relative = if full_step {
-            (*mu_relative * decrease).max(min)
-        } else {
-            (*mu_relative * increase).min(max)
-        };
-    }
-}
-
-/// Forms `S = J J^T`, adds `mu I` and factors it, raising `mu` by 100x on failure; returns
-/// the `mu` used.
-fn factor_regularised<const N: usize, const M: usize>(
-    w: &mut Workspace<N, M>,
-    s: &NmpcSettings<N, M>,
-    mu_relative: f64,
-) -> Option<f64> {
-    let absolute = match s.regularisation {
-        Regularisation::Fixed { absolute, .. } => absolute,
-        Regularisation::Adaptive { .. } => 0.0,
-    };
-    let (rows, ld) = (w.rows, w.max_rows);
-    let mut mu = f64::NAN;
-    for attempt in 0..=FACTOR_RETRIES {
-        // (Re)build S's lower triangle from J: a failed factorisation overwrote it.
-        let max_diag = w.gram();
-        if attempt == 0 {
-            mu = (mu_relative * max_diag + absolute).max(f64::MIN_POSITIVE);
-        }
-        for a in 0..rows {
-            w.s[a * ld + a] += mu;
-        }
-        if factor(&mut w.s, rows, ld).is_ok() {
-            return Some(mu);
-        }
-        mu *= 100.0;
-    }
-    None
 }

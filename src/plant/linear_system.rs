@@ -36,7 +36,12 @@
 //! The discrete DC gain is `D + C (I − A_d)^{-1} B_d`.
 
 use nalgebra::{Complex, DMatrix, DVector};
-use serde::{Deserialize, Serialize};
+
+mod discrete;
+mod transfer_function;
+
+pub use discrete::DiscreteStateSpace;
+pub use transfer_function::TransferFunction;
 
 /// Errors from building or analysing linear models; each message names the
 /// offending field or coefficient.
@@ -102,95 +107,6 @@ fn solve_finite(
     }
     let x = m.lu().solve(&rhs.column(0).into_owned());
     x.filter(|x| x.iter().all(|v| v.is_finite())).ok_or(err)
-}
-
-/// A proper SISO transfer function `num(s)/den(s)`, coefficients in
-/// descending powers of `s`. Invariants (enforced by [`TransferFunction::new`]
-/// and by deserialisation): finite coefficients, `den[0] != 0`, no leading
-/// zeros in `num` (except the zero polynomial `[0.0]`), `deg num <= deg den`.
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
-#[serde(try_from = "RawTransferFunction")]
-pub struct TransferFunction {
-    num: Vec<f64>,
-    den: Vec<f64>,
-}
-
-#[derive(Deserialize)]
-#[serde(deny_unknown_fields)]
-struct RawTransferFunction {
-    num: Vec<f64>,
-    den: Vec<f64>,
-}
-
-impl TryFrom<RawTransferFunction> for TransferFunction {
-    type Error = LinearSystemError;
-    fn try_from(raw: RawTransferFunction) -> Result<Self, Self::Error> {
-        Self::new(raw.num, raw.den)
-    }
-}
-
-fn horner(coeffs: &[f64], s: Complex<f64>) -> Complex<f64> {
-    coeffs
-        .iter()
-        .fold(Complex::new(0.0, 0.0), |acc, &c| acc * s + c)
-}
-
-impl TransferFunction {
-    /// Validates and builds `num(s)/den(s)` (descending powers of `s`).
-    /// Leading zeros of `num` are stripped; `den[0]` must be nonzero.
-    pub fn new(num: Vec<f64>, den: Vec<f64>) -> Result<Self, LinearSystemError> {
-        if num.is_empty() {
-            return Err(LinearSystemError::EmptyCoefficients("num"));
-        }
-        if den.is_empty() {
-            return Err(LinearSystemError::EmptyCoefficients("den"));
-        }
-        check_finite("num", &num)?;
-        check_finite("den", &den)?;
-        if den[0] == 0.0 {
-            return Err(LinearSystemError::ZeroLeadingDenominator);
-        }
-        let first = num.iter().position(|&c| c != 0.0).unwrap_or(num.len() - 1);
-        let num = num[first..].to_vec();
-        if num.len() > den.len() {
-            return Err(LinearSystemError::Improper(num.len() - 1, den.len() - 1));
-        }
-        Ok(Self { num, den })
-    }
-
-    /// Numerator coefficients, descending powers of `s`.
-    pub fn num(&self) -> &[f64] {
-        &self.num
-    }
-
-    /// Denominator coefficients, descending powers of `s`.
-    pub fn den(&self) -> &[f64] {
-        &self.den
-    }
-
-    /// Order of the system: the degree of the denominator.
-    pub fn order(&self) -> usize {
-        self.den.len() - 1
-    }
-
-    /// Evaluates `G(s)` at a complex `s` (Horner's scheme). Non-finite at a pole.
-    pub fn eval(&self, s: Complex<f64>) -> Complex<f64> {
-        horner(&self.num, s) / horner(&self.den, s)
-    }
-
-    /// Frequency response `G(jω)`, `ω` in rad/s.
-    pub fn frequency_response(&self, omega_rad_s: f64) -> Complex<f64> {
-        self.eval(Complex::new(0.0, omega_rad_s))
-    }
-
-    /// Static gain `G(0) = num[last]/den[last]`; error for a pole at `s = 0`.
-    pub fn dc_gain(&self) -> Result<f64, LinearSystemError> {
-        let a0 = self.den[self.den.len() - 1];
-        if a0 == 0.0 {
-            return Err(LinearSystemError::PoleAtOrigin(self.den.len() - 1));
-        }
-        Ok(self.num[self.num.len() - 1] / a0)
-    }
 }
 
 /// Continuous-time state-space model `x' = A x + B u`, `y = C x + D u`.
@@ -325,67 +241,6 @@ impl StateSpace {
             d: self.d.clone(),
             ts_s,
         })
-    }
-}
-
-/// Discrete-time state-space model `x_{k+1} = Ad x_k + Bd u_k`,
-/// `y_k = C x_k + D u_k`, sample time `ts_s`.
-#[derive(Debug, Clone, PartialEq)]
-pub struct DiscreteStateSpace {
-    /// Discrete state matrix `e^{A ts}`, `n × n`.
-    pub ad: DMatrix<f64>,
-    /// Discrete input matrix `∫_0^ts e^{Aτ} dτ B`, `n × m`.
-    pub bd: DMatrix<f64>,
-    /// Output matrix, `p × n`.
-    pub c: DMatrix<f64>,
-    /// Feedthrough matrix, `p × m`.
-    pub d: DMatrix<f64>,
-    /// Sample time in seconds.
-    pub ts_s: f64,
-}
-
-impl DiscreteStateSpace {
-    /// Number of states `n`.
-    pub fn order(&self) -> usize {
-        self.ad.nrows()
-    }
-
-    /// One sample of the SISO channel. Convention: on entry `x` holds `x_k`;
-    /// returns `y_k = C x_k + D u_k` (the output *before* the update), then
-    /// overwrites `x` with `x_{k+1} = Ad x_k + Bd u_k`. `scratch` is a work
-    /// vector of length `n`; it is resized (the only allocation) if its length
-    /// differs. Panics if `x.len() != n`.
-    pub fn step(&self, x: &mut DVector<f64>, u: f64, scratch: &mut DVector<f64>) -> f64 {
-        let n = self.order();
-        assert_eq!(x.len(), n, "state vector x must have length n = {n}");
-        if scratch.len() != n {
-            *scratch = DVector::zeros(n);
-        }
-        let y = siso_output(&self.c, x) + self.d[(0, 0)] * u;
-        scratch.gemv(1.0, &self.ad, x, 0.0);
-        scratch.axpy(u, &self.bd.column(0), 1.0);
-        x.copy_from(scratch);
-        y
-    }
-
-    /// Output sequence `y_0, y_1, …` for `inputs` from the zero state.
-    pub fn simulate(&self, inputs: &[f64]) -> Vec<f64> {
-        let mut x = DVector::zeros(self.order());
-        let mut scratch = DVector::zeros(self.order());
-        inputs
-            .iter()
-            .map(|&u| self.step(&mut x, u, &mut scratch))
-            .collect()
-    }
-
-    /// Static gain `D + C (I − Ad)^{-1} Bd`; error if `I − Ad` is singular
-    /// (a pole at `z = 1`).
-    pub fn dc_gain(&self) -> Result<f64, LinearSystemError> {
-        let n = self.order();
-        let why = "the discrete dc gain needs I - Ad invertible (pole at z = 1)";
-        let err = LinearSystemError::Singular("I - ad", why);
-        let x = solve_finite(DMatrix::identity(n, n) - &self.ad, &self.bd, err)?;
-        Ok(self.d[(0, 0)] + siso_output(&self.c, &x))
     }
 }
 

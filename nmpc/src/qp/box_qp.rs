@@ -15,8 +15,8 @@
 //! horizon by [`QpSolver::shift`]). Every buffer is allocated in [`BoxQp::new`].
 
 use super::{
-    bounds_cross, reset_working, shift_working, start_in_box, Bound, CondensedQp, QpOutcome,
-    QpSolver, QpStatus,
+    bounds_cross, most_negative_multiplier, reset_working, shift_working, start_in_box, Bound,
+    CondensedQp, QpOutcome, QpSolver, QpStatus,
 };
 use crate::cholesky::{dot, factor, solve};
 
@@ -219,20 +219,13 @@ impl QpSolver for BoxQp {
                 self.fixed_gradient_at(qp, x);
             }
             // Subspace minimiser: multipliers of the fixed variables.
-            let mut worst = None;
-            let mut most_negative = -dual_tolerance;
-            for i in 0..n {
-                let multiplier = match self.working[i] {
-                    Bound::Free => continue,
-                    _ if qp.lower[i] == qp.upper[i] => continue,
-                    Bound::Lower => self.gradient[i],
-                    Bound::Upper => -self.gradient[i],
-                };
-                if multiplier < most_negative {
-                    most_negative = multiplier;
-                    worst = Some(i);
-                }
-            }
+            let worst = most_negative_multiplier(
+                &self.working[..n],
+                &qp.lower[..n],
+                &qp.upper[..n],
+                &self.gradient,
+                dual_tolerance,
+            );
             let Some(i) = worst else {
                 outcome.status = QpStatus::Solved;
                 return outcome;

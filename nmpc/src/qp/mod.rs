@@ -76,6 +76,34 @@ pub(crate) fn start_in_box(x: &mut [f64], working: &mut [Bound], lower: &[f64], 
     }
 }
 
+/// The variable of the working set to free at a subspace minimiser (Nocedal & Wright,
+/// alg. 16.3): the one whose multiplier (the gradient at a lower bound, minus it at an upper
+/// one) is most negative and below `-threshold`; `None` if there is none (optimality).
+/// Variables with equal bounds stay fixed.
+pub(crate) fn most_negative_multiplier(
+    working: &[Bound],
+    lower: &[f64],
+    upper: &[f64],
+    gradient: &[f64],
+    threshold: f64,
+) -> Option<usize> {
+    let mut worst = None;
+    let mut most_negative = -threshold;
+    for (i, bound) in working.iter().enumerate() {
+        let multiplier = match bound {
+            Bound::Free => continue,
+            _ if lower[i] == upper[i] => continue,
+            Bound::Lower => gradient[i],
+            Bound::Upper => -gradient[i],
+        };
+        if multiplier < most_negative {
+            most_negative = multiplier;
+            worst = Some(i);
+        }
+    }
+    worst
+}
+
 /// Frees every variable of a working set.
 pub(crate) fn reset_working(working: &mut [Bound]) {
     working.iter_mut().for_each(|b| *b = Bound::Free);

@@ -1,0 +1,53 @@
+//! Stage dimensions of the Riccati solver, at compile time or at run time.
+
+/// The stage dimensions of a [`RiccatiQp`](super::RiccatiQp): states `nx`, inputs `nu`,
+/// augmented state `na` (`nx`, or `nx + nu` with rate weights). [`FixedDims`] makes them
+/// compile-time constants (the small loops of every stage unroll), [`DynDims`] carries them
+/// at run time.
+pub trait StageDims: Clone + std::fmt::Debug {
+    /// States per stage.
+    fn nx(&self) -> usize;
+    /// Inputs per stage.
+    fn nu(&self) -> usize;
+    /// Augmented state size.
+    fn na(&self) -> usize;
+}
+
+/// `NX` states, `NU` inputs, no rate weights (`na = nx`), known at compile time.
+#[derive(Clone, Copy, Debug, Default)]
+pub struct FixedDims<const NX: usize, const NU: usize>;
+
+impl<const NX: usize, const NU: usize> StageDims for FixedDims<NX, NU> {
+    #[inline(always)]
+    fn nx(&self) -> usize {
+        NX
+    }
+    #[inline(always)]
+    fn nu(&self) -> usize {
+        NU
+    }
+    #[inline(always)]
+    fn na(&self) -> usize {
+        NX
+    }
+}
+
+/// Stage dimensions known at run time (any shape, rate weights allowed).
+#[derive(Clone, Copy, Debug)]
+pub struct DynDims {
+    pub(super) nx: usize,
+    pub(super) nu: usize,
+    pub(super) na: usize,
+}
+
+impl StageDims for DynDims {
+    fn nx(&self) -> usize {
+        self.nx
+    }
+    fn nu(&self) -> usize {
+        self.nu
+    }
+    fn na(&self) -> usize {
+        self.na
+    }
+}
