@@ -45,6 +45,26 @@
 //! Flat outputs and their derivatives in, states, state rates and inputs out; a reference the
 //! system cannot follow is reported ([`Infeasible`]) with the quantity and its limit, never
 //! clipped. The rigs implement the trait in the `pamkit` package.
+//!
+//! # Example
+//!
+//! The time-optimal 0.27 m stroke of seed 001's linear axis under 0.3 m/s, 1 m/s^2 and
+//! 10 m/s^3: `v j >= a^2`, so `t_j = 0.1 s`, `t_a = 0.4 s`, `t_v = 0.27/0.3 - 0.4 = 0.5 s` and
+//! `T = 1.3 s` by the closed form above; the move cruises at the speed bound in the middle:
+//!
+//! ```
+//! use pamkit_flatness::{JerkLimitedMove, MotionBounds};
+//!
+//! let bounds = MotionBounds { velocity: 0.3, acceleration: 1.0, jerk: 10.0 };
+//! let stroke = JerkLimitedMove::new(0.27, bounds)?;
+//! assert!((stroke.duration_s() - 1.3).abs() < 1e-12);
+//! let mut jet = [0.0; 4]; // position, velocity, acceleration, jerk
+//! stroke.sample(0.65, &mut jet);
+//! assert!((jet[0] - 0.135).abs() < 1e-12 && (jet[1] - 0.3).abs() < 1e-12);
+//! stroke.sample(1.3, &mut jet);
+//! assert!((jet[0] - 0.27).abs() < 1e-12 && jet[1].abs() < 1e-12);
+//! # Ok::<(), pamkit_flatness::FlatnessError>(())
+//! ```
 
 mod error;
 mod flat_system;

@@ -32,6 +32,37 @@
 //! - fit% = 100 (1 - ||y - yhat|| / ||y - mean y||);
 //! - R^2 = 1 - ||y - yhat||^2 / ||y - mean y||^2;
 //! - residual autocorrelation `rho_k` ([`residual_autocorrelation`]).
+//!
+//! # Example
+//!
+//! The force characteristic of seed 001 eq. 4 with a linear `F1` and a quadratic `F2`,
+//! recovered from noise-free samples of a known muscle:
+//!
+//! ```
+//! use pamkit_identification::force::{fit_force, ForceForm};
+//! use pamkit_identification::LsSettings;
+//!
+//! // F = (2000 - 1e4 dl) p - (50 + 3e3 dl + 1e5 dl^2), p in bar-scaled units.
+//! let truth = |dl: f64, p: f64| (2000.0 - 1e4 * dl) * p - (50.0 + 3e3 * dl + 1e5 * dl * dl);
+//! let (mut dl, mut p, mut f) = (vec![], vec![], vec![]);
+//! for i in 0..10 {
+//!     for j in 1..=6 {
+//!         let (x, q) = (0.02 * i as f64, j as f64);
+//!         dl.push(x);
+//!         p.push(q);
+//!         f.push(truth(x, q));
+//!     }
+//! }
+//! let form = ForceForm::Separable { f1_degree: 1, f2_degree: 2 };
+//! let fit = fit_force(&dl, &p, &f, form, &LsSettings::default())?;
+//! // Basis order: p, dl p, 1, dl, dl^2 (`ForceForm::names`).
+//! let expected = [2000.0, -1e4, -50.0, -3e3, -1e5];
+//! for (c, e) in fit.coefficients().iter().zip(expected) {
+//!     assert!((c - e).abs() <= 1e-8 * e.abs());
+//! }
+//! assert!(fit.metrics.fit_percent > 99.999_999);
+//! # Ok::<(), pamkit_identification::FitError>(())
+//! ```
 
 pub mod aspi;
 mod design;

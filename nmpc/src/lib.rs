@@ -41,6 +41,44 @@
 //! iteration), [`cholesky`], [`status`], [`timing`]; the QP variant: [`qp_settings`], `qp_assembly`
 //! (the condensed QP), `stage_assembly` (the stage-wise QP), [`qp`] (the QPs and their back
 //! ends), [`qp_nmpc`] (the iteration).
+//!
+//! # Example
+//!
+//! Two decoupled first-order lags `x+ = 0.9 x + 0.1 u` driven to `(1, -0.5)` in closed loop,
+//! one Newton iteration per sample; the steady-state input `u = x` is the tail (eq. 31):
+//!
+//! ```
+//! use nalgebra::{SMatrix, SVector};
+//! use pamkit_nmpc::{DiscreteModel, Nmpc, NmpcSettings, Target};
+//!
+//! struct Lags;
+//! impl DiscreteModel<2, 2> for Lags {
+//!     fn next(&self, x: &SVector<f64, 2>, u: &SVector<f64, 2>) -> SVector<f64, 2> {
+//!         x * 0.9 + u * 0.1
+//!     }
+//!     fn next_with_jacobians(
+//!         &self,
+//!         x: &SVector<f64, 2>,
+//!         u: &SVector<f64, 2>,
+//!     ) -> (SVector<f64, 2>, SMatrix<f64, 2, 2>, SMatrix<f64, 2, 2>) {
+//!         let eye = SMatrix::<f64, 2, 2>::identity();
+//!         (self.next(x, u), eye * 0.9, eye * 0.1)
+//!     }
+//! }
+//!
+//! let settings = NmpcSettings::new([1.0, 1.0], [-10.0, -10.0], [10.0, 10.0]);
+//! let mut nmpc = Nmpc::new(Lags, settings, SVector::zeros())?;
+//! let goal = SVector::from([1.0, -0.5]);
+//! let mut x = SVector::zeros();
+//! for _ in 0..40 {
+//!     let target = Target { end_state: goal, intermediate_states: &[], outputs: &[], tail_input: goal };
+//!     let (u, info) = nmpc.solve(&x, &target).expect("the target is finite");
+//!     assert!(!info.status.is_fallback());
+//!     x = Lags.next(&x, &u);
+//! }
+//! assert!((x - goal).norm() < 1e-6, "{x}");
+//! # Ok::<(), pamkit_nmpc::SettingsError>(())
+//! ```
 
 pub mod cholesky;
 pub mod dynamics;

@@ -1,6 +1,6 @@
 //! The constrained Gauss-Newton variant of the NMPC: the same prediction, error and
 //! chain-rule Jacobian as the Newton-Raphson iteration of seed 001 (eq. 19-20, 34-37), but the
-//! step solves the condensed QP of [`crate::qp_assembly`] with hard input bounds (instead of
+//! step solves the condensed QP of `qp_assembly` with hard input bounds (instead of
 //! the penalty of eq. 38-39), optional rate limits, state bounds and terminal equalities:
 //!
 //! ```text

@@ -1,5 +1,5 @@
 //! Any rig model as NMPC dynamics: [`PlantDynamics`] wraps a
-//! [`ContinuousModel`](crate::plant::ContinuousModel) with a disturbance estimate and
+//! [`ContinuousModel`] with a disturbance estimate and
 //! implements [`pamkit_nmpc::ContinuousDynamics`] with the rig's analytic Jacobians. (The
 //! solver crate knows nothing of rigs; the rigs implement its trait here.)
 
