@@ -120,8 +120,19 @@ impl LogWriter {
         if let Some(parent) = path.parent().filter(|p| !p.as_os_str().is_empty()) {
             std::fs::create_dir_all(parent).map_err(|e| Error::io(parent, e))?;
         }
-        let partial = Self::partial_path(path);
-        let file = File::create(&partial).map_err(|e| Error::io(&partial, e))?;
+        // A device target (`--log /dev/null`) is written in place: renaming a partial file
+        // over it would replace the device.
+        let partial = if crate::table::is_device(path) {
+            path.to_path_buf()
+        } else {
+            Self::partial_path(path)
+        };
+        let file = if partial == path {
+            std::fs::OpenOptions::new().write(true).open(path)
+        } else {
+            File::create(&partial)
+        }
+        .map_err(|e| Error::io(&partial, e))?;
         let mut writer = LogWriter {
             path: path.to_path_buf(),
             partial,
@@ -169,11 +180,19 @@ impl LogWriter {
     /// Call it also after a run that ended in an error: the log is then complete up to the
     /// last sample.
     pub fn finish(mut self) -> Result<PathBuf, Error> {
+        let in_place = self.partial == self.path;
         self.io(|out| {
             out.flush()?;
-            out.get_ref().sync_all()
+            // A device cannot be synced (EINVAL on /dev/null); a file must be before the rename.
+            if in_place {
+                Ok(())
+            } else {
+                out.get_ref().sync_all()
+            }
         })?;
-        std::fs::rename(&self.partial, &self.path).map_err(|e| Error::io(&self.path, e))?;
+        if !in_place {
+            std::fs::rename(&self.partial, &self.path).map_err(|e| Error::io(&self.path, e))?;
+        }
         Ok(self.path)
     }
 
@@ -222,6 +241,23 @@ mod tests {
         assert!(e.contains("1 values") && e.contains("2 columns"), "{e}");
         w.finish().unwrap();
         assert_eq!(std::fs::read_to_string(&path).unwrap(), "t_s,x_m\n");
+    }
+
+    #[test]
+    #[cfg(unix)]
+    fn a_device_target_is_written_in_place_and_stays_a_device() {
+        // Regression: `finish` renamed `/dev/null.partial` over `/dev/null`, so as root the
+        // device became a regular file.
+        use std::os::unix::fs::FileTypeExt;
+        let null = Path::new("/dev/null");
+        let mut w = LogWriter::create(null, &["t_s".to_string()]).unwrap();
+        w.push_row(&[0.0]).unwrap();
+        assert_eq!(w.finish().unwrap(), null);
+        assert!(std::fs::metadata(null)
+            .unwrap()
+            .file_type()
+            .is_char_device());
+        assert!(!LogWriter::partial_path(null).exists());
     }
 
     #[test]

@@ -166,6 +166,13 @@ fn locate_columns<'h>(
         .collect()
 }
 
+/// Whether `path` exists and is neither a regular file nor a folder: a device or a FIFO
+/// (`/dev/null`, `/dev/stdout`). Outputs are written into such a target in place, since a
+/// file renamed over it would replace the device itself.
+pub fn is_device(path: &Path) -> bool {
+    std::fs::metadata(path).is_ok_and(|m| !m.is_file() && !m.is_dir())
+}
+
 /// Writes `path` atomically: the content goes to a temporary file in the same folder, which
 /// is renamed over `path` only once it is complete. Creates missing parent folders.
 pub fn write_atomically(
@@ -177,7 +184,7 @@ pub fn write_atomically(
         _ => std::path::PathBuf::from("."),
     };
     std::fs::create_dir_all(&parent).map_err(|e| Error::io(&parent, e))?;
-    if std::fs::metadata(path).is_ok_and(|m| !m.is_file() && !m.is_dir()) {
+    if is_device(path) {
         // A device or a FIFO (`--report /dev/null`): written in place. A file renamed over it
         // would replace the device itself (as root, /dev/null became a regular file).
         let result = (|| {
