@@ -10,8 +10,9 @@
 //!                  1/2 ||e||^2 + 1/2 ||r||^2  (slope g^T du < 0, since du = 0 is feasible)
 //! ```
 //!
-//! Outcomes: the QP status maps one to one onto [`Status`] ([`Status::from_qp`]); an
-//! infeasible, unbounded or failed QP keeps the previous (shifted) sequence, and after
+//! Outcomes: the QP status maps one to one onto [`Status`](crate::Status)
+//! ([`Status::from_qp`](crate::Status::from_qp)); an infeasible, unbounded or failed QP keeps
+//! the previous (shifted) sequence, and after
 //! `failures_before_reset` such samples in a row the sequence is reset to the target's tail
 //! input and the QP warm start forgotten. With no active constraint and `R = mu I` the step
 //! is the regularised Newton step `-J^T (J J^T + mu I)^-1 e` of eq. 27-29.
