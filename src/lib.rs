@@ -12,6 +12,7 @@ pub mod cascade;
 pub mod cli;
 pub mod control;
 pub mod error;
+pub mod export;
 pub mod interrupt;
 pub mod limits;
 pub mod log;

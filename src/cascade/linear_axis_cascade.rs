@@ -139,6 +139,16 @@ impl Default for CascadeSettings {
     }
 }
 
+/// The inner pressure-loop synthesis settings of a cascade: the seed's defaults with the
+/// cascade's degree and pressure tolerance.
+pub fn inner_loop_settings(settings: &CascadeSettings) -> PressureLoopSettings {
+    PressureLoopSettings {
+        degree: settings.inner_degree,
+        pressure_tolerance_bar: settings.pressure_tolerance_bar,
+        ..PressureLoopSettings::default()
+    }
+}
+
 /// The controller names of the cascade and its ablations, with their settings.
 pub const CASCADE_NAMES: [&str; 6] = [
     "nmpc-hjb",
@@ -252,6 +262,31 @@ impl LinearAxisCascade {
         reference: &Reference,
         inner_sample_time_s: f64,
     ) -> Result<LinearAxisCascade, Error> {
+        let inner = InnerPressureLoops::synthesise(
+            params,
+            &inner_loop_settings(&settings),
+            DEFAULT_TABLE_GRID,
+        )?;
+        Self::with_inner_loops(
+            name,
+            params,
+            settings,
+            reference,
+            inner_sample_time_s,
+            inner,
+        )
+    }
+
+    /// As [`LinearAxisCascade::new`], with already synthesised inner loops (e.g. the tables of
+    /// an exported configuration, `crate::export`): nothing is synthesised.
+    pub fn with_inner_loops(
+        name: &'static str,
+        params: &LinearAxisParams,
+        settings: CascadeSettings,
+        reference: &Reference,
+        inner_sample_time_s: f64,
+        inner: InnerPressureLoops,
+    ) -> Result<LinearAxisCascade, Error> {
         require_positive("sample_time_s", inner_sample_time_s)?;
         require_positive("outer_sample_time_s", settings.outer_sample_time_s)?;
         let ratio = (settings.outer_sample_time_s / inner_sample_time_s).round();
@@ -288,16 +323,10 @@ impl LinearAxisCascade {
                 Outer::Qp(Box::new(q))
             }
         };
-        let pressure_settings = PressureLoopSettings {
-            degree: settings.inner_degree,
-            pressure_tolerance_bar: settings.pressure_tolerance_bar,
-            ..PressureLoopSettings::default()
-        };
         let pressures = settings
             .pressure_estimator_bandwidth_radps
             .map(|w| PressureEstimator::new(params, w, inner_sample_time_s))
             .transpose()?;
-        let inner = InnerPressureLoops::synthesise(params, &pressure_settings, DEFAULT_TABLE_GRID)?;
         let observer =
             DisturbanceObserver::new(params, settings.observer_gain, inner_sample_time_s)?;
         let mut inverse = DriveInverse::linear_axis(params)?;

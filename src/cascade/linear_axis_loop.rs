@@ -13,6 +13,7 @@
 
 use crate::cascade::closed_loop::{Controller, Measured, StepStatus};
 use crate::cascade::faults::{FaultKind, MASS_FACTOR, SPIKE_M, SUPPLY_FACTOR};
+use crate::cascade::reference::Reference;
 use crate::cascade::scenario::Scenario;
 use crate::cascade::seed001_mismatch::{mismatch_plant, seed001_sensors};
 use crate::control::drive_inverse::DriveInverse;
@@ -81,17 +82,8 @@ pub fn run_linear_axis(
     progress: &mut dyn FnMut(u64, u64),
 ) -> Result<LinearAxisRun, Error> {
     options.validate()?;
-    let mut y = [[0.0; JET_LEN]; 2];
-    scenario.reference.sample_si(0.0, &mut y);
-    let (x0, p_mean0) = (y[0][0], y[1][0]);
-    let rest = DriveInverse::linear_axis(params)?
-        .pressures(&[[x0, 0.0, 0.0, 0.0, 0.0], [p_mean0, 0.0, 0.0, 0.0, 0.0]])
-        .map_err(|e| {
-            Error::invalid("reference", format!("the initial point is infeasible: {e}"))
-        })?;
-    let mut x_rest = at_rest(x0, p_mean0);
-    x_rest[2] = rest[0];
-    x_rest[3] = rest[1];
+    let x_rest = rest_state(params, &scenario.reference)?;
+    let x0 = x_rest[0];
     let loop_parts = Parts {
         scenario,
         disturbance: params.disturbance,
@@ -116,6 +108,26 @@ pub fn run_linear_axis(
         let drives = [params.build()?, low.build()?];
         loop_parts.run(drives, x_rest, None, controller, stream, progress)
     }
+}
+
+/// The drive's initial state: at rest at the reference's initial position and mean pressure,
+/// with the nominal model's equilibrium pressures there.
+pub fn rest_state(
+    params: &LinearAxisParams,
+    reference: &Reference,
+) -> Result<SVector<f64, 4>, Error> {
+    let mut y = [[0.0; JET_LEN]; 2];
+    reference.sample_si(0.0, &mut y);
+    let (x0, p_mean0) = (y[0][0], y[1][0]);
+    let rest = DriveInverse::linear_axis(params)?
+        .pressures(&[[x0, 0.0, 0.0, 0.0, 0.0], [p_mean0, 0.0, 0.0, 0.0, 0.0]])
+        .map_err(|e| {
+            Error::invalid("reference", format!("the initial point is infeasible: {e}"))
+        })?;
+    let mut x_rest = at_rest(x0, p_mean0);
+    x_rest[2] = rest[0];
+    x_rest[3] = rest[1];
+    Ok(x_rest)
 }
 
 /// The plant under the faults that change it: `[normal, low supply]` copies (both committed,

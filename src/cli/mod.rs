@@ -16,6 +16,7 @@ mod bench_cascade;
 mod bench_scaling;
 mod compare;
 mod demo;
+mod export;
 mod fit;
 mod fit_dynamic;
 mod fit_hysteresis;
@@ -78,6 +79,9 @@ enum Command {
     },
     /// Evaluate a law file (from `pamkit synth hjb`) at a state: prints u and V.
     Eval(synth::EvalArgs),
+    /// Export a controller configuration (JSON for the C ABI of ffi/), or a law or table as
+    /// C99 source (`export c`).
+    Export(export::ExportArgs),
 }
 
 /// Runs the command line; returns the process exit code.
@@ -92,6 +96,7 @@ pub fn main() -> ExitCode {
         Command::Bench { action } => bench::run(action),
         Command::Synth { action } => synth::run(action),
         Command::Eval(args) => synth::run_eval(args),
+        Command::Export(args) => export::run(args),
         Command::Fit { action } => fit::run(action),
         Command::Compare(args) => compare::run(args),
         Command::Inspect(args) => inspect::run(args),

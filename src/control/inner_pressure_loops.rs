@@ -86,6 +86,11 @@ impl InnerPressureLoops {
         })
     }
 
+    /// The tables `[left, right]`.
+    pub fn tables(&self) -> &[PressureLoopTable; 2] {
+        &self.tables
+    }
+
     /// The feedback degree of the tables.
     pub fn degree(&self) -> u32 {
         self.tables[0].meta.settings.degree

@@ -1,0 +1,144 @@
+//! The simulated plant of an exported configuration, one sample at a time: the same
+//! integration `crate::cascade::linear_axis_loop` runs between samples (the configuration's
+//! fixed-step method and substeps, the rig's disturbance at every stage, the model's memory
+//! committed at the end of the sample, a non-finite state an error), from the same rest state,
+//! so that a C loop over [`ExportedPlant`] and [`super::ExportedController`] reproduces
+//! `pamkit sim`. On `seed001-mismatch` it is the perturbed rig with spools and hysteresis,
+//! measured through the seeded sensor model, drawn once per sample.
+
+use crate::cascade::linear_axis_loop::rest_state;
+use crate::cascade::seed001_mismatch::{mismatch_plant, seed001_sensors};
+use crate::error::Error;
+use crate::export::controller_file::{Configuration, ControllerFile, PlantKind};
+use crate::plant::disturbance::DisturbanceParams;
+use crate::plant::drive::AntagonisticDrive;
+use crate::plant::integrate::{advance_fixed, all_finite, FixedMethod};
+use crate::plant::model::ContinuousModel;
+use crate::plant::sensors::Sensors;
+use crate::plant::simulate::Integrator;
+use crate::plant::spool::DriveWithSpools;
+use nalgebra::SVector;
+
+enum Model {
+    Nominal(Box<AntagonisticDrive>, SVector<f64, 4>),
+    Mismatch(Box<DriveWithSpools>, SVector<f64, 6>, Box<Sensors>),
+}
+
+/// The plant (see the module docs).
+pub struct ExportedPlant {
+    model: Model,
+    disturbance: DisturbanceParams,
+    method: FixedMethod,
+    substeps: u32,
+    sample_time_s: f64,
+    k: u64,
+    measured: [f64; 4],
+}
+
+/// One fixed-step sample of `model` from `x` at `t` under the held input `u`, committed;
+/// `None` if the state became non-finite.
+fn advance<const N: usize, R: ContinuousModel<N, 2>>(
+    model: &mut R,
+    x: &SVector<f64, N>,
+    u: &SVector<f64, 2>,
+    t: f64,
+    p: (&DisturbanceParams, FixedMethod, u32, f64),
+) -> Option<SVector<f64, N>> {
+    let (d, method, substeps, dt) = p;
+    let mut f = |tau: f64, xs: &SVector<f64, N>| model.derivative(xs, u, d.at(tau));
+    let next = advance_fixed(method, &mut f, t, x, dt, substeps);
+    if !all_finite(&next) {
+        return None;
+    }
+    model.commit(&next);
+    Some(next)
+}
+
+impl ExportedPlant {
+    /// Builds the plant from the JSON text of an exported file.
+    pub fn from_json(text: &str) -> Result<ExportedPlant, Error> {
+        ExportedPlant::new(&ControllerFile::from_json(text)?)
+    }
+
+    /// Builds the plant at rest at the reference's start.
+    pub fn new(c: &Configuration) -> Result<ExportedPlant, Error> {
+        let x_rest = rest_state(&c.params, &c.reference)?;
+        let Integrator::Fixed { method, substeps } = c.options.integrator else {
+            return Err(Error::invalid("integrator", "must be a fixed-step method"));
+        };
+        let model = match c.plant {
+            PlantKind::Nominal => Model::Nominal(Box::new(c.params.build()?), x_rest),
+            PlantKind::Seed001Mismatch => {
+                let plant = mismatch_plant(&c.params, x_rest[0])?;
+                let x = plant.state(&x_rest);
+                Model::Mismatch(Box::new(plant), x, Box::new(seed001_sensors()))
+            }
+        };
+        let mut plant = ExportedPlant {
+            model,
+            disturbance: c.params.disturbance,
+            method,
+            substeps,
+            sample_time_s: c.options.sample_time_s,
+            k: 0,
+            measured: [0.0; 4],
+        };
+        plant.measure_state();
+        Ok(plant)
+    }
+
+    /// The true carriage state and pressures `x_m, v_mps, p_l_pa, p_r_pa` (no sensor model).
+    pub fn state(&self) -> [f64; 4] {
+        match &self.model {
+            Model::Nominal(_, x) => [x[0], x[1], x[2], x[3]],
+            Model::Mismatch(_, x, _) => [x[0], x[1], x[2], x[3]],
+        }
+    }
+
+    fn measure_state(&mut self) {
+        let mut m = self.state();
+        if let Model::Mismatch(_, _, sensors) = &mut self.model {
+            sensors.corrupt(&mut m);
+        }
+        self.measured = m;
+    }
+
+    /// The measurement of the current sample (`crate::export::controller::MEASUREMENT_NAMES`);
+    /// the same until the next [`ExportedPlant::step`].
+    pub fn measure(&self) -> [f64; 4] {
+        self.measured
+    }
+
+    /// The time of the current sample, s.
+    pub fn t_s(&self) -> f64 {
+        self.k as f64 * self.sample_time_s
+    }
+
+    /// Holds the valve commands `input` (V) over one sample. Allocates nothing.
+    ///
+    /// # Errors
+    /// [`Error::Diverged`] if the state became non-finite (the plant keeps its last state).
+    pub fn step(&mut self, input: &[f64; 2]) -> Result<(), Error> {
+        let t = self.t_s();
+        let u = SVector::from(*input);
+        let p = (
+            &self.disturbance,
+            self.method,
+            self.substeps,
+            self.sample_time_s,
+        );
+        let ok = match &mut self.model {
+            Model::Nominal(m, x) => advance(m.as_mut(), x, &u, t, p).map(|n| *x = n),
+            Model::Mismatch(m, x, _) => advance(m.as_mut(), x, &u, t, p).map(|n| *x = n),
+        };
+        if ok.is_none() {
+            return Err(Error::Diverged {
+                t_s: t + self.sample_time_s,
+                detail: "the plant state became non-finite".into(),
+            });
+        }
+        self.k += 1;
+        self.measure_state();
+        Ok(())
+    }
+}
