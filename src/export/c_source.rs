@@ -152,7 +152,7 @@ static void {p}_powers(const double *x, double pw[NSTATES][MAXDEG + 1])
     }}
 }}
 
-static double {p}_poly(unsigned j, const double pw[NSTATES][MAXDEG + 1])
+static double {p}_poly(unsigned j, double pw[NSTATES][MAXDEG + 1])
 {{
     double sum = 0.0;
     unsigned k, i;
@@ -228,9 +228,27 @@ double {p}_feedback_w(double x_s_m, double v_mps, double p_pa)
         );
     }
     let [a0, a1] = &table.axes;
+    let mut defines = vec![
+        ("NSTATES", n.to_string()),
+        ("NINPUTS", m.to_string()),
+        ("S0_MIN", format!("{:e}", a0.min)),
+        ("S0_MAX", format!("{:e}", a0.max)),
+        ("S1_MIN", format!("{:e}", a1.min)),
+        ("S1_MAX", format!("{:e}", a1.max)),
+    ];
+    if let Some(meta) = &pressure {
+        defines.push((
+            "EXPANSION_PA",
+            format!(
+                "({:e} * {:e})",
+                meta.settings.expansion_pressure_bar, BAR_PA
+            ),
+        ));
+        defines.push(("INPUT_SCALE_W", format!("{:e}", meta.input_scale_w)));
+    }
     let header = header(
         p,
-        &[("NSTATES", n.to_string()), ("NINPUTS", m.to_string())],
+        &defines,
         &prototypes,
         &format!(
             "Scheduled HJB table of degree {} over ({} in [{:e}, {:e}], {} in [{:e}, {:e}]), \
@@ -297,7 +315,7 @@ static void {p}_corners(double s0, double s1, size_t c[4], double w[4])
     w[3] = t * v;
 }}
 
-static double {p}_monomial(const unsigned *e, const double pw[NSTATES][MAXDEG + 1])
+static double {p}_monomial(const unsigned *e, double pw[NSTATES][MAXDEG + 1])
 {{
     double mono = 1.0;
     unsigned i;
