@@ -346,7 +346,10 @@ impl ControllerFile {
         let field = format!("tables[{i}]");
         let text = serde_json::to_string(&self.tables[i])
             .map_err(|e| Error::invalid(field.clone(), e.to_string()))?;
-        let table = PressureLoopTable::from_json(&text).map_err(|e| e.within(&field))?;
+        let table = PressureLoopTable::from_json(&text).map_err(|e| match e {
+            Error::InvalidParameter { .. } => e.within(&field),
+            other => Error::invalid(field.clone(), other.to_string()),
+        })?;
         let side = [MuscleSide::Left, MuscleSide::Right][i];
         let expected = crate::control::pressure_loop::PressureLoopSettings {
             side,
