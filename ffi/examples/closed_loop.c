@@ -8,35 +8,12 @@
  *   closed_loop controller.json [pamkit-summary.json]
  */
 #include "pamkit.h"
+#include "read_file.h"
 
 #include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
-
-static char *read_file(const char *path)
-{
-    FILE *f = fopen(path, "rb");
-    char *text;
-    long n;
-    if (f == NULL) {
-        return NULL;
-    }
-    if (fseek(f, 0, SEEK_END) != 0 || (n = ftell(f)) < 0 || fseek(f, 0, SEEK_SET) != 0) {
-        fclose(f);
-        return NULL;
-    }
-    text = malloc((size_t)n + 1);
-    if (text != NULL && fread(text, 1, (size_t)n, f) != (size_t)n) {
-        free(text);
-        text = NULL;
-    }
-    if (text != NULL) {
-        text[n] = '\0';
-    }
-    fclose(f);
-    return text;
-}
 
 /* The number after "key": in a JSON text (NaN when absent). */
 static double json_number(const char *text, const char *key)

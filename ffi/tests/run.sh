@@ -20,7 +20,7 @@ trap 'rm -rf "$work"' EXIT
 echo "== build (cargo, dev profile)"
 cargo build --quiet -p pamkit --bin pamkit -p pamkit-ffi
 pamkit="$target/pamkit"
-cflags=(-std=c99 -Wall -Wextra -Werror -pedantic -I"$root/ffi/include")
+cflags=(-std=c99 -Wall -Wextra -Werror -pedantic -I"$root/ffi/include" -I"$root/ffi/examples")
 link=(-L"$target" -lpamkit_ffi -Wl,-rpath,"$target" -lm)
 
 echo "== 1. closed_loop.c against pamkit sim (seed001, nmpc-hjb)"

@@ -6,6 +6,7 @@
  *   bad_input controller.json
  */
 #include "pamkit.h"
+#include "read_file.h"
 
 #include <math.h>
 #include <stdio.h>
@@ -18,30 +19,6 @@ static void check(int ok, const char *what)
 {
     printf("%s %s\n", ok ? "ok  " : "FAIL", what);
     failures += !ok;
-}
-
-static char *read_file(const char *path)
-{
-    FILE *f = fopen(path, "rb");
-    char *text;
-    long n;
-    if (f == NULL || fseek(f, 0, SEEK_END) != 0 || (n = ftell(f)) < 0 ||
-        fseek(f, 0, SEEK_SET) != 0) {
-        if (f != NULL) {
-            fclose(f);
-        }
-        return NULL;
-    }
-    text = malloc((size_t)n + 1);
-    if (text != NULL && fread(text, 1, (size_t)n, f) != (size_t)n) {
-        free(text);
-        text = NULL;
-    }
-    if (text != NULL) {
-        text[n] = '\0';
-    }
-    fclose(f);
-    return text;
 }
 
 int main(int argc, char **argv)

@@ -8,6 +8,7 @@
  * compiled with the generated test_law.c and test_table.c.
  */
 #include "pamkit.h"
+#include "read_file.h"
 #include "test_law.h"
 #include "test_table.h"
 
@@ -29,30 +30,6 @@ static double uniform(double lo, double hi)
     x ^= x >> 27;
     rng_state = x;
     return lo + (hi - lo) * (double)((x * 2685821657736338717ull) >> 11) / 9007199254740992.0;
-}
-
-static char *read_file(const char *path)
-{
-    FILE *f = fopen(path, "rb");
-    char *text;
-    long n;
-    if (f == NULL || fseek(f, 0, SEEK_END) != 0 || (n = ftell(f)) < 0 ||
-        fseek(f, 0, SEEK_SET) != 0) {
-        if (f != NULL) {
-            fclose(f);
-        }
-        return NULL;
-    }
-    text = malloc((size_t)n + 1);
-    if (text != NULL && fread(text, 1, (size_t)n, f) != (size_t)n) {
-        free(text);
-        text = NULL;
-    }
-    if (text != NULL) {
-        text[n] = '\0';
-    }
-    fclose(f);
-    return text;
 }
 
 static double worst = 0.0;
