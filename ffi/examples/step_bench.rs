@@ -11,7 +11,9 @@ use std::time::Instant;
 
 fn main() -> Result<(), Box<dyn std::error::Error>> {
     let args: Vec<String> = std::env::args().collect();
-    let path = args.get(1).ok_or("usage: step_bench controller.json [SECONDS] [REPEATS]")?;
+    let path = args
+        .get(1)
+        .ok_or("usage: step_bench controller.json [SECONDS] [REPEATS]")?;
     let seconds: f64 = args.get(2).map_or(Ok(10.0), |s| s.parse())?;
     let repeats: u32 = args.get(3).map_or(Ok(5), |s| s.parse())?;
     let text = std::fs::read_to_string(path)?;

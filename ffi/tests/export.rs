@@ -89,6 +89,9 @@ fn the_exported_mismatch_loop_is_pamkit_sims_loop_sample_by_sample() {
     );
 }
 
+/// A damage to the exported JSON.
+type Edit = Box<dyn FnOnce(&mut Value)>;
+
 /// The error of loading the seed001 export after `edit`.
 fn error_after(edit: impl FnOnce(&mut Value)) -> String {
     let mut v: Value = serde_json::from_str(seed001()).unwrap();
@@ -102,7 +105,7 @@ fn error_after(edit: impl FnOnce(&mut Value)) -> String {
 
 #[test]
 fn a_damaged_file_is_an_error_naming_the_field() {
-    let cases: Vec<(&str, Box<dyn FnOnce(&mut Value)>)> = vec![
+    let cases: Vec<(&str, Edit)> = vec![
         ("`version`", Box::new(|v| v["version"] = 7.into())),
         ("`format`", Box::new(|v| v["format"] = "x".into())),
         ("unknown field `extra`", Box::new(|v| v["extra"] = 1.into())),
