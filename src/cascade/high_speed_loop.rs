@@ -7,18 +7,17 @@
 //! the measurement passes through its sensor model (noise, 10 um encoder); the controller keeps
 //! the nominal model it was built from.
 
+use crate::cascade::controller::{Controller, StepStatus};
+use crate::cascade::engine::{run_engine, LoopSpec, Rig};
+use crate::cascade::ode::{drive_row, Ode};
 use crate::cascade::scenario::Scenario;
 use crate::cascade::seed003_mismatch::{mismatch_plant, seed003_sensors};
 use crate::error::{keep_log, Error};
 use crate::log::Log;
 use crate::plant::drive::{at_rest, AntagonisticDrive};
 use crate::plant::high_speed_axis::HighSpeedAxisParams;
-use crate::plant::model::ContinuousModel;
-use crate::plant::simulate::{simulate, SimOptions};
-use nalgebra::{SMatrix, SVector};
+use crate::plant::simulate::SimOptions;
 use pamkit_flatness::{Jet, JET_LEN};
-use pamkit_poly::Scalar;
-use std::cell::Cell;
 
 /// Entries of the measurement: state and the two muscle forces.
 pub const MEASUREMENT_LEN: usize = 6;
@@ -33,43 +32,106 @@ pub const COLUMNS: [&str; 13] = [
 /// A controller step as the loop calls it: time, reference jets, measurement, input slots.
 pub type ControllerStep<'a> = dyn FnMut(f64, &[Jet], &[f64], &mut [f64]) + 'a;
 
-/// The plant's state and forces after a sample, published for the controller.
-struct Measured<'a> {
-    drive: AntagonisticDrive,
-    published: &'a Cell<[f64; MEASUREMENT_LEN]>,
+/// The engine's adapter of the high-speed axis: the drive with its ASPI memory; the
+/// controller writes the two valve commands and, in a third slot, its disturbance estimate.
+pub struct HighSpeedRig {
+    ode: Ode<AntagonisticDrive, 4, 2>,
 }
 
-fn measurement_of(drive: &AntagonisticDrive, x: &SVector<f64, 4>) -> [f64; MEASUREMENT_LEN] {
-    [
-        x[0],
-        x[1],
-        x[2],
-        x[3],
-        drive.side_force(0, x),
-        drive.side_force(1, x),
-    ]
+impl HighSpeedRig {
+    /// The plant of `scenario` (the perturbed rig on `seed003-mismatch`) at rest at the
+    /// reference's initial position and mean pressure, and its sensor model.
+    pub fn new(
+        params: &HighSpeedAxisParams,
+        scenario: &Scenario,
+        options: &SimOptions,
+    ) -> Result<(HighSpeedRig, Option<crate::plant::sensors::Sensors>), Error> {
+        let mismatch = scenario.is_mismatch();
+        let mut y = vec![[0.0; JET_LEN]; scenario.reference.columns().len()];
+        scenario.reference.sample_si(0.0, &mut y);
+        let p0 = y.get(1).map_or(params.initial_pressure_pa, |p| p[0]);
+        let plant_params = HighSpeedAxisParams {
+            initial_position_m: y[0][0],
+            initial_pressure_pa: p0,
+            ..if mismatch {
+                mismatch_plant(params)
+            } else {
+                params.clone()
+            }
+        };
+        let ode = Ode {
+            model: plant_params.build()?,
+            x: at_rest(y[0][0], p0),
+            options: *options,
+            disturbance: plant_params.disturbance,
+        };
+        Ok((HighSpeedRig { ode }, mismatch.then(seed003_sensors)))
+    }
 }
 
-impl ContinuousModel<4, 2> for Measured<'_> {
-    fn rhs<T: Scalar>(&self, x: &[T; 4], u: &[T; 2], d: T) -> [T; 4] {
-        self.drive.rhs(x, u, d)
+impl Rig for HighSpeedRig {
+    fn columns(&self) -> Vec<String> {
+        COLUMNS.map(String::from).to_vec()
     }
-    fn jacobians(
-        &self,
-        x: &SVector<f64, 4>,
-        u: &SVector<f64, 2>,
-        d: f64,
-    ) -> (SMatrix<f64, 4, 4>, SMatrix<f64, 4, 2>) {
-        self.drive.jacobians(x, u, d)
+    fn sizes(&self) -> (usize, usize) {
+        (MEASUREMENT_LEN, 3)
     }
-    fn commit(&mut self, x: &SVector<f64, 4>) {
-        self.drive.commit(x);
-        self.published.set(measurement_of(&self.drive, x));
+    fn measure(&self, m: &mut [f64]) {
+        let (drive, x) = (&self.ode.model, &self.ode.x);
+        m.copy_from_slice(&[
+            x[0],
+            x[1],
+            x[2],
+            x[3],
+            drive.side_force(0, x),
+            drive.side_force(1, x),
+        ]);
+    }
+    fn prepare(
+        &mut self,
+        _t_s: f64,
+        _faults: &crate::cascade::faults::FaultSchedule,
+        u: &mut [f64],
+    ) {
+        // Controllers without a disturbance estimate leave it at 0.
+        u[2] = 0.0;
+    }
+    fn row(&self, t: f64, r: &[Jet], _m: &[f64], u: &[f64], out: &mut [f64]) {
+        let (drive, x) = (&self.ode.model, &self.ode.x);
+        out[..5].copy_from_slice(&drive_row(t, x));
+        out[5..].copy_from_slice(&[
+            drive.side_force(0, x),
+            drive.side_force(1, x),
+            u[0],
+            u[1],
+            self.ode.disturbance.at(t),
+            u[2],
+            r[0][0],
+            r[0][0] - x[0],
+        ]);
+    }
+    fn advance(&mut self, t_s: f64, u: &[f64]) -> Result<(), Error> {
+        self.ode.advance(t_s, u)
+    }
+}
+
+/// A closure as a [`Controller`] (every step succeeds).
+struct Closure<'s, 'a>(&'s mut ControllerStep<'a>);
+
+impl Controller for Closure<'_, '_> {
+    fn name(&self) -> &str {
+        "closure"
+    }
+    fn reset(&mut self, _t_s: f64, _measurement: &[f64]) {}
+    fn step(&mut self, t: f64, r: &[Jet], m: &[f64], u: &mut [f64]) -> StepStatus {
+        (self.0)(t, r, m, u);
+        StepStatus::Ok
     }
 }
 
 /// Closes `step` (time, reference jets, measurement, input with a third slot for the
-/// disturbance estimate) around the high-speed axis `params` along `scenario`.
+/// disturbance estimate) around the high-speed axis `params` along `scenario`: the engine
+/// with [`HighSpeedRig`] (`crate::cascade::closed_loop` runs a [`Controller`] on it).
 pub fn run_high_speed_axis(
     params: &HighSpeedAxisParams,
     scenario: &Scenario,
@@ -77,73 +139,12 @@ pub fn run_high_speed_axis(
     step: &mut ControllerStep<'_>,
     progress: &mut dyn FnMut(u64, u64),
 ) -> Result<Log, Error> {
-    let mismatch = scenario.is_mismatch();
-    let reference = &scenario.reference;
-    let mut y = vec![[0.0; JET_LEN]; reference.columns().len()];
-    reference.sample_si(0.0, &mut y);
-    let p0 = y.get(1).map_or(params.initial_pressure_pa, |p| p[0]);
-    let plant_params = HighSpeedAxisParams {
-        initial_position_m: y[0][0],
-        initial_pressure_pa: p0,
-        ..if mismatch {
-            mismatch_plant(params)
-        } else {
-            params.clone()
-        }
+    options.validate()?;
+    let (mut rig, sensors) = HighSpeedRig::new(params, scenario, options)?;
+    let spec = LoopSpec {
+        sensors,
+        ..LoopSpec::plain(&scenario.reference, options)
     };
-    let drive = plant_params.build()?;
-    let x0 = at_rest(y[0][0], p0);
-    let published = Cell::new(measurement_of(&drive, &x0));
-    let mut plant = Measured {
-        drive,
-        published: &published,
-    };
-    let mut sensors = mismatch.then(seed003_sensors);
-    let disturbance = plant_params.disturbance;
-    let total = options.steps();
-    let mut log = Log::new(COLUMNS.iter().map(|c| c.to_string()).collect());
-    log.reserve_rows(total as usize + 1);
-    let mut r = [[0.0; JET_LEN]; 2];
-    let mut slots = [0.0; 3];
-    let estimate = Cell::new(0.0);
-    let outcome = simulate(
-        &mut plant,
-        x0,
-        options,
-        |t, u| {
-            reference.sample_si(t, &mut y);
-            let mut m = published.get();
-            if let Some(s) = sensors.as_mut() {
-                s.corrupt(&mut m);
-            }
-            slots[2] = 0.0;
-            step(t, &y, &m, &mut slots);
-            u.copy_from_slice(&slots[..2]);
-            estimate.set(slots[2]);
-        },
-        |t| disturbance.at(t),
-        |k, t, model, x, u| {
-            reference.sample_si(t, &mut r);
-            let f = [model.drive.side_force(0, x), model.drive.side_force(1, x)];
-            log.push_row(&[
-                t,
-                x[0],
-                x[1],
-                x[2] * 1e-5,
-                x[3] * 1e-5,
-                f[0],
-                f[1],
-                u[0],
-                u[1],
-                disturbance.at(t),
-                estimate.get(),
-                r[0][0],
-                r[0][0] - x[0],
-            ]);
-            if k % 1000 == 0 {
-                progress(k, total);
-            }
-        },
-    );
-    keep_log(outcome, log)
+    let run = run_engine(&mut rig, &mut Closure(step), spec, progress)?;
+    keep_log(run.error.map_or(Ok(()), Err), run.log)
 }

@@ -44,142 +44,27 @@
 //!
 //! Measurement `(x_s, x_s', p_l, p_r)` (SI); input: the two valve commands, V.
 
-use crate::cascade::closed_loop::{Controller, StepStatus};
 use crate::cascade::reference::Reference;
-use crate::control::disturbance_observer::{
-    pressure_compensation, DisturbanceObserver, DEFAULT_OBSERVER_GAIN,
-};
+use crate::control::disturbance_observer::DisturbanceObserver;
 use crate::control::drive_inverse::DriveInverse;
 use crate::control::inner_pressure_loops::{InnerPressureLoops, DEFAULT_TABLE_GRID};
 use crate::control::linear_axis_nmpc::{
     linear_axis_nmpc, linear_axis_qp_nmpc, outer_loop_qp_settings, outer_loop_settings,
-    outer_target, pressure_bounds, LinearAxisNmpc, LinearAxisQpNmpc, OUTER_SAMPLE_TIME_S,
+    outer_target, pressure_bounds, LinearAxisNmpc, LinearAxisQpNmpc,
 };
-use crate::control::pressure_estimator::{PressureEstimator, DEFAULT_ESTIMATOR_BANDWIDTH_RADPS};
+use crate::control::pressure_estimator::PressureEstimator;
 use crate::control::pressure_loop::PressureLoopSettings;
 use crate::control::velocity_filter::{VelocityFilter, DEFAULT_VELOCITY_GAIN};
 use crate::error::{require_positive, Error};
 use crate::plant::linear_axis::LinearAxisParams;
 use nalgebra::SVector;
 use pamkit_flatness::{first_infeasible, Jet, JET_LEN};
-use pamkit_nmpc::{QpBackendKind, Status};
+use pamkit_nmpc::Status;
 use std::time::Instant;
 
-/// The outer loop's solver.
-#[derive(Clone, Copy, Debug, PartialEq, Eq)]
-pub enum OuterVariant {
-    /// Newton-Raphson NMPC, bounds by penalty (seed 001 section 4).
-    Newton,
-    /// Constrained Gauss-Newton QP NMPC, hard pressure bounds, the back end
-    /// [`CascadeSettings::qp_backend`].
-    Qp,
-}
-
-/// What the cascade is made of (defaults: the full structure of seed 001).
-#[derive(Clone, Debug, PartialEq)]
-pub struct CascadeSettings {
-    /// Outer-loop sample time, s: 5 ms (seed 001 section 6).
-    pub outer_sample_time_s: f64,
-    /// Prediction horizon, outer samples: 15 (seed 001 section 6).
-    pub horizon: usize,
-    /// The outer solver: Newton-Raphson (seed 001).
-    pub solver: OuterVariant,
-    /// The QP back end of [`OuterVariant::Qp`]: the dense box active set (the pressure box is
-    /// the only constraint, and at `M = 15` it is as fast as the Riccati one; `riccati` grows
-    /// linearly with a longer horizon, see docs/nmpc-sparse.md).
-    pub qp_backend: QpBackendKind,
-    /// Disturbance observer and its compensation on (seed 001 section 5.2).
-    pub observer: bool,
-    /// Observer gain, 1/s ([`DEFAULT_OBSERVER_GAIN`]).
-    pub observer_gain: f64,
-    /// Flatness feedforward in the inner loops on (seed 001 section 3.2, eq. 16).
-    pub feedforward: bool,
-    /// Degree of the inner HJB laws: 3 (seed 001 section 3.1).
-    pub inner_degree: u32,
-    /// Pressure error worth a fully open valve in the inner laws' cost, bar
-    /// ([`DEFAULT_INNER_TOLERANCE_BAR`]; seed 001's Bryson value of 0.1 bar in `nmpc-hjb-stiff`).
-    pub pressure_tolerance_bar: f64,
-    /// Bandwidth of the model-based pressure estimate the inner loops, the observer and the
-    /// velocity filter use instead of the measured pressures, rad/s
-    /// ([`DEFAULT_ESTIMATOR_BANDWIDTH_RADPS`]); `None`: the measurements themselves.
-    pub pressure_estimator_bandwidth_radps: Option<f64>,
-    /// The disturbance observer reads the filtered velocity instead of the measured one: its
-    /// estimate contains `l m_s v`, so 3 mm/s of velocity noise is 4.5 N of estimate noise at
-    /// the default gain, passed to the valves through the compensation; the filtered velocity
-    /// carries a third of it and lags by the filter's 5 ms, a quarter of the observer's
-    /// 20 ms time constant. On (`nmpc-hjb-stiff`: off, as the seed).
-    pub observer_on_filtered_velocity: bool,
-}
-
-/// Default inner-loop tolerance, bar: 0.5. At seed 001's Bryson value of 0.1 bar the law's
-/// gain is about 140 V/bar on the default rig, and with the valve's flow gain (about 5 bar/s
-/// per volt in the 4 bar muscle) that closes the pressure loop near 700 rad/s: 0.7 rad per
-/// 1 ms sample, beyond what a 1 ms loop with a 1.6 ms spool lag carries, and 1 kPa of sensor
-/// noise becomes 1.4 V on the valve. The gain falls with the tolerance (a scalar LQR's gain is
-/// `sqrt(q / r)`, `q = 1 / tol^2`): 0.5 bar gives about 28 V/bar, a loop near 140 rad/s, a
-/// decade below the 1 ms Nyquist rate and ten times faster than the outer loop. The sweep of
-/// `examples/effort_tradeoff.rs` shows the trade against tracking.
-pub const DEFAULT_INNER_TOLERANCE_BAR: f64 = 0.5;
-
-impl Default for CascadeSettings {
-    fn default() -> Self {
-        CascadeSettings {
-            outer_sample_time_s: OUTER_SAMPLE_TIME_S,
-            horizon: 15,
-            solver: OuterVariant::Newton,
-            qp_backend: QpBackendKind::Box,
-            observer: true,
-            observer_gain: DEFAULT_OBSERVER_GAIN,
-            feedforward: true,
-            inner_degree: 3,
-            pressure_tolerance_bar: DEFAULT_INNER_TOLERANCE_BAR,
-            pressure_estimator_bandwidth_radps: Some(DEFAULT_ESTIMATOR_BANDWIDTH_RADPS),
-            observer_on_filtered_velocity: true,
-        }
-    }
-}
-
-/// The controller names of the cascade and its ablations, with their settings.
-pub const CASCADE_NAMES: [&str; 6] = [
-    "nmpc-hjb",
-    "nmpc-hjb-no-observer",
-    "nmpc-hjb-no-feedforward",
-    "nmpc-hjb-linear",
-    "nmpc-qp-hjb",
-    "nmpc-hjb-stiff",
-];
-
-/// The settings of the cascade named `name` (one of [`CASCADE_NAMES`]).
-pub fn cascade_settings(name: &str) -> Option<CascadeSettings> {
-    let full = CascadeSettings::default();
-    Some(match name {
-        "nmpc-hjb" => full,
-        "nmpc-hjb-no-observer" => CascadeSettings {
-            observer: false,
-            ..full
-        },
-        "nmpc-hjb-no-feedforward" => CascadeSettings {
-            feedforward: false,
-            ..full
-        },
-        "nmpc-hjb-linear" => CascadeSettings {
-            inner_degree: 1,
-            ..full
-        },
-        "nmpc-qp-hjb" => CascadeSettings {
-            solver: OuterVariant::Qp,
-            ..full
-        },
-        // Seed 001's inner tuning on the raw measurements (the cascade before issue 16).
-        "nmpc-hjb-stiff" => CascadeSettings {
-            pressure_tolerance_bar: 0.1,
-            pressure_estimator_bandwidth_radps: None,
-            observer_on_filtered_velocity: false,
-            ..full
-        },
-        _ => return None,
-    })
-}
+pub use crate::cascade::cascade_settings::{
+    cascade_settings, CascadeSettings, OuterVariant, CASCADE_NAMES, DEFAULT_INNER_TOLERANCE_BAR,
+};
 
 /// Internal signals of the cascade written to the log, in this order.
 pub const CASCADE_SIGNALS: [&str; 15] = [
@@ -436,160 +321,5 @@ impl LinearAxisCascade {
     }
 }
 
-/// The `outer_status` logged in inner samples without an outer solve.
-pub const NO_SOLVE: f64 = -1.0;
-
-/// A numeric code of a status for the log (its position in the documented list).
-fn status_code(status: Status) -> f64 {
-    Status::ALL
-        .iter()
-        .position(|s| *s == status)
-        .map_or(f64::NAN, |i| i as f64)
-}
-
-impl Controller for LinearAxisCascade {
-    fn name(&self) -> &str {
-        self.name
-    }
-
-    fn reset(&mut self, _t_s: f64, measurement: &[f64]) {
-        self.samples = 0;
-        let capacity = self.record.solve_us.capacity();
-        self.record = OuterRecord {
-            solve_us: Vec::with_capacity(capacity),
-            ..OuterRecord::default()
-        };
-        self.reference.sample_si(0.0, &mut self.preview);
-        let (x0, p0) = (self.preview[0][0], self.preview[1][0]);
-        let dynamics = &self.nmpc.model().dynamics.model;
-        let u0 = dynamics.inverse_pressures(x0, 0.0, 0.0, p0, 0.0, self.bounds);
-        self.nmpc.reset(u0);
-        if let Outer::Qp(q) = &mut self.outer {
-            q.reset(u0);
-        }
-        self.p_nmpc = [u0[0], u0[1]];
-        self.p_ff_at_outer = [p0; 2];
-        self.last_ff = ([p0; 2], [0.0; 2]);
-        let v0 = measurement.get(1).copied().unwrap_or(0.0);
-        if let (Some(e), [_, _, p_l, p_r, ..]) = (&mut self.pressures, measurement) {
-            e.reset([*p_l, *p_r]);
-        }
-        self.observer.reset(0.0, v0);
-        self.velocity.reset(v0);
-    }
-
-    fn step(&mut self, t_s: f64, reference: &[Jet], m: &[f64], u: &mut [f64]) -> StepStatus {
-        let neutral = self.inverse.drive().valve.params().neutral_v;
-        if m.len() < 4 || !m[..4].iter().all(|v| v.is_finite()) {
-            // The sample still counts, so the outer loop stays on its 5 ms grid; the log shows
-            // no solve for it.
-            self.samples += 1;
-            self.record.bad_measurements += 1;
-            self.signals[8] = 0.0;
-            self.signals[9] = NO_SOLVE;
-            u[..2].fill(neutral);
-            return StepStatus::Failed;
-        }
-        let (x, v_measured) = (m[0], m[1]);
-        let p = match &mut self.pressures {
-            Some(e) => e.correct([m[2], m[3]]),
-            None => [m[2], m[3]],
-        };
-        // The observer works on the measured velocity (the seed's reduced-order design) or,
-        // noise-robust, on the filtered one, corrected first.
-        let v_filtered = self.velocity.correct(v_measured);
-        let v_observer = if self.settings.observer_on_filtered_velocity {
-            v_filtered
-        } else {
-            v_measured
-        };
-        let estimate = if self.settings.observer {
-            self.observer
-                .update(x, v_observer, p[0], p[1])
-                .unwrap_or(0.0)
-        } else {
-            0.0
-        };
-        let mechanics = self.observer.mechanics();
-        self.velocity.predict(mechanics, x, p, estimate);
-        let v = v_filtered;
-        let (p_ff, p_ff_rate) = self.feedforward(reference);
-        let mut status = StepStatus::Ok;
-        if self.samples.is_multiple_of(self.ratio) {
-            let (outcome, replaced) = self.outer_step(t_s, &SVector::from([x, v]), reference[1][0]);
-            if outcome.is_fallback() {
-                status = StepStatus::Failed;
-            }
-            self.signals[9] = status_code(outcome);
-            if replaced {
-                // Anchored at the sample's start: the desired pressure leads the NMPC's held
-                // input by half the interval's feedforward change, which makes up for the
-                // inner loops' lag (anchored at the middle instead, seed001-mismatch's moving
-                // error rose from 0.338 to 0.360 mm and seed001's from 0.218 to 0.240 mm).
-                self.p_ff_at_outer = p_ff;
-            }
-        } else {
-            // No solve in this inner sample: no time, no status.
-            self.signals[8] = 0.0;
-            self.signals[9] = NO_SOLVE;
-        }
-        self.samples += 1;
-        let (mut p_d, rate) = if self.settings.feedforward {
-            (
-                [0, 1].map(|i| self.p_nmpc[i] + p_ff[i] - self.p_ff_at_outer[i]),
-                p_ff_rate,
-            )
-        } else {
-            (self.p_nmpc, [0.0; 2])
-        };
-        let dp = pressure_compensation(self.observer.mechanics(), estimate, x, p_d);
-        p_d[0] = (p_d[0] + dp).clamp(self.bounds.0, self.bounds.1);
-        p_d[1] = (p_d[1] - dp).clamp(self.bounds.0, self.bounds.1);
-        let c = self
-            .inner
-            .command(x, v, p, p_d, rate, self.settings.feedforward);
-        u[..2].copy_from_slice(&c.valve_v);
-        if let Some(e) = &mut self.pressures {
-            e.predict(x, v, c.valve_v);
-        }
-        let s = &mut self.signals;
-        s[0] = p_d[0] * 1e-5;
-        s[1] = p_d[1] * 1e-5;
-        s[2] = self.p_nmpc[0] * 1e-5;
-        s[3] = self.p_nmpc[1] * 1e-5;
-        s[4] = estimate;
-        s[5] = dp * 1e-5;
-        s[6] = c.feedforward_w[0];
-        s[7] = c.feedforward_w[1];
-        s[10] = v;
-        s[11] = c.feedback_w[0];
-        s[12] = c.feedback_w[1];
-        s[13] = p[0] * 1e-5;
-        s[14] = p[1] * 1e-5;
-        status
-    }
-
-    fn signal_names(&self) -> &[&'static str] {
-        &CASCADE_SIGNALS
-    }
-
-    fn signals(&self, out: &mut [f64]) {
-        out.copy_from_slice(&self.signals);
-    }
-
-    fn force_outer_failure(&mut self, on: bool) {
-        self.forced_failure = on;
-    }
-
-    fn force_outer_overrun(&mut self, on: bool) {
-        self.forced_overrun = on;
-    }
-
-    fn outer_solves(&self) -> Option<(&[f64], f64, u64)> {
-        Some((
-            &self.record.solve_us,
-            self.settings.outer_sample_time_s * 1e6,
-            self.record.failures,
-        ))
-    }
-}
+mod step;
+pub use step::NO_SOLVE;

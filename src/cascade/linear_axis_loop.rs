@@ -11,28 +11,27 @@
 //! the errors of both flat outputs, the measured position and velocity, then the controller's
 //! own signals ([`Controller::signal_names`]).
 
-use crate::cascade::closed_loop::{Controller, Measured, StepStatus};
-use crate::cascade::faults::{FaultKind, MASS_FACTOR, SPIKE_M, SUPPLY_FACTOR};
+use crate::cascade::controller::Controller;
+use crate::cascade::engine::{run_engine, EngineRun, LoopSpec, Rig};
+use crate::cascade::faults::{FaultKind, FaultSchedule, MASS_FACTOR, SUPPLY_FACTOR};
+use crate::cascade::ode::{drive_row, Ode};
 use crate::cascade::scenario::Scenario;
 use crate::cascade::seed001_mismatch::{mismatch_plant, seed001_sensors};
 use crate::control::drive_inverse::DriveInverse;
 use crate::error::Error;
-use crate::log::{Log, LogWriter};
-use crate::plant::disturbance::DisturbanceParams;
 use crate::plant::drive::at_rest;
 use crate::plant::linear_axis::LinearAxisParams;
 use crate::plant::model::{dual_jacobians, ContinuousModel};
 use crate::plant::sensors::Sensors;
-use crate::plant::simulate::{simulate, SimOptions};
+use crate::plant::simulate::SimOptions;
 use nalgebra::{SMatrix, SVector};
-use pamkit_flatness::JET_LEN;
+use pamkit_flatness::{Jet, JET_LEN};
 use pamkit_poly::Scalar;
-use std::cell::{Cell, RefCell};
 use std::path::Path;
-use std::time::Instant;
 
-/// The loop's own log columns (the controller's signals follow).
-pub const COLUMNS: [&str; 19] = [
+/// The rig's log columns (the engine's `fault_code` and `step_failed`, then the controller's
+/// signals follow).
+pub const COLUMNS: [&str; 17] = [
     "t_s",
     "x_m",
     "v_mps",
@@ -50,23 +49,10 @@ pub const COLUMNS: [&str; 19] = [
     "v_meas_mps",
     "p_l_meas_bar",
     "p_r_meas_bar",
-    "fault_code",
-    "step_failed",
 ];
 
-/// A finished linear-axis run.
-#[derive(Debug)]
-pub struct LinearAxisRun {
-    /// The log (see the module docs), up to the last sample simulated.
-    pub log: Log,
-    /// What stopped the simulation before its end (divergence, a signal), if anything; the
-    /// log and the streamed file then hold every sample before it.
-    pub error: Option<Error>,
-    /// Wall time of every controller step, us.
-    pub step_us: Vec<f64>,
-    /// Steps the controller reported as failed.
-    pub failed_steps: u64,
-}
+/// A finished linear-axis run (the engine's).
+pub type LinearAxisRun = EngineRun;
 
 /// Closes `controller` around the linear axis `params` along `scenario`; with `stream`, every
 /// row is also written and flushed to `<stream>.partial` as it is logged, and the file is
@@ -92,45 +78,85 @@ pub fn run_linear_axis(
     let mut x_rest = at_rest(x0, p_mean0);
     x_rest[2] = rest[0];
     x_rest[3] = rest[1];
-    let loop_parts = Parts {
-        scenario,
-        disturbance: params.disturbance,
-        options,
-    };
     // The plant as built, and a copy with the lowered supply for `supply-drop` faults.
     let mut low = params.clone();
     low.valve.supply_pa *= SUPPLY_FACTOR;
     if scenario.is_mismatch() {
-        let (plant, degraded) = (mismatch_plant(params, x0)?, mismatch_plant(&low, x0)?);
-        let state = plant.state(&x_rest);
+        let (nominal, degraded) = (mismatch_plant(params, x0)?, mismatch_plant(&low, x0)?);
+        let state = nominal.state(&x_rest);
+        let mut rig = FaultyPlant::new([nominal, degraded]).ode(state, params, options);
         let sensors = Some(seed001_sensors());
-        loop_parts.run(
-            [plant, degraded],
-            state,
-            sensors,
-            controller,
-            stream,
-            progress,
+        drive(
+            &mut rig, scenario, options, sensors, controller, stream, progress,
         )
     } else {
-        let drives = [params.build()?, low.build()?];
-        loop_parts.run(drives, x_rest, None, controller, stream, progress)
+        let mut rig =
+            FaultyPlant::new([params.build()?, low.build()?]).ode(x_rest, params, options);
+        drive(
+            &mut rig, scenario, options, None, controller, stream, progress,
+        )
     }
+}
+
+/// The engine on the linear axis `rig`: faults, the controller's signals and the stream on.
+fn drive(
+    rig: &mut dyn Rig,
+    scenario: &Scenario,
+    options: &SimOptions,
+    sensors: Option<Sensors>,
+    controller: &mut dyn Controller,
+    stream: Option<&Path>,
+    progress: &mut dyn FnMut(u64, u64),
+) -> Result<LinearAxisRun, Error> {
+    let spec = LoopSpec {
+        sensors,
+        faults: Some(&scenario.faults),
+        signals: true,
+        stream,
+        ..LoopSpec::plain(&scenario.reference, options)
+    };
+    run_engine(rig, controller, spec, progress)
 }
 
 /// The plant under the faults that change it: `[normal, low supply]` copies (both committed,
 /// so their memories agree), the one in use chosen per sample, and the carriage's
 /// acceleration divided by the mass factor (all forces unchanged: the mass alone doubles).
-struct FaultyPlant<'a, R> {
+struct FaultyPlant<R> {
     copies: [R; 2],
-    low_supply: &'a Cell<bool>,
-    mass_factor: &'a Cell<f64>,
+    low_supply: bool,
+    mass_factor: f64,
 }
 
-impl<R: ContinuousModel<N, 2>, const N: usize> ContinuousModel<N, 2> for FaultyPlant<'_, R> {
+impl<R> FaultyPlant<R> {
+    /// The `[normal, low supply]` copies, neither fault on.
+    fn new(copies: [R; 2]) -> Self {
+        FaultyPlant {
+            copies,
+            low_supply: false,
+            mass_factor: 1.0,
+        }
+    }
+
+    /// The plant from `x0` as the engine integrates it.
+    fn ode<const N: usize>(
+        self,
+        x0: SVector<f64, N>,
+        params: &LinearAxisParams,
+        options: &SimOptions,
+    ) -> Ode<FaultyPlant<R>, N, 2> {
+        Ode {
+            model: self,
+            x: x0,
+            options: *options,
+            disturbance: params.disturbance,
+        }
+    }
+}
+
+impl<R: ContinuousModel<N, 2>, const N: usize> ContinuousModel<N, 2> for FaultyPlant<R> {
     fn rhs<T: Scalar>(&self, x: &[T; N], u: &[T; 2], d: T) -> [T; N] {
-        let mut r = self.copies[usize::from(self.low_supply.get())].rhs(x, u, d);
-        r[1] /= self.mass_factor.get();
+        let mut r = self.copies[usize::from(self.low_supply)].rhs(x, u, d);
+        r[1] /= self.mass_factor;
         r
     }
     fn jacobians(
@@ -148,140 +174,46 @@ impl<R: ContinuousModel<N, 2>, const N: usize> ContinuousModel<N, 2> for FaultyP
     }
 }
 
-struct Parts<'a> {
-    scenario: &'a Scenario,
-    disturbance: DisturbanceParams,
-    options: &'a SimOptions,
-}
-
-impl Parts<'_> {
-    fn run<const N: usize, R: ContinuousModel<N, 2>>(
-        &self,
-        copies: [R; 2],
-        x0: SVector<f64, N>,
-        mut sensors: Option<Sensors>,
-        controller: &mut dyn Controller,
-        stream: Option<&Path>,
-        progress: &mut dyn FnMut(u64, u64),
-    ) -> Result<LinearAxisRun, Error> {
-        let reference = &self.scenario.reference;
-        let faults = &self.scenario.faults;
-        let (low_supply, mass_factor) = (Cell::new(false), Cell::new(1.0));
-        let state = Cell::new(x0);
-        let mut plant = Measured {
-            plant: FaultyPlant {
-                copies,
-                low_supply: &low_supply,
-                mass_factor: &mass_factor,
-            },
-            state: &state,
+/// The engine's adapter of the linear axis: the measurement is the first four states
+/// `(x_s, x_s', p_l, p_r)`; `supply-drop` and `mass` faults change the plant.
+impl<R: ContinuousModel<N, 2>, const N: usize> Rig for Ode<FaultyPlant<R>, N, 2> {
+    fn columns(&self) -> Vec<String> {
+        COLUMNS.map(String::from).to_vec()
+    }
+    fn sizes(&self) -> (usize, usize) {
+        (4, 2)
+    }
+    fn measure(&self, m: &mut [f64]) {
+        m.copy_from_slice(&self.x.as_slice()[..4]);
+    }
+    fn prepare(&mut self, t_s: f64, faults: &FaultSchedule, _u: &mut [f64]) {
+        self.model.low_supply = faults.active(FaultKind::SupplyDrop, t_s);
+        self.model.mass_factor = if faults.active(FaultKind::Mass, t_s) {
+            MASS_FACTOR
+        } else {
+            1.0
         };
-        let mut stuck: Option<[f64; 2]> = None;
-        let mut last_u = [0.0; 2];
-        let failed = Cell::new(false);
-        let measure = |x: &SVector<f64, N>| [x[0], x[1], x[2], x[3]];
-        controller.reset(0.0, &measure(&x0));
-        let names: Vec<&'static str> = controller.signal_names().to_vec();
-        let mut columns: Vec<String> = COLUMNS.iter().map(|c| c.to_string()).collect();
-        columns.extend(names.iter().map(|c| c.to_string()));
-        let total = self.options.steps();
-        let mut writer = match stream {
-            Some(path) => Some(LogWriter::create(path, &columns)?),
-            None => None,
-        };
-        let mut write_error: Option<Error> = None;
-        let mut log = Log::new(columns);
-        log.reserve_rows(total as usize + 1);
-        let mut row = vec![0.0; COLUMNS.len() + names.len()];
-        let signals = RefCell::new(vec![0.0; names.len()]);
-        let measured = Cell::new([0.0; 4]);
-        let mut step_us = Vec::with_capacity(total as usize + 1);
-        let mut failed_steps = 0u64;
-        let mut y = [[0.0; JET_LEN]; 2];
-        let disturbance = self.disturbance;
-        let outcome = simulate(
-            &mut plant,
-            x0,
-            self.options,
-            |t, u| {
-                reference.sample_si(t, &mut y);
-                let mut m = measure(&state.get());
-                if let Some(s) = sensors.as_mut() {
-                    s.corrupt(&mut m);
-                }
-                if faults.active(FaultKind::Dropout, t) {
-                    m = [f64::NAN; 4];
-                }
-                if faults.active(FaultKind::Spike, t) {
-                    m[0] += SPIKE_M;
-                }
-                low_supply.set(faults.active(FaultKind::SupplyDrop, t));
-                mass_factor.set(if faults.active(FaultKind::Mass, t) {
-                    MASS_FACTOR
-                } else {
-                    1.0
-                });
-                controller.force_outer_failure(faults.active(FaultKind::SolverFail, t));
-                controller.force_outer_overrun(faults.active(FaultKind::SolverOverrun, t));
-                measured.set(m);
-                let clock = Instant::now();
-                let status = controller.step(t, &y, &m, u);
-                step_us.push(clock.elapsed().as_secs_f64() * 1e6);
-                failed.set(status == StepStatus::Failed);
-                failed_steps += u64::from(failed.get());
-                if faults.active(FaultKind::ValveStuck, t) {
-                    let held = *stuck.get_or_insert(last_u);
-                    u.copy_from_slice(&held);
-                } else {
-                    stuck = None;
-                }
-                last_u = *u;
-                controller.signals(&mut signals.borrow_mut());
-            },
-            |t| disturbance.at(t),
-            |k, t, _, x, u| {
-                let mut r = [[0.0; JET_LEN]; 2];
-                reference.sample_si(t, &mut r);
-                let m = measured.get();
-                let (p_mean, p_ref) = (0.5 * (x[2] + x[3]), r[1][0]);
-                row[..COLUMNS.len()].copy_from_slice(&[
-                    t,
-                    x[0],
-                    x[1],
-                    x[2] * 1e-5,
-                    x[3] * 1e-5,
-                    u[0],
-                    u[1],
-                    disturbance.at(t),
-                    r[0][0],
-                    r[0][0] - x[0],
-                    p_mean * 1e-5,
-                    p_ref * 1e-5,
-                    (p_ref - p_mean) * 1e-5,
-                    m[0],
-                    m[1],
-                    m[2] * 1e-5,
-                    m[3] * 1e-5,
-                    faults.code(t),
-                    f64::from(u8::from(failed.get())),
-                ]);
-                row[COLUMNS.len()..].copy_from_slice(&signals.borrow());
-                log.push_row(&row);
-                if let (Some(w), None) = (writer.as_mut(), &write_error) {
-                    write_error = w.push_row(&row).err();
-                }
-                if k % 1000 == 0 {
-                    progress(k, total);
-                }
-            },
-        )
-        .err();
-        let finished = writer.map(LogWriter::finish).transpose().err();
-        Ok(LinearAxisRun {
-            error: outcome.or(write_error).or(finished),
-            log,
-            step_us,
-            failed_steps,
-        })
+    }
+    fn row(&self, t: f64, r: &[Jet], m: &[f64], u: &[f64], out: &mut [f64]) {
+        let x = &self.x;
+        let (p_mean, p_ref) = (0.5 * (x[2] + x[3]), r[1][0]);
+        out[..5].copy_from_slice(&drive_row(t, x));
+        out[5..].copy_from_slice(&[
+            u[0],
+            u[1],
+            self.disturbance.at(t),
+            r[0][0],
+            r[0][0] - x[0],
+            p_mean * 1e-5,
+            p_ref * 1e-5,
+            (p_ref - p_mean) * 1e-5,
+            m[0],
+            m[1],
+            m[2] * 1e-5,
+            m[3] * 1e-5,
+        ]);
+    }
+    fn advance(&mut self, t_s: f64, u: &[f64]) -> Result<(), Error> {
+        Ode::advance(self, t_s, u)
     }
 }

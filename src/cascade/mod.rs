@@ -1,19 +1,34 @@
 //! Closed loops: references, controllers and plants composed.
+//!
+//! Every closed loop runs through one engine ([`engine`]): a clock, the reference, sensors and
+//! faults, the timed [`controller::Controller`] step, the plant's integration, the streamed log
+//! and interruption, over a small rig-adapter trait ([`engine::Rig`]) that each plant
+//! implements once ([`rigs`]: single muscle and nonlinear arm, [`linear_arm_rig`],
+//! [`high_speed_loop`], [`linear_axis_loop`]; the continuous ones through [`ode`]).
+//! [`closed_loop`] picks the adapter of a scenario and [`summary`] makes the summary.
 
+pub mod cascade_settings;
 pub mod closed_loop;
 pub mod compare;
+pub mod controller;
 pub mod controllers;
 pub mod effort;
+pub mod engine;
 pub mod faults;
 pub mod feedforward;
 pub mod high_speed_loop;
+pub mod linear_arm_rig;
 pub mod linear_axis_cascade;
 pub mod linear_axis_loop;
 pub mod motion_metrics;
+pub mod ode;
+pub mod open_outer;
 pub mod outer_loop;
 pub mod phase_compare;
 pub mod reference;
+pub mod rigs;
 pub mod scenario;
+pub mod scenario_name;
 pub mod seed001_figures;
 pub mod seed001_mismatch;
 pub mod seed003_mismatch;

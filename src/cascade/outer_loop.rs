@@ -10,6 +10,7 @@
 //! set or Clarabel), and OpEn's PANOC minimising the same merit `1/2 ||e_w||^2` over the same
 //! scaled sequence with the pressure bounds as a box, warm-started by the same shift.
 
+pub use crate::cascade::open_outer::OpenOuterSolver;
 use crate::cascade::setpoints::Schedule;
 use crate::control::flat_guess::{FlatGuess, MechanicsInverse};
 use crate::control::linear_axis_nmpc::{
@@ -17,7 +18,7 @@ use crate::control::linear_axis_nmpc::{
     outer_target, pressure_bounds, LinearAxisMechanics, LinearAxisNmpc, LinearAxisQpNmpc,
     OUTER_SAMPLE_TIME_S,
 };
-use crate::control::open_peer::{OpenPeer, OpenPeerSettings};
+use crate::control::open_peer::OpenPeerSettings;
 use crate::error::Error;
 use crate::log::Log;
 use crate::plant::integrate::{advance_fixed, FixedMethod};
@@ -25,7 +26,6 @@ use crate::plant::linear_axis::LinearAxisParams;
 use crate::plant::ContinuousModel;
 use nalgebra::SVector;
 use pamkit_nmpc::{NmpcSettings, QpBackendKind, QpSettings, SolveInfo, Status, Target};
-use std::cell::RefCell;
 use std::time::Instant;
 
 /// The outer-loop target at time `t_s` along `schedule`: the reference at the end of the
@@ -136,9 +136,7 @@ pub fn run_outer_loop_with(
             schedule,
             settings,
             steps,
-            solver,
-            None,
-            false,
+            How::of(solver),
             &mut |_, _| {},
         ),
     }
@@ -153,16 +151,8 @@ pub fn run_outer_loop_warm_started(
     settings: NmpcSettings<2, 2>,
     steps: usize,
 ) -> Result<OuterLoopRun, Error> {
-    run_loop(
-        params,
-        schedule,
-        settings,
-        steps,
-        OuterSolver::Newton,
-        None,
-        true,
-        &mut |_, _| {},
-    )
+    let how = How::newton(None, true);
+    run_loop(params, schedule, settings, steps, how, &mut |_, _| {})
 }
 
 /// Runs `steps` outer-loop samples along `schedule` with the constrained QP NMPC, the given
@@ -174,16 +164,8 @@ pub fn run_outer_loop_qp(
     qp_settings: QpSettings,
     steps: usize,
 ) -> Result<OuterLoopRun, Error> {
-    run_loop(
-        params,
-        schedule,
-        settings,
-        steps,
-        OuterSolver::Newton,
-        Some(qp_settings),
-        false,
-        &mut |_, _| {},
-    )
+    let how = How::newton(Some(qp_settings), false);
+    run_loop(params, schedule, settings, steps, how, &mut |_, _| {})
 }
 
 /// As [`run_outer_loop_with`] (`qp: None`) or [`run_outer_loop_qp`], calling
@@ -197,31 +179,58 @@ pub fn run_outer_loop_with_progress(
     solver: OuterSolver,
     progress: &mut dyn FnMut(u64, u64),
 ) -> Result<OuterLoopRun, Error> {
-    let solver = if qp.is_some() {
-        OuterSolver::Newton
-    } else {
-        solver
+    let how = match qp {
+        Some(_) => How::newton(qp, false),
+        None => How::of(solver),
     };
-    run_loop(
-        params, schedule, settings, steps, solver, qp, false, progress,
-    )
+    run_loop(params, schedule, settings, steps, how, progress)
+}
+
+/// Which solver [`run_loop`] runs, and how.
+struct How {
+    solver: OuterSolver,
+    /// Replaces the Newton solver by the QP variant.
+    qp: Option<QpSettings>,
+    /// Starts every Newton solve from the inverse model along the reference.
+    warm_start: bool,
+}
+
+impl How {
+    /// The Newton NMPC, or with `qp` its QP variant.
+    fn newton(qp: Option<QpSettings>, warm_start: bool) -> How {
+        How {
+            solver: OuterSolver::Newton,
+            qp,
+            warm_start,
+        }
+    }
+
+    fn of(solver: OuterSolver) -> How {
+        How {
+            solver,
+            qp: None,
+            warm_start: false,
+        }
+    }
 }
 
 /// The loop; `qp` replaces the Newton solver by the QP variant; `warm_start` starts every
 /// Newton solve from the inverse model along the reference. `steps` is bounded by
 /// [`crate::limits::BENCH_STEPS`]; a SIGINT/SIGTERM ends the loop between samples with the
 /// figures of the samples run (`stopped_at_s`).
-#[allow(clippy::too_many_arguments)]
 fn run_loop(
     params: &LinearAxisParams,
     schedule: &Schedule,
     settings: NmpcSettings<2, 2>,
     steps: usize,
-    solver: OuterSolver,
-    qp: Option<QpSettings>,
-    warm_start: bool,
+    how: How,
     progress: &mut dyn FnMut(u64, u64),
 ) -> Result<OuterLoopRun, Error> {
+    let How {
+        solver,
+        qp,
+        warm_start,
+    } = how;
     crate::limits::check(&crate::limits::BENCH_STEPS, "steps", steps)?;
     let start = schedule.at(0.0);
     let guess: FlatGuess<_, 2, 2> = FlatGuess {
@@ -356,106 +365,4 @@ fn run_loop(
         mean_qp_iterations: qp_iterations as f64 / done,
         stopped_at_s,
     })
-}
-
-/// OpEn PANOC on the outer-loop problem: pamkit's merit `1/2 ||e_w||^2` and its chain-rule
-/// gradient (from an NMPC instance used only as the evaluator, penalties off), the pressure
-/// bounds as a box, the shifted sequence as the warm start.
-pub struct OpenOuterSolver {
-    open: OpenPeer,
-    evaluator: RefCell<LinearAxisNmpc>,
-    /// Flat scaled sequence (warm start).
-    sequence: Vec<f64>,
-    scale: [f64; 2],
-}
-
-impl OpenOuterSolver {
-    /// Sets up the peer for the outer-loop settings of `params` with horizon `horizon`,
-    /// starting from the steady state at `x0_m`, `p_mean_pa`.
-    pub fn new(
-        params: &LinearAxisParams,
-        horizon: usize,
-        settings: OpenPeerSettings,
-        x0_m: f64,
-        p_mean_pa: f64,
-    ) -> Result<OpenOuterSolver, Error> {
-        let nmpc_settings = outer_loop_settings(params, horizon);
-        OpenOuterSolver::with_settings(params, &nmpc_settings, settings, x0_m, p_mean_pa)
-    }
-
-    /// Sets up the peer for the given NMPC settings: the same weights and horizon, penalties
-    /// off, the input bounds as the box.
-    pub fn with_settings(
-        params: &LinearAxisParams,
-        nmpc_settings: &NmpcSettings<2, 2>,
-        settings: OpenPeerSettings,
-        x0_m: f64,
-        p_mean_pa: f64,
-    ) -> Result<OpenOuterSolver, Error> {
-        let horizon = nmpc_settings.horizon;
-        let mut evaluator_settings = nmpc_settings.clone();
-        evaluator_settings.penalty_weight = 0.0;
-        let scale = evaluator_settings.input_scale;
-        let (lower, upper) = (
-            evaluator_settings.input_lower,
-            evaluator_settings.input_upper,
-        );
-        let evaluator = linear_axis_nmpc(params, evaluator_settings, x0_m, p_mean_pa)?;
-        let lo: Vec<f64> = (0..2 * horizon)
-            .map(|c| lower[c % 2] / scale[c % 2])
-            .collect();
-        let hi: Vec<f64> = (0..2 * horizon)
-            .map(|c| upper[c % 2] / scale[c % 2])
-            .collect();
-        let open =
-            OpenPeer::new(lo, hi, settings).map_err(|e| Error::invalid("peer", e.to_string()))?;
-        let u0 = evaluator.sequence()[0].component_div(&SVector::from(scale));
-        Ok(OpenOuterSolver {
-            open,
-            evaluator: RefCell::new(evaluator),
-            sequence: (0..horizon).flat_map(|_| [u0[0], u0[1]]).collect(),
-            scale,
-        })
-    }
-
-    /// Replaces the warm start by `sequence` (physical units), e.g. the Newton solver's.
-    pub fn set_sequence(&mut self, sequence: &[SVector<f64, 2>]) {
-        for (k, u) in sequence.iter().enumerate() {
-            self.sequence[2 * k] = u[0] / self.scale[0];
-            self.sequence[2 * k + 1] = u[1] / self.scale[1];
-        }
-    }
-
-    /// One sample: solves from the shifted sequence, returns the pressures to apply, whether
-    /// OpEn converged and whether it iterated, and shifts the sequence with the target's tail
-    /// input.
-    pub fn solve(
-        &mut self,
-        x: &SVector<f64, 2>,
-        target: &pamkit_nmpc::Target<'_, 2, 2>,
-    ) -> (SVector<f64, 2>, bool, bool) {
-        let ev = &self.evaluator;
-        let outcome = self.open.solve(
-            &mut self.sequence,
-            |u| {
-                ev.borrow_mut()
-                    .merit(x, target, u, None)
-                    .unwrap_or(f64::NAN)
-            },
-            |u, grad| {
-                if ev.borrow_mut().merit(x, target, u, Some(grad)).is_none() {
-                    grad.iter_mut().for_each(|g| *g = f64::NAN);
-                }
-            },
-        );
-        let ok = matches!(outcome, Ok(o) if o.converged);
-        let iterated = matches!(outcome, Ok(o) if o.iterations > 0);
-        let scale = self.scale;
-        let applied = SVector::from([self.sequence[0] * scale[0], self.sequence[1] * scale[1]]);
-        self.sequence.rotate_left(2);
-        let n = self.sequence.len();
-        self.sequence[n - 2] = target.tail_input[0] / scale[0];
-        self.sequence[n - 1] = target.tail_input[1] / scale[1];
-        (applied, ok, iterated)
-    }
 }

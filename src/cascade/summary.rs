@@ -113,3 +113,70 @@ pub fn error_stats(log: &Log, name: &str) -> (f64, f64) {
     let rms = (values.iter().map(|v| v * v).sum::<f64>() / values.len() as f64).sqrt();
     (max, rms)
 }
+
+/// Which log columns a run's summary reads, beside the position error.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct SummarySpec<'a> {
+    /// The log column of the position error.
+    pub error_column: &'a str,
+    /// The log column of the mean-pressure error, where it is a flat output.
+    pub pressure_error_column: Option<&'a str>,
+    /// The log column of the controller's disturbance estimate: with it the summary has the
+    /// errors by phase, the failed steps and the fault reports (the linear axis).
+    pub estimate_column: Option<&'a str>,
+}
+
+/// The summary of a closed-loop run: tracking from the log, the controller's timing (its
+/// outer solves against their own budget where it has them, else every step against one
+/// sample), the effort, and for the linear axis the phases, the failed steps and the faults.
+pub fn summarise(
+    run: &crate::cascade::engine::EngineRun,
+    params: &crate::plant::RigParams,
+    scenario: &crate::cascade::scenario::Scenario,
+    controller: &dyn crate::cascade::controller::Controller,
+    options: &crate::plant::simulate::SimOptions,
+    spec: SummarySpec<'_>,
+) -> SimSummary {
+    let log = &run.log;
+    let (max, rms) = error_stats(log, spec.error_column);
+    let solver = match controller.outer_solves() {
+        Some((solves, budget_us, failures)) => {
+            SolverSummary::from_durations(&mut solves.to_vec(), budget_us, failures)
+        }
+        None => SolverSummary::from_durations(
+            &mut run.step_us.clone(),
+            options.sample_time_s * 1e6,
+            run.failed_steps,
+        ),
+    };
+    let estimate = spec.estimate_column;
+    SimSummary {
+        rig: scenario.rig.as_str().into(),
+        scenario: scenario.name.clone(),
+        controller: controller.name().into(),
+        duration_s: options.duration_s,
+        samples: log.rows() as u64,
+        tracking: Tracking {
+            position_max_abs_m: max,
+            position_rms_m: rms,
+            mean_pressure_max_abs_bar: spec.pressure_error_column.map(|c| error_stats(log, c).0),
+            mean_force_max_abs_n: None,
+        },
+        solver,
+        effort: crate::cascade::effort::rig_effort(log, params, options.sample_time_s),
+        phases: estimate.map(|d| {
+            crate::cascade::motion_metrics::motion_metrics(
+                log,
+                &scenario.reference,
+                spec.error_column,
+                d,
+            )
+        }),
+        failed_steps: estimate.map(|_| run.failed_steps),
+        faults: match estimate {
+            Some(_) => crate::cascade::faults::fault_reports(log, &scenario.faults),
+            None => Vec::new(),
+        },
+        error: None,
+    }
+}

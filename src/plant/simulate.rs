@@ -126,28 +126,43 @@ pub fn simulate<const N: usize, const M: usize, R: ContinuousModel<N, M>>(
         if k == steps {
             break;
         }
-        let mut f = |tau: f64, xs: &SVector<f64, N>| model.derivative(xs, &u, disturbance(tau));
-        x = match options.integrator {
-            Integrator::Fixed { method, substeps } => {
-                advance_fixed(method, &mut f, t, &x, dt, substeps)
-            }
-            Integrator::Adaptive(settings) => {
-                integrate_adaptive(&mut f, t, t + dt, &x, &settings)
-                    .map_err(|e| Error::Diverged {
-                        t_s: t,
-                        detail: e.to_string(),
-                    })?
-                    .0
-            }
-        };
-        if !all_finite(&x) {
-            let bad = x.iter().position(|v| !v.is_finite()).unwrap_or(0);
-            return Err(Error::Diverged {
-                t_s: t + dt,
-                detail: format!("state component {bad} = {}", x[bad]),
-            });
-        }
-        model.commit(&x);
+        x = advance_sample(model, &x, &u, t, options, &disturbance)?;
     }
     Ok(())
+}
+
+/// One sample of [`simulate`]: `x` at `t` advanced to `t + sample_time_s` with the input `u`
+/// held, the disturbance evaluated at every integrator stage, checked finite
+/// ([`Error::Diverged`] otherwise) and committed to the model's memory. The closed-loop engine
+/// (`crate::cascade::engine`) integrates its plants with it.
+pub fn advance_sample<const N: usize, const M: usize, R: ContinuousModel<N, M>>(
+    model: &mut R,
+    x: &SVector<f64, N>,
+    u: &SVector<f64, M>,
+    t: f64,
+    options: &SimOptions,
+    disturbance: &impl Fn(f64) -> f64,
+) -> Result<SVector<f64, N>, Error> {
+    let dt = options.sample_time_s;
+    let mut f = |tau: f64, xs: &SVector<f64, N>| model.derivative(xs, u, disturbance(tau));
+    let x = match options.integrator {
+        Integrator::Fixed { method, substeps } => advance_fixed(method, &mut f, t, x, dt, substeps),
+        Integrator::Adaptive(settings) => {
+            integrate_adaptive(&mut f, t, t + dt, x, &settings)
+                .map_err(|e| Error::Diverged {
+                    t_s: t,
+                    detail: e.to_string(),
+                })?
+                .0
+        }
+    };
+    if !all_finite(&x) {
+        let bad = x.iter().position(|v| !v.is_finite()).unwrap_or(0);
+        return Err(Error::Diverged {
+            t_s: t + dt,
+            detail: format!("state component {bad} = {}", x[bad]),
+        });
+    }
+    model.commit(&x);
+    Ok(x)
 }
