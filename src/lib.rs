@@ -8,6 +8,7 @@
 //! Conventions: SI units inside the code; absolute pressures in the states; pressures in bar
 //! at the edges (logs, plots, command line), because that is how rigs are read.
 
+pub mod api;
 pub mod cascade;
 pub mod cli;
 pub mod control;

@@ -121,6 +121,62 @@ impl Table {
     }
 }
 
+impl Table {
+    /// The columns `wanted` of the in-memory columns `available` (name and values; a Python
+    /// mapping, say), labelled `path` in errors, with the checks of [`Table::read_columns`]:
+    /// each wanted column once, at least one row, equal lengths, finite values, units
+    /// plausible. Errors name a row by the line it would have in the same data written as CSV
+    /// (header line 1, first row line 2), so that they read as the command line's.
+    pub fn from_columns(
+        path: &Path,
+        available: &[(String, Vec<f64>)],
+        wanted: &[&str],
+    ) -> Result<Table, Error> {
+        let csv_err = |line: usize, message: String| Error::Csv {
+            path: path.to_path_buf(),
+            line,
+            message,
+        };
+        let index = locate_columns(available.iter().map(|(n, _)| n.as_str()), wanted)
+            .map_err(|m| csv_err(1, m))?;
+        let rows = index.first().map_or(0, |&i| available[i].1.len());
+        if rows == 0 {
+            return Err(csv_err(2, "no data rows".to_string()));
+        }
+        let mut columns = Vec::with_capacity(wanted.len());
+        for (&name, &i) in wanted.iter().zip(&index) {
+            let values = &available[i].1;
+            if values.len() != rows {
+                return Err(csv_err(
+                    1,
+                    format!(
+                        "column `{name}` has {} rows, column `{}` has {rows}",
+                        values.len(),
+                        wanted[0]
+                    ),
+                ));
+            }
+            if let Some(k) = values.iter().position(|v| !v.is_finite()) {
+                return Err(csv_err(
+                    k + 2,
+                    format!("column `{name}`: {} is not finite", values[k]),
+                ));
+            }
+            if let Some((k, message)) = units::implausible(name, values) {
+                return Err(csv_err(k + 2, message));
+            }
+            columns.push(values.clone());
+        }
+        Ok(Table {
+            names: wanted.iter().map(|s| s.to_string()).collect(),
+            columns,
+            lines: (2..rows + 2).collect(),
+            variable: None,
+            notes: Vec::new(),
+        })
+    }
+}
+
 /// The position of each `wanted` column in `headers`; the message says what is wrong with
 /// the header otherwise (empty file, a column missing or given twice, another delimiter).
 fn locate_columns<'h>(

@@ -74,6 +74,10 @@ pub(crate) struct NmpcArgs {
     /// Histogram of the solve times, .png or .svg.
     #[arg(long, value_name = "FILE")]
     plot: Option<PathBuf>,
+    /// The closed-loop trajectory as CSV, one row per 5 ms sample: t_s, x_m, v_mps, x_ref_m,
+    /// p_l_bar, p_r_bar (the applied pressures), p_mean_bar, p_mean_ref_bar.
+    #[arg(long, value_name = "FILE")]
+    log: Option<PathBuf>,
 }
 
 pub(crate) fn run(action: BenchAction) -> Result<(), Error> {
@@ -335,6 +339,10 @@ fn nmpc(args: NmpcArgs) -> Result<(), Error> {
     if let Some(path) = &args.json {
         let text = serde_json::to_string_pretty(&report).expect("report serialises");
         write_atomically(path, |w| writeln!(w, "{text}"))?;
+        eprintln!("wrote {}", path.display());
+    }
+    if let Some(path) = &args.log {
+        ours.log.write_csv(path)?;
         eprintln!("wrote {}", path.display());
     }
     if let Some(path) = &args.plot {

@@ -179,8 +179,7 @@ pub(crate) fn run(action: FitAction) -> Result<(), Error> {
     {
         eprintln!("warning: {w}");
     }
-    let outcome = fit_kind(kind, &args.kind, &train, validation.as_ref())?;
-    let report = report_json(kind, &train, validation.as_ref(), &outcome);
+    let (outcome, report) = fit_and_report(kind, &args.kind, &train, validation.as_ref())?;
     write_json(&args.out, &outcome.model)?;
     write_json(&args.report, &report)?;
     say!(
@@ -204,6 +203,19 @@ pub(crate) fn run(action: FitAction) -> Result<(), Error> {
         say!("wrote {}", plot.display());
     }
     Ok(())
+}
+
+/// Fits `kind` to `train` (scored on `validation` too) and builds the fit report: the step
+/// that `pamkit fit KIND` and [`crate::api::fit_columns`] share.
+pub(crate) fn fit_and_report(
+    kind: &str,
+    options: &KindArgs,
+    train: &LogData,
+    validation: Option<&LogData>,
+) -> Result<(FitOutcome, Value), Error> {
+    let outcome = fit_kind(kind, options, train, validation)?;
+    let report = report_json(kind, train, validation, &outcome);
+    Ok((outcome, report))
 }
 
 /// The fit report (DESIGN.md contract plus uncertainty and diagnostics).

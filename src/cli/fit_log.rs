@@ -182,6 +182,19 @@ pub(crate) fn read_log(
     kind: &str,
     renames: &[String],
 ) -> Result<LogData, Error> {
+    let read = |names: &[&str]| Table::read(source, names);
+    log_data(source.path.clone(), source.label(), kind, renames, read)
+}
+
+/// The kind's columns (renamed by `--column`) from `read` (a file, or columns in memory),
+/// labelled `label`; time checked where there is one.
+pub(crate) fn log_data(
+    path: PathBuf,
+    label: String,
+    kind: &str,
+    renames: &[String],
+    read: impl Fn(&[&str]) -> Result<Table, Error>,
+) -> Result<LogData, Error> {
     let roles = roles(kind);
     let mut names: Vec<String> = roles.iter().map(|(_, n)| n.to_string()).collect();
     let required = roles.len() - optional_roles(kind);
@@ -204,7 +217,7 @@ pub(crate) fn read_log(
     // Optional columns the log lacks are dropped (one at a time, from the last).
     let table = loop {
         let refs: Vec<&str> = names.iter().map(String::as_str).collect();
-        match Table::read(source, &refs) {
+        match read(&refs) {
             Err(e)
                 if names.len() > required
                     && !renamed[names.len() - 1]
@@ -218,8 +231,8 @@ pub(crate) fn read_log(
         }
     };
     let mut data = LogData {
-        path: source.path.clone(),
-        label: source.label(),
+        path,
+        label,
         names,
         warnings: table.notes.clone(),
         table,

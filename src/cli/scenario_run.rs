@@ -2,11 +2,9 @@
 //! controller, its log, plot and summary.
 
 use super::sim::{integrator, progress_bar, SimArgs};
-use crate::cascade::closed_loop::{run_closed_loop_streamed, simulated_s};
-use crate::cascade::controllers::{controller_for_scenario, controller_names, controllers_for};
-use crate::cascade::faults::Fault;
-use crate::cascade::feedforward::run_feedforward;
-use crate::cascade::scenario::{Scenario, ScenarioName};
+use crate::api::scenario_run::{prepare_scenario, run_scenario, streams_log, ScenarioRequest};
+use crate::cascade::closed_loop::simulated_s;
+use crate::cascade::controllers::controller_names;
 use crate::cascade::seed001_figures::{fig4_log, outer_solve_times};
 use crate::cascade::summary::SimSummary;
 use crate::error::Error;
@@ -38,55 +36,14 @@ pub(super) fn run(args: &SimArgs) -> Result<SimSummary, Error> {
         )
     })?;
     let rig: RigName = args.rig.parse()?;
-    let scenario = match (&args.scenario, &args.reference) {
-        (Some(name), reference) => {
-            let scenario = Scenario::builtin(name.parse::<ScenarioName>()?);
-            if scenario.rig != rig {
-                return Err(Error::invalid(
-                    "rig",
-                    format!(
-                        "scenario {name} runs on {}, not {}",
-                        scenario.rig.as_str(),
-                        rig.as_str()
-                    ),
-                ));
-            }
-            match reference {
-                Some(path) => scenario.with_reference_file(path)?,
-                None => scenario,
-            }
-        }
-        (None, Some(path)) => Scenario::from_reference_file(rig, path)?,
-        (None, None) => {
-            return Err(Error::invalid(
-                "scenario",
-                "give --scenario NAME or --reference FILE",
-            ))
-        }
-    };
-    let mut scenario = scenario;
-    crate::limits::check(&crate::limits::FAULTS, "fault", args.fault.len())?;
-    for text in &args.fault {
-        if rig != RigName::LinearAxis {
-            return Err(Error::invalid(
-                "fault",
-                "faults are injected into linear-axis scenario runs",
-            ));
-        }
-        let fault = Fault::parse(text, args.sample_time_s)?;
-        scenario.faults.faults.push(fault);
-    }
-    let fitting = controllers_for(&scenario);
-    if controller_names(rig).contains(&controller) && !fitting.contains(&controller) {
-        return Err(Error::invalid(
-            "controller",
-            format!(
-                "{controller} does not fit scenario {} (use {})",
-                scenario.name,
-                fitting.join(", ")
-            ),
-        ));
-    }
+    let scenario = prepare_scenario(&ScenarioRequest {
+        rig,
+        scenario: args.scenario.as_deref(),
+        reference: args.reference.as_deref(),
+        controller,
+        faults: &args.fault,
+        sample_time_s: args.sample_time_s,
+    })?;
     let params = match &args.rig_file {
         Some(path) => RigParams::from_file(rig, path)?,
         None => RigParams::default_for(rig),
@@ -101,45 +58,19 @@ pub(super) fn run(args: &SimArgs) -> Result<SimSummary, Error> {
     let bar = progress_bar(options.steps());
     let started = std::time::Instant::now();
     let mut progress = |done, _| bar.set_position(done);
-    if controller == "feedforward" && scenario.is_mismatch() {
-        return Err(Error::invalid(
-            "controller",
-            "feedforward runs on the nominal plant only; the mismatch plant of this scenario is \
-             simulated with its closed-loop controllers",
-        ));
-    }
-    // The linear axis streams its log while it runs and stops cleanly on SIGTERM/SIGINT.
-    let streamed = rig == RigName::LinearAxis && controller != "feedforward";
+    let streamed = streams_log(rig, controller);
     crate::interrupt::install()?;
-    let mut stopped = None;
-    let run = if controller == "feedforward" {
-        run_feedforward(&params, &scenario, &options, &mut progress).map(|r| (r.log, r.summary))
-    } else {
-        controller_for_scenario(
-            controller,
-            &params,
-            &scenario,
-            &options,
-            args.outer_sample_time_s,
-        )
-        .and_then(|mut c| {
-            let stream = args.log.as_deref().filter(|_| streamed);
-            run_closed_loop_streamed(
-                &params,
-                &scenario,
-                c.as_mut(),
-                &options,
-                stream,
-                &mut progress,
-            )
-            .map(|(r, error)| {
-                stopped = error;
-                (r.log, r.summary)
-            })
-        })
-    };
+    let run = run_scenario(
+        &params,
+        &scenario,
+        controller,
+        &options,
+        args.outer_sample_time_s,
+        args.log.as_deref().filter(|_| streamed),
+        &mut progress,
+    );
     bar.finish_and_clear();
-    let (log, summary) = match run {
+    let (log, summary, stopped) = match run.map(|r| (r.log, r.summary, r.stopped)) {
         Ok(done) => done,
         // A run that keeps its log in memory stopped early: write what it has, then report.
         Err(Error::Stopped { error, log }) => {

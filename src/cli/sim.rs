@@ -1,10 +1,12 @@
 //! `pamkit sim`: simulation of a rig, open loop (`--input`) or along a scenario's reference
 //! with a controller (`--scenario ... --controller ...`).
 
+use crate::api::open_loop::{
+    generated, integrator_named, run_open_loop, OPEN_LOOP_DURATION_S, STEP_TIME_S,
+};
 use crate::error::Error;
-use crate::plant::integrate::{AdaptiveSettings, FixedMethod};
 use crate::plant::rig::SimRig;
-use crate::plant::signal::{InputSource, InputTable, OpenLoopInput, Waveform};
+use crate::plant::signal::{InputSource, InputTable, Waveform};
 use crate::plant::simulate::{Integrator, SimOptions};
 use crate::plant::{RigName, RigParams};
 use crate::plot::plot_log;
@@ -62,7 +64,7 @@ pub(crate) struct SimArgs {
     #[arg(long)]
     pub(super) frequency_hz: Option<f64>,
     /// Step time, seconds.
-    #[arg(long, value_name = "SECONDS", default_value_t = 0.5)]
+    #[arg(long, value_name = "SECONDS", default_value_t = STEP_TIME_S)]
     pub(super) step_time_s: f64,
     /// Chirp start frequency, Hz.
     #[arg(long, default_value_t = 0.1)]
@@ -164,15 +166,10 @@ pub(crate) fn run(args: SimArgs) -> Result<(), Error> {
             excitation.nominal
         );
     }
-    let input = OpenLoopInput {
-        nominal: excitation.nominal,
-        pattern: excitation.pattern,
-        source,
-    };
     let bar = progress_bar(options.steps());
     let started = std::time::Instant::now();
     crate::interrupt::install()?;
-    let run = sim.run(&mut |t, u| input.at(t, u), &options, &mut |done, _| {
+    let run = run_open_loop(sim.as_mut(), source, &options, &mut |done, _| {
         bar.set_position(done)
     });
     bar.finish_and_clear();
@@ -207,27 +204,9 @@ pub(crate) fn run(args: SimArgs) -> Result<(), Error> {
     Ok(())
 }
 
-/// Open-loop runs last 10 s unless told otherwise: a few periods of the default 0.5 Hz sine.
-const OPEN_LOOP_DURATION_S: f64 = 10.0;
-
 /// The integrator chosen by `--method` and `--substeps` (default: the rig's own substeps).
 pub(super) fn integrator(args: &SimArgs, sim: &dyn SimRig) -> Result<Integrator, Error> {
-    Ok(match args.method.as_str() {
-        "rk45" => Integrator::Adaptive(AdaptiveSettings::default()),
-        other => Integrator::Fixed {
-            method: other
-                .parse::<FixedMethod>()
-                .map_err(|_| Error::UnknownName {
-                    what: "integrator",
-                    name: other.to_string(),
-                    valid: "euler, heun, rk4, rk45".into(),
-                })?,
-            substeps: args
-                .substeps
-                .unwrap_or_else(|| sim.default_substeps(args.sample_time_s))
-                .max(1),
-        },
-    })
+    integrator_named(&args.method, args.substeps, sim, args.sample_time_s)
 }
 
 /// The simulation progress bar.
@@ -239,15 +218,4 @@ pub(super) fn progress_bar(samples: u64) -> ProgressBar {
             .progress_chars("=> "),
     );
     bar
-}
-
-fn generated(waveform: Waveform, amplitude: f64) -> Result<InputSource, Error> {
-    waveform.validate()?;
-    if !amplitude.is_finite() {
-        return Err(Error::invalid("amplitude", "must be finite"));
-    }
-    Ok(InputSource::Generated {
-        waveform,
-        amplitude,
-    })
 }

@@ -129,6 +129,22 @@ impl InputTable {
         Ok(InputTable { times_s, values })
     }
 
+    /// A table of `rows` of inputs (one entry per channel, finite) held at the times
+    /// `k * sample_time_s` (`pamkit.simulate` with an array: row `k` at sample `k`).
+    pub fn from_samples(sample_time_s: f64, rows: Vec<Vec<f64>>) -> Result<InputTable, Error> {
+        if !(sample_time_s > 0.0 && sample_time_s.is_finite()) || rows.is_empty() {
+            return Err(Error::invalid(
+                "input",
+                "needs at least one row and a positive sample time",
+            ));
+        }
+        let times_s = (0..rows.len()).map(|k| k as f64 * sample_time_s).collect();
+        Ok(InputTable {
+            times_s,
+            values: rows,
+        })
+    }
+
     /// Interpolated inputs at `t`.
     pub fn at(&self, t: f64, out: &mut [f64]) {
         let k = self.times_s.partition_point(|&tk| tk <= t);

@@ -1,0 +1,91 @@
+"""Typed stubs of pamkit (the Rust module pamkit._native and the fit wrapper)."""
+
+from typing import Any, Dict, List, Mapping, Optional, Sequence, Tuple, Union
+
+import numpy as np
+import numpy.typing as npt
+
+ArrayLike = Union[npt.NDArray[np.float64], Sequence[float]]
+
+class PamkitError(ValueError):
+    """A bad input or a failed run (the message is the command line's)."""
+
+def rigs() -> List[str]:
+    """The built-in rigs' names (as `pamkit rigs`)."""
+
+def rig(name: str) -> Dict[str, Any]:
+    """The rig's parameters, the JSON object of `pamkit rig show NAME`."""
+
+def simulate(
+    rig: str,
+    input: Union[str, npt.NDArray[np.float64], None] = ...,
+    duration_s: Optional[float] = ...,
+    sample_time_s: float = ...,
+    rig_params: Optional[Mapping[str, Any]] = ...,
+) -> Dict[str, npt.NDArray[np.float64]]:
+    """Open loop: `input` is "step" (default), "sine", "chirp" or an array (samples, inputs),
+    row k held from k * sample_time_s; returns the log's columns (t_s, x_m, ...)."""
+
+def run(
+    rig: str,
+    scenario: str,
+    controller: str,
+    duration_s: Optional[float] = ...,
+    faults: Optional[Sequence[str]] = ...,
+    rig_params: Optional[Mapping[str, Any]] = ...,
+    sample_time_s: float = ...,
+) -> Tuple[Dict[str, Any], Dict[str, npt.NDArray[np.float64]]]:
+    """A scenario run: (summary as summary.json, log columns), as `pamkit sim --scenario`."""
+
+def fit(
+    kind: str,
+    data: Mapping[str, Any],
+    validate: Optional[Mapping[str, Any]] = ...,
+    **options: Any,
+) -> Tuple[Dict[str, Any], Dict[str, Any]]:
+    """A fit of `kind` to the columns of `data`: (model JSON, fit report JSON)."""
+
+def synth_hjb(system: Mapping[str, Any], degree: int) -> Law:
+    """The Lukes power-series HJB law of `system` (the `--system` JSON of `pamkit synth hjb`)."""
+
+class Law:
+    """A feedback law u = feedback(x) with its value function V = value(x)."""
+
+    nstates: int
+    ninputs: int
+    degree: int
+    def eval(self, x: ArrayLike) -> Tuple[npt.NDArray[np.float64], float]:
+        """(u, V) at the state x."""
+    def to_json(self) -> Dict[str, Any]:
+        """The law JSON object ({"degree", "feedback", "value"})."""
+    @staticmethod
+    def from_json(law: Mapping[str, Any]) -> Law:
+        """A law from its JSON object."""
+
+class Nmpc:
+    """The seed 001 outer-loop NMPC of the linear axis (SI units: m, m/s, Pa)."""
+
+    sample_time_s: float
+    def __init__(
+        self,
+        settings: Optional[Mapping[str, Any]] = ...,
+        x0_m: Optional[float] = ...,
+        p_mean_pa: Optional[float] = ...,
+    ) -> None: ...
+    def step(self, state: ArrayLike, target: ArrayLike) -> npt.NDArray[np.float64]:
+        """Pressures [p_l_pa, p_r_pa] to apply now, from state [x_m, v_mps] and target
+        [x_end_m, v_end_mps, p_mean_now_pa, p_l_tail_pa, p_r_tail_pa]."""
+    def target(
+        self, x_m: float, v_mps: float, a_mps2: float, p_mean_pa: float, p_mean_now_pa: float
+    ) -> npt.NDArray[np.float64]:
+        """The target for a reference point at the end of the horizon (inverse model)."""
+    def target_at(self, t_s: float) -> npt.NDArray[np.float64]:
+        """The target at t_s along the seed 001 experiment (as `pamkit bench nmpc`)."""
+    def advance(self, state: ArrayLike, pressures_pa: ArrayLike) -> npt.NDArray[np.float64]:
+        """The carriage state one 5 ms sample later (the NMPC's model, RK4)."""
+    def timing(self) -> Dict[str, float]:
+        """median_us, p99_us, max_us (and min, mean, samples) of the Rust solves so far."""
+    def last_info(self) -> Optional[Dict[str, Any]]:
+        """Status, iterations, errors of the last solve."""
+    def settings(self) -> Dict[str, Any]:
+        """The settings (as `pamkit bench nmpc --print-settings`)."""

@@ -1,0 +1,148 @@
+//! A scenario run (`pamkit sim --scenario S --controller C`, `pamkit.run` in Python): the
+//! scenario with its reference and injected faults, the checks that the rig, the controller and
+//! the faults fit it, then the closed loop (or the open-loop feedforward) with its log and
+//! summary.
+
+use crate::cascade::closed_loop::run_closed_loop_streamed;
+use crate::cascade::controllers::{controller_for_scenario, controller_names, controllers_for};
+use crate::cascade::faults::Fault;
+use crate::cascade::feedforward::run_feedforward;
+use crate::cascade::scenario::{Scenario, ScenarioName};
+use crate::cascade::summary::SimSummary;
+use crate::error::Error;
+use crate::log::Log;
+use crate::plant::simulate::SimOptions;
+use crate::plant::{RigName, RigParams};
+use std::path::Path;
+
+/// What a scenario run asks for (the command line's `--scenario`, `--reference`,
+/// `--controller`, `--fault`).
+#[derive(Clone, Copy, Debug)]
+pub struct ScenarioRequest<'a> {
+    /// The rig the run is on.
+    pub rig: RigName,
+    /// A built-in scenario name (`ScenarioName`).
+    pub scenario: Option<&'a str>,
+    /// A reference file (move-list CSV or waypoint JSON) that replaces the scenario's
+    /// reference, or stands alone without a scenario.
+    pub reference: Option<&'a Path>,
+    /// The controller's name (`feedforward` or one of [`controller_names`]).
+    pub controller: &'a str,
+    /// Faults, `KIND@START[:DURATION]` (linear axis only).
+    pub faults: &'a [String],
+    /// Sample time of the run, s (the faults' durations are whole samples of it).
+    pub sample_time_s: f64,
+}
+
+/// The scenario of `request`, checked: the scenario runs on the rig, the faults are bounded in
+/// number and only on the linear axis, the controller fits the scenario, and the feedforward
+/// only runs on nominal plants.
+pub fn prepare_scenario(request: &ScenarioRequest<'_>) -> Result<Scenario, Error> {
+    let rig = request.rig;
+    let mut scenario = match (request.scenario, request.reference) {
+        (Some(name), reference) => {
+            let scenario = Scenario::builtin(name.parse::<ScenarioName>()?);
+            if scenario.rig != rig {
+                return Err(Error::invalid(
+                    "rig",
+                    format!(
+                        "scenario {name} runs on {}, not {}",
+                        scenario.rig.as_str(),
+                        rig.as_str()
+                    ),
+                ));
+            }
+            match reference {
+                Some(path) => scenario.with_reference_file(path)?,
+                None => scenario,
+            }
+        }
+        (None, Some(path)) => Scenario::from_reference_file(rig, path)?,
+        (None, None) => {
+            return Err(Error::invalid(
+                "scenario",
+                "give --scenario NAME or --reference FILE",
+            ))
+        }
+    };
+    crate::limits::check(&crate::limits::FAULTS, "fault", request.faults.len())?;
+    for text in request.faults {
+        if rig != RigName::LinearAxis {
+            return Err(Error::invalid(
+                "fault",
+                "faults are injected into linear-axis scenario runs",
+            ));
+        }
+        let fault = Fault::parse(text, request.sample_time_s)?;
+        scenario.faults.faults.push(fault);
+    }
+    let controller = request.controller;
+    let fitting = controllers_for(&scenario);
+    if controller_names(rig).contains(&controller) && !fitting.contains(&controller) {
+        return Err(Error::invalid(
+            "controller",
+            format!(
+                "{controller} does not fit scenario {} (use {})",
+                scenario.name,
+                fitting.join(", ")
+            ),
+        ));
+    }
+    if controller == "feedforward" && scenario.is_mismatch() {
+        return Err(Error::invalid(
+            "controller",
+            "feedforward runs on the nominal plant only; the mismatch plant of this scenario is \
+             simulated with its closed-loop controllers",
+        ));
+    }
+    Ok(scenario)
+}
+
+/// Whether a run of `controller` on `rig` streams its log to the file while it runs (the
+/// linear axis's closed loops, which stop cleanly on SIGTERM/SIGINT with the log complete).
+pub fn streams_log(rig: RigName, controller: &str) -> bool {
+    rig == RigName::LinearAxis && controller != "feedforward"
+}
+
+/// A finished scenario run: the log, the summary, and the error that stopped a streamed run
+/// early (its log and summary then hold every sample before the stop).
+pub struct ScenarioRun {
+    /// The log (empty rows when it was streamed to a file).
+    pub log: Log,
+    /// The summary (`summary.json`).
+    pub summary: SimSummary,
+    /// What stopped a streamed run before its end.
+    pub stopped: Option<Error>,
+}
+
+/// Runs `controller` (a closed loop, or `feedforward` open loop) along `scenario` on the rig
+/// of `params`; `stream` writes the log of a streaming run ([`streams_log`]) as it goes.
+/// `Error::Stopped` carries the log of a run that keeps its log in memory and stopped early.
+pub fn run_scenario(
+    params: &RigParams,
+    scenario: &Scenario,
+    controller: &str,
+    options: &SimOptions,
+    outer_sample_time_s: Option<f64>,
+    stream: Option<&Path>,
+    progress: &mut dyn FnMut(u64, u64),
+) -> Result<ScenarioRun, Error> {
+    options.validate()?;
+    if controller == "feedforward" {
+        let r = run_feedforward(params, scenario, options, progress)?;
+        return Ok(ScenarioRun {
+            log: r.log,
+            summary: r.summary,
+            stopped: None,
+        });
+    }
+    let mut c =
+        controller_for_scenario(controller, params, scenario, options, outer_sample_time_s)?;
+    let (r, stopped) =
+        run_closed_loop_streamed(params, scenario, c.as_mut(), options, stream, progress)?;
+    Ok(ScenarioRun {
+        log: r.log,
+        summary: r.summary,
+        stopped,
+    })
+}
