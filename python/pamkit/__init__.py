@@ -9,13 +9,14 @@ numbers are those of the ``pamkit`` command line on the same input. Bad input ra
 from typing import Any, Mapping, Optional
 
 from . import _native
-from ._native import Law, Nmpc, PamkitError, rig, rigs, run, simulate, synth_hjb
+from ._native import Law, Nmpc, PamkitError, merge, rig, rigs, run, simulate, synth_hjb
 
 __all__ = [
     "Law",
     "Nmpc",
     "PamkitError",
     "fit",
+    "merge",
     "rig",
     "rigs",
     "run",

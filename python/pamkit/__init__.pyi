@@ -89,3 +89,8 @@ class Nmpc:
         """Status, iterations, errors of the last solve."""
     def settings(self) -> Dict[str, Any]:
         """The settings (as `pamkit bench nmpc --print-settings`)."""
+
+def merge(
+    rig: str, model: Mapping[str, Any], rig_params: Optional[Mapping[str, Any]] = ...
+) -> Dict[str, Any]:
+    """The rig's parameters with a fitted model written in (as `pamkit fit merge`)."""

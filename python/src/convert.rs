@@ -82,32 +82,24 @@ pub fn log_dict<'py>(py: Python<'py>, log: &Log) -> PyResult<Bound<'py, PyDict>>
     Ok(dict)
 }
 
+/// `obj` as a C-contiguous float64 array (NumPy converts lists, other dtypes, strided
+/// views); `what` names it in errors.
+fn contiguous<'py>(
+    what: &str,
+    obj: &Bound<'py, PyAny>,
+) -> PyResult<Bound<'py, numpy::PyArrayDyn<f64>>> {
+    let np = obj.py().import("numpy")?;
+    let a = np
+        .call_method1("ascontiguousarray", (obj, "float64"))
+        .map_err(|e| invalid(what, format!("not an array of numbers: {e}")))?;
+    a.cast_into::<numpy::PyArrayDyn<f64>>()
+        .map_err(|e| invalid(what, e.to_string()))
+}
+
 /// A 1-D float array (any float dtype or sequence NumPy converts) as a vector, every entry
 /// finite; `what` names it in errors.
 pub fn vector(what: &str, obj: &Bound<'_, PyAny>) -> PyResult<Vec<f64>> {
-    let values: Vec<f64> = match obj.cast::<PyArray1<f64>>() {
-        Ok(a) => a
-            .readonly()
-            .as_slice()
-            .map(<[f64]>::to_vec)
-            .unwrap_or_else(|_| a.to_vec().unwrap_or_default()),
-        Err(_) => {
-            let np = obj.py().import("numpy")?;
-            let a = np
-                .call_method1("asarray", (obj, "float64"))
-                .map_err(|e| invalid(what, format!("not an array of numbers: {e}")))?;
-            let a = a
-                .cast_into::<numpy::PyArrayDyn<f64>>()
-                .map_err(|e| invalid(what, e.to_string()))?;
-            if a.ndim() != 1 {
-                return Err(invalid(
-                    what,
-                    format!("must be 1-D, got shape {:?}", a.shape()),
-                ));
-            }
-            a.to_vec().map_err(|e| invalid(what, e.to_string()))?
-        }
-    };
+    let values = column(what, obj)?;
     if let Some(k) = values.iter().position(|v| !v.is_finite()) {
         return Err(invalid(
             what,
@@ -115,6 +107,19 @@ pub fn vector(what: &str, obj: &Bound<'_, PyAny>) -> PyResult<Vec<f64>> {
         ));
     }
     Ok(values)
+}
+
+/// A 1-D float array as a vector, values unchecked (a fit's column: the fit checks them with
+/// the command line's messages); `what` names it in errors.
+pub fn column(what: &str, obj: &Bound<'_, PyAny>) -> PyResult<Vec<f64>> {
+    let a = contiguous(what, obj)?;
+    if a.ndim() != 1 {
+        return Err(invalid(
+            what,
+            format!("must be 1-D, got shape {:?}", a.shape()),
+        ));
+    }
+    a.to_vec().map_err(|e| invalid(what, e.to_string()))
 }
 
 /// A 2-D float array `(rows, columns)` as rows, every entry finite; `what` names it.

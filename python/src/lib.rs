@@ -29,8 +29,17 @@ fn _native(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_function(wrap_pyfunction!(run::simulate, m)?)?;
     m.add_function(wrap_pyfunction!(run::run, m)?)?;
     m.add_function(wrap_pyfunction!(run::fit, m)?)?;
+    m.add_function(wrap_pyfunction!(run::merge, m)?)?;
     m.add_function(wrap_pyfunction!(hjb::synth_hjb, m)?)?;
     m.add_class::<hjb::Law>()?;
     m.add_class::<nmpc::Nmpc>()?;
+    m.add_function(wrap_pyfunction!(panic_for_test, m)?)?;
     Ok(())
+}
+
+/// Panics inside the boundary, for the test that a panic surfaces as `PamkitError`.
+#[pyfunction]
+#[pyo3(name = "_panic_for_test")]
+fn panic_for_test() -> PyResult<()> {
+    convert::call(|| -> Result<(), pamkit::Error> { panic!("boundary test") })
 }

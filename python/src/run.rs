@@ -1,8 +1,8 @@
 //! `rigs`, `rig`, `simulate`, `run` and `fit`: the rigs, open-loop runs, scenario runs and
 //! fits of the command line, on Python values.
 
-use crate::convert::{call, err, from_py, invalid, log_dict, matrix, released, to_py, vector};
-use pamkit::api::fit_columns::{fit_columns, fit_roles};
+use crate::convert::{call, column, err, from_py, invalid, log_dict, matrix, released, to_py};
+use pamkit::api::fit_columns::{fit_columns, fit_roles, merge_model};
 use pamkit::api::open_loop::{
     generated, integrator_named, run_open_loop, OPEN_LOOP_DURATION_S, STEP_TIME_S,
 };
@@ -180,7 +180,7 @@ fn columns(
         let key = key?;
         let name: String = key.str()?.extract()?;
         if keep(&name) {
-            let values = vector(&format!("{what}: column `{name}`"), &data.get_item(&key)?)?;
+            let values = column(&format!("{what}: column {name}"), &data.get_item(&key)?)?;
             out.push((name, values));
         }
     }
@@ -214,4 +214,28 @@ pub fn fit<'py>(
         fit_columns(&kind, &train, check.as_deref(), &options)
     })?;
     PyTuple::new(py, [to_py(py, &model)?, to_py(py, &report)?])
+}
+
+/// The rig's parameters (`rig_params`, default the embedded ones) with a fitted `model` (the
+/// model dict of `fit`) written in, as `pamkit fit merge` writes them: a dict for
+/// `rig_params=`.
+#[pyfunction]
+#[pyo3(signature = (rig, model, rig_params = None))]
+pub fn merge<'py>(
+    py: Python<'py>,
+    rig: &str,
+    model: &Bound<'py, PyAny>,
+    rig_params: Option<&Bound<'py, PyAny>>,
+) -> PyResult<Bound<'py, PyAny>> {
+    let name = rig_name(rig)?;
+    let base = params(name, rig_params)?;
+    let model = from_py("model", model)?;
+    let (merged, warnings) = call(|| merge_model(name, &base, &model))?;
+    if !warnings.is_empty() {
+        let text = warnings.join("; ");
+        let w = py.import("warnings")?;
+        w.call_method1("warn", (text,))?;
+    }
+    py.import("json")?
+        .call_method1("loads", (merged.to_json(),))
 }

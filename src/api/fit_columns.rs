@@ -6,6 +6,7 @@ use crate::cli::fit::{fit_and_report, optional_roles, roles};
 use crate::cli::fit_kinds::KindArgs;
 use crate::cli::fit_log::{log_data, LogData};
 use crate::error::Error;
+use crate::plant::{RigName, RigParams};
 use crate::table::Table;
 use clap::Parser;
 use serde_json::Value;
@@ -85,4 +86,14 @@ pub fn fit_columns(
     let validation = validate.map(|v| read("validate", v)).transpose()?;
     let (outcome, report) = fit_and_report(kind, &options.kind, &train, validation.as_ref())?;
     Ok((outcome.model, report))
+}
+
+/// The rig parameters `base` of `rig` with a fitted `model` (the model JSON of a fit) written
+/// in, as `pamkit fit merge` does, validated; with the warnings for what the rig cannot hold.
+pub fn merge_model(
+    rig: RigName,
+    base: &RigParams,
+    model: &Value,
+) -> Result<(RigParams, Vec<String>), Error> {
+    crate::cli::fit_merge::merge_model(rig, base, model, std::path::Path::new("merged"))
 }

@@ -117,9 +117,36 @@ pub(crate) fn run(args: MergeArgs) -> Result<(), Error> {
         Some(path) => RigParams::from_file(rig, path)?,
         None => RigParams::default_for(rig),
     };
-    let mut params: Value = serde_json::from_str(&base.to_json()).expect("rig parameters are JSON");
     let text = std::fs::read_to_string(&args.model).map_err(|e| Error::io(&args.model, e))?;
     let model: Value = serde_json::from_str(&text).map_err(|e| Error::json(&args.model, &e))?;
+    let kind = model["kind"].as_str().unwrap_or("");
+    let (merged, warnings) = merge_model(rig, &base, &model, &args.out)?;
+    for w in &warnings {
+        eprintln!("warning: {w}");
+    }
+    let out = merged.to_json();
+    write_atomically(&args.out, |w| {
+        w.write_all(out.as_bytes())?;
+        w.write_all(b"\n")
+    })?;
+    say!(
+        "wrote {} ({} with the fitted {kind} model)",
+        args.out.display(),
+        rig.as_str()
+    );
+    Ok(())
+}
+
+/// The rig parameters `base` with the fitted `model` (a `pamkit fit KIND` model JSON) written
+/// in (the table in the module docs), validated as a parameter file named `origin`; with the
+/// warnings for what the rig cannot hold.
+pub(crate) fn merge_model(
+    rig: RigName,
+    base: &RigParams,
+    model: &Value,
+    origin: &std::path::Path,
+) -> Result<(RigParams, Vec<String>), Error> {
+    let mut params: Value = serde_json::from_str(&base.to_json()).expect("rig parameters are JSON");
     let kind = model["kind"].as_str().unwrap_or("");
     let mut warnings = Vec::new();
     match kind {
@@ -160,7 +187,7 @@ pub(crate) fn run(args: MergeArgs) -> Result<(), Error> {
             }
         }
         "hysteresis" | "aspi" => {
-            let h = hysteresis_params(&model, kind, &mut warnings)?;
+            let h = hysteresis_params(model, kind, &mut warnings)?;
             set(&mut params, &["hysteresis"], h, rig)?;
         }
         other => {
@@ -172,19 +199,6 @@ pub(crate) fn run(args: MergeArgs) -> Result<(), Error> {
         }
     }
     let merged_text = serde_json::to_string_pretty(&params).expect("JSON values serialise");
-    let merged = RigParams::from_json(rig, &merged_text, &args.out)?;
-    for w in &warnings {
-        eprintln!("warning: {w}");
-    }
-    let out = merged.to_json();
-    write_atomically(&args.out, |w| {
-        w.write_all(out.as_bytes())?;
-        w.write_all(b"\n")
-    })?;
-    say!(
-        "wrote {} ({} with the fitted {kind} model)",
-        args.out.display(),
-        rig.as_str()
-    );
-    Ok(())
+    let merged = RigParams::from_json(rig, &merged_text, origin)?;
+    Ok((merged, warnings))
 }

@@ -21,7 +21,7 @@ mod fit_dynamic;
 mod fit_hysteresis;
 pub(crate) mod fit_kinds;
 pub(crate) mod fit_log;
-mod fit_merge;
+pub(crate) mod fit_merge;
 mod fit_pressure;
 mod inspect;
 mod reference;
