@@ -23,6 +23,9 @@ pub const FIT_KINDS: [&str; 7] = [
     "pressure",
 ];
 
+/// A column role and its default column name (`("p", "p_bar")`).
+pub type Role = (&'static str, &'static str);
+
 /// Named columns in memory: `(name, values)`, one entry per column.
 pub type Columns = [(String, Vec<f64>)];
 
@@ -39,7 +42,7 @@ struct FitOptions {
 
 /// The column roles of `kind` with their default column names (DESIGN.md), in role order; the
 /// trailing `optional` ones may be absent. Errors on an unknown kind.
-pub fn fit_roles(kind: &str) -> Result<(Vec<(&'static str, &'static str)>, usize), Error> {
+pub fn fit_roles(kind: &str) -> Result<(&'static [Role], usize), Error> {
     if !FIT_KINDS.contains(&kind) {
         return Err(Error::UnknownName {
             what: "fit kind",
@@ -47,7 +50,7 @@ pub fn fit_roles(kind: &str) -> Result<(Vec<(&'static str, &'static str)>, usize
             valid: FIT_KINDS.join(", "),
         });
     }
-    Ok((roles(kind).to_vec(), optional_roles(kind)))
+    Ok((roles(kind), optional_roles(kind)))
 }
 
 /// Fits `kind` to the columns `data` (validated on `validate`, the same columns, if given)
