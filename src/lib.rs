@@ -38,6 +38,7 @@
 //! # Ok::<(), pamkit::Error>(())
 //! ```
 
+pub mod api;
 pub mod cascade;
 pub mod cli;
 pub mod control;
