@@ -17,6 +17,7 @@ pub mod limits;
 pub mod log;
 pub mod plant;
 pub mod plot;
+pub mod robustness;
 pub mod table;
 
 pub use error::Error;

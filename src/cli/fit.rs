@@ -233,6 +233,7 @@ fn report_json(kind: &str, train: &LogData, validation: Option<&LogData>, o: &Fi
         "coefficient_names": o.names,
         "coefficients": o.coefficients,
         "std_errors": o.std_errors,
+        "covariance": if o.covariance.is_empty() { Value::Null } else { json!(o.covariance) },
         "condition_number": o.condition,
         "residual_autocorrelation": acf,
         "autocorrelation_band_95": 1.96 / (o.residuals.len().max(1) as f64).sqrt(),

@@ -124,6 +124,7 @@ pub(crate) fn fit(
         names: fit.names,
         coefficients: fit.coefficients,
         std_errors: fit.std_errors,
+        covariance: Vec::new(),
         condition: fit.condition,
         residuals: fit.residuals,
         solver: json!({"method": "variable projection: Nelder-Mead (argmin) on ln tau, QR least squares on the rest",

@@ -150,6 +150,7 @@ pub(crate) fn fit(
         names,
         coefficients: sol.theta.clone(),
         std_errors: sol.std_errors.clone(),
+        covariance: Vec::new(),
         condition,
         residuals: sol.residuals.clone(),
         solver,

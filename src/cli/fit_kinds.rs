@@ -100,11 +100,21 @@ pub(crate) struct FitOutcome {
     pub names: Vec<String>,
     pub coefficients: Vec<f64>,
     pub std_errors: Vec<f64>,
+    /// Parameter covariance `sigma^2 (Phi^T Phi)^-1`, row by row (empty where the kind has none).
+    pub covariance: Vec<Vec<f64>>,
     pub condition: f64,
     pub residuals: Vec<f64>,
     pub solver: Value,
     pub warnings: Vec<String>,
     pub plot: PlotSpec,
+}
+
+/// A least-squares covariance matrix as rows (the fit report's `covariance`).
+pub(crate) fn covariance_rows(ls: &pamkit_identification::LeastSquares) -> Vec<Vec<f64>> {
+    let c = &ls.covariance;
+    (0..c.nrows())
+        .map(|i| (0..c.ncols()).map(|j| c[(i, j)]).collect())
+        .collect()
 }
 
 /// Three sample series (inputs and output, or time, measured and model).
@@ -333,6 +343,7 @@ fn fit_static(
         names,
         coefficients: fit.ls.theta.clone(),
         std_errors: fit.ls.std_errors.clone(),
+        covariance: covariance_rows(&fit.ls),
         condition: fit.ls.condition,
         residuals: fit.ls.residuals.clone(),
         solver,
@@ -395,6 +406,7 @@ fn fit_pma_kind(
         names: fit.names.clone(),
         coefficients: fit.ls.theta.clone(),
         std_errors: fit.ls.std_errors.clone(),
+        covariance: covariance_rows(&fit.ls),
         condition: fit.ls.condition,
         residuals: fit.ls.residuals.clone(),
         solver: json!({"factorization": "qr", "savgol": settings.savgol, "min_speed_mps": settings.min_speed_mps,

@@ -259,6 +259,7 @@ pub(crate) fn fit_pressure_kind(
         names,
         coefficients,
         std_errors,
+        covariance: Vec::new(),
         condition: fit.ls.condition,
         residuals: fit.ls.residuals.clone(),
         solver,

@@ -26,6 +26,7 @@ mod fit_pressure;
 mod inspect;
 mod reference;
 mod rigs;
+mod robustness;
 mod scenario_run;
 mod sim;
 mod synth;
@@ -76,6 +77,9 @@ enum Command {
         #[command(subcommand)]
         action: synth::SynthAction,
     },
+    /// Closed-loop Monte Carlo: N runs of a scenario on plants drawn from a fit's
+    /// uncertainty and parameter spreads; report, per-sample CSV, plots (`docs/robustness.md`).
+    Robustness(robustness::RobustnessArgs),
     /// Evaluate a law file (from `pamkit synth hjb`) at a state: prints u and V.
     Eval(synth::EvalArgs),
 }
@@ -95,6 +99,7 @@ pub fn main() -> ExitCode {
         Command::Fit { action } => fit::run(action),
         Command::Compare(args) => compare::run(args),
         Command::Inspect(args) => inspect::run(args),
+        Command::Robustness(args) => robustness::run(args),
     };
     match result {
         Ok(()) => ExitCode::SUCCESS,
