@@ -1,7 +1,6 @@
 //! `pamkit robustness`: closed-loop Monte Carlo over a fit's uncertainty and parameter
 //! spreads (`crate::robustness`), with `--shard K/N` and `pamkit robustness merge`.
 
-use crate::robustness::output::write_outputs;
 use crate::cascade::controllers::{controller_names, controllers_for};
 use crate::cascade::scenario::{Scenario, ScenarioName};
 use crate::error::Error;
@@ -9,6 +8,7 @@ use crate::plant::integrate::FixedMethod;
 use crate::plant::simulate::{Integrator, SimOptions};
 use crate::plant::{RigName, RigParams};
 use crate::robustness::force_fit::ForceFit;
+use crate::robustness::output::write_outputs;
 use crate::robustness::plan::SweepPlan;
 use crate::robustness::report::{merge, Report, Shard, SweepSpec};
 use crate::robustness::spread::parse_spreads;
@@ -115,7 +115,11 @@ fn run_merge(args: MergeArgs) -> Result<(), Error> {
         .iter()
         .map(|p| Report::read(p))
         .collect::<Result<Vec<_>, Error>>()?;
-    let names: Vec<String> = args.shards.iter().map(|p| p.display().to_string()).collect();
+    let names: Vec<String> = args
+        .shards
+        .iter()
+        .map(|p| p.display().to_string())
+        .collect();
     let report = merge(reports, &names)?;
     write_outputs(&report, &args.out, None)?;
     print_report(&report);
@@ -128,7 +132,11 @@ fn scenario_for(rig: RigName, name: &str, controller: &str) -> Result<Scenario, 
     if scenario.rig != rig {
         return Err(Error::invalid(
             "rig",
-            format!("scenario {name} runs on {}, not {}", scenario.rig.as_str(), rig.as_str()),
+            format!(
+                "scenario {name} runs on {}, not {}",
+                scenario.rig.as_str(),
+                rig.as_str()
+            ),
         ));
     }
     let fitting = controllers_for(&scenario);
@@ -138,7 +146,11 @@ fn scenario_for(rig: RigName, name: &str, controller: &str) -> Result<Scenario, 
             "controller",
             format!(
                 "{controller} {} scenario {name} (closed loops: {})",
-                if known { "does not fit" } else { "is not a closed-loop controller of" },
+                if known {
+                    "does not fit"
+                } else {
+                    "is not a closed-loop controller of"
+                },
                 fitting.join(", ")
             ),
         ));
@@ -149,7 +161,12 @@ fn scenario_for(rig: RigName, name: &str, controller: &str) -> Result<Scenario, 
 fn run_sweep(args: RunArgs) -> Result<(), Error> {
     let (name, controller) = match (&args.scenario, &args.controller) {
         (Some(s), Some(c)) => (s.as_str(), c.as_str()),
-        _ => return Err(Error::invalid("scenario", "needs --scenario and --controller")),
+        _ => {
+            return Err(Error::invalid(
+                "scenario",
+                "needs --scenario and --controller",
+            ))
+        }
     };
     if args.samples == 0 || args.samples > MAX_SAMPLES {
         return Err(Error::invalid(
@@ -173,7 +190,11 @@ fn run_sweep(args: RunArgs) -> Result<(), Error> {
     let spreads = parse_spreads(&args.spread, &base_json)?;
     let plan = SweepPlan::new(rig, base, force, spreads, args.seed)?;
     // The integrator of `pamkit sim`'s defaults: RK4 with the rig's own substeps.
-    let substeps = plan.nominal.simulator()?.default_substeps(args.sample_time_s).max(1);
+    let substeps = plan
+        .nominal
+        .simulator()?
+        .default_substeps(args.sample_time_s)
+        .max(1);
     let options = SimOptions {
         duration_s: args.duration.unwrap_or(scenario.duration_s),
         sample_time_s: args.sample_time_s,
@@ -253,8 +274,10 @@ fn print_report(r: &Report) {
         s.rig,
         s.controller,
         r.samples,
-        r.shard
-            .map_or(String::new(), |k| format!(" (shard {}/{} of {})", k.k, k.n, s.samples)),
+        r.shard.map_or(String::new(), |k| format!(
+            " (shard {}/{} of {})",
+            k.k, k.n, s.samples
+        )),
         r.failures.len()
     );
     for (name, f) in &r.figures {
@@ -278,10 +301,18 @@ fn print_report(r: &Report) {
         );
     }
     if let Some(all) = r.all_targets_fraction {
-        say!("  every target at once: {:.1} % of the samples", 100.0 * all);
+        say!(
+            "  every target at once: {:.1} % of the samples",
+            100.0 * all
+        );
     }
     if let Some(w) = &r.worst {
-        say!("  worst sample {} ({} = {:.4e})", w.index, w.figure, w.value);
+        say!(
+            "  worst sample {} ({} = {:.4e})",
+            w.index,
+            w.figure,
+            w.value
+        );
     }
     for f in r.failures.iter().take(5) {
         say!("  failed sample {}: {}", f.index, f.reason);

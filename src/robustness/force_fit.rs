@@ -49,7 +49,10 @@ impl ForceFit {
             if json["kind"] != "force" {
                 return Err(Error::invalid(
                     field(path, "kind"),
-                    format!("must be \"force\" (`pamkit fit force`), got {}", json["kind"]),
+                    format!(
+                        "must be \"force\" (`pamkit fit force`), got {}",
+                        json["kind"]
+                    ),
                 ));
             }
         }

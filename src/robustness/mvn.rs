@@ -58,8 +58,7 @@ impl MultivariateNormal {
             for j in 0..i {
                 let (a, b) = (covariance[i][j], covariance[j][i]);
                 let size = (scale[i] * scale[j]).sqrt();
-                if !(a.is_finite() && b.is_finite()) || (a - b).abs() > SYMMETRY_TOLERANCE * size
-                {
+                if !(a.is_finite() && b.is_finite()) || (a - b).abs() > SYMMETRY_TOLERANCE * size {
                     return Err(bad(format!(
                         "not symmetric: ({i}, {j}) = {a}, ({j}, {i}) = {b}"
                     )));

@@ -33,8 +33,18 @@ pub fn write_outputs(
     write_csv(report, &path)?;
     eprintln!("wrote {}", path.display());
     let histograms = [
-        ("phases.max_error_moving_m", "moving max error, mm", 1e3, "moving-error.png"),
-        ("effort.input_hf_rms", "valve HF RMS (worst input), V", 1.0, "effort.png"),
+        (
+            "phases.max_error_moving_m",
+            "moving max error, mm",
+            1e3,
+            "moving-error.png",
+        ),
+        (
+            "effort.input_hf_rms",
+            "valve HF RMS (worst input), V",
+            1.0,
+            "effort.png",
+        ),
     ];
     for (figure, label, scale, file) in histograms {
         let values: Vec<f64> = report
@@ -69,7 +79,11 @@ pub fn write_outputs(
                 report.spec.scenario, report.spec.controller, worst.index, report.spec.samples
             );
             let cascade = report.spec.rig == "linear-axis";
-            let log = if cascade { fig4_log(&run.log)? } else { run.log };
+            let log = if cascade {
+                fig4_log(&run.log)?
+            } else {
+                run.log
+            };
             plot_log(&log, &path, &title)?;
             eprintln!("wrote {}", path.display());
         }

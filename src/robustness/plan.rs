@@ -46,7 +46,8 @@ impl SweepPlan {
         spreads: Vec<(Spread, f64)>,
         seed: u64,
     ) -> Result<SweepPlan, Error> {
-        let mut json: Value = serde_json::from_str(&base.to_json()).expect("rig parameters are JSON");
+        let mut json: Value =
+            serde_json::from_str(&base.to_json()).expect("rig parameters are JSON");
         if let Some(f) = &force {
             let slot = json
                 .get_mut("muscle")

@@ -143,7 +143,11 @@ impl Report {
         let figures = names
             .into_iter()
             .filter_map(|name| {
-                let values: Vec<f64> = ok.iter().filter_map(|r| r.figures.get(name)).copied().collect();
+                let values: Vec<f64> = ok
+                    .iter()
+                    .filter_map(|r| r.figures.get(name))
+                    .copied()
+                    .collect();
                 FigureStats::of(&values).map(|s| (name.clone(), s))
             })
             .collect();
@@ -167,7 +171,10 @@ impl Report {
             })
             .collect();
         let all = (!targets.is_empty()).then(|| {
-            ok.iter().filter(|r| targets.iter().all(|t| meets(r, t))).count() as f64 / total
+            ok.iter()
+                .filter(|r| targets.iter().all(|t| meets(r, t)))
+                .count() as f64
+                / total
         });
         let by = worst_figure(&rows);
         let worst = ok
@@ -227,7 +234,10 @@ pub fn merge(reports: Vec<Report>, paths: &[String]) -> Result<Report, Error> {
         if r.spec != spec {
             return Err(Error::invalid(
                 name,
-                format!("belongs to another sweep than {} (its spec differs)", paths[0]),
+                format!(
+                    "belongs to another sweep than {} (its spec differs)",
+                    paths[0]
+                ),
             ));
         }
         let shard = r.shard.ok_or_else(|| {
@@ -250,7 +260,10 @@ pub fn merge(reports: Vec<Report>, paths: &[String]) -> Result<Report, Error> {
         if got != expected {
             return Err(Error::invalid(
                 name,
-                format!("shard {}/{n} does not hold its samples {}", shard.k, "i % N == K - 1"),
+                format!(
+                    "shard {}/{n} does not hold its samples {}",
+                    shard.k, "i % N == K - 1"
+                ),
             ));
         }
     }

@@ -51,10 +51,7 @@ mod tests {
         // SplitMix64 from state 0: the first outputs of the reference implementation
         // (Vigna's splitmix64.c), 0xe220a8397b1dcdaf and 0x6e789e6aa1b965f4.
         assert_eq!(splitmix64(0), 0xe220_a839_7b1d_cdaf);
-        assert_eq!(
-            splitmix64(0x9E37_79B9_7F4A_7C15),
-            0x6e78_9e6a_a1b9_65f4
-        );
+        assert_eq!(splitmix64(0x9E37_79B9_7F4A_7C15), 0x6e78_9e6a_a1b9_65f4);
     }
 
     #[test]

@@ -4,7 +4,8 @@
 //!
 //! `FIELD` is the dotted path of a number in the rig's parameter JSON (`pamkit rig show R`),
 //! e.g. `carriage_mass_kg`, `friction.coulomb`, `valve.supply_pa`,
-//! `valve.nominal_flow_l_per_min`, `gas.polytropic_exponent`. A sample whose draw leaves the
+//! `valve.nominal_flow_l_per_min`, `gas.polytropic_exponent` (an array's entry by its index,
+//! `damping_inflation.0`). A sample whose draw leaves the
 //! field's admissible range (a negative mass) fails with the rig's validation error and is
 //! counted as a failure.
 
@@ -27,9 +28,9 @@ pub struct Spread {
 impl Spread {
     /// Parses `FIELD=PERCENT` (a trailing `%` allowed).
     pub fn parse(text: &str) -> Result<Spread, Error> {
-        let (field, percent) = text.split_once('=').ok_or_else(|| {
-            Error::invalid("spread", format!("`{text}` is not FIELD=PERCENT"))
-        })?;
+        let (field, percent) = text
+            .split_once('=')
+            .ok_or_else(|| Error::invalid("spread", format!("`{text}` is not FIELD=PERCENT")))?;
         let field = field.trim().to_string();
         let name = format!("spread {field}");
         let number = percent.trim().trim_end_matches('%').trim();
@@ -58,7 +59,7 @@ impl Spread {
         let value = self
             .field
             .split('.')
-            .try_fold(params, |node, key| node.get(key))
+            .try_fold(params, child)
             .ok_or_else(|| {
                 let top: Vec<&str> = params
                     .as_object()
@@ -72,9 +73,9 @@ impl Spread {
                     ),
                 )
             })?;
-        let v = value.as_f64().ok_or_else(|| {
-            Error::invalid(&name, "not a number in the rig's parameters")
-        })?;
+        let v = value
+            .as_f64()
+            .ok_or_else(|| Error::invalid(&name, "not a number in the rig's parameters"))?;
         if v == 0.0 && self.percent > 0.0 {
             return Err(Error::invalid(
                 &name,
@@ -86,13 +87,26 @@ impl Spread {
 
     /// Writes `value` into the field of `params` (checked by [`Spread::nominal`]).
     pub fn set(&self, params: &mut Value, value: f64) {
-        let slot = self
-            .field
-            .split('.')
-            .try_fold(params, |node, key| node.get_mut(key));
+        let slot = self.field.split('.').try_fold(params, child_mut);
         if let Some(slot) = slot {
             *slot = Value::from(value);
         }
+    }
+}
+
+/// The field `key` of an object, or the entry `key` (a number) of an array.
+fn child<'a>(node: &'a Value, key: &str) -> Option<&'a Value> {
+    match node {
+        Value::Array(a) => a.get(key.parse::<usize>().ok()?),
+        other => other.get(key),
+    }
+}
+
+/// As [`child`], mutable.
+fn child_mut<'a>(node: &'a mut Value, key: &str) -> Option<&'a mut Value> {
+    match node {
+        Value::Array(a) => a.get_mut(key.parse::<usize>().ok()?),
+        other => other.get_mut(key),
     }
 }
 
@@ -102,10 +116,7 @@ pub fn parse_spreads(texts: &[String], params: &Value) -> Result<Vec<(Spread, f6
     for text in texts {
         let s = Spread::parse(text)?;
         if out.iter().any(|(o, _)| o.field == s.field) {
-            return Err(Error::invalid(
-                format!("spread {}", s.field),
-                "given twice",
-            ));
+            return Err(Error::invalid(format!("spread {}", s.field), "given twice"));
         }
         let v0 = s.nominal(params)?;
         out.push((s, v0));
@@ -120,7 +131,13 @@ mod tests {
 
     #[test]
     fn spreads_parse_and_reach_nested_fields() {
-        let mut p = json!({"carriage_mass_kg": 30.0, "friction": {"coulomb": 5.0}, "name": "x"});
+        let mut p = json!({"carriage_mass_kg": 30.0, "friction": {"coulomb": 5.0}, "name": "x",
+                           "damping": [2900.0, 0.0]});
+        let d = Spread::parse("damping.0=10").unwrap();
+        assert_eq!(d.nominal(&p).unwrap(), 2900.0);
+        d.set(&mut p, 3000.0);
+        assert_eq!(p["damping"][0], 3000.0);
+        assert!(Spread::parse("damping.1=10").unwrap().nominal(&p).is_err());
         let s = Spread::parse("friction.coulomb=20%").unwrap();
         assert_eq!(s.percent, 20.0);
         assert_eq!(s.nominal(&p).unwrap(), 5.0);
@@ -135,7 +152,13 @@ mod tests {
         assert!(err("carriage_mass_kg=NaN").contains("carriage_mass_kg"));
         assert!(err("name=5").contains("not a number"));
         assert!(err("carriage_mass_kg").contains("FIELD=PERCENT"));
-        let twice = ["carriage_mass_kg=1".to_string(), "carriage_mass_kg=2".into()];
-        assert!(parse_spreads(&twice, &p).unwrap_err().to_string().contains("twice"));
+        let twice = [
+            "carriage_mass_kg=1".to_string(),
+            "carriage_mass_kg=2".into(),
+        ];
+        assert!(parse_spreads(&twice, &p)
+            .unwrap_err()
+            .to_string()
+            .contains("twice"));
     }
 }
