@@ -86,14 +86,6 @@ fn pma_sweep(out: &Path, extra: &[&str]) -> std::process::Output {
         "seed000",
         "--controller",
         "backstepping",
-        "--duration",
-        "0.5",
-        "--seed",
-        "7",
-        "--spread",
-        "mass_kg=5",
-        "--spread",
-        "damping_inflation.0=10",
         "--out",
         s(out),
     ];
@@ -105,7 +97,16 @@ fn pma_sweep(out: &Path, extra: &[&str]) -> std::process::Output {
 fn shards_merged_equal_the_single_run_whatever_the_threads() {
     let dir = tempfile::tempdir().unwrap();
     let single = dir.path().join("single");
-    let o = pma_sweep(&single, &["--samples", "7", "--threads", "2"]);
+    let sweep = ["--duration", "0.5", "--seed", "7", "--samples", "7"];
+    let spreads = [
+        "--spread",
+        "mass_kg=5",
+        "--spread",
+        "damping_inflation.0=10",
+    ];
+    let run =
+        |out: &Path, extra: &[&str]| pma_sweep(out, &[&sweep[..], &spreads[..], extra].concat());
+    let o = run(&single, &["--threads", "2"]);
     assert!(o.status.success(), "{}", stderr(&o));
     let mut shards = Vec::new();
     for k in 1..=3 {
@@ -168,24 +169,10 @@ fn shards_merged_equal_the_single_run_whatever_the_threads() {
     let mean = e.iter().sum::<f64>() / e.len() as f64;
     assert!((stats["mean"].as_f64().unwrap() - mean).abs() <= 1e-15 * max);
     // A missing or repeated shard is an error naming it.
-    let o = pamkit(&[
-        "robustness",
-        "merge",
-        s(&shards[0]),
-        s(&shards[1]),
-        "--out",
-        s(&merged),
-    ]);
-    assert_clean_failure(&o, &["shard 3/3 is missing"]);
-    let o = pamkit(&[
-        "robustness",
-        "merge",
-        s(&shards[0]),
-        s(&shards[0]),
-        "--out",
-        s(&merged),
-    ]);
-    assert_clean_failure(&o, &["shard 1/3 is also"]);
+    let merge =
+        |a: &Path, b: &Path| pamkit(&["robustness", "merge", s(a), s(b), "--out", s(&merged)]);
+    assert_clean_failure(&merge(&shards[0], &shards[1]), &["shard 3/3 is missing"]);
+    assert_clean_failure(&merge(&shards[0], &shards[0]), &["shard 1/3 is also"]);
 }
 
 #[test]
@@ -193,23 +180,10 @@ fn invalid_samples_are_failures_with_their_reason_and_the_sweep_goes_on() {
     let dir = tempfile::tempdir().unwrap();
     let out = dir.path().join("wide");
     // One sigma of 100 % draws a non-positive mass for about one sample in six.
-    let o = pamkit(&[
-        "robustness",
-        "--rig",
-        "carbonell-pma",
-        "--scenario",
-        "seed000",
-        "--controller",
-        "backstepping",
-        "--duration",
-        "0.2",
-        "--samples",
-        "24",
-        "--spread",
-        "mass_kg=100",
-        "--out",
-        s(&out),
-    ]);
+    let wide: Vec<&str> = "--duration 0.2 --samples 24 --spread mass_kg=100"
+        .split(' ')
+        .collect();
+    let o = pma_sweep(&out, &wide);
     assert!(o.status.success(), "{}", stderr(&o));
     let r = read(&out.join("robustness.json"));
     let rows = r["rows"].as_array().unwrap();
@@ -243,16 +217,10 @@ fn invalid_samples_are_failures_with_their_reason_and_the_sweep_goes_on() {
 fn one_zero_spread_sample_equals_pamkit_sim() {
     let dir = tempfile::tempdir().unwrap();
     let summary = dir.path().join("summary.json");
-    let common = [
-        "--rig",
-        "linear-axis",
-        "--scenario",
-        "seed001-mismatch",
-        "--controller",
-        "nmpc-hjb",
-        "--duration",
-        "0.5",
-    ];
+    let common: Vec<&str> =
+        "--rig linear-axis --scenario seed001-mismatch --controller nmpc-hjb --duration 0.5"
+            .split(' ')
+            .collect();
     let mut sim = vec!["sim", "--summary", s(&summary)];
     sim.extend_from_slice(&common);
     let o = pamkit(&sim);
@@ -323,49 +291,46 @@ fn one_zero_spread_sample_equals_pamkit_sim() {
 fn bad_spreads_and_covariances_are_errors_naming_the_field_and_file() {
     let dir = tempfile::tempdir().unwrap();
     let out = dir.path().join("out");
+    let rob = |extra: &[&str]| {
+        let base = [
+            "robustness",
+            "--scenario",
+            "seed001",
+            "--controller",
+            "nmpc-hjb",
+        ];
+        pamkit(&[&base[..], extra, &["--out", s(&out)]].concat())
+    };
     for (spread, needle) in [
         ("carriage_mas_kg=5", "spread carriage_mas_kg"),
         ("friction.coulomb=-5", "spread friction.coulomb"),
         ("friction.coulomb=NaN", "spread friction.coulomb"),
         ("muscle.nominal_length_m", "FIELD=PERCENT"),
     ] {
-        let o = pamkit(&[
-            "robustness",
-            "--scenario",
-            "seed001",
-            "--controller",
-            "nmpc-hjb",
-            "--spread",
-            spread,
-            "--out",
-            s(&out),
-        ]);
+        let o = rob(&["--spread", spread]);
         assert_clean_failure(&o, &[needle]);
     }
     // A force fit of the embedded datasheet, then its report's covariance spoiled.
     let model = dir.path().join("force.json");
     let report = dir.path().join("force-report.json");
-    let o = pamkit(&[
+    let data = concat!(
+        env!("CARGO_MANIFEST_DIR"),
+        "/data/festo-dmsp20-datasheet-force.csv"
+    );
+    let fit_args = "--column dl=contraction --column p=pressure_kpa --pressure-reference gauge \
+                    --nominal-length-m 1.5";
+    let mut args = vec![
         "fit",
         "force",
         "--log",
-        concat!(
-            env!("CARGO_MANIFEST_DIR"),
-            "/data/festo-dmsp20-datasheet-force.csv"
-        ),
-        "--column",
-        "dl=contraction",
-        "--column",
-        "p=pressure_kpa",
-        "--pressure-reference",
-        "gauge",
-        "--nominal-length-m",
-        "1.5",
+        data,
         "--out",
         s(&model),
         "--report",
         s(&report),
-    ]);
+    ];
+    args.extend(fit_args.split_whitespace());
+    let o = pamkit(&args);
     assert!(o.status.success(), "{}", stderr(&o));
     let fit = read(&report);
     assert_eq!(fit["covariance"].as_array().unwrap().len(), 10);
@@ -374,19 +339,7 @@ fn bad_spreads_and_covariances_are_errors_naming_the_field_and_file() {
         edit(&mut r);
         let path = dir.path().join("spoiled.json");
         std::fs::write(&path, r.to_string()).unwrap();
-        let o = pamkit(&[
-            "robustness",
-            "--scenario",
-            "seed001",
-            "--controller",
-            "nmpc-hjb",
-            "--model",
-            s(&model),
-            "--report",
-            s(&path),
-            "--out",
-            s(&out),
-        ]);
+        let o = rob(&["--model", s(&model), "--report", s(&path)]);
         let mut all = vec!["spoiled.json"];
         all.extend_from_slice(needles);
         assert_clean_failure(&o, &all);

@@ -2,7 +2,7 @@
 //! spreads (`crate::robustness`), with `--shard K/N` and `pamkit robustness merge`.
 
 use crate::cascade::controllers::{controller_names, controllers_for};
-use crate::cascade::scenario::{Scenario, ScenarioName};
+use crate::cascade::scenario::Scenario;
 use crate::error::Error;
 use crate::plant::integrate::FixedMethod;
 use crate::plant::simulate::{Integrator, SimOptions};
@@ -128,17 +128,7 @@ fn run_merge(args: MergeArgs) -> Result<(), Error> {
 
 /// The scenario `name` on `rig` with a closed-loop controller that fits it.
 fn scenario_for(rig: RigName, name: &str, controller: &str) -> Result<Scenario, Error> {
-    let scenario = Scenario::builtin(name.parse::<ScenarioName>()?);
-    if scenario.rig != rig {
-        return Err(Error::invalid(
-            "rig",
-            format!(
-                "scenario {name} runs on {}, not {}",
-                scenario.rig.as_str(),
-                rig.as_str()
-            ),
-        ));
-    }
+    let scenario = super::scenario_run::builtin_on(rig, name)?;
     let fitting = controllers_for(&scenario);
     if !fitting.contains(&controller) {
         let known = controller_names(rig).contains(&controller);

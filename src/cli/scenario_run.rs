@@ -26,6 +26,22 @@ fn controllers(rig: &str) -> String {
         .join(", ")
 }
 
+/// The built-in scenario `name`, which must run on `rig`.
+pub(super) fn builtin_on(rig: RigName, name: &str) -> Result<Scenario, Error> {
+    let scenario = Scenario::builtin(name.parse::<ScenarioName>()?);
+    if scenario.rig != rig {
+        return Err(Error::invalid(
+            "rig",
+            format!(
+                "scenario {name} runs on {}, not {}",
+                scenario.rig.as_str(),
+                rig.as_str()
+            ),
+        ));
+    }
+    Ok(scenario)
+}
+
 /// Runs the scenario of `args` and returns its summary (also written and printed).
 pub(super) fn run(args: &SimArgs) -> Result<SimSummary, Error> {
     let controller = args.controller.as_deref().ok_or_else(|| {
@@ -40,17 +56,7 @@ pub(super) fn run(args: &SimArgs) -> Result<SimSummary, Error> {
     let rig: RigName = args.rig.parse()?;
     let scenario = match (&args.scenario, &args.reference) {
         (Some(name), reference) => {
-            let scenario = Scenario::builtin(name.parse::<ScenarioName>()?);
-            if scenario.rig != rig {
-                return Err(Error::invalid(
-                    "rig",
-                    format!(
-                        "scenario {name} runs on {}, not {}",
-                        scenario.rig.as_str(),
-                        rig.as_str()
-                    ),
-                ));
-            }
+            let scenario = builtin_on(rig, name)?;
             match reference {
                 Some(path) => scenario.with_reference_file(path)?,
                 None => scenario,
