@@ -98,12 +98,9 @@ fn shards_merged_equal_the_single_run_whatever_the_threads() {
     let dir = tempfile::tempdir().unwrap();
     let single = dir.path().join("single");
     let sweep = ["--duration", "0.5", "--seed", "7", "--samples", "7"];
-    let spreads = [
-        "--spread",
-        "mass_kg=5",
-        "--spread",
-        "damping_inflation.0=10",
-    ];
+    let spreads: Vec<&str> = "--spread mass_kg=5 --spread damping_inflation.0=10"
+        .split(' ')
+        .collect();
     let run =
         |out: &Path, extra: &[&str]| pma_sweep(out, &[&sweep[..], &spreads[..], extra].concat());
     let o = run(&single, &["--threads", "2"]);
@@ -112,10 +109,7 @@ fn shards_merged_equal_the_single_run_whatever_the_threads() {
     for k in 1..=3 {
         let out = dir.path().join(format!("shard{k}"));
         let shard = format!("{k}/3");
-        let o = pma_sweep(
-            &out,
-            &["--samples", "7", "--shard", &shard, "--threads", "1"],
-        );
+        let o = run(&out, &["--shard", &shard, "--threads", "1"]);
         assert!(o.status.success(), "{}", stderr(&o));
         let r = read(&out.join("robustness.json"));
         let indices: Vec<u64> = r["rows"]
