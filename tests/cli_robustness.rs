@@ -20,6 +20,8 @@ fn s(p: &Path) -> &str {
 }
 
 #[test]
+// The index loops read as the formulas of the sample moments.
+#[allow(clippy::needless_range_loop)]
 fn samples_reproduce_a_known_mean_and_covariance() {
     // A correlated covariance with scales 1e-6 to 1e4 (as a force fit's coefficients), and a
     // singular one (the third variable is the sum of the first two).

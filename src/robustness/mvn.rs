@@ -152,12 +152,12 @@ mod tests {
         ];
         let mvn = MultivariateNormal::new(vec![0.0; 3], &c, "c").unwrap();
         let n = 3;
-        for i in 0..n {
-            for j in 0..n {
+        for (i, row) in c.iter().enumerate() {
+            for (j, cij) in row.iter().enumerate() {
                 let llt: f64 = (0..n)
                     .map(|k| mvn.factor[i * n + k] * mvn.factor[j * n + k])
                     .sum();
-                assert!((llt - c[i][j]).abs() < 1e-9 * 15.0, "{i} {j} {llt}");
+                assert!((llt - cij).abs() < 1e-9 * 15.0, "{i} {j} {llt}");
             }
         }
     }
