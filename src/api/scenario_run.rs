@@ -36,22 +36,28 @@ pub struct ScenarioRequest<'a> {
 
 /// The scenario of `request`, checked: the scenario runs on the rig, the faults are bounded in
 /// number and only on the linear axis, the controller fits the scenario, and the feedforward
+/// The built-in scenario `name`, which must run on `rig`.
+pub fn builtin_on(rig: RigName, name: &str) -> Result<Scenario, Error> {
+    let scenario = Scenario::builtin(name.parse::<ScenarioName>()?);
+    if scenario.rig != rig {
+        return Err(Error::invalid(
+            "rig",
+            format!(
+                "scenario {name} runs on {}, not {}",
+                scenario.rig.as_str(),
+                rig.as_str()
+            ),
+        ));
+    }
+    Ok(scenario)
+}
+
 /// only runs on nominal plants.
 pub fn prepare_scenario(request: &ScenarioRequest<'_>) -> Result<Scenario, Error> {
     let rig = request.rig;
     let mut scenario = match (request.scenario, request.reference) {
         (Some(name), reference) => {
-            let scenario = Scenario::builtin(name.parse::<ScenarioName>()?);
-            if scenario.rig != rig {
-                return Err(Error::invalid(
-                    "rig",
-                    format!(
-                        "scenario {name} runs on {}, not {}",
-                        scenario.rig.as_str(),
-                        rig.as_str()
-                    ),
-                ));
-            }
+            let scenario = builtin_on(rig, name)?;
             match reference {
                 Some(path) => scenario.with_reference_file(path)?,
                 None => scenario,
