@@ -1,6 +1,6 @@
 #!/usr/bin/env bash
-# The Python suite: a virtual environment at target/python-venv (made if missing) with
-# maturin, pytest, numpy and python-control from the registry; the package built into it by
+# The Python suite: the virtual environment of python/tests/venv.sh (target/python-venv,
+# maturin, pytest, numpy and python-control from the registry); the package built into it by
 # maturin (reusing the workspace's target dir); the `pamkit` binary the tests compare with,
 # same profile; then pytest. Exits non-zero on any failure.
 #
@@ -10,16 +10,10 @@ root="$(cd "$(dirname "${BASH_SOURCE[0]}")/../.." && pwd)"
 cd "$root"
 profile="${PAMKIT_PROFILE:-debug}"
 venv="$root/target/python-venv"
-python="${PYTHON:-python3}"
 
-if [ ! -x "$venv/bin/python" ]; then
-    "$python" -m venv "$venv"
-fi
+bash "$root/python/tests/venv.sh"
 # shellcheck disable=SC1091
 source "$venv/bin/activate"
-if ! python -c "import maturin, pytest, numpy, control" 2>/dev/null; then
-    pip install --quiet "maturin>=1.9,<2" pytest numpy control
-fi
 
 release=()
 cargo_profile=()
