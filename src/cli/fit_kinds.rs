@@ -7,7 +7,6 @@ use crate::plant::muscle::P_ATM_PA;
 use crate::plot::{unit_of, XySeries, XyStyle};
 use clap::Args;
 use pamkit_identification::force::{fit_force, ForceForm};
-use pamkit_identification::pma::{fit_pma, PmaSettings};
 use pamkit_identification::savgol::SavGolSettings;
 use pamkit_identification::volume::{fit_volume_bivariate, fit_volume_product};
 use pamkit_identification::{FitMetrics, LsSettings, PolynomialFit};
@@ -118,7 +117,7 @@ pub(crate) fn covariance_rows(ls: &pamkit_identification::LeastSquares) -> Vec<V
 }
 
 /// Three sample series (inputs and output, or time, measured and model).
-type Series3 = (Vec<f64>, Vec<f64>, Vec<f64>);
+pub(crate) type Series3 = (Vec<f64>, Vec<f64>, Vec<f64>);
 
 pub(crate) fn pairs(x: &[f64], y: &[f64]) -> Vec<(f64, f64)> {
     x.iter().copied().zip(y.iter().copied()).collect()
@@ -205,7 +204,7 @@ pub(crate) fn fit_kind(
         "force" | "volume" => fit_static(kind, args, train, validation),
         "hysteresis" | "aspi" => crate::cli::fit_hysteresis::fit(kind, args, train, validation),
         "dynamic-hysteresis" => crate::cli::fit_dynamic::fit(args, train, validation),
-        "pma" => fit_pma_kind(args, train, validation),
+        "pma" => super::fit_pma::fit_pma_kind(args, train, validation),
         _ => crate::cli::fit_pressure::fit_pressure_kind(args, train, validation),
     }
 }
@@ -362,72 +361,4 @@ pub(crate) fn savgol(args: &KindArgs) -> SavGolSettings {
         half_window: args.half_window.unwrap_or(10),
         ..SavGolSettings::default()
     }
-}
-
-fn fit_pma_kind(
-    args: &KindArgs,
-    train: &LogData,
-    validation: Option<&LogData>,
-) -> Result<FitOutcome, Error> {
-    let mut settings = PmaSettings {
-        mass_kg: args.mass_kg,
-        savgol: savgol(args),
-        ..PmaSettings::default()
-    };
-    if let Some(v) = args.min_speed_mps {
-        settings.min_speed_mps = v;
-    }
-    let dt = train.dt.expect("pma logs have a time column");
-    let fit = fit_pma(train.col(1), train.col(2), dt, &settings).map_err(|e| train.fit_error(e))?;
-    let score = |log: &LogData| -> Result<Series3, Error> {
-        let (used, uhat) = fit
-            .predict(log.col(1), log.dt.expect("time column"), &settings)
-            .map_err(|e| log.fit_error(e))?;
-        Ok((
-            used.iter().map(|&k| log.col(0)[k]).collect(),
-            used.iter().map(|&k| log.col(2)[k]).collect(),
-            uhat,
-        ))
-    };
-    let (t, u, uhat) = score(train)?;
-    let val = validation.map(score).transpose()?;
-    let vmetrics = val
-        .as_ref()
-        .map(|(_, a, b)| FitMetrics::compute(a, b))
-        .transpose()
-        .map_err(|e| Error::Fit(e.into()))?;
-    let model = json!({"kind": "pma", "mass_kg": fit.mass_kg, "spring_inflation": fit.spring_inflation,
-        "spring_deflation": fit.spring_deflation, "damping_inflation": fit.damping_inflation,
-        "damping_deflation": fit.damping_deflation});
-    Ok(FitOutcome {
-        model,
-        metrics: fit.metrics,
-        validation: vmetrics,
-        names: fit.names.clone(),
-        coefficients: fit.ls.theta.clone(),
-        std_errors: fit.ls.std_errors.clone(),
-        covariance: covariance_rows(&fit.ls),
-        condition: fit.ls.condition,
-        residuals: fit.ls.residuals.clone(),
-        solver: json!({"factorization": "qr", "savgol": settings.savgol, "min_speed_mps": settings.min_speed_mps,
-                       "samples_left_out": train.col(0).len() - fit.used.len()}),
-        warnings: Vec::new(),
-        plot: PlotSpec {
-            series: vec![
-                XySeries {
-                    label: "measured u".into(),
-                    points: pairs(&t, &u),
-                    style: XyStyle::Points,
-                },
-                XySeries {
-                    label: "model u".into(),
-                    points: pairs(&t, &uhat),
-                    style: XyStyle::Points,
-                },
-            ],
-            title: "pma fit: input force, measured and model".into(),
-            x_label: "t, s".into(),
-            y_label: "u, N".into(),
-        },
-    })
 }

@@ -23,6 +23,7 @@ mod fit_hysteresis;
 pub(crate) mod fit_kinds;
 pub(crate) mod fit_log;
 pub(crate) mod fit_merge;
+mod fit_pma;
 mod fit_pressure;
 mod inspect;
 mod reference;
