@@ -18,7 +18,10 @@ work="$(mktemp -d)"
 trap 'rm -rf "$work"' EXIT
 
 echo "== build (cargo, dev profile)"
-cargo build --quiet -p pamkit --bin pamkit -p pamkit-ffi
+# Two builds: a target filter such as `--bin pamkit` applies to every package given, so one
+# command with both would build no library of pamkit-ffi.
+cargo build --quiet -p pamkit --bin pamkit
+cargo build --quiet -p pamkit-ffi --lib
 pamkit="$target/pamkit"
 cflags=(-std=c99 -Wall -Wextra -Werror -pedantic -I"$root/ffi/include" -I"$root/ffi/examples")
 link=(-L"$target" -lpamkit_ffi -Wl,-rpath,"$target" -lm)
