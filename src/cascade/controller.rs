@@ -3,6 +3,7 @@
 //! [`StepStatus`], and the memoryless [`StatelessLaw`]s that are controllers by a blanket
 //! implementation.
 
+use crate::error::Error;
 use pamkit_flatness::Jet;
 
 /// What one controller step did.
@@ -51,6 +52,29 @@ pub trait Controller {
     /// budget, so that its late result is discarded and the previously planned input applied.
     /// Ignored by default.
     fn force_outer_overrun(&mut self, _on: bool) {}
+    /// An error that ends the run after the step that met it (a solver that cannot go on,
+    /// e.g. a target it rejects): the engine stops there and reports it. `None` by default.
+    fn take_error(&mut self) -> Option<Error> {
+        None
+    }
+}
+
+/// A controller step as a closure: time, reference jets, measurement, input slots.
+pub type ControllerStep<'a> = dyn FnMut(f64, &[Jet], &[f64], &mut [f64]) + 'a;
+
+/// A closure as a [`Controller`] (`closure`; every step succeeds, reset does nothing): an
+/// open-loop input signal, or a law written in place.
+pub struct StepFn<'s, 'a>(pub &'s mut ControllerStep<'a>);
+
+impl Controller for StepFn<'_, '_> {
+    fn name(&self) -> &str {
+        "closure"
+    }
+    fn reset(&mut self, _t_s: f64, _measurement: &[f64]) {}
+    fn step(&mut self, t: f64, r: &[Jet], m: &[f64], u: &mut [f64]) -> StepStatus {
+        (self.0)(t, r, m, u);
+        StepStatus::Ok
+    }
 }
 
 /// A memoryless single-input law `u = law(r, x)` of the first output's reference jet and the

@@ -1,25 +1,27 @@
 //! The one closed-loop engine every runner of pamkit is a configuration of.
 //!
-//! At each sample `t_k = k t_s`, `k = 0..=steps` (the [`Clock`]):
+//! At each sample `t_k = k t_s`, `k = 0..samples` (the [`Clock`]):
 //!
 //! 1. a SIGINT/SIGTERM ends the run ([`crate::interrupt`], `Error::Interrupted`);
-//! 2. the reference of the flat outputs is sampled (SI jets);
+//! 2. the reference of the flat outputs is sampled (SI jets; an open-loop run has none);
 //! 3. the rig publishes its measurement ([`Rig::measure`]), which passes through the sensor
 //!    model if there is one and the measurement faults (dropout, spike) if any are scheduled;
 //! 4. the plant-side faults are applied ([`Rig::prepare`], e.g. a lowered supply or a heavier
 //!    carriage) and the controller's outer-solver faults switched;
 //! 5. the controller steps, timed, and writes the input slots (a valve-stuck fault then holds
-//!    the previous input);
+//!    the previous input); an error it reports ([`Controller::take_error`]) ends the run;
 //! 6. the log row is written ([`Rig::row`], then the fault code and the step's failure, then
 //!    the controller's signals), streamed to a file as it is written if asked, and `progress`
 //!    is called every [`Clock::progress_every`] samples;
-//! 7. unless it is the last sample, the plant advances to `t_(k+1)` with the input held
-//!    ([`Rig::advance`]; a non-finite state is `Error::Diverged`).
+//! 7. unless it is the last sample (and the clock does not [`Clock::advance_after_last`]),
+//!    the plant advances to `t_(k+1)` with the input held ([`Rig::advance`]; a non-finite
+//!    state is `Error::Diverged`).
 //!
 //! The rig adapters (one per plant: `crate::cascade::rigs`, `crate::cascade::linear_arm_rig`,
-//! `crate::cascade::high_speed_loop`, `crate::cascade::linear_axis_loop`) say what is
-//! measured, how the input is applied and what is logged; the summary of a run comes out of
-//! `crate::cascade::summary::summarise`. The multi-rate controllers keep their outer rate
+//! `crate::cascade::high_speed_loop`, `crate::cascade::linear_axis_loop`, the outer loop's
+//! carriage in `crate::cascade::outer_loop`, the open-loop simulators of
+//! `crate::cascade::open_loop`) say what is measured, how the input is applied and what is
+//! logged; the summary of a closed-loop run comes out of `crate::cascade::summary::summarise`. The multi-rate controllers keep their outer rate
 //! themselves (the linear axis's cascade solves its NMPC every `outer_sample_time_s`, a whole
 //! number of inner samples) and report their outer solves through
 //! [`Controller::outer_solves`].
@@ -30,6 +32,7 @@ use crate::cascade::reference::Reference;
 use crate::error::Error;
 use crate::log::{Log, LogWriter};
 use crate::plant::sensors::Sensors;
+use crate::plant::simulate::SimOptions;
 use pamkit_flatness::{Jet, JET_LEN};
 use std::path::Path;
 use std::time::Instant;
@@ -58,16 +61,30 @@ pub trait Rig {
 pub struct Clock {
     /// Sample time, s.
     pub sample_time_s: f64,
-    /// Samples after the initial one (the run logs `steps + 1` rows).
-    pub steps: u64,
-    /// `progress(k, steps)` is called at every `k` that is a multiple of this.
+    /// Samples to run and log, at `t_k = k t_s` for `k = 0..samples`.
+    pub samples: u64,
+    /// Whether the plant also advances after the last sample: the NMPC outer loop's clock,
+    /// where every sample is followed by its integration (so that a state diverging over the
+    /// last sample is reported). Otherwise the run ends at the last sample's time.
+    pub advance_after_last: bool,
+    /// `progress(k, total)` is called after every sample `k` that is a multiple of this, with
+    /// `total` the number of sample intervals the run integrates ([`Clock::intervals`]).
     pub progress_every: u64,
+}
+
+impl Clock {
+    /// The sample intervals the plant is advanced over: `samples - 1`, or `samples` when it
+    /// also advances after the last sample.
+    pub fn intervals(&self) -> u64 {
+        (self.samples + u64::from(self.advance_after_last)).saturating_sub(1)
+    }
 }
 
 /// What a run is made of beside the rig and the controller.
 pub struct LoopSpec<'a> {
-    /// The flat-output reference.
-    pub reference: &'a Reference,
+    /// The flat-output reference; `None`: none (an open-loop run, whose controller is the
+    /// input signal).
+    pub reference: Option<&'a Reference>,
     /// The sampling.
     pub clock: Clock,
     /// The sensor model between the plant and the controller, if any.
@@ -126,7 +143,7 @@ pub fn run_engine(
     } = spec;
     let (measured, slots) = rig.sizes();
     let mut b = Buffers {
-        y: vec![[0.0; JET_LEN]; reference.columns().len()],
+        y: vec![[0.0; JET_LEN]; reference.map_or(0, |r| r.columns().len())],
         m: vec![0.0; measured],
         u: vec![0.0; slots],
         last_u: vec![0.0; slots],
@@ -153,17 +170,20 @@ pub fn run_engine(
     b.row = vec![0.0; columns.len()];
     let signals_at = columns.len() - names.len();
     let mut log = Log::new(columns);
-    log.reserve_rows(clock.steps as usize + 1);
+    log.reserve_rows(clock.samples as usize);
     let none = FaultSchedule::default();
-    let mut step_us = Vec::with_capacity(clock.steps as usize + 1);
+    let mut step_us = Vec::with_capacity(clock.samples as usize);
     let (mut failed_steps, mut error, mut write_error) = (0u64, None, None);
-    for k in 0..=clock.steps {
+    let last = clock.samples.saturating_sub(1);
+    for k in 0..clock.samples {
         let t = k as f64 * clock.sample_time_s;
         if crate::interrupt::requested() {
             error = Some(Error::Interrupted { t_s: t });
             break;
         }
-        reference.sample_si(t, &mut b.y);
+        if let Some(r) = reference {
+            r.sample_si(t, &mut b.y);
+        }
         rig.measure(&mut b.m);
         if let Some(s) = sensors.as_mut() {
             s.corrupt(&mut b.m);
@@ -182,6 +202,10 @@ pub fn run_engine(
             hold_if_stuck(f, t, &mut b);
             status == StepStatus::Failed
         };
+        if let Some(e) = controller.take_error() {
+            error = Some(e);
+            break;
+        }
         failed_steps += u64::from(failed);
         rig.row(t, &b.y, &b.m, &b.u, &mut b.row[..own]);
         if let Some(f) = faults {
@@ -197,9 +221,9 @@ pub fn run_engine(
             write_error = w.push_row(&b.row).err();
         }
         if k % clock.progress_every == 0 {
-            progress(k, clock.steps);
+            progress(k, clock.intervals());
         }
-        if k == clock.steps {
+        if k == last && !clock.advance_after_last {
             break;
         }
         if let Err(e) = rig.advance(t, &b.u) {
@@ -244,22 +268,42 @@ fn hold_if_stuck(faults: &FaultSchedule, t_s: f64, b: &mut Buffers) {
 pub const PROGRESS_EVERY: u64 = 1000;
 
 impl<'a> LoopSpec<'a> {
-    /// A run along `reference` sampled as `options` say, progress every [`PROGRESS_EVERY`]
-    /// samples, without sensors, faults, signals or stream, the controller reset with the
-    /// rig's measurement.
-    pub fn plain(reference: &'a Reference, options: &crate::plant::simulate::SimOptions) -> Self {
+    /// A run along `reference` (if any) sampled by `clock`, without sensors, faults, signals
+    /// or stream, the controller reset with the rig's measurement.
+    pub fn new(reference: Option<&'a Reference>, clock: Clock) -> Self {
         LoopSpec {
             reference,
-            clock: Clock {
-                sample_time_s: options.sample_time_s,
-                steps: options.steps(),
-                progress_every: PROGRESS_EVERY,
-            },
+            clock,
             sensors: None,
             faults: None,
             signals: false,
             stream: None,
             reset_measurement: None,
+        }
+    }
+
+    /// [`LoopSpec::new`] with the clock of `options`, progress every [`PROGRESS_EVERY`]
+    /// samples.
+    pub fn plain(reference: &'a Reference, options: &SimOptions) -> Self {
+        LoopSpec::new(Some(reference), Clock::of(options))
+    }
+
+    /// An open-loop run (no reference) with the clock of `options`, progress every
+    /// [`PROGRESS_EVERY`] samples.
+    pub fn open_loop(options: &SimOptions) -> Self {
+        LoopSpec::new(None, Clock::of(options))
+    }
+}
+
+impl Clock {
+    /// The samples `t_k`, `k = 0..=options.steps()`, of a simulation with `options`,
+    /// progress every [`PROGRESS_EVERY`] samples.
+    pub fn of(options: &SimOptions) -> Clock {
+        Clock {
+            sample_time_s: options.sample_time_s,
+            samples: options.steps() + 1,
+            advance_after_last: false,
+            progress_every: PROGRESS_EVERY,
         }
     }
 }

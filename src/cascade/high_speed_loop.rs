@@ -7,7 +7,8 @@
 //! the measurement passes through its sensor model (noise, 10 um encoder); the controller keeps
 //! the nominal model it was built from.
 
-use crate::cascade::controller::{Controller, StepStatus};
+pub use crate::cascade::controller::ControllerStep;
+use crate::cascade::controller::StepFn;
 use crate::cascade::engine::{run_engine, LoopSpec, Rig};
 use crate::cascade::ode::{drive_row, Ode};
 use crate::cascade::scenario::Scenario;
@@ -28,9 +29,6 @@ pub const COLUMNS: [&str; 13] = [
     "t_s", "z_m", "v_mps", "p_l_bar", "p_r_bar", "f_l_n", "f_r_n", "u_l_v", "u_r_v", "d_n",
     "d_hat_n", "z_ref_m", "e_z_m",
 ];
-
-/// A controller step as the loop calls it: time, reference jets, measurement, input slots.
-pub type ControllerStep<'a> = dyn FnMut(f64, &[Jet], &[f64], &mut [f64]) + 'a;
 
 /// The engine's adapter of the high-speed axis: the drive with its ASPI memory; the
 /// controller writes the two valve commands and, in a third slot, its disturbance estimate.
@@ -115,23 +113,10 @@ impl Rig for HighSpeedRig {
     }
 }
 
-/// A closure as a [`Controller`] (every step succeeds).
-struct Closure<'s, 'a>(&'s mut ControllerStep<'a>);
-
-impl Controller for Closure<'_, '_> {
-    fn name(&self) -> &str {
-        "closure"
-    }
-    fn reset(&mut self, _t_s: f64, _measurement: &[f64]) {}
-    fn step(&mut self, t: f64, r: &[Jet], m: &[f64], u: &mut [f64]) -> StepStatus {
-        (self.0)(t, r, m, u);
-        StepStatus::Ok
-    }
-}
-
 /// Closes `step` (time, reference jets, measurement, input with a third slot for the
 /// disturbance estimate) around the high-speed axis `params` along `scenario`: the engine
-/// with [`HighSpeedRig`] (`crate::cascade::closed_loop` runs a [`Controller`] on it).
+/// with [`HighSpeedRig`] (`crate::cascade::closed_loop` runs a
+/// [`Controller`](crate::cascade::controller::Controller) on it).
 pub fn run_high_speed_axis(
     params: &HighSpeedAxisParams,
     scenario: &Scenario,
@@ -145,6 +130,6 @@ pub fn run_high_speed_axis(
         sensors,
         ..LoopSpec::plain(&scenario.reference, options)
     };
-    let run = run_engine(&mut rig, &mut Closure(step), spec, progress)?;
+    let run = run_engine(&mut rig, &mut StepFn(step), spec, progress)?;
     keep_log(run.error.map_or(Ok(()), Err), run.log)
 }
