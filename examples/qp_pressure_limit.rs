@@ -6,9 +6,9 @@
 //!
 //! `cargo run --release --example qp_pressure_limit -- OUT_DIR`
 
-use pamkit::cascade::outer_loop::{run_outer_loop, run_outer_loop_qp, OuterLoopRun, OuterSolver};
+use pamkit::cascade::outer_loop::{run_outer_loop, OuterLoopRun, OuterSolver};
 use pamkit::cascade::setpoints::{Move, Schedule};
-use pamkit::control::linear_axis_nmpc::{outer_loop_qp_settings, outer_loop_settings};
+use pamkit::control::linear_axis_nmpc::outer_loop_qp_settings;
 use pamkit::log::Log;
 use pamkit::plant::linear_axis::LinearAxisParams;
 use pamkit_nmpc::{QpBackendKind, QpMode};
@@ -39,13 +39,7 @@ fn main() -> Result<(), pamkit::Error> {
         iterations: 5,
         tolerance: 1e-6,
     };
-    let sqp = run_outer_loop_qp(
-        &params,
-        &schedule,
-        outer_loop_settings(&params, 15),
-        sqp,
-        600,
-    )?;
+    let sqp = run_outer_loop(&params, &schedule, 15, 600, OuterSolver::Qp(sqp))?;
     for (name, run) in [
         ("penalty newton-raphson", &penalty),
         ("hard-bound qp-box rti", &hard),

@@ -14,13 +14,10 @@ use pamkit::cascade::closed_loop::run_closed_loop;
 use pamkit::cascade::controllers::{controller_for_scenario, controllers_for};
 use pamkit::cascade::faults::Fault;
 use pamkit::cascade::feedforward::run_feedforward;
-use pamkit::cascade::outer_loop::{
-    run_outer_loop, run_outer_loop_warm_started, OuterLoopRun, OuterSolver,
-};
+use pamkit::cascade::outer_loop::{run_outer_loop, OuterLoopRun, OuterSolver};
 use pamkit::cascade::scenario::{Scenario, ScenarioName};
 use pamkit::cascade::setpoints::Schedule;
 use pamkit::cascade::summary::SimSummary;
-use pamkit::control::linear_axis_nmpc::outer_loop_settings;
 use pamkit::control::open_peer::OpenPeerSettings;
 use pamkit::log::Log;
 use pamkit::plant::integrate::FixedMethod;
@@ -221,7 +218,7 @@ fn cases() -> Vec<Case> {
         run_outer_loop(p, s, 15, OUTER_STEPS, peer).unwrap()
     };
     let warm = |p: &LinearAxisParams, s: &Schedule| {
-        run_outer_loop_warm_started(p, s, outer_loop_settings(p, 15), OUTER_STEPS).unwrap()
+        run_outer_loop(p, s, 15, OUTER_STEPS, OuterSolver::NewtonWarmStarted).unwrap()
     };
     cases.push(outer_case("newton", newton));
     cases.push(outer_case("qp-box", qp_box));

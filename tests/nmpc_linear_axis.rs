@@ -7,9 +7,7 @@ mod common;
 use common::schedule::schedule;
 
 use nalgebra::SVector;
-use pamkit::cascade::outer_loop::{
-    run_outer_loop, run_outer_loop_warm_started, run_outer_loop_with, schedule_target, OuterSolver,
-};
+use pamkit::cascade::outer_loop::{run_outer_loop, schedule_target, OuterSolver};
 use pamkit::cascade::setpoints::Schedule;
 use pamkit::control::linear_axis_nmpc::{
     linear_axis_nmpc, outer_loop_settings, outer_target, pressure_bounds,
@@ -139,16 +137,15 @@ fn the_inverse_model_warm_start_is_accepted_and_tracks_the_seed001_moves() {
     let params = LinearAxisParams::default();
     let schedule = Schedule::seed001_experiment();
     let steps = 4000; // 20 s: the 4 bar moves and the rise to 5 bar
-    let settings = pamkit::control::linear_axis_nmpc::outer_loop_settings(&params, 15);
-    let shifted = run_outer_loop_with(
+    let shifted = run_outer_loop(&params, &schedule, 15, steps, OuterSolver::Newton).unwrap();
+    let warm = run_outer_loop(
         &params,
         &schedule,
-        settings.clone(),
+        15,
         steps,
-        OuterSolver::Newton,
+        OuterSolver::NewtonWarmStarted,
     )
     .unwrap();
-    let warm = run_outer_loop_warm_started(&params, &schedule, settings, steps).unwrap();
     println!(
         "max position error: shifted {:.3} mm, inverse-model warm start {:.3} mm; \
          mean pressure {:.2e} / {:.2e} bar",

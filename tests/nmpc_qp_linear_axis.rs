@@ -11,9 +11,7 @@ mod common;
 use common::schedule::schedule;
 
 use nalgebra::SVector;
-use pamkit::cascade::outer_loop::{
-    run_outer_loop, run_outer_loop_qp, schedule_target, OuterLoopRun, OuterSolver,
-};
+use pamkit::cascade::outer_loop::{run_outer_loop, schedule_target, OuterLoopRun, OuterSolver};
 use pamkit::control::linear_axis_nmpc::{
     linear_axis_nmpc, linear_axis_qp_nmpc, outer_loop_qp_settings, outer_loop_settings,
     pressure_bounds, LinearAxisMechanics,
@@ -190,7 +188,7 @@ fn contradictory_constraints_in_the_closed_loop_fall_back_and_the_loop_runs_on()
     let mut q = outer_loop_qp_settings(QpBackendKind::Clarabel);
     q.terminal_equalities = vec![0];
     q.rate_limit = vec![100.0, 100.0];
-    let run = run_outer_loop_qp(&params, &s, outer_loop_settings(&params, 15), q, 400).unwrap();
+    let run = run_outer_loop(&params, &s, 15, 400, OuterSolver::Qp(q)).unwrap();
     println!(
         "{} infeasible QPs, {} fallbacks of 400 samples",
         run.infeasible, run.failures

@@ -23,6 +23,7 @@ pub mod linear_axis_loop;
 pub mod motion_metrics;
 pub mod ode;
 pub mod open_outer;
+pub mod outer_controller;
 pub mod outer_loop;
 pub mod phase_compare;
 pub mod reference;

@@ -2,6 +2,7 @@
 //! [`MoveList`] of `C^3` transitions, so the acceleration the outer loop needs is smooth and
 //! the feedforward's pressure rates are continuous), with the seed 001 experiment built in.
 
+use crate::cascade::reference::Reference;
 use crate::error::Error;
 use pamkit_flatness::{Move as FlatMove, MoveList, MoveShape, RestToRest, JET_LEN};
 
@@ -111,6 +112,13 @@ impl Schedule {
             mv(70.0, 2.0, 0.155, 5.0),
         ])
         .expect("the built-in schedule is valid")
+    }
+
+    /// The schedule as a flat-output reference with the SI columns `x_m`, `p_mean_pa` (its
+    /// [`Reference::sample_si`] is [`Schedule::at`]'s sampling).
+    pub fn to_reference(&self) -> Reference {
+        Reference::new(vec!["x_m".into(), "p_mean_pa".into()], self.list.clone())
+            .expect("a schedule has two outputs")
     }
 
     /// Reference at time `t_s`.

@@ -5,7 +5,7 @@
 //! its back ends: dense box or Clarabel on the condensed QP, Riccati or Clarabel on the
 //! stage-wise one.
 
-use crate::cascade::outer_loop::{run_outer_loop_with_progress, OuterLoopRun, OuterSolver};
+use crate::cascade::outer_loop::{OuterLoop, OuterLoopRun, OuterSolver};
 use crate::cascade::setpoints::Schedule;
 use crate::control::linear_axis_nmpc::OUTER_SAMPLE_TIME_S;
 use crate::control::linear_axis_nmpc::{outer_loop_qp_settings, outer_loop_settings};
@@ -214,21 +214,22 @@ fn nmpc(args: NmpcArgs) -> Result<(), Error> {
     let budget_us = OUTER_SAMPLE_TIME_S * 1e6;
     crate::interrupt::install()?;
     // One timed closed loop with its progress bar (a SIGINT/SIGTERM ends it early).
-    let timed = |qp: Option<QpSettings>, solver: OuterSolver| {
+    let timed = |solver: OuterSolver| {
         let bar = super::sim::progress_bar(args.steps as u64);
-        let run = run_outer_loop_with_progress(
-            &params,
-            &schedule,
-            settings.clone(),
-            qp,
-            args.steps,
+        let outer = OuterLoop {
+            settings: settings.clone(),
             solver,
-            &mut |done, _| bar.set_position(done),
-        );
+            steps: args.steps,
+        };
+        let run = outer.run(&params, &schedule, &mut |done, _| bar.set_position(done));
         bar.finish_and_clear();
         run
     };
-    let ours = timed(qp_settings.clone(), OuterSolver::Newton)?;
+    let ours = timed(
+        qp_settings
+            .clone()
+            .map_or(OuterSolver::Newton, OuterSolver::Qp),
+    )?;
     if let Some(t_s) = ours.stopped_at_s {
         eprintln!(
             "stopped by a signal after {} of {} samples (t = {t_s} s); the figures cover those",
@@ -301,7 +302,7 @@ fn nmpc(args: NmpcArgs) -> Result<(), Error> {
     });
     let mut peer_run = None;
     if let Some(peer_settings) = peer.filter(|_| ours.stopped_at_s.is_none()) {
-        let theirs = timed(None, OuterSolver::Open(peer_settings))?;
+        let theirs = timed(OuterSolver::Open(peer_settings))?;
         let tp = timing(&theirs)?;
         let speedup = tp.median_us / t.median_us;
         let theirs_moving = iterating_median(&theirs);

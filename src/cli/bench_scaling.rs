@@ -4,11 +4,9 @@
 //! median in `log M` between the smallest and the largest horizon, and a log-log plot of the
 //! median against `M`.
 
-use crate::cascade::outer_loop::{run_outer_loop_qp, run_outer_loop_with, OuterSolver};
+use crate::cascade::outer_loop::{OuterLoop, OuterSolver};
 use crate::cascade::setpoints::Schedule;
-use crate::control::linear_axis_nmpc::{
-    outer_loop_qp_settings, outer_loop_settings, OUTER_SAMPLE_TIME_S,
-};
+use crate::control::linear_axis_nmpc::{outer_loop_qp_settings, OUTER_SAMPLE_TIME_S};
 use crate::control::open_peer::OpenPeerSettings;
 use crate::error::Error;
 use crate::plant::linear_axis::LinearAxisParams;
@@ -132,30 +130,13 @@ pub(crate) fn scaling(args: ScalingArgs) -> Result<(), Error> {
         };
         let mut medians = Vec::new();
         for &m in &args.horizons {
-            let settings = outer_loop_settings(&params, m);
-            let run = match s {
-                Solver::Newton => run_outer_loop_with(
-                    &params,
-                    &schedule,
-                    settings,
-                    args.steps,
-                    OuterSolver::Newton,
-                )?,
-                Solver::Open => run_outer_loop_with(
-                    &params,
-                    &schedule,
-                    settings,
-                    args.steps,
-                    OuterSolver::Open(OpenPeerSettings::default()),
-                )?,
-                Solver::Qp(_) => run_outer_loop_qp(
-                    &params,
-                    &schedule,
-                    settings,
-                    qp.clone().expect("a qp variant has QP settings"),
-                    args.steps,
-                )?,
+            let solver = match s {
+                Solver::Newton => OuterSolver::Newton,
+                Solver::Open => OuterSolver::Open(OpenPeerSettings::default()),
+                Solver::Qp(_) => OuterSolver::Qp(qp.clone().expect("a qp variant has QP settings")),
             };
+            let outer = OuterLoop::new(&params, m, args.steps, solver);
+            let run = outer.run(&params, &schedule, &mut |_, _| {})?;
             let t = TimingStats::from_samples(&mut run.solve_us.clone())
                 .ok_or_else(|| Error::invalid("steps", "must be at least 1"))?;
             let misses = run.solve_us.iter().filter(|&&d| d > budget_us).count();
