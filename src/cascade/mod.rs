@@ -4,8 +4,11 @@
 //! faults, the timed [`controller::Controller`] step, the plant's integration, the streamed log
 //! and interruption, over a small rig-adapter trait ([`engine::Rig`]) that each plant
 //! implements once ([`rigs`]: single muscle and nonlinear arm, [`linear_arm_rig`],
-//! [`high_speed_loop`], [`linear_axis_loop`]; the continuous ones through [`ode`]).
-//! [`closed_loop`] picks the adapter of a scenario and [`summary`] makes the summary.
+//! [`high_speed_loop`], [`linear_axis_loop`], the NMPC outer loop's carriage in
+//! [`outer_loop`] and the open-loop simulators in [`open_loop`]; the continuous ones through
+//! [`ode`]). [`closed_loop`] picks the adapter of a scenario and [`summary`] makes the
+//! summary; the outer loop's solvers are a controller in [`outer_controller`], and the
+//! open-loop input signal (also the feedforward of [`feedforward`]) is one too.
 
 pub mod cascade_settings;
 pub mod closed_loop;
@@ -22,6 +25,7 @@ pub mod linear_axis_cascade;
 pub mod linear_axis_loop;
 pub mod motion_metrics;
 pub mod ode;
+pub mod open_loop;
 pub mod open_outer;
 pub mod outer_controller;
 pub mod outer_loop;

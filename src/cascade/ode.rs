@@ -1,6 +1,6 @@
 //! A continuous plant as the engine integrates it: the model, its state, the integrator of
 //! the run and the injected disturbance. Every ODE rig adapter (`crate::cascade::rigs`,
-//! `high_speed_loop`, `linear_axis_loop`) holds one and advances it with
+//! `high_speed_loop`, `linear_axis_loop`, `open_loop`) holds one and advances it with
 //! [`crate::plant::simulate::advance_sample`], the step of the open-loop simulation.
 
 use crate::error::Error;

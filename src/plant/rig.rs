@@ -1,5 +1,6 @@
-//! The rig registry: names, default parameters, JSON parameter files, and the open-loop
-//! simulators behind `pamkit sim`.
+//! The rig registry: names, default parameters, JSON parameter files, and the interface of
+//! the open-loop simulators behind `pamkit sim` ([`SimRig`]; they are built by
+//! `RigParams::simulator` in `crate::cascade::open_loop` and run on the closed-loop engine).
 
 use crate::error::Error;
 use crate::log::Log;
@@ -11,8 +12,6 @@ use crate::plant::simulate::SimOptions;
 use serde::Serialize;
 use std::path::Path;
 use std::str::FromStr;
-
-mod open_loop;
 
 /// The rigs of the seeds.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
