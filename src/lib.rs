@@ -50,6 +50,8 @@ pub mod log;
 pub mod plant;
 pub mod plot;
 pub mod robustness;
+#[cfg(test)]
+mod scratch_file;
 pub mod table;
 
 pub use error::Error;

@@ -192,17 +192,14 @@ pub fn derivative_name(column: &str, n: usize) -> String {
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::scratch_file::ScratchFile;
 
     #[test]
     fn csv_moves_convert_bar_and_name_bad_lines() {
-        let dir = tempfile::tempdir().unwrap();
-        let p = dir.path().join("ref.csv");
-        std::fs::write(
-            &p,
-            "t_s,duration_s,x_m,p_mean_bar\n0,0,0.155,4\n1,1.5,0.29,4\n5,0.5,0.2,5\n",
-        )
-        .unwrap();
-        let r = Reference::from_csv(&p, &["x_m", "p_mean_bar"]).unwrap();
+        let file = ScratchFile::new("ref.csv");
+        let read = |text: &str| file.read(text, |p| Reference::from_csv(p, &["x_m", "p_mean_bar"]));
+        let r = read("t_s,duration_s,x_m,p_mean_bar\n0,0,0.155,4\n1,1.5,0.29,4\n5,0.5,0.2,5\n")
+            .unwrap();
         let mut y = [[0.0; JET_LEN]; 2];
         r.sample_si(10.0, &mut y);
         assert_eq!((y[0][0], y[1][0]), (0.2, 5e5));
@@ -220,15 +217,14 @@ mod tests {
         r.sample_in_column_units(10.0, &mut y);
         assert_eq!(y[1][0], 5.0);
         assert_eq!(r.end_s(), 5.5);
-        std::fs::write(
-            &p,
-            "t_s,duration_s,x_m,p_mean_bar\n0,0,0.155,4\n1,1.5,0.29,4\n2,0.5,0.2,5\n",
-        )
-        .unwrap();
-        let e = Reference::from_csv(&p, &["x_m", "p_mean_bar"]).unwrap_err();
+        let e = read("t_s,duration_s,x_m,p_mean_bar\n0,0,0.155,4\n1,1.5,0.29,4\n2,0.5,0.2,5\n")
+            .unwrap_err();
         assert!(e.to_string().contains("line 4"), "{e}");
-        std::fs::write(&p, "t_s,duration_s,x_m\n0,1,0.1\n").unwrap();
-        let e = Reference::from_csv(&p, &["x_m"]).unwrap_err();
+        let e = file
+            .read("t_s,duration_s,x_m\n0,1,0.1\n", |p| {
+                Reference::from_csv(p, &["x_m"])
+            })
+            .unwrap_err();
         assert!(e.to_string().contains("line 2") && e.to_string().contains("initial"));
     }
 }

@@ -122,40 +122,33 @@ pub fn read_waypoint_file(path: &Path, columns: &[&str]) -> Result<Reference, Er
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::scratch_file::ScratchFile;
     use pamkit_flatness::JET_LEN;
 
     #[test]
     fn waypoints_become_synchronised_time_optimal_moves_in_si_units() {
-        let dir = tempfile::tempdir().unwrap();
-        let p = dir.path().join("w.json");
-        std::fs::write(
-            &p,
+        let file = ScratchFile::new("w.json");
+        let read =
+            |text: &str, columns: &[&str]| file.read(text, |p| read_waypoint_file(p, columns));
+        let r = read(
             r#"{"outputs": ["x_m", "p_mean_bar"], "initial": [0.155, 4.0], "initial_hold_s": 1.0,
                 "bounds": [{"velocity": 0.2, "acceleration": 1.0, "jerk": 10.0},
                            {"velocity": 1.0, "acceleration": 10.0, "jerk": 100.0}],
                 "waypoints": [{"targets": [0.255, 4.5], "hold_s": 2.0}]}"#,
+            &["x_m", "p_mean_bar"],
         )
         .unwrap();
-        let r = read_waypoint_file(&p, &["x_m", "p_mean_bar"]).unwrap();
         // 0.1 m at 0.2 m/s, 1 m/s^2, 10 m/s^3 (v j >= a^2, cruise reached):
         // T = d/v + v/a + a/j = 0.5 + 0.2 + 0.1 = 0.8 s, slower than the pressure's 0.5 bar.
         assert!((r.end_s() - 1.8).abs() < 1e-12, "{}", r.end_s());
         let mut y = [[0.0; JET_LEN]; 2];
         r.sample_si(1.4, &mut y);
         assert!((y[0][0] - 0.205).abs() < 1e-12 && (y[1][0] - 4.25e5).abs() < 1e-6);
-        std::fs::write(
-            &p,
-            r#"{"outputs": ["x_m"], "initial": [0.1], "waypoints": [], "extra": 1}"#,
-        )
-        .unwrap();
-        let e = read_waypoint_file(&p, &["x_m"]).unwrap_err().to_string();
+        let extra = r#"{"outputs": ["x_m"], "initial": [0.1], "waypoints": [], "extra": 1}"#;
+        let e = read(extra, &["x_m"]).unwrap_err().to_string();
         assert!(e.contains("w.json") && e.contains("extra"), "{e}");
-        std::fs::write(
-            &p,
-            r#"{"outputs": ["x_m"], "initial": [0.1], "waypoints": [{"targets": [0.2]}]}"#,
-        )
-        .unwrap();
-        let e = read_waypoint_file(&p, &["x_m"]).unwrap_err().to_string();
+        let open = r#"{"outputs": ["x_m"], "initial": [0.1], "waypoints": [{"targets": [0.2]}]}"#;
+        let e = read(open, &["x_m"]).unwrap_err().to_string();
         assert!(e.contains("no duration_s and no bounds"), "{e}");
     }
 }
