@@ -7,9 +7,11 @@ use crate::control::linear_axis_nmpc::OUTER_SAMPLE_TIME_S;
 use crate::control::pressure_estimator::DEFAULT_ESTIMATOR_BANDWIDTH_RADPS;
 use crate::control::pressure_loop::PressureLoopSettings;
 use pamkit_nmpc::QpBackendKind;
+use serde::{Deserialize, Serialize};
 
-/// The outer loop's solver.
-#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+/// The outer loop's solver (`newton`, `qp` in an exported controller file).
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "kebab-case")]
 pub enum OuterVariant {
     /// Newton-Raphson NMPC, bounds by penalty (seed 001 section 4).
     Newton,
@@ -18,8 +20,11 @@ pub enum OuterVariant {
     Qp,
 }
 
-/// What the cascade is made of (defaults: the full structure of seed 001).
-#[derive(Clone, Debug, PartialEq)]
+/// What the cascade is made of (defaults: the full structure of seed 001). As data (the
+/// `cascade` of an exported controller file, `crate::export::controller_file`) every field is
+/// required and an unknown one is refused.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
 pub struct CascadeSettings {
     /// Outer-loop sample time, s: 5 ms (seed 001 section 6).
     pub outer_sample_time_s: f64,

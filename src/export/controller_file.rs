@@ -12,7 +12,7 @@
 //! refuses a file in which they differ from the derived ones (edit the source fields instead).
 
 use crate::cascade::linear_axis_cascade::{
-    cascade_settings, inner_loop_settings, CascadeSettings, OuterVariant, CASCADE_NAMES,
+    cascade_settings, inner_loop_settings, CascadeSettings, CASCADE_NAMES,
 };
 use crate::cascade::scenario::{Scenario, ScenarioName};
 use crate::control::inner_pressure_loops::{InnerPressureLoops, DEFAULT_TABLE_GRID};
@@ -26,7 +26,7 @@ use crate::plant::linear_axis::LinearAxisParams;
 use crate::plant::simulate::{Integrator, SimOptions};
 use crate::plant::RigName;
 use pamkit_hjb::ScheduledTable;
-use pamkit_nmpc::{NmpcSettings, QpBackendKind};
+use pamkit_nmpc::NmpcSettings;
 use serde::{Deserialize, Serialize};
 
 /// The `format` of an exported controller file.
@@ -65,84 +65,6 @@ pub struct IntegratorFile {
     pub substeps: u32,
 }
 
-/// The outer solver of the cascade.
-#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
-#[serde(rename_all = "kebab-case")]
-pub enum SolverFile {
-    /// Newton-Raphson NMPC.
-    Newton,
-    /// Constrained Gauss-Newton QP NMPC.
-    Qp,
-}
-
-/// [`CascadeSettings`] as data (field by field; see there for the meaning and defaults).
-#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
-#[serde(deny_unknown_fields)]
-pub struct CascadeFile {
-    /// Outer-loop sample time, s.
-    pub outer_sample_time_s: f64,
-    /// Prediction horizon, outer samples.
-    pub horizon: usize,
-    /// The outer solver.
-    pub solver: SolverFile,
-    /// The QP back end of the `qp` solver.
-    pub qp_backend: QpBackendKind,
-    /// Disturbance observer and compensation on.
-    pub observer: bool,
-    /// Observer gain, 1/s.
-    pub observer_gain: f64,
-    /// Flatness feedforward in the inner loops on.
-    pub feedforward: bool,
-    /// Degree of the inner HJB laws.
-    pub inner_degree: u32,
-    /// Inner-loop pressure tolerance, bar.
-    pub pressure_tolerance_bar: f64,
-    /// Pressure-estimator bandwidth, rad/s (`null`: the measured pressures).
-    pub pressure_estimator_bandwidth_radps: Option<f64>,
-    /// The observer reads the filtered velocity.
-    pub observer_on_filtered_velocity: bool,
-}
-
-impl CascadeFile {
-    fn of(s: &CascadeSettings) -> CascadeFile {
-        CascadeFile {
-            outer_sample_time_s: s.outer_sample_time_s,
-            horizon: s.horizon,
-            solver: match s.solver {
-                OuterVariant::Newton => SolverFile::Newton,
-                OuterVariant::Qp => SolverFile::Qp,
-            },
-            qp_backend: s.qp_backend,
-            observer: s.observer,
-            observer_gain: s.observer_gain,
-            feedforward: s.feedforward,
-            inner_degree: s.inner_degree,
-            pressure_tolerance_bar: s.pressure_tolerance_bar,
-            pressure_estimator_bandwidth_radps: s.pressure_estimator_bandwidth_radps,
-            observer_on_filtered_velocity: s.observer_on_filtered_velocity,
-        }
-    }
-
-    fn settings(&self) -> CascadeSettings {
-        CascadeSettings {
-            outer_sample_time_s: self.outer_sample_time_s,
-            horizon: self.horizon,
-            solver: match self.solver {
-                SolverFile::Newton => OuterVariant::Newton,
-                SolverFile::Qp => OuterVariant::Qp,
-            },
-            qp_backend: self.qp_backend,
-            observer: self.observer,
-            observer_gain: self.observer_gain,
-            feedforward: self.feedforward,
-            inner_degree: self.inner_degree,
-            pressure_tolerance_bar: self.pressure_tolerance_bar,
-            pressure_estimator_bandwidth_radps: self.pressure_estimator_bandwidth_radps,
-            observer_on_filtered_velocity: self.observer_on_filtered_velocity,
-        }
-    }
-}
-
 /// The exported configuration (see the module docs).
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
@@ -168,7 +90,7 @@ pub struct ControllerFile {
     /// The nominal rig parameters (as `pamkit rig show linear-axis` prints them).
     pub rig_params: LinearAxisParams,
     /// The cascade's settings.
-    pub cascade: CascadeFile,
+    pub cascade: CascadeSettings,
     /// The outer NMPC's settings (derived; checked on load).
     pub nmpc: NmpcSettings<2, 2>,
     /// The velocity filter's gain, 1/s (derived; checked on load).
@@ -256,7 +178,7 @@ impl ControllerFile {
             integrator: IntegratorFile { method, substeps },
             rig_params: params.clone(),
             nmpc: outer_loop_settings(params, settings.horizon),
-            cascade: CascadeFile::of(&settings),
+            cascade: settings,
             velocity_filter_gain: DEFAULT_VELOCITY_GAIN,
             tables,
             reference: ReferenceFile::of(&scenario.reference),
@@ -314,7 +236,7 @@ impl ControllerFile {
         options.validate().map_err(|e| e.within("integrator"))?;
         let params = &self.rig_params;
         params.build().map_err(|e| e.within("rig_params"))?;
-        let settings = self.cascade.settings();
+        let settings = self.cascade.clone();
         if self.nmpc != outer_loop_settings(params, settings.horizon) {
             return Err(Error::invalid(
                 "nmpc",
