@@ -47,7 +47,7 @@ fn hard_bounds_hold_at_every_sample_where_the_penalty_version_stalls_at_them() {
         penalty.failures
     );
     for solver in [OuterSolver::QpBox, OuterSolver::QpClarabel] {
-        let run = run_outer_loop(&params, &s, 15, 600, solver).unwrap();
+        let run = run_outer_loop(&params, &s, 15, 600, solver.clone()).unwrap();
         assert_eq!(run.failures, 0, "{solver:?}");
         assert_eq!(run.infeasible, 0, "{solver:?}");
         let (lo, hi) = pressure_range(&run);

@@ -30,7 +30,7 @@ impl RigParams {
             RigParams::CarbonellPma(p) => {
                 let model = CarbonellPma::new(p.clone())?;
                 let x0 = model.initial_state();
-                let plant = Plant::Muscle(muscle_rig(ode(model, x0, p.disturbance)));
+                let plant = Plant::Muscle(Box::new(muscle_rig(ode(model, x0, p.disturbance))));
                 let x0 = x0.as_slice().to_vec();
                 Box::new(OpenLoopSim { plant, x0 })
             }
@@ -84,9 +84,9 @@ struct OpenLoopSim {
 /// The plant of an open-loop simulator.
 enum Plant {
     /// A two-muscle drive (linear axis, high-speed axis, nonlinear arm), on the engine.
-    Drive(StateRig<AntagonisticDrive, 4, 2>),
+    Drive(Box<StateRig<AntagonisticDrive, 4, 2>>),
     /// The single muscle, on the engine.
-    Muscle(StateRig<CarbonellPma, 2, 1>),
+    Muscle(Box<StateRig<CarbonellPma, 2, 1>>),
     /// A linear arm model, in its own discrete-time loop ([`run_linear_arm`]).
     LinearArm(IkerlanLinearModel),
 }
@@ -94,7 +94,7 @@ enum Plant {
 impl OpenLoopSim {
     fn drive(ode: Ode<AntagonisticDrive, 4, 2>, labels: DriveLabels) -> Box<OpenLoopSim> {
         let x0 = ode.x.as_slice().to_vec();
-        let plant = Plant::Drive(drive_rig(ode, labels));
+        let plant = Plant::Drive(Box::new(drive_rig(ode, labels)));
         Box::new(OpenLoopSim { plant, x0 })
     }
 }
@@ -167,11 +167,11 @@ impl SimRig for OpenLoopSim {
             Plant::Drive(rig) => {
                 restart(rig.ode_mut(), &self.x0, options);
                 rig.ode_mut().model.reset_hysteresis(self.x0[0]);
-                run_open_loop_rig(rig, input, options, progress)
+                run_open_loop_rig(&mut **rig, input, options, progress)
             }
             Plant::Muscle(rig) => {
                 restart(rig.ode_mut(), &self.x0, options);
-                run_open_loop_rig(rig, input, options, progress)
+                run_open_loop_rig(&mut **rig, input, options, progress)
             }
             Plant::LinearArm(model) => run_linear_arm(model, input, options, progress),
         }
