@@ -6,6 +6,11 @@
 # Needs the Rust toolchain, python3 with venv and pip (PyPI reachable), and `cc`.
 set -euo pipefail
 cd "$(dirname "$0")/.."
-cargo test --workspace
-bash python/tests/run.sh
-bash ffi/tests/run.sh
+suite() {
+  local start=$SECONDS
+  "$@"
+  echo "tests/all.sh: $* passed in $((SECONDS - start)) s" >&2
+}
+suite cargo test --workspace
+suite bash python/tests/run.sh
+suite bash ffi/tests/run.sh

@@ -20,6 +20,7 @@ int main(int argc, char **argv)
     const int repeats = argc > 3 ? atoi(argv[3]) : 5;
     double best = 1e300;
     int r;
+    long steps = 0;
     if (argc < 2 || (json = read_file(argv[1])) == NULL) {
         fprintf(stderr, "usage: %s controller.json [SECONDS] [REPEATS]\n", argv[0]);
         return 2;
@@ -28,7 +29,7 @@ int main(int argc, char **argv)
         PamkitController *ctrl = pamkit_controller_new(json, err, sizeof err);
         PamkitPlant *plant = pamkit_plant_new(json, err, sizeof err);
         double x[4], m[4], u[2], total_s = 0.0, dt;
-        long k, steps;
+        long k;
         if (ctrl == NULL || plant == NULL) {
             fprintf(stderr, "%s\n", err);
             return 1;
@@ -56,7 +57,8 @@ int main(int argc, char **argv)
         pamkit_controller_free(ctrl);
         pamkit_plant_free(plant);
     }
-    printf("c step: %.4f us (mean over the first %g s, best of %d)\n", best, seconds, repeats);
+    printf("c step: %.4f us (mean over the %ld steps of the first %g s, best of %d)\n", best, steps,
+           seconds, repeats);
     free(json);
     return 0;
 }

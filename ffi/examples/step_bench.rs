@@ -18,11 +18,12 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
     let repeats: u32 = args.get(3).map_or(Ok(5), |s| s.parse())?;
     let text = std::fs::read_to_string(path)?;
     let mut best = f64::INFINITY;
+    let mut steps = 0;
     for _ in 0..repeats {
         let mut c = ExportedController::from_json(&text)?;
         let mut plant = ExportedPlant::from_json(&text)?;
         let dt = c.sample_time_s();
-        let steps = (seconds / dt).round() as u64;
+        steps = (seconds / dt).round() as u64;
         c.reset(0.0, &plant.state());
         let mut u = [0.0; 2];
         let mut total_s = 0.0;
@@ -35,6 +36,8 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
         }
         best = best.min(total_s / steps as f64 * 1e6);
     }
-    println!("rust step: {best:.4} us (mean over the first {seconds} s, best of {repeats})");
+    println!(
+        "rust step: {best:.4} us (mean over the {steps} steps of the first {seconds} s, best of {repeats})"
+    );
     Ok(())
 }

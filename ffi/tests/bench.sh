@@ -4,7 +4,17 @@
 # and in Rust (examples/step_bench.rs), both closed around the exported seed001 plant over
 # the same samples; prints both and their difference.
 #   bash ffi/tests/bench.sh [SECONDS] [REPEATS]
+# With --instructions (needs valgrind), each side runs once under callgrind instead, counting
+# the instructions executed inside the step (`ExportedController::step` in Rust,
+# `pamkit_controller_step` through the C ABI), per step: a figure that machine load does not
+# disturb, where wall time on a shared machine moves by microseconds.
+#   bash ffi/tests/bench.sh --instructions [SECONDS]
 set -euo pipefail
+instructions=false
+if [ "${1:-}" = --instructions ]; then
+    instructions=true
+    shift
+fi
 root="$(cd "$(dirname "${BASH_SOURCE[0]}")/../.." && pwd)"
 cd "$root"
 seconds="${1:-10}"
@@ -16,6 +26,22 @@ cargo build --quiet --release -p pamkit --bin pamkit -p pamkit-ffi --lib --examp
 "$target/pamkit" export --scenario seed001 --controller nmpc-hjb --out "$work/controller.json" >/dev/null
 cc -std=c99 -O2 -Wall -Wextra -Werror -pedantic -Iffi/include -Iffi/examples ffi/examples/step_bench.c \
     -o "$work/step_bench" -L"$target" -lpamkit_ffi -Wl,-rpath,"$target"
+if $instructions; then
+    command -v valgrind >/dev/null || { echo "bench.sh --instructions needs valgrind" >&2; exit 1; }
+    count() { # PATTERN PROGRAM: instructions collected inside PATTERN, per step
+        valgrind --tool=callgrind --callgrind-out-file="$work/callgrind.out" \
+            --toggle-collect="$1" "$2" "$work/controller.json" "$seconds" 1 \
+            >"$work/stdout" 2>"$work/stderr"
+        awk -v steps="$(grep -o '[0-9]* steps' "$work/stdout" | cut -d' ' -f1)" \
+            '/Collected :/ { printf "%.1f", $4 / steps }' "$work/stderr"
+    }
+    rust=$(count '*ExportedController*step*' "$target/examples/step_bench")
+    c=$(count pamkit_controller_step "$work/step_bench")
+    echo "rust step: $rust instructions per step (first $seconds s, callgrind)"
+    echo "c step: $c instructions per step (first $seconds s, callgrind)"
+    awk -v r="$rust" -v c="$c" 'BEGIN { printf "C - Rust: %+.1f instructions per step\n", c - r }'
+    exit 0
+fi
 rust=$("$target/examples/step_bench" "$work/controller.json" "$seconds" "$repeats")
 c=$("$work/step_bench" "$work/controller.json" "$seconds" "$repeats")
 echo "$rust"
