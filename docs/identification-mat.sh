@@ -8,13 +8,8 @@ set -euo pipefail
 PAMKIT=${1:-target/release/pamkit}
 DATA=${DATA:-data/festo-dmsp20-static-mat}
 OUT=$(mktemp -d)
-declare -A FILE=([30]=2022JAN19_20mm_30cm_Unkinked_Data.mat [10]=2022FEB02_20mm_10cm_Unkinked_Data.mat)
-declare -A COLS=([30]=force_n,pressure_kpa,time_s [10]=force_n,pressure_kpa,time_s,phase)
-declare -A ARGS=(
-  [cubic]="aspi --operators 0 --no-shifts --g-degree 3"
-  [aspi]="aspi --free-weights"
-  [dynamic]="dynamic-hysteresis"
-)
+# shellcheck source=docs/identification-mat-common.sh
+source "$(dirname "$0")/identification-mat-common.sh"
 MODELS="cubic aspi dynamic"
 echo "| length | model | mean fit % | worst fit % | best fit % |"
 echo "| --- | --- | --- | --- | --- |"

@@ -1,0 +1,49 @@
+#!/usr/bin/env bash
+# The ceilings of pamkit's models on the DMSP-20 MAT logs (docs/identification-mat.md, "Against a
+# generic NARX"): (1) in-sample, each model fitted on run k and scored in free run on run k itself
+# (what no held-out score can beat); (2) leave-one-out joint fits, the other nine runs fitted
+# jointly (--log nine times) and the held-out run scored in free run (fit% of DESIGN.md).
+# Prints markdown tables: per run, then mean / worst / best.
+# Usage: bash docs/identification-mat-ceiling.sh [path/to/pamkit]   (run from the repository root)
+set -euo pipefail
+PAMKIT=${1:-target/release/pamkit}
+DATA=${DATA:-data/festo-dmsp20-static-mat}
+OUT=$(mktemp -d)
+trap 'rm -rf "$OUT"' EXIT
+# shellcheck source=docs/identification-mat-common.sh
+source "$(dirname "$0")/identification-mat-common.sh"
+
+# fit_row MODE LEN MODEL: ten fits (MODE in: run k alone; loo: the other nine), each scored in
+# free run on run k; prints the table row (per run, mean, worst, best).
+fit_row() {
+  local mode=$1 len=$2 model=$3 f="$DATA/${FILE[$2]}" k i scores
+  for k in $(seq 1 10); do
+    logs=()
+    for i in $(seq 1 10); do
+      if { [ "$mode" = in ] && [ "$i" = "$k" ]; } || { [ "$mode" = loo ] && [ "$i" != "$k" ]; }; then
+        logs+=(--log "$f" --variable "Test${i}Data")
+      fi
+    done
+    # shellcheck disable=SC2086
+    "$PAMKIT" fit ${ARGS[$model]} "${logs[@]}" --columns "${COLS[$len]}" \
+      --column input=pressure_kpa --column output=force_n \
+      --validate "$f" --validate-variable "Test${k}Data" \
+      --out "$OUT/m.json" --report "$OUT/$mode-$model-$len-$k.json" > /dev/null 2>&1
+  done
+  scores=$(for k in $(seq 1 10); do jq -r '.validation.fit_percent' "$OUT/$mode-$model-$len-$k.json"; done)
+  printf '| %s cm %s |' "$len" "$model"
+  for s in $scores; do printf ' %.2f |' "$s"; done
+  echo "$scores" | jq -s -r '"\(add / length) \(min) \(max)"' | {
+    read -r mean worst best
+    printf ' %.2f | %.2f | %.2f |\n' "$mean" "$worst" "$best"
+  }
+}
+header() {
+  echo "| $1 | run 1 | 2 | 3 | 4 | 5 | 6 | 7 | 8 | 9 | 10 | mean | worst | best |"
+  echo "| --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- |"
+}
+header "in-sample: fitted and scored on run k"
+for len in 30 10; do for model in cubic aspi dynamic; do fit_row in "$len" "$model"; done; done
+echo
+header "leave one out: the other nine fitted jointly, run k scored"
+for len in 30 10; do for model in cubic dynamic; do fit_row loo "$len" "$model"; done; done

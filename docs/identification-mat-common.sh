@@ -1,0 +1,10 @@
+# Shared by docs/identification-mat.sh and docs/identification-mat-ceiling.sh (sourced): the two
+# DMSP-20 MAT logs, their column names (docs/identification-mat.md) and the models' fit arguments.
+# shellcheck shell=bash disable=SC2034
+declare -A FILE=([30]=2022JAN19_20mm_30cm_Unkinked_Data.mat [10]=2022FEB02_20mm_10cm_Unkinked_Data.mat)
+declare -A COLS=([30]=force_n,pressure_kpa,time_s [10]=force_n,pressure_kpa,time_s,phase)
+declare -A ARGS=(
+  [cubic]="aspi --operators 0 --no-shifts --g-degree 3"
+  [aspi]="aspi --free-weights"
+  [dynamic]="dynamic-hysteresis"
+)
