@@ -3,7 +3,10 @@
 # generic NARX"): (1) in-sample, each model fitted on run k and scored in free run on run k itself
 # (what no held-out score can beat); (2) leave-one-out joint fits, the other nine runs fitted
 # jointly (--log nine times) and the held-out run scored in free run (fit% of DESIGN.md).
-# Prints markdown tables: per run, then mean / worst / best.
+# Prints markdown tables: per run, then mean / worst / best. (3) With PAIRS=FILE, also the 90
+# run-to-run scores per length of the cubic and the dynamic model (fitted on run k, scored on run
+# j), one per line (length model k j fit%), for docs/identification-narx-baseline.py --table;
+# PAIRS_ONLY=1 skips (1) and (2).
 # Usage: bash docs/identification-mat-ceiling.sh [path/to/pamkit]   (run from the repository root)
 set -euo pipefail
 PAMKIT=${1:-target/release/pamkit}
@@ -42,8 +45,29 @@ header() {
   echo "| $1 | run 1 | 2 | 3 | 4 | 5 | 6 | 7 | 8 | 9 | 10 | mean | worst | best |"
   echo "| --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- |"
 }
-header "in-sample: fitted and scored on run k"
-for len in 30 10; do for model in cubic aspi dynamic; do fit_row in "$len" "$model"; done; done
-echo
-header "leave one out: the other nine fitted jointly, run k scored"
-for len in 30 10; do for model in cubic dynamic; do fit_row loo "$len" "$model"; done; done
+if [ -z "${PAIRS_ONLY:-}" ]; then
+  header "in-sample: fitted and scored on run k"
+  for len in 30 10; do for model in cubic aspi dynamic; do fit_row in "$len" "$model"; done; done
+  echo
+  header "leave one out: the other nine fitted jointly, run k scored"
+  for len in 30 10; do for model in cubic dynamic; do fit_row loo "$len" "$model"; done; done
+fi
+if [ -n "${PAIRS:-}" ]; then
+  : > "$PAIRS"
+  for len in 30 10; do
+    f="$DATA/${FILE[$len]}"
+    for model in cubic dynamic; do
+      for k in $(seq 1 10); do
+        for j in $(seq 1 10); do
+          [ "$k" = "$j" ] && continue
+          # shellcheck disable=SC2086
+          "$PAMKIT" fit ${ARGS[$model]} --log "$f" --variable "Test${k}Data" --columns "${COLS[$len]}" \
+            --column input=pressure_kpa --column output=force_n \
+            --validate "$f" --validate-variable "Test${j}Data" \
+            --out "$OUT/m.json" --report "$OUT/r.json" > /dev/null 2>&1
+          printf '%s %s %s %s %s\n' "$len" "$model" "$k" "$j" "$(jq -r .validation.fit_percent "$OUT/r.json")" >> "$PAIRS"
+        done
+      done
+    done
+  done
+fi

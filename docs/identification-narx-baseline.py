@@ -201,11 +201,12 @@ def run_job(cfg, length, k, data, limit_s):
 
 def summarise(recs):
     """Run-to-run statistics of one config and length (fit on k, scored on the nine others)."""
-    out, ins, divs, times, nterms, bad = [], [], 0, [], [], 0
+    out, ins, divs, times, nterms, bad, unstable = [], [], 0, [], [], 0, 0
     for r in recs:
         if r.get("status") != "ok":
             bad += 1
             continue
+        unstable += any(s["diverged"] for j, s in r["scores"].items() if int(j) != r["fit_run"])
         times.append(r["fit_time_s"])
         nterms.append(r["n_terms"])
         for j, s in r["scores"].items():
@@ -221,6 +222,7 @@ def summarise(recs):
     mean, worst, best = st(out)
     return {
         "scores": len(out), "divergences": divs, "failed_fits": bad,
+        "fits_diverging_somewhere": unstable,
         "mean": mean, "worst": worst, "best": best,
         "in_sample_mean": st(ins)[0], "in_sample_worst": st(ins)[1],
         "fit_time_s_median": float(np.median(times)) if times else None,
@@ -253,6 +255,14 @@ def grid(name):
     # 10 input lags at q = 100 (0.17-0.19 s apart, 1.7-1.9 s of memory).
     for terms in ("aic", "10"):
         cfgs.append(dict(base, q=100, ylag=1, xlag=10, degree=3, terms=terms, model_type="NFIR"))
+    # Full rate, where AIC keeps every candidate it is offered (the sampling rows above): fewer
+    # fixed terms, other lags, and 40 candidates instead of 20.
+    for terms in ("5", "15"):
+        cfgs.append(dict(base, q=1, ylag=2, xlag=2, degree=3, terms=terms))
+    cfgs.append(dict(base, q=1, ylag=1, xlag=1, degree=3, terms="10"))
+    for lag, degree in ((1, 3), (3, 3), (5, 2)):
+        cfgs.append(dict(base, q=1, ylag=lag, xlag=lag, degree=degree, terms="aic"))
+    cfgs.append(dict(base, q=1, ylag=2, xlag=2, degree=3, terms="aic", n_info=40))
     return cfgs
 
 
@@ -260,7 +270,8 @@ def label(cfg):
     kind = cfg.get("model_type", "NARX").replace("NARMAX", "NARX")
     est = " ELS" if cfg["estimator"] == "els" else ""
     return (f"{kind}{est} q={cfg['q']} ylag={cfg['ylag']} xlag={cfg['xlag']} "
-            f"deg={cfg['degree']} terms={cfg['terms']}")
+            f"deg={cfg['degree']} terms={cfg['terms']}"
+            + (f" (of {cfg['n_info']})" if cfg["terms"] == "aic" and cfg["n_info"] != 20 else ""))
 
 
 def table(path):
@@ -268,17 +279,52 @@ def table(path):
     with open(path) as f:
         rep = json.load(f)
     f2 = lambda v: "-" if v is None else f"{v:.2f}"  # noqa: E731
-    print("| config | 30 cm mean / worst / best | div. | 10 cm mean / worst / best | div. "
+    print("| config | 30 cm mean / worst / best | div. (models) | 10 cm mean / worst / best | div. (models) "
           "| in-sample 30 / 10 cm | fit time s (median, max) | terms |")
     print("| --- | --- | --- | --- | --- | --- | --- | --- |")
     for c in rep["configs"]:
-        a, b = c["summary"]["30cm"], c["summary"]["10cm"]
+        a, b = (summarise([r for r in c["fits"] if r["length"] == L]) for L in ("30cm", "10cm"))
         times = [r["fit_time_s"] for r in c["fits"] if "fit_time_s" in r]
         terms = [r["n_terms"] for r in c["fits"] if "n_terms" in r]
         print(f"| {label(c['config'])} | {f2(a['mean'])} / {f2(a['worst'])} / {f2(a['best'])} "
-              f"| {a['divergences']} | {f2(b['mean'])} / {f2(b['worst'])} / {f2(b['best'])} "
-              f"| {b['divergences']} | {f2(a['in_sample_mean'])} / {f2(b['in_sample_mean'])} "
+              f"| {a['divergences']} ({a['fits_diverging_somewhere']}) | {f2(b['mean'])} / {f2(b['worst'])} / {f2(b['best'])} "
+              f"| {b['divergences']} ({b['fits_diverging_somewhere']}) | {f2(a['in_sample_mean'])} / {f2(b['in_sample_mean'])} "
               f"| {np.median(times):.2f}, {np.max(times):.2f} | {int(np.min(terms))}-{int(np.max(terms))} |")
+
+
+def paired(rep, pairs_path):
+    """On the (fit run, scored run) pairs where the NARX did not diverge: its mean against
+    pamkit's dynamic model on the same pairs (docs/identification-mat-ceiling.sh, PAIRS=FILE);
+    the configurations whose run-to-run mean reaches 90 % on either log."""
+    pam = {}
+    with open(pairs_path) as f:
+        for line in f:
+            length, model, k, j, fp = line.split()
+            pam[(f"{length}cm", model, int(k), int(j))] = float(fp)
+    print("| config | 30 cm: pairs, NARX mean, dynamic mean, NARX better | "
+          "10 cm: pairs, NARX mean, dynamic mean, NARX better |")
+    print("| --- | --- | --- |")
+    for c in rep["configs"]:
+        means = [summarise([r for r in c["fits"] if r["length"] == L])["mean"] for L in FILES]
+        if not any(m is not None and m >= 90.0 for m in means):
+            continue
+        cells = []
+        for length in FILES:
+            nx, dy = [], []
+            for r in c["fits"]:
+                if r["length"] != length or r.get("status") != "ok":
+                    continue
+                for j, sc in r["scores"].items():
+                    key = (length, "dynamic", r["fit_run"], int(j))
+                    if int(j) != r["fit_run"] and not sc["diverged"] and key in pam:
+                        nx.append(sc["fit_percent"])
+                        dy.append(pam[key])
+            if nx:
+                better = sum(a > b for a, b in zip(nx, dy))
+                cells.append(f"{len(nx)}, {np.mean(nx):.2f}, {np.mean(dy):.2f}, {better}")
+            else:
+                cells.append("0")
+        print(f"| {label(c['config'])} | {cells[0]} | {cells[1]} |")
 
 
 def main():
@@ -289,9 +335,16 @@ def main():
     ap.add_argument("--limit-s", type=float, default=180.0, help="time limit per fit, s")
     ap.add_argument("--configs", default=None, help="comma list of config indices to run")
     ap.add_argument("--table", action="store_true", help="print the markdown table of --out and stop")
+    ap.add_argument("--pairs", default="docs/identification-mat-pairs.txt",
+                    help="with --table: pamkit's run-to-run scores per pair, for a paired table")
     args = ap.parse_args()
     if args.table:
-        return table(args.out)
+        table(args.out)
+        if os.path.exists(args.pairs):
+            print()
+            with open(args.out) as f:
+                paired(json.load(f), args.pairs)
+        return 0
 
     data = load(args.data)
     cfgs = grid(args.grid)
@@ -315,6 +368,8 @@ def main():
         key = json.dumps(cfg, sort_keys=True)
         if key in done:
             entry = done[key]
+            entry["summary"] = {length: summarise([r for r in entry["fits"] if r["length"] == length])
+                                for length in FILES}
         else:
             t0 = time.perf_counter()
             recs = [run_job(cfg, length, k, data, args.limit_s) for length in FILES for k in RUNS]
@@ -326,7 +381,7 @@ def main():
                 json.dump(report, f, indent=1)
         for length, s in entry["summary"].items():
             f2 = lambda v: "-" if v is None else f"{v:.2f}"  # noqa: E731
-            print(f"{cfg.get('model_type', 'NARX')} q={cfg['q']:>3} ylag={cfg['ylag']} xlag={cfg['xlag']} {cfg['estimator']} deg={cfg['degree']} terms={cfg['terms']:>3} {length}: "
+            print(f"{label(cfg)} {length}: "
                   f"mean {f2(s['mean'])} worst {f2(s['worst'])} best {f2(s['best'])} "
                   f"div {s['divergences']}/90 failed {s['failed_fits']} in-sample {f2(s['in_sample_mean'])} "
                   f"fit {f2(s['fit_time_s_median'])} s (max {f2(s['fit_time_s_max'])}) "
