@@ -55,16 +55,11 @@ fi
 if [ -n "${PAIRS:-}" ]; then
   : > "$PAIRS"
   for len in 30 10; do
-    f="$DATA/${FILE[$len]}"
     for model in cubic dynamic; do
       for k in $(seq 1 10); do
         for j in $(seq 1 10); do
           [ "$k" = "$j" ] && continue
-          # shellcheck disable=SC2086
-          "$PAMKIT" fit ${ARGS[$model]} --log "$f" --variable "Test${k}Data" --columns "${COLS[$len]}" \
-            --column input=pressure_kpa --column output=force_n \
-            --validate "$f" --validate-variable "Test${j}Data" \
-            --out "$OUT/m.json" --report "$OUT/r.json" > /dev/null 2>&1
+          fit_pair "$len" "$model" "$k" "$j" "$OUT/r.json"
           printf '%s %s %s %s %s\n' "$len" "$model" "$k" "$j" "$(jq -r .validation.fit_percent "$OUT/r.json")" >> "$PAIRS"
         done
       done

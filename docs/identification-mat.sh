@@ -14,16 +14,11 @@ MODELS="cubic aspi dynamic"
 echo "| length | model | mean fit % | worst fit % | best fit % |"
 echo "| --- | --- | --- | --- | --- |"
 for len in 30 10; do
-  f="$DATA/${FILE[$len]}"
   for model in $MODELS; do
     for i in $(seq 1 10); do
       for j in $(seq 1 10); do
         [ "$i" = "$j" ] && continue
-        # shellcheck disable=SC2086
-        "$PAMKIT" fit ${ARGS[$model]} --log "$f" --variable "Test${i}Data" --columns "${COLS[$len]}" \
-          --column input=pressure_kpa --column output=force_n \
-          --validate "$f" --validate-variable "Test${j}Data" \
-          --out "$OUT/m.json" --report "$OUT/$model-$len-$i-$j.json" > /dev/null 2>&1
+        fit_pair "$len" "$model" "$i" "$j" "$OUT/$model-$len-$i-$j.json"
       done
     done
     jq -s '[.[].validation.fit_percent] | "\(add / length) \(min) \(max)"' -r "$OUT"/$model-$len-*.json |
