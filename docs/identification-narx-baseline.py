@@ -294,15 +294,15 @@ def table(path):
 
 def paired(rep, pairs_path):
     """On the (fit run, scored run) pairs where the NARX did not diverge: its mean against
-    pamkit's dynamic model on the same pairs (docs/identification-mat-ceiling.sh, PAIRS=FILE);
+    pamkit's dynamic model and static cubic on the same pairs (docs/identification-mat-ceiling.sh, PAIRS=FILE);
     the configurations whose run-to-run mean reaches 90 % on either log."""
     pam = {}
     with open(pairs_path) as f:
         for line in f:
             length, model, k, j, fp = line.split()
             pam[(f"{length}cm", model, int(k), int(j))] = float(fp)
-    print("| config | 30 cm: pairs, NARX mean, dynamic mean, NARX better | "
-          "10 cm: pairs, NARX mean, dynamic mean, NARX better |")
+    print("| config | 30 cm: pairs, NARX / dynamic / cubic mean, NARX better than dynamic | "
+          "10 cm: the same |")
     print("| --- | --- | --- |")
     for c in rep["configs"]:
         means = [summarise([r for r in c["fits"] if r["length"] == L])["mean"] for L in FILES]
@@ -310,7 +310,7 @@ def paired(rep, pairs_path):
             continue
         cells = []
         for length in FILES:
-            nx, dy = [], []
+            nx, dy, cu = [], [], []
             for r in c["fits"]:
                 if r["length"] != length or r.get("status") != "ok":
                     continue
@@ -319,9 +319,10 @@ def paired(rep, pairs_path):
                     if int(j) != r["fit_run"] and not sc["diverged"] and key in pam:
                         nx.append(sc["fit_percent"])
                         dy.append(pam[key])
+                        cu.append(pam[(length, "cubic", r["fit_run"], int(j))])
             if nx:
                 better = sum(a > b for a, b in zip(nx, dy))
-                cells.append(f"{len(nx)}, {np.mean(nx):.2f}, {np.mean(dy):.2f}, {better}")
+                cells.append(f"{len(nx)}, {np.mean(nx):.2f} / {np.mean(dy):.2f} / {np.mean(cu):.2f}, {better}")
             else:
                 cells.append("0")
         print(f"| {label(c['config'])} | {cells[0]} | {cells[1]} |")
