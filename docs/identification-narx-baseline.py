@@ -266,6 +266,25 @@ def grid(name):
     return cfgs
 
 
+def _round(v):
+    """Floats to 6 significant digits (the scores to 0.0001 %), for a smaller file."""
+    if isinstance(v, float):
+        return float(f"{v:.6g}")
+    if isinstance(v, dict):
+        return {k: _round(x) for k, x in v.items()}
+    if isinstance(v, list):
+        return [_round(x) for x in v]
+    return v
+
+
+def dump(report, f):
+    """The results JSON: the header readable, one line per configuration."""
+    head = {k: _round(v) for k, v in report.items() if k != "configs"}
+    f.write(json.dumps(head, indent=1)[:-2] + ',\n "configs": [\n')
+    f.write(",\n".join(json.dumps(_round(c), separators=(",", ":")) for c in report["configs"]))
+    f.write("\n ]\n}\n")
+
+
 def label(cfg):
     kind = cfg.get("model_type", "NARX").replace("NARMAX", "NARX")
     est = " ELS" if cfg["estimator"] == "els" else ""
@@ -379,7 +398,7 @@ def main():
                                  for length in FILES}}
             report["configs"].append(entry)
             with open(args.out, "w") as f:
-                json.dump(report, f, indent=1)
+                dump(report, f)
         for length, s in entry["summary"].items():
             f2 = lambda v: "-" if v is None else f"{v:.2f}"  # noqa: E731
             print(f"{label(cfg)} {length}: "
@@ -388,7 +407,7 @@ def main():
                   f"fit {f2(s['fit_time_s_median'])} s (max {f2(s['fit_time_s_max'])}) "
                   f"terms {s['n_terms_median']}", flush=True)
     with open(args.out, "w") as f:
-        json.dump(report, f, indent=1)
+        dump(report, f)
 
 
 if __name__ == "__main__":
