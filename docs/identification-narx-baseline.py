@@ -18,7 +18,8 @@ divergences are counted and left out of mean/worst/best.
 Each fit runs in its own worker process (one at a time: the machine is shared) with a time
 limit; a fit that exceeds it is recorded as a timeout.
 
-Usage (from the repository root; about 40 min for the default grid on a shared 2-core machine):
+Usage (from the repository root; 72 min for the default grid (32 configurations x 20 fits) on
+this shared 2-core machine; a finished configuration in --out is kept, not recomputed):
   python3 -m venv /tmp/venv24 && /tmp/venv24/bin/pip install sysidentpy scipy numpy matplotlib
   /tmp/venv24/bin/python docs/identification-narx-baseline.py [--grid default|quick] [--out FILE]
 """
