@@ -8,27 +8,17 @@ set -euo pipefail
 PAMKIT=${1:-target/release/pamkit}
 DATA=${DATA:-data/festo-dmsp20-static-mat}
 OUT=$(mktemp -d)
-declare -A FILE=([30]=2022JAN19_20mm_30cm_Unkinked_Data.mat [10]=2022FEB02_20mm_10cm_Unkinked_Data.mat)
-declare -A COLS=([30]=force_n,pressure_kpa,time_s [10]=force_n,pressure_kpa,time_s,phase)
-declare -A ARGS=(
-  [cubic]="aspi --operators 0 --no-shifts --g-degree 3"
-  [aspi]="aspi --free-weights"
-  [dynamic]="dynamic-hysteresis"
-)
+# shellcheck source=docs/identification-mat-common.sh
+source "$(dirname "$0")/identification-mat-common.sh"
 MODELS="cubic aspi dynamic"
 echo "| length | model | mean fit % | worst fit % | best fit % |"
 echo "| --- | --- | --- | --- | --- |"
 for len in 30 10; do
-  f="$DATA/${FILE[$len]}"
   for model in $MODELS; do
     for i in $(seq 1 10); do
       for j in $(seq 1 10); do
         [ "$i" = "$j" ] && continue
-        # shellcheck disable=SC2086
-        "$PAMKIT" fit ${ARGS[$model]} --log "$f" --variable "Test${i}Data" --columns "${COLS[$len]}" \
-          --column input=pressure_kpa --column output=force_n \
-          --validate "$f" --validate-variable "Test${j}Data" \
-          --out "$OUT/m.json" --report "$OUT/$model-$len-$i-$j.json" > /dev/null 2>&1
+        fit_pair "$len" "$model" "$i" "$j" "$OUT/$model-$len-$i-$j.json"
       done
     done
     jq -s '[.[].validation.fit_percent] | "\(add / length) \(min) \(max)"' -r "$OUT"/$model-$len-*.json |
