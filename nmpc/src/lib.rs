@@ -106,7 +106,7 @@ pub use qp::{
     QpStatus, RiccatiQp, SparseClarabelQp, StageDims, StageQp,
 };
 pub use qp_nmpc::{QpNmpc, QpReport};
-pub use qp_settings::{QpBackendKind, QpMode, QpSettings, StateBound};
+pub use qp_settings::{QpBackendKind, QpMode, QpSettings, StateBound, DEFAULT_CONDENSING_BLOCK};
 pub use settings::{InputOutput, LineSearch, NmpcSettings, Regularisation, SettingsError};
 pub use solver::{Linearisation, Nmpc, TargetError};
 pub use status::{SolveInfo, Status};

@@ -124,6 +124,20 @@ pub struct QpSettings {
     pub box_max_iterations: u32,
     /// Clarabel settings.
     pub clarabel: ClarabelTuning,
+    /// Stages per block of the partial condensing of the `clarabel-sparse` back end: the
+    /// states of stages without cost or constraint are eliminated inside blocks of at most
+    /// this many stages (1: every state is a variable, multiple shooting; 0: the whole
+    /// horizon, only the costed and constrained states remain). Default
+    /// [`DEFAULT_CONDENSING_BLOCK`]. Optional in the JSON.
+    #[serde(default = "default_condensing_block")]
+    pub condensing_block: usize,
+}
+
+/// The default of [`QpSettings::condensing_block`]: TODO measured.
+pub const DEFAULT_CONDENSING_BLOCK: usize = 0;
+
+fn default_condensing_block() -> usize {
+    DEFAULT_CONDENSING_BLOCK
 }
 
 impl Default for QpSettings {
@@ -139,6 +153,7 @@ impl Default for QpSettings {
             failures_before_reset: 3,
             box_max_iterations: 200,
             clarabel: ClarabelTuning::default(),
+            condensing_block: DEFAULT_CONDENSING_BLOCK,
         }
     }
 }

@@ -28,7 +28,7 @@ pub(crate) fn stage_shape<const N: usize, const M: usize>(
     q: &QpSettings,
 ) -> StageQp {
     let bound_states: Vec<usize> = q.state_bounds.iter().map(|b| b.state).collect();
-    StageQp::zeros(
+    let mut shape = StageQp::zeros(
         s.horizon,
         N,
         M,
@@ -36,7 +36,13 @@ pub(crate) fn stage_shape<const N: usize, const M: usize>(
         &q.terminal_equalities,
         &bound_states,
         !q.rate_limit.is_empty(),
-    )
+    );
+    // The state cost sits at the end point and the intermediate points only.
+    shape.costed.iter_mut().for_each(|c| *c = false);
+    for p in std::iter::once(s.horizon).chain(s.intermediate_points.iter().copied()) {
+        shape.costed[p] = true;
+    }
+    shape
 }
 
 /// Fills `sq` from the workspace (after `predict(.., true)` and `error` at `u`).

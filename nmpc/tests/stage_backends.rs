@@ -130,10 +130,21 @@ type Nmpc2 = QpNmpc<2, 2, Euler<AutoJacobian<Pendulum>>>;
 /// Solves one sample of `c` with `backend` in `mode`; returns the scaled step, the QP status,
 /// the controller and the reported final error.
 fn step(c: &Case, backend: QpBackendKind, mode: QpMode) -> (Vec<f64>, QpStatus, Nmpc2, f64) {
+    step_blocks(c, backend, mode, QpSettings::default().condensing_block)
+}
+
+/// [`step`] with the partial condensing's block length `block` (clarabel-sparse).
+fn step_blocks(
+    c: &Case,
+    backend: QpBackendKind,
+    mode: QpMode,
+    block: usize,
+) -> (Vec<f64>, QpStatus, Nmpc2, f64) {
     let q = QpSettings {
         backend,
         mode,
         clarabel: tight(),
+        condensing_block: block,
         ..c.qp.clone()
     };
     let mut nmpc = QpNmpc::new(model(), c.settings.clone(), q, c.start[0]).unwrap();
@@ -178,9 +189,17 @@ fn stage_wise_steps_equal_the_condensed_dense_step_on_random_problems() {
             let condensed = box_nmpc.last_problem();
             let scale = 1.0 + dense.iter().fold(0.0f64, |m, d| m.max(d.abs()));
             active_total.set(active_total.get() + box_nmpc.last_qp().active_bounds);
-            for backend in [QpBackendKind::Riccati, QpBackendKind::ClarabelSparse] {
-                let (x, status, nmpc, error) = step(&c, backend, QpMode::Rti);
-                prop_assert!(status.is_usable(), "{:?}: {:?}", backend, status);
+            // clarabel-sparse with every state (1), blocks of 4 stages and only the costed
+            // states (0: the end point, the intermediate point).
+            let runs = [
+                (QpBackendKind::Riccati, 0),
+                (QpBackendKind::ClarabelSparse, 1),
+                (QpBackendKind::ClarabelSparse, 4),
+                (QpBackendKind::ClarabelSparse, 0),
+            ];
+            for (backend, block) in runs {
+                let (x, status, nmpc, error) = step_blocks(&c, backend, QpMode::Rti, block);
+                prop_assert!(status.is_usable(), "{:?} {}: {:?}", backend, block, status);
                 prop_assert!(nmpc.last_stage_problem().is_some());
                 let diff = x
                     .iter()
@@ -199,8 +218,18 @@ fn stage_wise_steps_equal_the_condensed_dense_step_on_random_problems() {
                 } else {
                     // An interior point approaches a bound only as sqrt(mu) (about 1e-6 at
                     // the tolerance 1e-12, see qp_backends.rs); its objective to 1e-9.
-                    prop_assert!(diff <= 1e-6 * scale, "sparse: |du - du_dense| = {:e}", diff);
-                    prop_assert!(kkt <= 1e-5 * scale, "sparse: KKT residual {:e}", kkt);
+                    prop_assert!(
+                        diff <= 1e-6 * scale,
+                        "sparse, block {}: |du - du_dense| = {:e}",
+                        block,
+                        diff
+                    );
+                    prop_assert!(
+                        kkt <= 1e-5 * scale,
+                        "sparse, block {}: KKT residual {:e}",
+                        block,
+                        kkt
+                    );
                 }
                 prop_assert!(
                     (f - f_dense).abs() <= 1e-9 * (1.0 + f_dense.abs()),
@@ -266,12 +295,15 @@ fn random_stage_qp(h: usize, v: &[f64]) -> (StageQp, CondensedQp) {
         *b = at(3 * k + 1);
     }
     for p in 0..=h {
-        // Q_p = G G^T (positive semidefinite, rank 1 on some stages).
+        // Q_p = G G^T (positive semidefinite, rank 1 on some stages), a cost on the end
+        // point and on a random half of the other stages.
+        sq.costed[p] = p == h || at(7 * p + 3) > 0.0;
+        let on = if sq.costed[p] { 1.0 } else { 0.0 };
         for r in 0..nx {
             for c in 0..nx {
-                sq.q_hess[p * nx * nx + r * nx + c] = at(p + r) * at(p + c) * (p % 2) as f64;
+                sq.q_hess[p * nx * nx + r * nx + c] = at(p + r) * at(p + c) * (p % 2) as f64 * on;
             }
-            sq.q_grad[p * nx + r] = at(5 * p + r);
+            sq.q_grad[p * nx + r] = at(5 * p + r) * on;
         }
     }
     for i in 0..h {
@@ -357,9 +389,13 @@ fn riccati_and_sparse_clarabel_solve_random_stage_qps_condensed_here() {
     };
     let rng = TestRng::from_seed(RngAlgorithm::ChaCha, &[91; 32]);
     let mut runner = TestRunner::new_with_rng(config, rng);
-    let strategy = (1usize..=30, prop::collection::vec(-1.0f64..1.0, 64));
+    let strategy = (
+        1usize..=30,
+        prop::collection::vec(-1.0f64..1.0, 64),
+        0usize..=5,
+    );
     runner
-        .run(&strategy, |(h, v)| {
+        .run(&strategy, |(h, v, block)| {
             let (sq, qp) = random_stage_qp(h, &v);
             let scale = 1.0 + qp.gradient.iter().fold(0.0f64, |m, g| m.max(g.abs()));
             let mut x = vec![0.0; h * 2];
@@ -381,14 +417,19 @@ fn riccati_and_sparse_clarabel_solve_random_stage_qps_condensed_here() {
                 .fold(0.0f64, |m, (a, b)| m.max((a - b).abs()));
             prop_assert!(d <= 1e-12 * scale);
             let mut z = vec![0.0; h * 2];
-            let mut sparse = SparseClarabelQp::new(&sq, tight()).unwrap();
+            let mut sparse = SparseClarabelQp::new(&sq, tight(), block).unwrap();
             let out = sparse.solve(&sq, &mut z, f64::INFINITY);
             prop_assert!(out.status.is_usable(), "{:?}", out);
             let d = x
                 .iter()
                 .zip(&z)
                 .fold(0.0f64, |m, (a, b)| m.max((a - b).abs()));
-            prop_assert!(d <= 1e-6 * scale, "sparse Clarabel vs Riccati {:e}", d);
+            prop_assert!(
+                d <= 1e-6 * scale,
+                "sparse Clarabel (block {}) vs Riccati {:e}",
+                block,
+                d
+            );
             let (f, f_z) = (qp.objective(&x), qp.objective(&z));
             prop_assert!(
                 (f - f_z).abs() <= 1e-9 * (1.0 + f.abs()),
@@ -405,17 +446,10 @@ fn riccati_and_sparse_clarabel_solve_random_stage_qps_condensed_here() {
 fn general_rows_through_sparse_and_condensed_clarabel_agree() {
     let mut s = NmpcSettings::new([1.0, 0.5], [-3.0, -3.0], [3.0, 3.0]);
     s.horizon = 12;
-    let q = QpSettings {
-        rate_weights: vec![0.2, 0.2],
-        rate_limit: vec![0.3, 0.3],
-        state_bounds: vec![StateBound {
-            state: 1,
-            lower: -0.35,
-            upper: 0.35,
-        }],
-        terminal_equalities: vec![0],
-        clarabel: tight(),
-        ..QpSettings::default()
+    let bound = StateBound {
+        state: 1,
+        lower: -0.35,
+        upper: 0.35,
     };
     let target = Target {
         end_state: SVector::from([0.12, 0.0]),
@@ -423,24 +457,74 @@ fn general_rows_through_sparse_and_condensed_clarabel_agree() {
         outputs: &[],
         tail_input: SVector::zeros(),
     };
-    let mut steps = Vec::new();
-    for backend in [QpBackendKind::Clarabel, QpBackendKind::ClarabelSparse] {
-        let qs = QpSettings {
-            backend,
-            ..q.clone()
+    // With and without state bounds (which keep every state whatever the block length).
+    for state_bounds in [vec![bound], Vec::new()] {
+        let q = QpSettings {
+            rate_weights: vec![0.2, 0.2],
+            rate_limit: vec![0.3, 0.3],
+            state_bounds,
+            terminal_equalities: vec![0],
+            clarabel: tight(),
+            ..QpSettings::default()
         };
-        let mut nmpc = QpNmpc::new(model(), s.clone(), qs, SVector::from([0.1, 0.0])).unwrap();
-        let (_, info) = nmpc.solve(&SVector::from([0.05, 0.1]), &target).unwrap();
-        assert!(!info.status.is_fallback(), "{backend:?}: {info:?}");
-        steps.push(nmpc.last_step().to_vec());
+        let mut steps = Vec::new();
+        let runs = [
+            (QpBackendKind::Clarabel, 0),
+            (QpBackendKind::ClarabelSparse, 1),
+            (QpBackendKind::ClarabelSparse, 5),
+            (QpBackendKind::ClarabelSparse, 0),
+        ];
+        for (backend, block) in runs {
+            let qs = QpSettings {
+                backend,
+                condensing_block: block,
+                ..q.clone()
+            };
+            let mut nmpc = QpNmpc::new(model(), s.clone(), qs, SVector::from([0.1, 0.0])).unwrap();
+            let (_, info) = nmpc.solve(&SVector::from([0.05, 0.1]), &target).unwrap();
+            assert!(!info.status.is_fallback(), "{backend:?} {block}: {info:?}");
+            steps.push(nmpc.last_step().to_vec());
+        }
+        for (k, sparse) in steps.iter().enumerate().skip(1) {
+            let d = steps[0]
+                .iter()
+                .zip(sparse)
+                .fold(0.0f64, |m, (a, b)| m.max((a - b).abs()));
+            assert!(d < 1e-6, "sparse run {k} vs condensed Clarabel: {d:e}");
+            // The rate limit holds the first step (u_{-1} = 0.1, limit 0.3: du_0 = 0.3).
+            assert!((sparse[0] - 0.3).abs() < 1e-6, "{sparse:?}");
+        }
     }
-    let d = steps[0]
-        .iter()
-        .zip(&steps[1])
-        .fold(0.0f64, |m, (a, b)| m.max((a - b).abs()));
-    assert!(d < 1e-6, "sparse vs condensed Clarabel: {d:e}");
-    // The rate limit holds the first step (u_{-1} = 0.1, limit 0.3: du_0 = 0.3).
-    assert!((steps[1][0] - 0.3).abs() < 1e-6, "{:?}", steps[1]);
+}
+
+#[test]
+fn a_cost_on_an_eliminated_stage_is_refused() {
+    let mut sq = StageQp::zeros(6, 2, 2, false, &[], &[], false);
+    sq.costed.iter_mut().for_each(|c| *c = false);
+    sq.costed[6] = true;
+    for i in 0..6 {
+        sq.r_hess[i * 4] = 1.0;
+        sq.r_hess[i * 4 + 3] = 1.0;
+        sq.a[i * 4] = 1.0;
+        sq.a[i * 4 + 3] = 1.0;
+        sq.b[i * 4] = 1.0;
+        sq.lower[2 * i..2 * i + 2].copy_from_slice(&[-1.0, -1.0]);
+        sq.upper[2 * i..2 * i + 2].copy_from_slice(&[1.0, 1.0]);
+    }
+    sq.q_hess[6 * 4] = 1.0;
+    sq.q_grad[6 * 2] = 0.5;
+    let mut x = vec![0.0; 12];
+    let mut sparse = SparseClarabelQp::new(&sq, ClarabelTuning::default(), 0).unwrap();
+    assert!(sparse.solve(&sq, &mut x, f64::INFINITY).status.is_usable());
+    // min 1/2 |du|^2 + 1/2 (dx_6[0])^2 + 0.5 dx_6[0], dx_6[0] = sum du_i[0]: du_i[0] = -0.5/7.
+    for i in 0..6 {
+        assert!((x[2 * i] + 0.5 / 7.0).abs() < 1e-6, "{x:?}");
+        assert!(x[2 * i + 1].abs() < 1e-6, "{x:?}");
+    }
+    // A cost on stage 3, whose state the layout eliminated: refused, not ignored.
+    sq.q_grad[3 * 2] = 1.0;
+    let out = sparse.solve(&sq, &mut x, f64::INFINITY);
+    assert_eq!(out.status, QpStatus::NumericalError, "{out:?}");
 }
 
 #[test]
@@ -459,7 +543,7 @@ fn contradictory_constraints_are_infeasible_then_fallback_in_the_stage_wise_back
     let out = RiccatiQp::new(&sq, 10).solve(&sq, &mut x, f64::INFINITY);
     assert_eq!(out.status, QpStatus::PrimalInfeasible);
     assert_eq!(out.certificate_residual, 0.0);
-    let out = SparseClarabelQp::new(&sq, ClarabelTuning::default())
+    let out = SparseClarabelQp::new(&sq, ClarabelTuning::default(), 0)
         .unwrap()
         .solve(&sq, &mut x, f64::INFINITY);
     assert_eq!(out.status, QpStatus::PrimalInfeasible, "{out:?}");

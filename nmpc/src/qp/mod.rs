@@ -22,6 +22,7 @@
 mod box_qp;
 mod clarabel_core;
 mod clarabel_qp;
+mod partial_condensing;
 mod riccati_qp;
 mod sparse_clarabel_qp;
 mod stage_qp;

@@ -1,14 +1,17 @@
 //! [`StageQp`] through Clarabel in its natural sparse form: the variables are the stages'
-//! input and state steps, interleaved `z = (du_0, dx_1, du_1, dx_2, ..., du_{H-1}, dx_H)`, so
-//! that the KKT matrix is banded (block width `n + m`) and Clarabel's sparse LDL costs
-//! `O(H (n + m)^3)` per iteration instead of growing with the square of the horizon.
+//! input steps and the state steps of the kept stages of a partial condensing
+//! (`partial_condensing`: blocks of at most `b` stages, block `j` from stage `s_j` to `k_j`),
+//! interleaved `z = (du_{s_1}, .., du_{k_1 - 1}, dx_{k_1}, du_{k_1}, .., dx_H)`, so that the
+//! KKT matrix is banded and Clarabel's sparse LDL costs `O(H)` per iteration instead of
+//! growing with the square of the horizon. With `b = 1` these are all the stages' states
+//! (multiple shooting); with `b = 0` only the costed and constrained ones.
 //!
 //! ```text
 //!   P (upper triangle)   R_i + C^2 (+ C^2 of rate i+1) on du_i,  -C^2 between du_{i-1}, du_i,
-//!                        Q_p on dx_p
-//!   q                    r_i + C rho_i - C rho_{i+1} on du_i,  q_p on dx_p
+//!                        Q_k on dx_k
+//!   q                    r_i + C rho_i - C rho_{i+1} on du_i,  q_k on dx_k
 //!   rows             cone        b
-//!   dx_{p+1} - A_p dx_p - B_p du_p   zero     0              dynamics (dx_0 = 0)
+//!   dx_k - Phi_j dx_s - sum Gamma_i du_i   zero   0          block dynamics (dx_0 = 0)
 //!   dx_H[s]                          zero     gap_s          terminal equalities
 //!    du / -du                        nonneg   upper / -lower
 //!    dx_p[s_k] / -dx_p[s_k]          nonneg   state upper / -state lower
@@ -19,6 +22,7 @@
 //! in place (see `clarabel_core`).
 
 use super::clarabel_core::{ClarabelCore, ClarabelSetupError, Pattern};
+use super::partial_condensing::Blocks;
 use super::{ClarabelTuning, QpOutcome, QpSolver, StageQp};
 
 /// Where a stored entry of `P` or `A` comes from.
@@ -32,10 +36,10 @@ enum Entry {
     Coupling(usize),
     /// `Q_p[r][c]`.
     State(usize, usize, usize),
-    /// `-A_p[r][c]`.
-    NegA(usize, usize, usize),
-    /// `-B_i[r][j]`.
-    NegB(usize, usize, usize),
+    /// `-Phi_j[r][c]` of block `j`.
+    NegPhi(usize, usize, usize),
+    /// `-Gamma_i[r][j]`.
+    NegGamma(usize, usize, usize),
     /// `sign * S_j`.
     RateScale(usize, f64),
 }
@@ -44,6 +48,10 @@ enum Entry {
 pub struct SparseClarabelQp {
     core: ClarabelCore,
     shape: (usize, usize, usize),
+    blocks: Blocks,
+    /// The column of `du_i` (`u_col[i] + j`) and of each block's end state.
+    u_col: Vec<usize>,
+    x_col: Vec<usize>,
     p_entries: Vec<Entry>,
     a_entries: Vec<Entry>,
 }
@@ -52,6 +60,7 @@ impl std::fmt::Debug for SparseClarabelQp {
     fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
         f.debug_struct("SparseClarabelQp")
             .field("horizon, nx, nu", &self.shape)
+            .field("blocks", &self.blocks.ends.len())
             .finish_non_exhaustive()
     }
 }
@@ -69,9 +78,9 @@ struct Rows {
 }
 
 impl Rows {
-    fn of(qp: &StageQp) -> Rows {
+    fn of(qp: &StageQp, blocks: usize) -> Rows {
         let (h, nx, nu) = (qp.horizon, qp.nx, qp.nu);
-        let terminal = h * nx;
+        let terminal = blocks * nx;
         let upper = terminal + qp.terminal_states.len();
         let lower = upper + h * nu;
         let state_upper = lower + h * nu;
@@ -95,49 +104,57 @@ impl Rows {
 
 impl SparseClarabelQp {
     /// Builds the CSC structure for the shape of `shape` (its values are not used) and the
-    /// solver.
+    /// solver, with blocks of at most `condensing_block` stages (0: the whole horizon; see
+    /// `partial_condensing`).
     pub fn new(
         shape: &StageQp,
         tuning: ClarabelTuning,
+        condensing_block: usize,
     ) -> Result<SparseClarabelQp, ClarabelSetupError> {
         let (h, nx, nu) = (shape.horizon, shape.nx, shape.nu);
-        let w = nx + nu;
-        let u_col = |i: usize, j: usize| i * w + j;
-        let x_col = |p: usize, r: usize| (p - 1) * w + nu + r;
-        let rows = Rows::of(shape);
+        let blocks = Blocks::new(shape, condensing_block);
+        let nb = blocks.ends.len();
+        let (mut u_col, mut x_col) = (Vec::with_capacity(h), Vec::with_capacity(nb));
+        for (j, &k) in blocks.ends.iter().enumerate() {
+            let first = x_col.last().map_or(0, |c| c + nx);
+            (blocks.start(j)..k).for_each(|i| u_col.push(first + (i - blocks.start(j)) * nu));
+            x_col.push(first + (k - blocks.start(j)) * nu);
+        }
+        let rows = Rows::of(shape, nb);
         let nk = shape.bound_states.len();
         let rate_rows = !shape.rate_scale.is_empty();
         let mut p = Pattern::new();
         let mut a = Pattern::new();
-        for i in 0..h {
-            for j in 0..nu {
-                if i > 0 && !shape.rate.is_empty() {
-                    p.push(u_col(i - 1, j), Entry::Coupling(j));
-                }
-                (0..=j).for_each(|l| p.push(u_col(i, l), Entry::Input(i, l, j)));
-                p.end_column();
-                (0..nx).for_each(|r| a.push(i * nx + r, Entry::NegB(i, r, j)));
-                a.push(rows.upper + i * nu + j, Entry::Constant(1.0));
-                a.push(rows.lower + i * nu + j, Entry::Constant(-1.0));
-                if rate_rows {
-                    for (base, sign) in [(rows.rate_upper, 1.0), (rows.rate_lower, -1.0)] {
-                        a.push(base + i * nu + j, Entry::RateScale(j, sign));
-                        if i + 1 < h {
-                            a.push(base + (i + 1) * nu + j, Entry::RateScale(j, -sign));
+        for (bj, &k) in blocks.ends.iter().enumerate() {
+            for i in blocks.start(bj)..k {
+                for j in 0..nu {
+                    if i > 0 && !shape.rate.is_empty() {
+                        p.push(u_col[i - 1] + j, Entry::Coupling(j));
+                    }
+                    (0..=j).for_each(|l| p.push(u_col[i] + l, Entry::Input(i, l, j)));
+                    p.end_column();
+                    (0..nx).for_each(|r| a.push(bj * nx + r, Entry::NegGamma(i, r, j)));
+                    a.push(rows.upper + i * nu + j, Entry::Constant(1.0));
+                    a.push(rows.lower + i * nu + j, Entry::Constant(-1.0));
+                    if rate_rows {
+                        for (base, sign) in [(rows.rate_upper, 1.0), (rows.rate_lower, -1.0)] {
+                            a.push(base + i * nu + j, Entry::RateScale(j, sign));
+                            if i + 1 < h {
+                                a.push(base + (i + 1) * nu + j, Entry::RateScale(j, -sign));
+                            }
                         }
                     }
+                    a.end_column();
                 }
-                a.end_column();
             }
-            let stage = i + 1;
             for r in 0..nx {
-                (0..=r).for_each(|c| p.push(x_col(stage, c), Entry::State(stage, c, r)));
+                (0..=r).for_each(|c| p.push(x_col[bj] + c, Entry::State(k, c, r)));
                 p.end_column();
-                a.push(i * nx + r, Entry::Constant(1.0));
-                if stage < h {
-                    (0..nx).for_each(|c| a.push(stage * nx + c, Entry::NegA(stage, c, r)));
+                a.push(bj * nx + r, Entry::Constant(1.0));
+                if bj + 1 < nb {
+                    (0..nx).for_each(|c| a.push((bj + 1) * nx + c, Entry::NegPhi(bj + 1, c, r)));
                 }
-                if stage == h {
+                if k == h {
                     for (t, _) in shape
                         .terminal_states
                         .iter()
@@ -147,29 +164,34 @@ impl SparseClarabelQp {
                         a.push(rows.terminal + t, Entry::Constant(1.0));
                     }
                 }
+                // With state bounds every stage is kept, so block `bj` ends at stage `bj + 1`.
                 for (base, sign) in [(rows.state_upper, 1.0), (rows.state_lower, -1.0)] {
-                    for (k, _) in shape
+                    for (kk, _) in shape
                         .bound_states
                         .iter()
                         .enumerate()
                         .filter(|(_, &s)| s == r)
                     {
-                        a.push(base + i * nk + k, Entry::Constant(sign));
+                        a.push(base + (k - 1) * nk + kk, Entry::Constant(sign));
                     }
                 }
                 a.end_column();
             }
         }
-        let core = ClarabelCore::new(&p, &a, h * w, rows.total, rows.upper, tuning)?;
+        let nv = h * nu + nb * nx;
+        let core = ClarabelCore::new(&p, &a, nv, rows.total, rows.upper, tuning)?;
         Ok(SparseClarabelQp {
             core,
             shape: (h, nx, nu),
+            blocks,
+            u_col,
+            x_col,
             p_entries: p.entries,
             a_entries: a.entries,
         })
     }
 
-    fn value(qp: &StageQp, entry: Entry) -> f64 {
+    fn value(qp: &StageQp, blocks: &Blocks, entry: Entry) -> f64 {
         let (h, nx, nu) = (qp.horizon, qp.nx, qp.nu);
         let c2 = |j: usize| qp.rate.get(j).map_or(0.0, |c| c * c);
         match entry {
@@ -183,21 +205,21 @@ impl SparseClarabelQp {
             }
             Entry::Coupling(j) => -c2(j),
             Entry::State(p, r, c) => qp.q_hess[p * nx * nx + r * nx + c],
-            Entry::NegA(p, r, c) => -qp.a[p * nx * nx + r * nx + c],
-            Entry::NegB(i, r, j) => -qp.b[i * nx * nu + r * nu + j],
+            Entry::NegPhi(b, r, c) => -blocks.phi[b * nx * nx + r * nx + c],
+            Entry::NegGamma(i, r, j) => -blocks.gamma[i * nx * nu + r * nu + j],
             Entry::RateScale(j, sign) => sign * qp.rate_scale[j],
         }
     }
 
     fn fill(&mut self, qp: &StageQp) {
         let (h, nx, nu) = self.shape;
-        let w = nx + nu;
+        self.blocks.update(qp);
         let c = &mut self.core;
         for (v, e) in c.p_values.iter_mut().zip(&self.p_entries) {
-            *v = Self::value(qp, *e);
+            *v = Self::value(qp, &self.blocks, *e);
         }
         for (v, e) in c.a_values.iter_mut().zip(&self.a_entries) {
-            *v = Self::value(qp, *e);
+            *v = Self::value(qp, &self.blocks, *e);
         }
         let rate = !qp.rate.is_empty();
         for i in 0..h {
@@ -209,13 +231,13 @@ impl SparseClarabelQp {
                         g -= qp.rate[j] * qp.rate_residual[(i + 1) * nu + j];
                     }
                 }
-                c.q[i * w + j] = g;
-            }
-            for r in 0..nx {
-                c.q[i * w + nu + r] = qp.q_grad[(i + 1) * nx + r];
+                c.q[self.u_col[i] + j] = g;
             }
         }
-        let rows = Rows::of(qp);
+        for (&col, &k) in self.x_col.iter().zip(&self.blocks.ends) {
+            c.q[col..col + nx].copy_from_slice(&qp.q_grad[k * nx..(k + 1) * nx]);
+        }
+        let rows = Rows::of(qp, self.x_col.len());
         c.b[..rows.terminal].iter_mut().for_each(|v| *v = 0.0);
         c.b[rows.terminal..rows.upper].copy_from_slice(&qp.terminal_gap);
         let pairs = [
@@ -236,18 +258,19 @@ impl SparseClarabelQp {
 
 impl QpSolver<StageQp> for SparseClarabelQp {
     fn solve(&mut self, qp: &StageQp, x: &mut [f64], time_limit_s: f64) -> QpOutcome {
-        let (h, nx, nu) = self.shape;
+        let (h, _, nu) = self.shape;
         if (qp.horizon, qp.nx, qp.nu) != self.shape
-            || Rows::of(qp).total != self.core.b.len()
+            || Rows::of(qp, self.x_col.len()).total != self.core.b.len()
             || x.len() < h * nu
+            || !self.blocks.costs_on_kept_stages(qp)
         {
             return QpOutcome::FAILED;
         }
         self.fill(qp);
         let outcome = self.core.solve(time_limit_s);
         let z = self.core.primal();
-        for i in 0..h {
-            x[i * nu..(i + 1) * nu].copy_from_slice(&z[i * (nx + nu)..i * (nx + nu) + nu]);
+        for (i, &col) in self.u_col.iter().enumerate() {
+            x[i * nu..(i + 1) * nu].copy_from_slice(&z[col..col + nu]);
         }
         outcome
     }

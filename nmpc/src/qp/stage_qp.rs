@@ -41,6 +41,10 @@ pub struct StageQp {
     pub r_hess: Vec<f64>,
     /// `r_i`, `H` vectors of `m`.
     pub r_grad: Vec<f64>,
+    /// Whether stage `p` (`0..=H`) may have a state cost `Q_p`, `q_p` (part of the shape:
+    /// the others must stay zero, so a back end may eliminate their states). All by
+    /// [`StageQp::zeros`].
+    pub costed: Vec<bool>,
     /// The diagonal of `C` (one per input), empty for no rate weights.
     pub rate: Vec<f64>,
     /// `rho_i`, `H` vectors of `m` (used when `rate` is not empty).
@@ -93,6 +97,7 @@ impl StageQp {
             q_grad: vec![0.0; (h + 1) * nx],
             r_hess: vec![0.0; h * nu * nu],
             r_grad: vec![0.0; hu],
+            costed: vec![true; h + 1],
             rate: if_rate(rate_weights, nu),
             rate_residual: if_rate(rate_weights, hu),
             lower: vec![0.0; hu],

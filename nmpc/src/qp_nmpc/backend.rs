@@ -39,7 +39,8 @@ impl<const N: usize, const M: usize> Backend<N, M> {
                 None => Backend::RiccatiRate(Box::new(RiccatiQp::new(stage, q.box_max_iterations))),
             },
             QpBackendKind::ClarabelSparse => Backend::ClarabelSparse(Box::new(
-                SparseClarabelQp::new(stage, q.clarabel).map_err(|e| clarabel(&e))?,
+                SparseClarabelQp::new(stage, q.clarabel, q.condensing_block)
+                    .map_err(|e| clarabel(&e))?,
             )),
         })
     }
