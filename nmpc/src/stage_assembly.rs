@@ -42,6 +42,11 @@ pub(crate) fn stage_shape<const N: usize, const M: usize>(
     for p in std::iter::once(s.horizon).chain(s.intermediate_points.iter().copied()) {
         shape.costed[p] = true;
     }
+    // R_i is the step weight's diagonal plus v v^T of the input outputs at their steps.
+    shape.coupled.iter_mut().for_each(|c| *c = false);
+    if !s.input_outputs.is_empty() {
+        s.output_steps.iter().for_each(|&i| shape.coupled[i] = true);
+    }
     shape
 }
 

@@ -498,10 +498,11 @@ fn general_rows_through_sparse_and_condensed_clarabel_agree() {
 }
 
 #[test]
-fn a_cost_on_an_eliminated_stage_is_refused() {
+fn a_cost_on_an_eliminated_stage_or_an_uncoupled_r_is_refused() {
     let mut sq = StageQp::zeros(6, 2, 2, false, &[], &[], false);
     sq.costed.iter_mut().for_each(|c| *c = false);
     sq.costed[6] = true;
+    sq.coupled.iter_mut().for_each(|c| *c = false);
     for i in 0..6 {
         sq.r_hess[i * 4] = 1.0;
         sq.r_hess[i * 4 + 3] = 1.0;
@@ -521,6 +522,11 @@ fn a_cost_on_an_eliminated_stage_is_refused() {
         assert!((x[2 * i] + 0.5 / 7.0).abs() < 1e-6, "{x:?}");
         assert!(x[2 * i + 1].abs() < 1e-6, "{x:?}");
     }
+    // An off-diagonal R_2 where the pattern holds the diagonal only: refused.
+    sq.r_hess[2 * 4 + 1] = 0.1;
+    let out = sparse.solve(&sq, &mut x, f64::INFINITY);
+    assert_eq!(out.status, QpStatus::NumericalError, "{out:?}");
+    sq.r_hess[2 * 4 + 1] = 0.0;
     // A cost on stage 3, whose state the layout eliminated: refused, not ignored.
     sq.q_grad[3 * 2] = 1.0;
     let out = sparse.solve(&sq, &mut x, f64::INFINITY);

@@ -49,6 +49,8 @@ pub struct SparseClarabelQp {
     core: ClarabelCore,
     shape: (usize, usize, usize),
     blocks: Blocks,
+    /// `StageQp::coupled` of the shape (the stages whose `R_i` is stored in full).
+    coupled: Vec<bool>,
     /// The column of `du_i` (`u_col[i] + j`) and of each block's end state.
     u_col: Vec<usize>,
     x_col: Vec<usize>,
@@ -131,7 +133,12 @@ impl SparseClarabelQp {
                     if i > 0 && !shape.rate.is_empty() {
                         p.push(u_col[i - 1] + j, Entry::Coupling(j));
                     }
-                    (0..=j).for_each(|l| p.push(u_col[i] + l, Entry::Input(i, l, j)));
+                    let first = if shape.coupled.get(i).copied().unwrap_or(true) {
+                        0
+                    } else {
+                        j
+                    };
+                    (first..=j).for_each(|l| p.push(u_col[i] + l, Entry::Input(i, l, j)));
                     p.end_column();
                     (0..nx).for_each(|r| a.push(bj * nx + r, Entry::NegGamma(i, r, j)));
                     a.push(rows.upper + i * nu + j, Entry::Constant(1.0));
@@ -184,6 +191,7 @@ impl SparseClarabelQp {
             core,
             shape: (h, nx, nu),
             blocks,
+            coupled: shape.coupled.clone(),
             u_col,
             x_col,
             p_entries: p.entries,
@@ -263,6 +271,7 @@ impl QpSolver<StageQp> for SparseClarabelQp {
             || Rows::of(qp, self.x_col.len()).total != self.core.b.len()
             || x.len() < h * nu
             || !self.blocks.costs_on_kept_stages(qp)
+            || !diagonal_where_uncoupled(qp, &self.coupled)
         {
             return QpOutcome::FAILED;
         }
@@ -274,4 +283,15 @@ impl QpSolver<StageQp> for SparseClarabelQp {
         }
         outcome
     }
+}
+
+/// Whether `R_i` of `qp` is diagonal on every stage the pattern stores only the diagonal of.
+fn diagonal_where_uncoupled(qp: &StageQp, coupled: &[bool]) -> bool {
+    let nu = qp.nu;
+    (0..qp.horizon)
+        .filter(|&i| !coupled.get(i).copied().unwrap_or(true))
+        .all(|i| {
+            let r = &qp.r_hess[i * nu * nu..(i + 1) * nu * nu];
+            (0..nu).all(|l| (0..nu).all(|j| l == j || r[l * nu + j] == 0.0))
+        })
 }

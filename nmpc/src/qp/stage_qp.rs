@@ -45,6 +45,10 @@ pub struct StageQp {
     /// the others must stay zero, so a back end may eliminate their states). All by
     /// [`StageQp::zeros`].
     pub costed: Vec<bool>,
+    /// Whether `R_i` (`i = 0..H`) may have entries off its diagonal (part of the shape like
+    /// `costed`: the others must stay diagonal, so a sparse back end stores only the
+    /// diagonal). All by [`StageQp::zeros`].
+    pub coupled: Vec<bool>,
     /// The diagonal of `C` (one per input), empty for no rate weights.
     pub rate: Vec<f64>,
     /// `rho_i`, `H` vectors of `m` (used when `rate` is not empty).
@@ -98,6 +102,7 @@ impl StageQp {
             r_hess: vec![0.0; h * nu * nu],
             r_grad: vec![0.0; hu],
             costed: vec![true; h + 1],
+            coupled: vec![true; h],
             rate: if_rate(rate_weights, nu),
             rate_residual: if_rate(rate_weights, hu),
             lower: vec![0.0; hu],
