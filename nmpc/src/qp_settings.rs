@@ -133,7 +133,14 @@ pub struct QpSettings {
     pub condensing_block: usize,
 }
 
-/// The default of [`QpSettings::condensing_block`]: TODO measured.
+/// The default of [`QpSettings::condensing_block`]: 0, the whole horizon. Measured on the
+/// seed 001 outer loop (docs/nmpc-sparse.md, `pamkit bench nmpc-scaling --horizons 15,60,120
+/// --variants qp-clarabel,qp-clarabel-sparse --qp-settings F`, one run per block length at a
+/// load average of 7): the median solve at M = 60 / 120 was 744 / 1676 us with blocks of 1
+/// stage, 482 / 1100 with 5, 451 / 957 with 20 and 424 / 925 with the whole horizon, against
+/// 468-518 / 1077-1175 us for the condensed Clarabel in the same runs. Fewer kept states mean
+/// a smaller KKT system (`3 M m + 2 n` rows with input bounds only, against `3 M m + 2 M n`
+/// for multiple shooting), and Clarabel's cost per iteration grows with its size.
 pub const DEFAULT_CONDENSING_BLOCK: usize = 0;
 
 fn default_condensing_block() -> usize {
