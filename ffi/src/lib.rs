@@ -13,6 +13,50 @@
 //! it returns a handle or a number); constructors write the error the CLI would print into the
 //! caller's `err` buffer, which may be NULL or short (the message is cut, always
 //! NUL-terminated).
+//!
+//! # Example
+//!
+//! The calls a C program makes, here from Rust: the LQR law of the double integrator
+//! `x0' = x1, x1' = u` with `Q = I`, `R = 1` (closed form: `u = -x0 - sqrt(3) x1`,
+//! `V = sqrt(3) x0^2 + 2 x0 x1 + sqrt(3) x1^2`), as `pamkit synth hjb` writes it, read and
+//! evaluated; then a bad file and the message it leaves in `err`.
+//!
+//! ```
+//! use pamkit_ffi::law::{pamkit_law_eval, pamkit_law_free, pamkit_law_from_json};
+//! use pamkit_ffi::PamkitStatus;
+//! use std::ffi::{CStr, CString};
+//!
+//! let s3 = 3f64.sqrt();
+//! let json = format!(
+//!     r#"{{"degree": 1,
+//!         "feedback": [{{"nvars": 2, "terms": [{{"exp": [1, 0], "coef": -1.0}},
+//!                                              {{"exp": [0, 1], "coef": {m}}}]}}],
+//!         "value": {{"nvars": 2, "terms": [{{"exp": [2, 0], "coef": {s3}}},
+//!                                          {{"exp": [1, 1], "coef": 2.0}},
+//!                                          {{"exp": [0, 2], "coef": {s3}}}]}}}}"#,
+//!     m = -s3
+//! );
+//! let text = CString::new(json).unwrap();
+//! let mut err = [0 as std::ffi::c_char; 256];
+//! let law = unsafe { pamkit_law_from_json(text.as_ptr(), err.as_mut_ptr(), err.len()) };
+//! assert!(!law.is_null());
+//! let (x, mut u, mut v) = ([0.5, -0.2], [0.0], 0.0);
+//! let status = unsafe { pamkit_law_eval(law, x.as_ptr(), 2, u.as_mut_ptr(), 1, &mut v) };
+//! assert_eq!(status, PamkitStatus::Ok);
+//! assert!((u[0] - (-0.5 + 0.2 * s3)).abs() < 1e-15);
+//! assert!((v - (s3 * 0.25 - 0.2 + s3 * 0.04)).abs() < 1e-15);
+//! // A wrong length writes nothing and says so.
+//! let status = unsafe { pamkit_law_eval(law, x.as_ptr(), 3, u.as_mut_ptr(), 1, &mut v) };
+//! assert_eq!(status, PamkitStatus::WrongLength);
+//! unsafe { pamkit_law_free(law) };
+//!
+//! let bad = r#"{"degree": 0, "feedback": [], "value": {"nvars": 2, "terms": []}}"#;
+//! let bad = CString::new(bad).unwrap();
+//! let law = unsafe { pamkit_law_from_json(bad.as_ptr(), err.as_mut_ptr(), err.len()) };
+//! assert!(law.is_null());
+//! let message = unsafe { CStr::from_ptr(err.as_ptr()) }.to_str().unwrap();
+//! assert!(message.contains("`degree`"), "{message}");
+//! ```
 
 #![warn(missing_docs)]
 #![allow(clippy::missing_safety_doc)] // Each entry's comment states its contract in the header.

@@ -3,7 +3,10 @@
 # the mean time of one controller step through the C ABI (examples/step_bench.c, cc -O2)
 # and in Rust (examples/step_bench.rs), both closed around the exported seed001 plant over
 # the same samples; prints both and their difference.
-#   bash ffi/tests/bench.sh [SECONDS] [REPEATS]
+#   bash ffi/tests/bench.sh [SECONDS] [REPEATS] [PAIRS]
+# PAIRS > 1 alternates that many Rust and C processes and prints each pair and the medians:
+# one process's time moves by tenths of a microsecond with its memory layout, so one pair
+# cannot resolve 0.1 us.
 # With --instructions (needs valgrind), each side runs once under callgrind instead, counting
 # the instructions executed inside the step (`ExportedController::step` in Rust,
 # `pamkit_controller_step` through the C ABI), per step: a figure that machine load does not
@@ -42,9 +45,19 @@ if $instructions; then
     awk -v r="$rust" -v c="$c" 'BEGIN { printf "C - Rust: %+.1f instructions per step\n", c - r }'
     exit 0
 fi
-rust=$("$target/examples/step_bench" "$work/controller.json" "$seconds" "$repeats")
-c=$("$work/step_bench" "$work/controller.json" "$seconds" "$repeats")
-echo "$rust"
-echo "$c"
-awk -v r="$(echo "$rust" | awk '{print $3}')" -v c="$(echo "$c" | awk '{print $3}')" \
+pairs="${3:-1}"
+step_us() { "$@" "$work/controller.json" "$seconds" "$repeats" | awk '{print $3}'; }
+for ((i = 1; i <= pairs; i++)); do
+    r=$(step_us "$target/examples/step_bench")
+    c=$(step_us "$work/step_bench")
+    echo "$r $c" >>"$work/pairs"
+    if [ "$pairs" -gt 1 ]; then echo "pair $i: rust $r us, c $c us"; fi
+done
+sort -n -k1,1 "$work/pairs" | awk '{ r[NR] = $1 } END { printf "%.4f\n", (r[int((NR + 1) / 2)] + r[int(NR / 2) + 1]) / 2 }' >"$work/rust"
+sort -n -k2,2 "$work/pairs" | awk '{ c[NR] = $2 } END { printf "%.4f\n", (c[int((NR + 1) / 2)] + c[int(NR / 2) + 1]) / 2 }' >"$work/c"
+what="best of $repeats in-process runs over the first $seconds s"
+if [ "$pairs" -gt 1 ]; then what="median over $pairs processes of the $what"; fi
+echo "rust step: $(cat "$work/rust") us ($what)"
+echo "c step: $(cat "$work/c") us ($what)"
+awk -v r="$(cat "$work/rust")" -v c="$(cat "$work/c")" \
     'BEGIN { printf "C - Rust: %+.4f us per step\n", c - r }'

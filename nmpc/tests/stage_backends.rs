@@ -12,9 +12,9 @@
 
 use nalgebra::SVector;
 use pamkit_nmpc::{
-    AutoJacobian, ClarabelTuning, CondensedQp, Euler, GenericDynamics, InputOutput, NmpcSettings,
-    QpBackendKind, QpMode, QpNmpc, QpSettings, QpSolver, QpStatus, RiccatiQp, SparseClarabelQp,
-    StageQp, StateBound, Status, Target,
+    AutoJacobian, ClarabelTuning, CondensedQp, Euler, FixedDims, GenericDynamics, InputOutput,
+    NmpcSettings, QpBackendKind, QpMode, QpNmpc, QpSettings, QpSolver, QpStatus, RiccatiQp,
+    SparseClarabelQp, StageQp, StateBound, Status, Target,
 };
 use pamkit_poly::Scalar;
 use proptest::prelude::*;
@@ -279,9 +279,9 @@ fn stage_wise_steps_equal_the_condensed_dense_step_on_random_problems() {
 
 /// A random stage QP and its condensed form, built here from the definition (states
 /// eliminated by the forward recursion `S_{p+1} = A_p S_p + B_p E_p`).
-fn random_stage_qp(h: usize, v: &[f64]) -> (StageQp, CondensedQp) {
+fn random_stage_qp(h: usize, v: &[f64], rate: bool) -> (StageQp, CondensedQp) {
     let (nx, nu) = (3, 2);
-    let mut sq = StageQp::zeros(h, nx, nu, true, &[], &[], false);
+    let mut sq = StageQp::zeros(h, nx, nu, rate, &[], &[], false);
     let at = |k: usize| v[k % v.len()];
     for (k, a) in sq.a.iter_mut().enumerate() {
         *a = 0.5 * at(k)
@@ -313,12 +313,16 @@ fn random_stage_qp(h: usize, v: &[f64]) -> (StageQp, CondensedQp) {
                 sq.r_hess[i * nu * nu + j * nu + l] = g + if j == l { 0.05 } else { 0.0 };
             }
             sq.r_grad[i * nu + j] = at(11 * i + j);
-            sq.rate_residual[i * nu + j] = at(13 * i + j + 2);
+            if rate {
+                sq.rate_residual[i * nu + j] = at(13 * i + j + 2);
+            }
             sq.lower[i * nu + j] = -0.3 - at(i + j).abs();
             sq.upper[i * nu + j] = 0.2 + at(i + 2 * j + 1).abs();
         }
     }
-    sq.rate.copy_from_slice(&[0.4, 0.2]);
+    if rate {
+        sq.rate.copy_from_slice(&[0.4, 0.2]);
+    }
     let n = h * nu;
     let mut qp = CondensedQp::zeros(n, 0, 0);
     let mut sens = vec![0.0; nx * n]; // S_p, row-major nx x n
@@ -362,6 +366,11 @@ fn random_stage_qp(h: usize, v: &[f64]) -> (StageQp, CondensedQp) {
                 qp.hessian[a * n + i * nu + l] += sq.r_hess[i * nu * nu + j * nu + l];
             }
             qp.gradient[a] += sq.r_grad[a];
+            qp.lower[a] = sq.lower[a];
+            qp.upper[a] = sq.upper[a];
+            if !rate {
+                continue;
+            }
             // 1/2 (rho + c (du_i - du_{i-1}))^2.
             let (c, rho) = (sq.rate[j], sq.rate_residual[a]);
             qp.hessian[a * n + a] += c * c;
@@ -373,8 +382,6 @@ fn random_stage_qp(h: usize, v: &[f64]) -> (StageQp, CondensedQp) {
                 qp.hessian[b * n + a] -= c * c;
                 qp.gradient[b] -= c * rho;
             }
-            qp.lower[a] = sq.lower[a];
-            qp.upper[a] = sq.upper[a];
         }
     }
     (sq, qp)
@@ -396,7 +403,7 @@ fn riccati_and_sparse_clarabel_solve_random_stage_qps_condensed_here() {
     );
     runner
         .run(&strategy, |(h, v, block)| {
-            let (sq, qp) = random_stage_qp(h, &v);
+            let (sq, qp) = random_stage_qp(h, &v, true);
             let scale = 1.0 + qp.gradient.iter().fold(0.0f64, |m, g| m.max(g.abs()));
             let mut x = vec![0.0; h * 2];
             let mut riccati = RiccatiQp::new(&sq, 500);
@@ -440,6 +447,45 @@ fn riccati_and_sparse_clarabel_solve_random_stage_qps_condensed_here() {
             Ok(())
         })
         .unwrap();
+}
+
+/// The compile-time kernel of the sweep (`FixedDims`, nalgebra matrices) against the run-time
+/// one on random stage QPs without rate weights: the same point to rounding, both optimal by
+/// the condensed KKT conditions, with bounds active.
+#[test]
+fn fixed_and_run_time_riccati_kernels_agree_on_random_stage_qps() {
+    let config = Config {
+        cases: 100,
+        failure_persistence: None,
+        ..Config::default()
+    };
+    let rng = TestRng::from_seed(RngAlgorithm::ChaCha, &[17; 32]);
+    let mut runner = TestRunner::new_with_rng(config, rng);
+    let strategy = (1usize..=30, prop::collection::vec(-1.0f64..1.0, 64));
+    let active = std::cell::Cell::new(0);
+    runner
+        .run(&strategy, |(h, v)| {
+            let (sq, qp) = random_stage_qp(h, &v, false);
+            let scale = 1.0 + qp.gradient.iter().fold(0.0f64, |m, g| m.max(g.abs()));
+            let mut fixed = RiccatiQp::<FixedDims<3, 2>>::fixed(&sq, 500).expect("no rate weights");
+            let (mut x, mut y) = (vec![0.0; h * 2], vec![0.0; h * 2]);
+            let out = fixed.solve(&sq, &mut x, f64::INFINITY);
+            let out_any = RiccatiQp::new(&sq, 500).solve(&sq, &mut y, f64::INFINITY);
+            prop_assert_eq!(out.status, QpStatus::Solved);
+            prop_assert_eq!(out_any.status, QpStatus::Solved);
+            let kkt = box_kkt(&qp, &x);
+            prop_assert!(kkt <= 1e-9 * scale, "KKT {:e}", kkt);
+            let d = x
+                .iter()
+                .zip(&y)
+                .fold(0.0f64, |m, (a, b)| m.max((a - b).abs()));
+            prop_assert!(d <= 1e-10 * scale, "fixed vs run-time kernel {:e}", d);
+            active.set(active.get() + fixed.active_bounds());
+            Ok(())
+        })
+        .unwrap();
+    let active = active.get();
+    assert!(active > 50, "only {active} active bounds over the cases");
 }
 
 #[test]

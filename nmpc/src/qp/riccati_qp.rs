@@ -37,6 +37,7 @@
 use super::{Bound, StageQp};
 
 mod active_set;
+mod fixed_stage;
 mod stage_dims;
 mod sweep;
 

@@ -158,6 +158,39 @@ impl StageQp {
             &self.rate_upper,
         ]
         .iter()
-        .all(|v| v.iter().all(|x| x.is_finite()))
+        .all(|v| all_finite(v))
+    }
+}
+
+/// Whether every entry is finite: an infinity or a NaN has every exponent bit set. The test
+/// ORs over the whole slice without a branch, so that it vectorises (it runs on every
+/// sample's QP data).
+fn all_finite(v: &[f64]) -> bool {
+    const EXPONENT: u64 = 0x7ff0_0000_0000_0000;
+    !v.iter()
+        .fold(false, |bad, x| bad | (x.to_bits() & EXPONENT == EXPONENT))
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn is_finite_finds_every_non_finite_value_and_accepts_extreme_finite_ones() {
+        let mut qp = StageQp::zeros(3, 2, 2, true, &[1], &[0], true);
+        assert!(qp.is_finite());
+        for v in [f64::MAX, -f64::MAX, f64::MIN_POSITIVE / 4.0, -0.0] {
+            qp.b[5] = v;
+            assert!(qp.is_finite(), "{v:e}");
+        }
+        for v in [f64::NAN, -f64::NAN, f64::INFINITY, f64::NEG_INFINITY] {
+            let mut bad = qp.clone();
+            bad.b[5] = v;
+            assert!(!bad.is_finite(), "{v}");
+            let mut bad = qp.clone();
+            let last = bad.rate_upper.len() - 1;
+            bad.rate_upper[last] = v;
+            assert!(!bad.is_finite(), "{v} in the last array");
+        }
     }
 }

@@ -1,5 +1,7 @@
 //! Stage dimensions of the Riccati solver, at compile time or at run time.
 
+use super::RiccatiQp;
+
 /// The stage dimensions of a [`RiccatiQp`](super::RiccatiQp): states `nx`, inputs `nu`,
 /// augmented state `na` (`nx`, or `nx + nu` with rate weights). [`FixedDims`] makes them
 /// compile-time constants (the small loops of every stage unroll), [`DynDims`] carries them
@@ -11,6 +13,16 @@ pub trait StageDims: Clone + std::fmt::Debug {
     fn nu(&self) -> usize;
     /// Augmented state size.
     fn na(&self) -> usize;
+
+    /// Stage `i` of the backward sweep for the fixed inputs in `x` (module docs of
+    /// [`super`]); `false` if the reduced Hessian `H_FF` is not positive definite. The
+    /// default runs at run-time sizes; [`FixedDims`] runs the kernel of compile-time sizes.
+    fn sweep_stage(solver: &mut RiccatiQp<Self>, i: usize, x: &[f64]) -> bool
+    where
+        Self: Sized,
+    {
+        solver.sweep_stage_any(i, x)
+    }
 }
 
 /// `NX` states, `NU` inputs, no rate weights (`na = nx`), known at compile time.
@@ -29,6 +41,10 @@ impl<const NX: usize, const NU: usize> StageDims for FixedDims<NX, NU> {
     #[inline(always)]
     fn na(&self) -> usize {
         NX
+    }
+    #[inline(always)]
+    fn sweep_stage(solver: &mut RiccatiQp<Self>, i: usize, x: &[f64]) -> bool {
+        super::fixed_stage::sweep_stage(solver, i, x)
     }
 }
 

@@ -59,92 +59,103 @@ impl<D: StageDims> RiccatiQp<D> {
     }
 
     /// Backward sweep over the stages below `valid_from` for the working set and the fixed
-    /// values in `x`; `false` if a reduced Hessian is not positive definite.
+    /// values in `x`; `false` if a reduced Hessian is not positive definite. Each stage runs
+    /// through [`StageDims::sweep_stage`]: the kernel of compile-time sizes for `FixedDims`,
+    /// [`RiccatiQp::sweep_stage_any`] otherwise.
     pub(super) fn sweep(&mut self, x: &[f64]) -> bool {
-        let (nu, na) = (self.dims.nu(), self.dims.na());
-        let (nn, nm) = (na * na, na * nu);
         for i in (0..self.valid_from).rev() {
-            let (pm_all, pm_next) = self.pm.split_at_mut((i + 1) * nn);
-            let (pv_all, pv_next) = self.pv.split_at_mut((i + 1) * na);
-            let (p, pvec) = (&pm_next[..nn], &pv_next[..na]);
-            let a = &self.aa[i * nn..(i + 1) * nn];
-            let b = &self.ba[i * nm..(i + 1) * nm];
-            // pb = P B, pa = P A; H_uu, H_us, h_u; H_ss and h_s into this stage's P, p.
-            self.pb.iter_mut().for_each(|v| *v = 0.0);
-            self.pa.iter_mut().for_each(|v| *v = 0.0);
-            mul_add(&mut self.pb, p, b, na, na, nu);
-            mul_add(&mut self.pa, p, a, na, na, na);
-            self.huu
-                .copy_from_slice(&self.ra[i * nu * nu..(i + 1) * nu * nu]);
-            self.hus
-                .copy_from_slice(&self.sa[i * nu * na..(i + 1) * nu * na]);
-            self.hu.copy_from_slice(&self.rv[i * nu..(i + 1) * nu]);
-            tmul_add(&mut self.huu, b, &self.pb, nu, na, nu);
-            tmul_add(&mut self.hus, b, &self.pa, nu, na, na);
-            tmul_add(&mut self.hu, b, pvec, nu, na, 1);
-            for j in 0..nu {
-                self.curvature = self.curvature.max(self.huu[j * nu + j].abs());
-            }
-            let (pi, pvi) = (&mut pm_all[i * nn..], &mut pv_all[i * na..]);
-            let (pi, pvi) = (&mut pi[..nn], &mut pvi[..na]);
-            pi.copy_from_slice(&self.qa[i * nn..(i + 1) * nn]);
-            pvi.copy_from_slice(&self.qv[i * na..(i + 1) * na]);
-            tmul_add(pi, a, &self.pa, na, na, na);
-            tmul_add(pvi, a, pvec, na, na, 1);
-            // Fixed inputs as known terms.
-            self.free.clear();
-            for j in 0..nu {
-                if self.working[i * nu + j] == Bound::Free {
-                    self.free.push(j);
-                    continue;
-                }
-                let v = x[i * nu + j];
-                for l in 0..nu {
-                    self.hu[l] += self.huu[l * nu + j] * v;
-                }
-                for (pc, h) in pvi.iter_mut().zip(&self.hus[j * na..(j + 1) * na]) {
-                    *pc += h * v;
-                }
-            }
-            let nf = self.free.len();
-            for (a_, &j) in self.free.iter().enumerate() {
-                for (b_, &l) in self.free.iter().enumerate().take(a_ + 1) {
-                    self.chol[a_ * nu + b_] = self.huu[j * nu + l];
-                }
-            }
-            if factor(&mut self.chol, nf, nu).is_err() {
+            if !D::sweep_stage(self, i, x) {
                 return false;
-            }
-            let (gain, feed) = (&mut self.gain[i * nu * na..], &mut self.feed[i * nu..]);
-            for j in 0..nu {
-                gain[j * na..(j + 1) * na].iter_mut().for_each(|g| *g = 0.0);
-                feed[j] = x[i * nu + j];
-            }
-            // K_F = -H_FF^-1 H_us[F, :], k_F = -H_FF^-1 h_F: na + 1 right-hand sides.
-            let cols = na + 1;
-            for (a_, &j) in self.free.iter().enumerate() {
-                self.rhs[a_ * cols..a_ * cols + na]
-                    .copy_from_slice(&self.hus[j * na..(j + 1) * na]);
-                self.rhs[a_ * cols + na] = self.hu[j];
-            }
-            solve_many(&self.chol, nf, nu, &mut self.rhs, cols);
-            for (a_, &j) in self.free.iter().enumerate() {
-                for c in 0..na {
-                    gain[j * na + c] = -self.rhs[a_ * cols + c];
-                }
-                feed[j] = -self.rhs[a_ * cols + na];
-            }
-            for &j in &self.free {
-                for r in 0..na {
-                    let h_r = self.hus[j * na + r];
-                    for c in 0..na {
-                        pi[r * na + c] += h_r * gain[j * na + c];
-                    }
-                    pvi[r] += h_r * feed[j];
-                }
             }
         }
         self.valid_from = 0;
+        true
+    }
+
+    /// Stage `i` of the backward sweep at run-time sizes: `P_i`, `p_i`, `K_i`, `k_i` from
+    /// `P_{i+1}`, `p_{i+1}` (module docs of [`super`]); `false` if `H_FF` is not positive
+    /// definite.
+    pub(super) fn sweep_stage_any(&mut self, i: usize, x: &[f64]) -> bool {
+        let (nu, na) = (self.dims.nu(), self.dims.na());
+        let (nn, nm) = (na * na, na * nu);
+        let (pm_all, pm_next) = self.pm.split_at_mut((i + 1) * nn);
+        let (pv_all, pv_next) = self.pv.split_at_mut((i + 1) * na);
+        let (p, pvec) = (&pm_next[..nn], &pv_next[..na]);
+        let a = &self.aa[i * nn..(i + 1) * nn];
+        let b = &self.ba[i * nm..(i + 1) * nm];
+        // pb = P B, pa = P A; H_uu, H_us, h_u; H_ss and h_s into this stage's P, p.
+        self.pb.iter_mut().for_each(|v| *v = 0.0);
+        self.pa.iter_mut().for_each(|v| *v = 0.0);
+        mul_add(&mut self.pb, p, b, na, na, nu);
+        mul_add(&mut self.pa, p, a, na, na, na);
+        self.huu
+            .copy_from_slice(&self.ra[i * nu * nu..(i + 1) * nu * nu]);
+        self.hus
+            .copy_from_slice(&self.sa[i * nu * na..(i + 1) * nu * na]);
+        self.hu.copy_from_slice(&self.rv[i * nu..(i + 1) * nu]);
+        tmul_add(&mut self.huu, b, &self.pb, nu, na, nu);
+        tmul_add(&mut self.hus, b, &self.pa, nu, na, na);
+        tmul_add(&mut self.hu, b, pvec, nu, na, 1);
+        for j in 0..nu {
+            self.curvature = self.curvature.max(self.huu[j * nu + j].abs());
+        }
+        let (pi, pvi) = (&mut pm_all[i * nn..], &mut pv_all[i * na..]);
+        let (pi, pvi) = (&mut pi[..nn], &mut pvi[..na]);
+        pi.copy_from_slice(&self.qa[i * nn..(i + 1) * nn]);
+        pvi.copy_from_slice(&self.qv[i * na..(i + 1) * na]);
+        tmul_add(pi, a, &self.pa, na, na, na);
+        tmul_add(pvi, a, pvec, na, na, 1);
+        // Fixed inputs as known terms.
+        self.free.clear();
+        for j in 0..nu {
+            if self.working[i * nu + j] == Bound::Free {
+                self.free.push(j);
+                continue;
+            }
+            let v = x[i * nu + j];
+            for l in 0..nu {
+                self.hu[l] += self.huu[l * nu + j] * v;
+            }
+            for (pc, h) in pvi.iter_mut().zip(&self.hus[j * na..(j + 1) * na]) {
+                *pc += h * v;
+            }
+        }
+        let nf = self.free.len();
+        for (a_, &j) in self.free.iter().enumerate() {
+            for (b_, &l) in self.free.iter().enumerate().take(a_ + 1) {
+                self.chol[a_ * nu + b_] = self.huu[j * nu + l];
+            }
+        }
+        if factor(&mut self.chol, nf, nu).is_err() {
+            return false;
+        }
+        let (gain, feed) = (&mut self.gain[i * nu * na..], &mut self.feed[i * nu..]);
+        for j in 0..nu {
+            gain[j * na..(j + 1) * na].iter_mut().for_each(|g| *g = 0.0);
+            feed[j] = x[i * nu + j];
+        }
+        // K_F = -H_FF^-1 H_us[F, :], k_F = -H_FF^-1 h_F: na + 1 right-hand sides.
+        let cols = na + 1;
+        for (a_, &j) in self.free.iter().enumerate() {
+            self.rhs[a_ * cols..a_ * cols + na].copy_from_slice(&self.hus[j * na..(j + 1) * na]);
+            self.rhs[a_ * cols + na] = self.hu[j];
+        }
+        solve_many(&self.chol, nf, nu, &mut self.rhs, cols);
+        for (a_, &j) in self.free.iter().enumerate() {
+            for c in 0..na {
+                gain[j * na + c] = -self.rhs[a_ * cols + c];
+            }
+            feed[j] = -self.rhs[a_ * cols + na];
+        }
+        for &j in &self.free {
+            for r in 0..na {
+                let h_r = self.hus[j * na + r];
+                for c in 0..na {
+                    pi[r * na + c] += h_r * gain[j * na + c];
+                }
+                pvi[r] += h_r * feed[j];
+            }
+        }
         true
     }
 
