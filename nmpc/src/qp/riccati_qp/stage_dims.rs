@@ -14,9 +14,10 @@ pub trait StageDims: Clone + std::fmt::Debug {
     /// Augmented state size.
     fn na(&self) -> usize;
 
-    /// Stage `i` of the backward sweep for the fixed inputs in `x` (module docs of
-    /// [`super`]); `false` if the reduced Hessian `H_FF` is not positive definite. The
-    /// default runs at run-time sizes; [`FixedDims`] runs the kernel of compile-time sizes.
+    /// Stage `i` of the backward sweep for the fixed inputs in `x` (the recursion stated in
+    /// `nmpc/src/qp/riccati_qp.rs`, see [`RiccatiQp`]); `false` if the reduced Hessian
+    /// `H_FF` is not positive definite. The default runs at run-time sizes; [`FixedDims`]
+    /// runs the kernel of compile-time sizes.
     fn sweep_stage(solver: &mut RiccatiQp<Self>, i: usize, x: &[f64]) -> bool
     where
         Self: Sized,
