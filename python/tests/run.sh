@@ -16,14 +16,19 @@ bash "$root/python/tests/venv.sh"
 source "$venv/bin/activate"
 
 release=()
-cargo_profile=()
 if [ "$profile" = release ]; then
     release=(--release)
-    cargo_profile=(--release)
 fi
-# The module (extension-module feature on, set by pyproject.toml) and the CLI binary.
+# The module (extension-module feature on, set by pyproject.toml) and the CLI binary. In the
+# debug profile the binary comes from the Rust suite's build (`cargo test --workspace`, a
+# no-op after it): `cargo build --bin pamkit` alone resolves other features and would
+# rebuild the dependency tree (see the end of python/Cargo.toml).
 (cd python && maturin develop --quiet "${release[@]}")
-cargo build --quiet --bin pamkit "${cargo_profile[@]}"
+if [ "$profile" = release ]; then
+    cargo build --quiet --release --bin pamkit
+else
+    cargo test --workspace --no-run --quiet
+fi
 
 export PAMKIT_PROFILE="$profile"
 python -m pytest -q -p no:cacheprovider --basetemp="$root/target/pytest-tmp" python/tests "$@"
