@@ -13,18 +13,28 @@ set -euo pipefail
 root="$(cd "$(dirname "${BASH_SOURCE[0]}")/../.." && pwd)"
 cd "$root"
 started=$(date +%s)
-target="${CARGO_TARGET_DIR:-$root/target}/debug"
 work="$(mktemp -d)"
 trap 'rm -rf "$work"' EXIT
 
 echo "== build (cargo, dev profile)"
-# Two builds: a target filter such as `--bin pamkit` applies to every package given, so one
-# command with both would build no library of pamkit-ffi.
-cargo build --quiet -p pamkit --bin pamkit
-cargo build --quiet -p pamkit-ffi --lib
-pamkit="$target/pamkit"
+# The Rust suite's own build command (a no-op after it): `cargo build -p pamkit-ffi` alone
+# resolves the dependencies' features without the dev-dependencies and would rebuild the
+# tree (about 150 s; see the end of python/Cargo.toml). Cargo's artifact messages say where
+# the C libraries and the CLI are.
+cargo test --workspace --no-run --quiet --message-format=json-render-diagnostics \
+    >"$work/artifacts.json"
+artifact() { # PATTERN: the first artifact path ending in PATTERN
+    grep -o "\"[^\"]*$1\"" "$work/artifacts.json" | head -n 1 | tr -d '"'
+}
+shared=$(artifact '/libpamkit_ffi\.so')
+static=$(artifact '/libpamkit_ffi\.a')
+pamkit=$(artifact '/pamkit')
+for file in "$shared" "$static" "$pamkit"; do
+    [ -n "$file" ] && [ -f "$file" ] || { echo "C suite: an artifact is missing ($file)" >&2; exit 1; }
+done
+lib_dir=$(dirname "$shared")
 cflags=(-std=c99 -Wall -Wextra -Werror -pedantic -I"$root/ffi/include" -I"$root/ffi/examples")
-link=(-L"$target" -lpamkit_ffi -Wl,-rpath,"$target" -lm)
+link=(-L"$lib_dir" -lpamkit_ffi -Wl,-rpath,"$lib_dir" -lm)
 
 echo "== 1. closed_loop.c against pamkit sim (seed001, nmpc-hjb)"
 "$pamkit" export --scenario seed001 --controller nmpc-hjb --out "$work/controller.json"
@@ -42,7 +52,7 @@ cc "${cflags[@]}" -I"$work" ffi/tests/c/export_agrees.c "$work/test_law.c" \
 "$work/export_agrees" "$work/law.json" "$work/table.json"
 
 echo "== 3. bad input (static library)"
-cc "${cflags[@]}" ffi/tests/c/bad_input.c -o "$work/bad_input" "$target/libpamkit_ffi.a" \
+cc "${cflags[@]}" ffi/tests/c/bad_input.c -o "$work/bad_input" "$static" \
     -lm -lpthread -ldl
 "$work/bad_input" "$work/controller.json"
 
