@@ -8,7 +8,9 @@
 
 use pamkit_nmpc::{BoxQp, ClarabelQp, ClarabelTuning, CondensedQp, QpSolver, QpStatus};
 use proptest::prelude::*;
-use proptest::test_runner::{Config, RngAlgorithm, TestRng, TestRunner};
+
+mod common;
+use common::seeded_runner;
 
 /// A convex box QP with a planted optimum: `x*` with components at the lower bound, at the
 /// upper bound or inside, `g = -H x* + lambda` with `lambda` signed by the bound (zero inside,
@@ -72,13 +74,7 @@ fn tight() -> ClarabelTuning {
 
 #[test]
 fn box_and_clarabel_agree_on_random_box_qps_including_degenerate_ones() {
-    let config = Config {
-        cases: 200,
-        failure_persistence: None,
-        ..Config::default()
-    };
-    let rng = TestRng::from_seed(RngAlgorithm::ChaCha, &[7; 32]);
-    let mut runner = TestRunner::new_with_rng(config, rng);
+    let mut runner = seeded_runner(200, 7);
     let strategy = (
         1usize..24,
         prop::collection::vec(-1.0f64..1.0, 29),

@@ -8,7 +8,9 @@
 use nalgebra::{SMatrix, SVector};
 use pamkit_nmpc::{DiscreteModel, LineSearch, Nmpc, NmpcSettings, Regularisation, Status, Target};
 use proptest::prelude::*;
-use proptest::test_runner::{Config, RngAlgorithm, TestRng, TestRunner};
+
+mod common;
+use common::seeded_runner;
 
 /// `x_{k+1} = A x_k + B u_k`.
 #[derive(Clone, Debug)]
@@ -109,20 +111,10 @@ fn settings() -> impl Strategy<Value = NmpcSettings<2, 2>> {
         )
 }
 
-fn runner() -> TestRunner {
-    let config = Config {
-        cases: 64,
-        rng_algorithm: RngAlgorithm::ChaCha,
-        failure_persistence: None,
-        ..Config::default()
-    };
-    TestRunner::new_with_rng(config, TestRng::from_seed(RngAlgorithm::ChaCha, &[11; 32]))
-}
-
 #[test]
 fn random_stable_models_and_horizons_never_give_a_non_finite_input() {
     let states = prop::collection::vec(prop::array::uniform4(-10.0..10.0f64), 1..8);
-    runner()
+    seeded_runner(64, 11)
         .run(&(model(), settings(), states), |(model, s, samples)| {
             let mut nmpc = Nmpc::new(model.clone(), s, SVector::zeros()).unwrap();
             let mut x = SVector::from([samples[0][0], samples[0][1]]);
@@ -147,7 +139,7 @@ fn random_stable_models_and_horizons_never_give_a_non_finite_input() {
 
 #[test]
 fn a_nan_state_gives_non_finite_and_applies_the_previous_finite_sequence() {
-    runner()
+    seeded_runner(64, 11)
         .run(&(model(), settings(), 0usize..2), |(model, s, which)| {
             let mut nmpc = Nmpc::new(model, s, SVector::from([0.25, -0.5])).unwrap();
             let target = Target {

@@ -18,7 +18,9 @@ use pamkit_nmpc::{
 };
 use pamkit_poly::Scalar;
 use proptest::prelude::*;
-use proptest::test_runner::{Config, RngAlgorithm, TestRng, TestRunner};
+
+mod common;
+use common::seeded_runner;
 
 /// A pendulum with a quadratic input channel (as in qp_nmpc.rs).
 #[derive(Clone, Debug)]
@@ -168,13 +170,7 @@ fn step_blocks(
 
 #[test]
 fn stage_wise_steps_equal_the_condensed_dense_step_on_random_problems() {
-    let config = Config {
-        cases: 150,
-        failure_persistence: None,
-        ..Config::default()
-    };
-    let rng = TestRng::from_seed(RngAlgorithm::ChaCha, &[19; 32]);
-    let mut runner = TestRunner::new_with_rng(config, rng);
+    let mut runner = seeded_runner(150, 19);
     let strategy = (
         1usize..=24,
         prop::collection::vec(-1.0f64..1.0, 40),
@@ -389,13 +385,7 @@ fn random_stage_qp(h: usize, v: &[f64], rate: bool) -> (StageQp, CondensedQp) {
 
 #[test]
 fn riccati_and_sparse_clarabel_solve_random_stage_qps_condensed_here() {
-    let config = Config {
-        cases: 100,
-        failure_persistence: None,
-        ..Config::default()
-    };
-    let rng = TestRng::from_seed(RngAlgorithm::ChaCha, &[91; 32]);
-    let mut runner = TestRunner::new_with_rng(config, rng);
+    let mut runner = seeded_runner(100, 91);
     let strategy = (
         1usize..=30,
         prop::collection::vec(-1.0f64..1.0, 64),
@@ -454,13 +444,7 @@ fn riccati_and_sparse_clarabel_solve_random_stage_qps_condensed_here() {
 /// the condensed KKT conditions, with bounds active.
 #[test]
 fn fixed_and_run_time_riccati_kernels_agree_on_random_stage_qps() {
-    let config = Config {
-        cases: 100,
-        failure_persistence: None,
-        ..Config::default()
-    };
-    let rng = TestRng::from_seed(RngAlgorithm::ChaCha, &[17; 32]);
-    let mut runner = TestRunner::new_with_rng(config, rng);
+    let mut runner = seeded_runner(100, 17);
     let strategy = (1usize..=30, prop::collection::vec(-1.0f64..1.0, 64));
     let active = std::cell::Cell::new(0);
     runner
