@@ -33,7 +33,13 @@ fn main() -> Result<(), pamkit::Error> {
     };
     let schedule = Schedule::new(vec![mv(0.0, 0.0, 0.155, 4.0), mv(0.1, 1.5, 0.03, 6.5)])?;
     let penalty = run_outer_loop(&params, &schedule, 15, 600, OuterSolver::Newton)?;
-    let hard = run_outer_loop(&params, &schedule, 15, 600, OuterSolver::QpBox)?;
+    let hard = run_outer_loop(
+        &params,
+        &schedule,
+        15,
+        600,
+        OuterSolver::qp(QpBackendKind::Box),
+    )?;
     let mut sqp = outer_loop_qp_settings(QpBackendKind::Box);
     sqp.mode = QpMode::Sqp {
         iterations: 5,

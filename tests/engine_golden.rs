@@ -24,6 +24,7 @@ use pamkit::plant::integrate::FixedMethod;
 use pamkit::plant::linear_axis::LinearAxisParams;
 use pamkit::plant::simulate::{Integrator, SimOptions};
 use pamkit::plant::{RigName, RigParams};
+use pamkit_nmpc::QpBackendKind;
 use serde_json::{json, Value};
 use std::path::PathBuf;
 
@@ -208,10 +209,17 @@ fn cases() -> Vec<Case> {
         run_outer_loop(p, s, 15, OUTER_STEPS, OuterSolver::Newton).unwrap()
     };
     let qp_box = |p: &LinearAxisParams, s: &Schedule| {
-        run_outer_loop(p, s, 15, OUTER_STEPS, OuterSolver::QpBox).unwrap()
+        run_outer_loop(p, s, 15, OUTER_STEPS, OuterSolver::qp(QpBackendKind::Box)).unwrap()
     };
     let qp_clarabel = |p: &LinearAxisParams, s: &Schedule| {
-        run_outer_loop(p, s, 15, OUTER_STEPS, OuterSolver::QpClarabel).unwrap()
+        run_outer_loop(
+            p,
+            s,
+            15,
+            OUTER_STEPS,
+            OuterSolver::qp(QpBackendKind::Clarabel),
+        )
+        .unwrap()
     };
     let open = |p: &LinearAxisParams, s: &Schedule| {
         let peer = OuterSolver::Open(OpenPeerSettings::default());

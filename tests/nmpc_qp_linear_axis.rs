@@ -46,7 +46,10 @@ fn hard_bounds_hold_at_every_sample_where_the_penalty_version_stalls_at_them() {
         "penalty Newton NMPC: pressures in [{p_lo:.4}, {p_hi:.10}] bar, {} failed samples",
         penalty.failures
     );
-    for solver in [OuterSolver::QpBox, OuterSolver::QpClarabel] {
+    for solver in [
+        OuterSolver::qp(QpBackendKind::Box),
+        OuterSolver::qp(QpBackendKind::Clarabel),
+    ] {
         let run = run_outer_loop(&params, &s, 15, 600, solver.clone()).unwrap();
         assert_eq!(run.failures, 0, "{solver:?}");
         assert_eq!(run.infeasible, 0, "{solver:?}");
@@ -163,7 +166,7 @@ fn unconstrained_moves_track_like_the_newton_nmpc() {
     let params = LinearAxisParams::default();
     let s = schedule(&[(0.0, 0.0, 0.155, 4.0), (0.2, 1.0, 0.22, 4.0)]);
     let newton = run_outer_loop(&params, &s, 15, 400, OuterSolver::Newton).unwrap();
-    let qp = run_outer_loop(&params, &s, 15, 400, OuterSolver::QpBox).unwrap();
+    let qp = run_outer_loop(&params, &s, 15, 400, OuterSolver::qp(QpBackendKind::Box)).unwrap();
     assert_eq!(qp.failures, 0);
     assert_eq!(qp.mean_active_bounds, 0.0);
     let (a, b) = (

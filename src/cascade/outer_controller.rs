@@ -60,26 +60,23 @@ impl<'a> OuterController<'a> {
             reference: schedule.move_list(),
         };
         let nmpc = linear_axis_nmpc(params, settings.clone(), start.x_m, start.p_mean_pa)?;
-        let solve = match (solver, solver.qp_settings()) {
-            (_, Some(q)) => Solve::Qp(Box::new(linear_axis_qp_nmpc(
+        let solve = match solver {
+            OuterSolver::Qp(q) => Solve::Qp(Box::new(linear_axis_qp_nmpc(
                 params,
                 settings.clone(),
-                q,
+                q.clone(),
                 start.x_m,
                 start.p_mean_pa,
             )?)),
-            (OuterSolver::Open(peer), None) => {
-                Solve::Open(Box::new(OpenOuterSolver::with_settings(
-                    params,
-                    settings,
-                    *peer,
-                    start.x_m,
-                    start.p_mean_pa,
-                )?))
-            }
-            (solver, None) => Solve::Newton {
-                warm_start: *solver == OuterSolver::NewtonWarmStarted,
-            },
+            OuterSolver::Open(peer) => Solve::Open(Box::new(OpenOuterSolver::with_settings(
+                params,
+                settings,
+                *peer,
+                start.x_m,
+                start.p_mean_pa,
+            )?)),
+            OuterSolver::Newton => Solve::Newton { warm_start: false },
+            OuterSolver::NewtonWarmStarted => Solve::Newton { warm_start: true },
         };
         Ok(OuterController {
             schedule,

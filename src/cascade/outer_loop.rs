@@ -67,24 +67,15 @@ pub enum OuterSolver {
     NewtonWarmStarted,
     /// OpEn PANOC on the same merit, with the given settings.
     Open(OpenPeerSettings),
-    /// The constrained Gauss-Newton QP NMPC, dense box back end, default QP settings
-    /// ([`outer_loop_qp_settings`]).
-    QpBox,
-    /// The constrained Gauss-Newton QP NMPC, Clarabel back end, default QP settings.
-    QpClarabel,
     /// The constrained Gauss-Newton QP NMPC with the given QP settings (back end included).
     Qp(QpSettings),
 }
 
 impl OuterSolver {
-    /// The QP settings of the QP variants, `None` for the others.
-    pub fn qp_settings(&self) -> Option<QpSettings> {
-        match self {
-            OuterSolver::QpBox => Some(outer_loop_qp_settings(QpBackendKind::Box)),
-            OuterSolver::QpClarabel => Some(outer_loop_qp_settings(QpBackendKind::Clarabel)),
-            OuterSolver::Qp(q) => Some(q.clone()),
-            _ => None,
-        }
+    /// The constrained QP NMPC with `backend` and the default QP settings
+    /// ([`outer_loop_qp_settings`]).
+    pub fn qp(backend: QpBackendKind) -> OuterSolver {
+        OuterSolver::Qp(outer_loop_qp_settings(backend))
     }
 }
 

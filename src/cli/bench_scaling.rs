@@ -118,24 +118,20 @@ pub(crate) fn scaling(args: ScalingArgs) -> Result<(), Error> {
     let mut series = Vec::new();
     say!("variant               M   median us    p99 us    max us  misses  failures");
     for (name, &s) in args.variants.iter().zip(&solvers) {
-        let qp = match s {
+        let solver = match s {
+            Solver::Newton => OuterSolver::Newton,
+            Solver::Open => OuterSolver::Open(OpenPeerSettings::default()),
             Solver::Qp(kind) => match qp_settings(kind)? {
-                Some(q) => Some(q),
+                Some(q) => OuterSolver::Qp(q),
                 None => {
                     say!("{name:<20} skipped: its back end takes input bounds only");
                     continue;
                 }
             },
-            _ => None,
         };
         let mut medians = Vec::new();
         for &m in &args.horizons {
-            let solver = match s {
-                Solver::Newton => OuterSolver::Newton,
-                Solver::Open => OuterSolver::Open(OpenPeerSettings::default()),
-                Solver::Qp(_) => OuterSolver::Qp(qp.clone().expect("a qp variant has QP settings")),
-            };
-            let outer = OuterLoop::new(&params, m, args.steps, solver);
+            let outer = OuterLoop::new(&params, m, args.steps, solver.clone());
             let run = outer.run(&params, &schedule, &mut |_, _| {})?;
             let t = TimingStats::from_samples(&mut run.solve_us.clone())
                 .ok_or_else(|| Error::invalid("steps", "must be at least 1"))?;
