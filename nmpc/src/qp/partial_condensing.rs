@@ -18,6 +18,7 @@
 //! no cost and no row, so the QP in the remaining variables is the same QP: the same input
 //! steps solve it.
 
+use super::stage_qp::flag;
 use super::StageQp;
 
 /// The block layout of one QP shape and the condensed dynamics of its blocks.
@@ -43,11 +44,7 @@ impl Blocks {
         let all = !shape.bound_states.is_empty();
         let kept: Vec<bool> = (0..=h)
             .map(|p| {
-                p > 0
-                    && (p == h
-                        || all
-                        || (block > 0 && p % block == 0)
-                        || shape.costed.get(p).copied().unwrap_or(true))
+                p > 0 && (p == h || all || (block > 0 && p % block == 0) || flag(&shape.costed, p))
             })
             .collect();
         let ends: Vec<usize> = (1..=h).filter(|&p| kept[p]).collect();

@@ -23,6 +23,7 @@
 
 use super::clarabel_core::{ClarabelCore, ClarabelSetupError, Pattern};
 use super::partial_condensing::Blocks;
+use super::stage_qp::flag;
 use super::{ClarabelTuning, QpOutcome, QpSolver, StageQp};
 
 /// Where a stored entry of `P` or `A` comes from.
@@ -133,11 +134,7 @@ impl SparseClarabelQp {
                     if i > 0 && !shape.rate.is_empty() {
                         p.push(u_col[i - 1] + j, Entry::Coupling(j));
                     }
-                    let first = if shape.coupled.get(i).copied().unwrap_or(true) {
-                        0
-                    } else {
-                        j
-                    };
+                    let first = if flag(&shape.coupled, i) { 0 } else { j };
                     (first..=j).for_each(|l| p.push(u_col[i] + l, Entry::Input(i, l, j)));
                     p.end_column();
                     (0..nx).for_each(|r| a.push(bj * nx + r, Entry::NegGamma(i, r, j)));
@@ -288,10 +285,8 @@ impl QpSolver<StageQp> for SparseClarabelQp {
 /// Whether `R_i` of `qp` is diagonal on every stage the pattern stores only the diagonal of.
 fn diagonal_where_uncoupled(qp: &StageQp, coupled: &[bool]) -> bool {
     let nu = qp.nu;
-    (0..qp.horizon)
-        .filter(|&i| !coupled.get(i).copied().unwrap_or(true))
-        .all(|i| {
-            let r = &qp.r_hess[i * nu * nu..(i + 1) * nu * nu];
-            (0..nu).all(|l| (0..nu).all(|j| l == j || r[l * nu + j] == 0.0))
-        })
+    (0..qp.horizon).filter(|&i| !flag(coupled, i)).all(|i| {
+        let r = &qp.r_hess[i * nu * nu..(i + 1) * nu * nu];
+        (0..nu).all(|l| (0..nu).all(|j| l == j || r[l * nu + j] == 0.0))
+    })
 }

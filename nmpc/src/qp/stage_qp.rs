@@ -162,6 +162,13 @@ impl StageQp {
     }
 }
 
+/// Entry `i` of a shape flag ([`StageQp::costed`], [`StageQp::coupled`]); a flag the vector
+/// does not hold is `true`, the general case (a shorter vector never lets a back end drop
+/// data).
+pub(crate) fn flag(flags: &[bool], i: usize) -> bool {
+    flags.get(i).copied().unwrap_or(true)
+}
+
 /// Whether every entry is finite: an infinity or a NaN has every exponent bit set. The test
 /// ORs over the whole slice without a branch, so that it vectorises (it runs on every
 /// sample's QP data).
