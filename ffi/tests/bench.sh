@@ -5,8 +5,8 @@
 # the same samples; prints both and their difference.
 #   bash ffi/tests/bench.sh [SECONDS] [REPEATS] [PAIRS]
 # PAIRS > 1 alternates that many Rust and C processes and prints each pair and the medians:
-# one process's time moves by tenths of a microsecond with its memory layout, so one pair
-# cannot resolve 0.1 us.
+# one process's time differs from the next by tenths of a microsecond, so one pair cannot
+# resolve 0.1 us.
 # With --instructions (needs valgrind), each side runs once under callgrind instead, counting
 # the instructions executed inside the step (`ExportedController::step` in Rust,
 # `pamkit_controller_step` through the C ABI), per step: a figure that machine load does not
@@ -53,11 +53,14 @@ for ((i = 1; i <= pairs; i++)); do
     echo "$r $c" >>"$work/pairs"
     if [ "$pairs" -gt 1 ]; then echo "pair $i: rust $r us, c $c us"; fi
 done
-sort -n -k1,1 "$work/pairs" | awk '{ r[NR] = $1 } END { printf "%.4f\n", (r[int((NR + 1) / 2)] + r[int(NR / 2) + 1]) / 2 }' >"$work/rust"
-sort -n -k2,2 "$work/pairs" | awk '{ c[NR] = $2 } END { printf "%.4f\n", (c[int((NR + 1) / 2)] + c[int(NR / 2) + 1]) / 2 }' >"$work/c"
+median() { # COLUMN of the pairs file (1 Rust, 2 C)
+    sort -n -k"$1,$1" "$work/pairs" |
+        awk -v col="$1" '{ v[NR] = $col } END { printf "%.4f", (v[int((NR + 1) / 2)] + v[int(NR / 2) + 1]) / 2 }'
+}
+rust=$(median 1)
+c=$(median 2)
 what="best of $repeats in-process runs over the first $seconds s"
 if [ "$pairs" -gt 1 ]; then what="median over $pairs processes of the $what"; fi
-echo "rust step: $(cat "$work/rust") us ($what)"
-echo "c step: $(cat "$work/c") us ($what)"
-awk -v r="$(cat "$work/rust")" -v c="$(cat "$work/c")" \
-    'BEGIN { printf "C - Rust: %+.4f us per step\n", c - r }'
+echo "rust step: $rust us ($what)"
+echo "c step: $c us ($what)"
+awk -v r="$rust" -v c="$c" 'BEGIN { printf "C - Rust: %+.4f us per step\n", c - r }'

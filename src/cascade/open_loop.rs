@@ -9,7 +9,7 @@
 //! functions stepped in their own loop: their log is their output in degrees.
 
 use crate::cascade::controller::StepFn;
-use crate::cascade::engine::{run_engine, LoopSpec, Rig};
+use crate::cascade::engine::{run_engine, LoopSpec, Rig, PROGRESS_EVERY};
 use crate::cascade::ode::{drive_row, Ode};
 use crate::cascade::rigs::StateRig;
 use crate::error::{keep_log, Error};
@@ -294,9 +294,6 @@ impl DriveLabels {
         sides: ["1", "2"],
     };
 }
-
-/// Progress every this many samples of the linear arm models' loop.
-const PROGRESS_EVERY: u64 = crate::cascade::engine::PROGRESS_EVERY;
 
 /// A linear arm model open loop from rest, discretised with a zero-order hold at the sample
 /// time: log `t_s, du_v, theta_deg` (the output before the sample's input acts); a
