@@ -198,7 +198,7 @@ fn cases() -> Vec<Case> {
     for name in ScenarioName::ALL {
         let scenario = Scenario::builtin(name);
         for controller in controllers_for(&scenario) {
-            cases.push(closed_loop_case(name, controller, false));
+            cases.push(closed_loop_case(name, controller.as_str(), false));
         }
         if scenario.rig != RigName::IkerlanArm && !scenario.is_mismatch() {
             cases.push(closed_loop_case(name, "feedforward", false));

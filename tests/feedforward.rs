@@ -91,13 +91,12 @@ fn mean_force_references_track_on_the_high_speed_axis() {
         MoveShape::Polynomial(RestToRest::new(3).unwrap()),
     )
     .unwrap();
-    let scenario = Scenario {
-        name: "mean-force".into(),
-        rig: RigName::HighSpeedAxis,
-        reference: Reference::new(vec!["x_m".into(), "f_mean_n".into()], list).unwrap(),
-        duration_s: 4.5,
-        faults: Default::default(),
-    };
+    let scenario = Scenario::new(
+        "mean-force",
+        RigName::HighSpeedAxis,
+        Reference::new(vec!["x_m".into(), "f_mean_n".into()], list).unwrap(),
+        4.5,
+    );
     let params = RigParams::default_for(RigName::HighSpeedAxis);
     let r = run_feedforward(&params, &scenario, &options(&params, 4.5), &mut |_, _| {}).unwrap();
     let t = r.summary.tracking;
@@ -119,13 +118,12 @@ fn a_move_too_fast_for_the_valves_is_reported_with_time_and_quantity() {
         MoveShape::Polynomial(RestToRest::new(3).unwrap()),
     )
     .unwrap();
-    let scenario = Scenario {
-        name: "too-fast".into(),
-        rig: RigName::LinearAxis,
-        reference: Reference::new(vec!["x_m".into(), "p_mean_bar".into()], list).unwrap(),
-        duration_s: 1.0,
-        faults: Default::default(),
-    };
+    let scenario = Scenario::new(
+        "too-fast",
+        RigName::LinearAxis,
+        Reference::new(vec!["x_m".into(), "p_mean_bar".into()], list).unwrap(),
+        1.0,
+    );
     let params = RigParams::default_for(RigName::LinearAxis);
     let e =
         run_feedforward(&params, &scenario, &options(&params, 1.0), &mut |_, _| {}).unwrap_err();

@@ -4,11 +4,15 @@
 //! friction profile, the rest state and the circuit choice.
 
 use nalgebra::{DMatrix, SVector};
+use pamkit::cascade::controllers::controller_for;
 use pamkit::plant::ikerlan_arm::IkerlanArmParams;
-use pamkit::plant::ikerlan_arm_circuit::{ArmValves, FrictionProfile, SingleValveArm, TwoValveArm};
+use pamkit::plant::ikerlan_arm_circuit::{
+    ArmValves, FrictionProfile, SingleValveArm, TwoValveArm, ValveCircuit,
+};
 use pamkit::plant::ikerlan_models::IkerlanLinearModel;
 use pamkit::plant::linear_system::StateSpace;
 use pamkit::plant::model::{dual_jacobians, max_relative_mismatch, ContinuousModel};
+use pamkit::plant::{RigName, RigParams};
 
 fn single(p: &IkerlanArmParams) -> SingleValveArm {
     SingleValveArm(p.build_profiled(true).unwrap())
@@ -169,21 +173,34 @@ fn the_rest_state_balances_the_muscles_at_any_angle_in_the_range() {
 
 #[test]
 fn the_circuit_follows_the_controller_unless_the_rig_file_fixes_it() {
-    assert!(ArmValves::PerController
-        .two_valves_for("pressure-loops")
-        .unwrap());
-    assert!(!ArmValves::PerController
-        .two_valves_for("sliding-mode-observer")
-        .unwrap());
-    assert!(!ArmValves::Single.two_valves_for("pi").unwrap());
-    let e = ArmValves::Single
-        .two_valves_for("pressure-loops")
+    // The circuit each controller declares (`Controller::valve_circuit`).
+    let params = RigParams::default_for(RigName::IkerlanArm);
+    let declared = |name: &str| {
+        let c = controller_for(name, &params, 2e-3).unwrap();
+        (name.to_string(), c.valve_circuit())
+    };
+    let circuit = |valves: ArmValves, name: &str| {
+        let (name, c) = declared(name);
+        valves.circuit_for(&name, c)
+    };
+    assert_eq!(
+        circuit(ArmValves::PerController, "pressure-loops").unwrap(),
+        ValveCircuit::Two
+    );
+    for name in ["pi", "hinf", "enhanced-pid", "sliding-mode-observer"] {
+        assert_eq!(
+            circuit(ArmValves::PerController, name).unwrap(),
+            ValveCircuit::Single
+        );
+    }
+    assert_eq!(
+        circuit(ArmValves::Single, "pi").unwrap(),
+        ValveCircuit::Single
+    );
+    let e = circuit(ArmValves::Single, "pressure-loops")
         .unwrap_err()
         .to_string();
     assert!(e.contains("valves") && e.contains("single"), "{e}");
-    let e = ArmValves::Two
-        .two_valves_for("hinf")
-        .unwrap_err()
-        .to_string();
+    let e = circuit(ArmValves::Two, "hinf").unwrap_err().to_string();
     assert!(e.contains("valves") && e.contains("two"), "{e}");
 }

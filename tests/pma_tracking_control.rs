@@ -75,9 +75,9 @@ fn backstepping_lyapunov_function_decreases_outside_the_ultimate_bound() {
     let plant = CarbonellPma::new(p.clone()).unwrap();
     let scenario = Scenario {
         name: "far-start".into(),
+        initial_state: None,
         ..Scenario::builtin(ScenarioName::Seed000)
     };
-    assert!(scenario.initial_state().is_none());
     for gains in [
         BacksteppingGains::default(),
         BacksteppingGains {

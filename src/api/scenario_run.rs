@@ -4,7 +4,9 @@
 //! summary.
 
 use crate::cascade::closed_loop::run_closed_loop_streamed;
-use crate::cascade::controllers::{controller_for_scenario, controller_names, controllers_for};
+use crate::cascade::controllers::{
+    controller_for_scenario, controller_names, controller_names_of, controllers_for,
+};
 use crate::cascade::faults::Fault;
 use crate::cascade::feedforward::run_feedforward;
 use crate::cascade::scenario::{Scenario, ScenarioName};
@@ -83,7 +85,7 @@ pub fn prepare_scenario(request: &ScenarioRequest<'_>) -> Result<Scenario, Error
         scenario.faults.faults.push(fault);
     }
     let controller = request.controller;
-    let fitting = controllers_for(&scenario);
+    let fitting = controller_names_of(&controllers_for(&scenario));
     if controller_names(rig).contains(&controller) && !fitting.contains(&controller) {
         return Err(Error::invalid(
             "controller",

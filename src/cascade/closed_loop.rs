@@ -13,13 +13,14 @@ use crate::cascade::linear_arm_rig::LinearArmRig;
 use crate::cascade::linear_axis_loop::run_linear_axis;
 use crate::cascade::ode::Ode;
 use crate::cascade::rigs::{arm_rig, pma_rig};
+use crate::cascade::scenario::InitialState;
 use crate::cascade::scenario::Scenario;
 use crate::cascade::summary::{summarise, SimSummary, SummarySpec};
 use crate::error::Error;
 use crate::log::Log;
 use crate::plant::carbonell::CarbonellPma;
-use crate::plant::ikerlan_arm::{ArmModel, IkerlanArmParams};
-use crate::plant::ikerlan_arm_circuit::{SingleValveArm, TwoValveArm};
+use crate::plant::ikerlan_arm::IkerlanArmParams;
+use crate::plant::ikerlan_arm_circuit::{SingleValveArm, TwoValveArm, ValveCircuit};
 use crate::plant::simulate::SimOptions;
 use crate::plant::RigParams;
 use nalgebra::SVector;
@@ -56,6 +57,12 @@ pub fn run_closed_loop_streamed(
 ) -> Result<(ClosedLoopRun, Option<Error>), Error> {
     if let RigParams::LinearAxis(p) = params {
         options.validate()?;
+        if let Some(InitialState::State(_)) = scenario.initial_state {
+            return Err(unsupported_start(
+                "linear-axis",
+                "at rest at the reference's start",
+            ));
+        }
         let mut run = run_linear_axis(p, scenario, controller, options, stream, progress)?;
         let error = run.error.take();
         let spec = SummarySpec {
@@ -126,14 +133,15 @@ fn ode<R, const N: usize, const M: usize>(
     }
 }
 
-/// The nonlinear arm from `x0` on the valve circuit of `controller`.
+/// The nonlinear arm from `x0` on the valve circuit `declared` by the controller `name` (or
+/// the one the rig file fixes).
 fn arm_plant(
     p: &IkerlanArmParams,
     x0: SVector<f64, 4>,
-    controller: &str,
+    (name, declared): (&str, ValveCircuit),
     options: &SimOptions,
 ) -> Result<(Box<dyn Rig>, &'static str), Error> {
-    let two = p.valves.two_valves_for(controller)?;
+    let two = p.valves.circuit_for(name, declared)? == ValveCircuit::Two;
     let mut drive = p.build_profiled(!two)?;
     drive.drive.reset_hysteresis(x0[0]);
     let d = p.disturbance;
@@ -146,62 +154,112 @@ fn arm_plant(
     })
 }
 
+/// The initial outputs of `scenario`'s reference, SI.
+fn reference_start(scenario: &Scenario) -> Vec<f64> {
+    let mut y = vec![[0.0; pamkit_flatness::JET_LEN]; scenario.reference.columns().len()];
+    scenario.reference.sample_si(0.0, &mut y);
+    y.iter().map(|j| j[0]).collect()
+}
+
+/// A prescribed initial state the rig cannot start from.
+fn unsupported_start(rig: &str, what: &str) -> Error {
+    Error::invalid(
+        "initial_state",
+        format!("{rig} starts {what}; the scenario prescribes another initial state"),
+    )
+}
+
 fn plant_for(
     params: &RigParams,
     scenario: &Scenario,
-    controller: &str,
+    controller: (&str, ValveCircuit),
     options: &SimOptions,
 ) -> Result<Plant, Error> {
     let theta = ("theta_rad", "e_theta_rad", "du_v");
     Ok(match params {
         RigParams::CarbonellPma(p) => {
-            let reset = scenario
-                .initial_state()
-                .unwrap_or_else(|| vec![p.initial_contraction_m, 0.0]);
             let model = CarbonellPma::new(p.clone())?;
-            let x0 = match scenario.initial_state() {
-                Some(x) => SVector::from_column_slice(&x),
-                None => model.initial_state(),
+            let x0: Vec<f64> = match &scenario.initial_state {
+                Some(InitialState::State(x)) => x.clone(),
+                Some(InitialState::AtRestAtReference) => vec![reference_start(scenario)[0], 0.0],
+                None => model.initial_state().as_slice().to_vec(),
             };
-            let ode = ode(model, x0, options, p.disturbance);
+            if x0.len() != 2 {
+                return Err(Error::invalid(
+                    "initial_state",
+                    format!("carbonell-pma has 2 states (x, x'), got {}", x0.len()),
+                ));
+            }
+            let reset = match scenario.initial_state {
+                Some(_) => x0.clone(),
+                None => vec![p.initial_contraction_m, 0.0],
+            };
+            let ode = ode(
+                model,
+                SVector::from_column_slice(&x0),
+                options,
+                p.disturbance,
+            );
             let rig = Box::new(pma_rig(ode));
             let columns = ("x_m", "e_x_m", "u_n");
             Plant {
                 rig,
                 reset,
-                sensors: None,
+                sensors: scenario.sensors.clone(),
                 columns,
             }
         }
         RigParams::IkerlanArm(p) => {
-            let reset = match (scenario.initial_state(), scenario.arm_model()) {
-                // Seed 002 on the nonlinear arm: at rest at the reference's start.
-                (Some(x), Some(ArmModel::Nonlinear)) => {
-                    scenario.arm_params(p).rest_state(x[0])?.as_slice().to_vec()
-                }
-                (Some(x), _) => x,
-                (None, _) => p.initial_state().as_slice().to_vec(),
-            };
-            let (rig, input): (Box<dyn Rig>, _) =
-                match scenario.arm_model().unwrap_or(p.model).linear() {
-                    Some(linear) => (
-                        Box::new(LinearArmRig::new(linear, options.sample_time_s)?),
-                        "du_v",
-                    ),
-                    None => {
-                        let x0 = SVector::from_column_slice(&reset);
-                        arm_plant(&scenario.arm_params(p), x0, controller, options)?
+            let arm = scenario.arm_params(p);
+            let model = scenario.plant.arm_model().unwrap_or(p.model);
+            let (rig, reset, input): (Box<dyn Rig>, _, _) = match model.linear() {
+                Some(linear) => {
+                    if scenario.initial_state.is_some() {
+                        return Err(unsupported_start("a linear arm model", "from rest at 0"));
                     }
-                };
+                    let rig = Box::new(LinearArmRig::new(linear, options.sample_time_s)?);
+                    (rig, p.initial_state().as_slice().to_vec(), "du_v")
+                }
+                None => {
+                    let x0 = match &scenario.initial_state {
+                        Some(InitialState::State(x)) if x.len() == 4 => {
+                            SVector::from_column_slice(x)
+                        }
+                        Some(InitialState::State(x)) => {
+                            return Err(Error::invalid(
+                                "initial_state",
+                                format!(
+                                    "the nonlinear arm has 4 states (theta, theta', p_1, p_2), \
+                                     got {}",
+                                    x.len()
+                                ),
+                            ))
+                        }
+                        // Seed 002 on the nonlinear arm: at rest at the reference's start.
+                        Some(InitialState::AtRestAtReference) => {
+                            arm.rest_state(reference_start(scenario)[0])?
+                        }
+                        None => p.initial_state(),
+                    };
+                    let (rig, input) = arm_plant(&arm, x0, controller, options)?;
+                    (rig, x0.as_slice().to_vec(), input)
+                }
+            };
             let columns = (theta.0, theta.1, input);
             Plant {
                 rig,
                 reset,
-                sensors: None,
+                sensors: scenario.sensors.clone(),
                 columns,
             }
         }
         RigParams::HighSpeedAxis(p) => {
+            if let Some(InitialState::State(_)) = scenario.initial_state {
+                return Err(unsupported_start(
+                    "high-speed-axis",
+                    "at rest at the reference's start",
+                ));
+            }
             let (rig, sensors) = HighSpeedRig::new(p, scenario, options)?;
             let columns = ("z_m", "e_z_m", "u_l_v");
             Plant {
@@ -236,20 +294,14 @@ pub fn run_closed_loop(
         };
     }
     let name = controller.name().to_string();
-    let mut plant = plant_for(params, scenario, &name, options)?;
+    let declared = (name.as_str(), controller.valve_circuit());
+    let mut plant = plant_for(params, scenario, declared, options)?;
     let spec = LoopSpec {
         sensors: plant.sensors.take(),
         reset_measurement: Some(plant.reset),
         ..LoopSpec::plain(&scenario.reference, options)
     };
-    let mut run = run_engine(plant.rig.as_mut(), controller, spec, progress)?;
-    if let Some(error) = run.error.take() {
-        let log = Box::new(run.log);
-        return Err(Error::Stopped {
-            error: Box::new(error),
-            log,
-        });
-    }
+    let run = run_engine(plant.rig.as_mut(), controller, spec, progress)?.finished()?;
     let spec = SummarySpec {
         error_column: plant.columns.1,
         pressure_error_column: None,

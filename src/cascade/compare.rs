@@ -7,7 +7,7 @@
 //! steady tracking the seeds compare, not the recovery from the initial offset.
 
 use crate::cascade::closed_loop::{run_closed_loop, ClosedLoopRun};
-use crate::cascade::controllers::{controller_for_scenario, controllers_for};
+use crate::cascade::controllers::controllers_for;
 use crate::cascade::scenario::Scenario;
 use crate::error::Error;
 use crate::log::Log;
@@ -168,8 +168,8 @@ pub fn run_comparison(
     scenario: &Scenario,
     options: &SimOptions,
 ) -> Result<(Comparison, Vec<ClosedLoopRun>), Error> {
-    let names = controllers_for(scenario);
-    if names.is_empty() {
+    let ids = controllers_for(scenario);
+    if ids.is_empty() {
         return Err(Error::invalid(
             "scenario",
             format!(
@@ -180,8 +180,8 @@ pub fn run_comparison(
     }
     let mut rows = Vec::new();
     let mut runs = Vec::new();
-    for name in names {
-        let mut controller = controller_for_scenario(name, params, scenario, options, None)?;
+    for id in ids {
+        let mut controller = id.build_for_scenario(params, scenario, options, None)?;
         let run = run_closed_loop(
             params,
             scenario,
@@ -190,7 +190,7 @@ pub fn run_comparison(
             &mut |_, _| {},
         )?;
         rows.push(Row {
-            controller: (*name).into(),
+            controller: id.to_string(),
             metrics: metrics_of(&run, scenario),
         });
         runs.push(run);

@@ -4,6 +4,7 @@
 //! implementation.
 
 use crate::error::Error;
+use crate::plant::ikerlan_arm_circuit::ValveCircuit;
 use pamkit_flatness::Jet;
 
 /// What one controller step did.
@@ -52,6 +53,12 @@ pub trait Controller {
     /// budget, so that its late result is discarded and the previously planned input applied.
     /// Ignored by default.
     fn force_outer_overrun(&mut self, _on: bool) {}
+    /// The valve circuit the controller drives on a rig that offers a choice (the Ikerlan
+    /// arm: one 5/3 valve for both muscles, input `du`, or one valve per muscle, inputs
+    /// `(u_1, u_2)`); the closed loop builds the plant for it. One valve by default.
+    fn valve_circuit(&self) -> ValveCircuit {
+        ValveCircuit::Single
+    }
     /// An error that ends the run after the step that met it (a solver that cannot go on,
     /// e.g. a target it rejects): the engine stops there and reports it. `None` by default.
     fn take_error(&mut self) -> Option<Error> {

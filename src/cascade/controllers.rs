@@ -1,5 +1,6 @@
-//! The controllers by name, for a rig: what `pamkit sim --controller NAME` and
-//! `pamkit compare` build.
+//! The controller registry: the built-in controllers by typed id ([`ControllerId`], keyed by
+//! their command-line names), which fit a scenario, and building one for a rig: what
+//! `pamkit sim --controller NAME` and `pamkit compare` build.
 //!
 //! Seed 000 (`carbonell-pma`): `backstepping`, `backstepping-high-gain` (Theorem 1's gains
 //! doubled, to show the ultimate bound shrinking), `sliding-mode`, `sliding-mode-sat`,
@@ -13,10 +14,9 @@
 //! also runs `feedforward` (open loop, `crate::cascade::feedforward`).
 
 use crate::cascade::closed_loop::Controller;
-use crate::cascade::linear_axis_cascade::{
-    cascade_settings, CascadeSettings, LinearAxisCascade, CASCADE_NAMES,
-};
-use crate::cascade::scenario::Scenario;
+pub use crate::cascade::controller_id::ControllerId;
+use crate::cascade::linear_axis_cascade::{cascade_settings, CascadeSettings, LinearAxisCascade};
+use crate::cascade::scenario::{Scenario, SEED002_SAMPLE_TIME_S};
 use crate::control::arm_pressure_loops::{PressureLoopGains, PressureLoops};
 use crate::control::backstepping::{Backstepping, BacksteppingGains};
 use crate::control::enhanced_pid::{EnhancedPid, EnhancedPidGains, ENHANCED_PID_FILTER};
@@ -31,48 +31,40 @@ use crate::control::sliding_mode_observer::{
     SlidingModeObserver, SlidingModeObserverDesign, SlidingModeSpec,
 };
 use crate::error::Error;
-use crate::plant::ikerlan_arm_circuit::TWO_VALVE_CONTROLLERS;
+use crate::plant::ikerlan_arm_circuit::ValveCircuit;
 use crate::plant::ikerlan_models::IkerlanLinearModel;
 use crate::plant::simulate::SimOptions;
 use crate::plant::{RigName, RigParams};
 
-/// The controllers that fit `scenario`'s plant: on the nonlinear arm all five of seed 002
-/// (each on its own valve circuit), on the linear models (`-linear` scenarios) the four
-/// single-valve ones, `pressure-loops` having no linear model.
-pub fn controllers_for(scenario: &Scenario) -> Vec<&'static str> {
-    let linear_arm = scenario.arm_model().is_some_and(|m| m.linear().is_some());
-    controller_names(scenario.rig)
+/// The controllers that fit `scenario`'s plant, in the order of the comparison tables: every
+/// controller of its rig, except on the arm's linear models (`-linear` scenarios, whose one
+/// input is the valve voltage) those that declare two valves ([`Controller::valve_circuit`]:
+/// `pressure-loops`, which has no linear model).
+pub fn controllers_for(scenario: &Scenario) -> Vec<ControllerId> {
+    let linear_arm = scenario.rig == RigName::IkerlanArm && scenario.plant.is_linear_arm();
+    ControllerId::for_rig(scenario.rig)
         .iter()
         .copied()
-        .filter(|name| !(linear_arm && TWO_VALVE_CONTROLLERS.contains(name)))
+        .filter(|id| !(linear_arm && declares_two_valves(*id)))
         .collect()
 }
 
-/// The closed-loop controllers of each rig, in the order of the comparison tables.
-pub fn controller_names(rig: RigName) -> &'static [&'static str] {
-    match rig {
-        RigName::CarbonellPma => &[
-            "backstepping",
-            "backstepping-high-gain",
-            "sliding-mode",
-            "sliding-mode-sat",
-            "gain-scheduling",
-        ],
-        RigName::IkerlanArm => &[
-            "pi",
-            "hinf",
-            "enhanced-pid",
-            "sliding-mode-observer",
-            "pressure-loops",
-        ],
-        RigName::HighSpeedAxis => &[
-            "adaptive-backstepping-aspi",
-            "backstepping-aspi",
-            "backstepping",
-            "adaptive-backstepping-force",
-        ],
-        RigName::LinearAxis => &CASCADE_NAMES,
-    }
+/// Whether the arm controller `id`, built on the default arm, declares two valves.
+fn declares_two_valves(id: ControllerId) -> bool {
+    let params = RigParams::default_for(RigName::IkerlanArm);
+    id.build(&params, SEED002_SAMPLE_TIME_S)
+        .is_ok_and(|c| c.valve_circuit() == ValveCircuit::Two)
+}
+
+/// The command-line names of `ids`.
+pub fn controller_names_of(ids: &[ControllerId]) -> Vec<&'static str> {
+    ids.iter().map(|c| c.as_str()).collect()
+}
+
+/// The command-line names of the closed-loop controllers of `rig`, in the order of the
+/// comparison tables ([`ControllerId::for_rig`]).
+pub fn controller_names(rig: RigName) -> Vec<&'static str> {
+    controller_names_of(ControllerId::for_rig(rig))
 }
 
 /// Gains of `backstepping-high-gain`: `k1` and `k2` of the default doubled (`k2/2 t_s = 0.4`
@@ -88,10 +80,9 @@ pub fn high_gains() -> BacksteppingGains {
     }
 }
 
-/// Builds the controller `name` for the rig `params` along `scenario` with `options`: the
-/// linear axis's cascades (which preview the reference and size their records to the run;
-/// `outer_sample_time_s` overrides their 5 ms outer sample), every other rig's controllers by
-/// [`controller_for`].
+/// Builds the controller `name` for the rig `params` along `scenario` with `options`
+/// ([`ControllerId::build_for_scenario`]); an unknown name, or one of another rig, is
+/// `Error::UnknownName` listing the rig's.
 pub fn controller_for_scenario(
     name: &str,
     params: &RigParams,
@@ -99,135 +90,164 @@ pub fn controller_for_scenario(
     options: &SimOptions,
     outer_sample_time_s: Option<f64>,
 ) -> Result<Box<dyn Controller>, Error> {
-    let RigParams::LinearAxis(p) = params else {
-        return controller_for(name, params, options.sample_time_s);
-    };
-    let (name, settings) = CASCADE_NAMES
-        .iter()
-        .find(|n| **n == name)
-        .and_then(|n| cascade_settings(n).map(|s| (*n, s)))
-        .ok_or_else(|| Error::UnknownName {
-            what: "controller",
-            name: name.into(),
-            valid: std::iter::once("feedforward")
-                .chain(CASCADE_NAMES.iter().copied())
-                .collect::<Vec<_>>()
-                .join(", "),
-        })?;
-    let settings = CascadeSettings {
-        outer_sample_time_s: outer_sample_time_s.unwrap_or(settings.outer_sample_time_s),
-        ..settings
-    };
-    let mut cascade = LinearAxisCascade::new(
-        name,
-        p,
-        settings,
-        &scenario.reference,
-        options.sample_time_s,
-    )?;
-    cascade.reserve(options.steps());
-    Ok(Box::new(cascade))
+    ControllerId::parse_on(name, params.name())?.build_for_scenario(
+        params,
+        scenario,
+        options,
+        outer_sample_time_s,
+    )
 }
 
-/// Builds the controller `name` for the rig `params`, sampled every `sample_time_s`.
+/// Builds the controller `name` for the rig `params`, sampled every `sample_time_s`
+/// ([`ControllerId::build`]).
 pub fn controller_for(
     name: &str,
     params: &RigParams,
     sample_time_s: f64,
 ) -> Result<Box<dyn Controller>, Error> {
-    let unknown = |rig: RigName| Error::UnknownName {
-        what: "controller",
-        name: name.into(),
-        valid: std::iter::once("feedforward")
-            .chain(controller_names(rig).iter().copied())
-            .collect::<Vec<_>>()
-            .join(", "),
-    };
-    match params {
-        RigParams::CarbonellPma(p) => {
-            let model = PmaBounds::of(p);
-            Ok(match name {
-                "backstepping" => Box::new(Backstepping::new(
-                    name,
-                    BacksteppingGains::default(),
-                    model,
-                )?),
-                "backstepping-high-gain" => Box::new(Backstepping::new(name, high_gains(), model)?),
-                "sliding-mode" => Box::new(SlidingMode::new(name, SlidingModeGains::SIGN, model)?),
-                "sliding-mode-sat" => {
-                    Box::new(SlidingMode::new(name, SlidingModeGains::SATURATED, model)?)
-                }
-                "gain-scheduling" => Box::new(GainScheduledLqr::new(
-                    &GainScheduleSettings::default(),
-                    &model,
-                )?),
-                _ => return Err(unknown(RigName::CarbonellPma)),
-            })
-        }
-        RigParams::LinearAxis(_) => Err(Error::invalid(
-            "controller",
-            format!(
-                "{name} on linear-axis needs its scenario's reference (controller_for_scenario)"
-            ),
-        )),
-        RigParams::HighSpeedAxis(p) => {
-            // (inner loop, adaptive, ASPI compensation): Fig. 5's a), b), c) and Fig. 4's
-            // force cascade.
-            let (inner, adaptive, aspi, name) = match name {
-                "adaptive-backstepping-aspi" => (
-                    InnerLoop::Pressure,
-                    true,
-                    true,
-                    "adaptive-backstepping-aspi",
-                ),
-                "backstepping-aspi" => (InnerLoop::Pressure, false, true, "backstepping-aspi"),
-                "backstepping" => (InnerLoop::Pressure, false, false, "backstepping"),
-                "adaptive-backstepping-force" => {
-                    (InnerLoop::Force, true, true, "adaptive-backstepping-force")
-                }
-                _ => return Err(unknown(RigName::HighSpeedAxis)),
-            };
-            Ok(Box::new(Seed003Cascade::new(
-                name,
-                p,
-                inner,
-                adaptive,
-                aspi,
-                sample_time_s,
-            )?))
-        }
-        RigParams::IkerlanArm(p) => {
-            if name == "pressure-loops" {
-                return Ok(Box::new(PressureLoops::new(
-                    PressureLoopGains::SEED,
-                    p.valve,
-                )));
+    if let RigParams::LinearAxis(_) = params {
+        return Err(needs_scenario(name));
+    }
+    ControllerId::parse_on(name, params.name())?.build(params, sample_time_s)
+}
+
+/// A linear-axis cascade built without its scenario.
+fn needs_scenario(name: &str) -> Error {
+    Error::invalid(
+        "controller",
+        format!("{name} on linear-axis needs its scenario's reference (controller_for_scenario)"),
+    )
+}
+
+impl ControllerId {
+    /// Builds this controller for the rig `params` along `scenario` with `options`: the
+    /// linear axis's cascades (which preview the reference and size their records to the
+    /// run; `outer_sample_time_s` overrides their 5 ms outer sample), every other rig's
+    /// controllers by [`ControllerId::build`].
+    pub fn build_for_scenario(
+        self,
+        params: &RigParams,
+        scenario: &Scenario,
+        options: &SimOptions,
+        outer_sample_time_s: Option<f64>,
+    ) -> Result<Box<dyn Controller>, Error> {
+        let RigParams::LinearAxis(p) = params else {
+            return self.build(params, options.sample_time_s);
+        };
+        let name = self.as_str();
+        let settings = cascade_settings(name)
+            .filter(|_| self.runs_on(RigName::LinearAxis))
+            .ok_or_else(|| self.unknown_on(RigName::LinearAxis))?;
+        let settings = CascadeSettings {
+            outer_sample_time_s: outer_sample_time_s.unwrap_or(settings.outer_sample_time_s),
+            ..settings
+        };
+        let mut cascade = LinearAxisCascade::new(
+            name,
+            p,
+            settings,
+            &scenario.reference,
+            options.sample_time_s,
+        )?;
+        cascade.reserve(options.steps());
+        Ok(Box::new(cascade))
+    }
+
+    /// Builds this controller for the rig `params`, sampled every `sample_time_s` (the
+    /// linear axis's cascades need their scenario: [`ControllerId::build_for_scenario`]); a
+    /// controller of another rig is `Error::UnknownName` listing the rig's.
+    pub fn build(
+        self,
+        params: &RigParams,
+        sample_time_s: f64,
+    ) -> Result<Box<dyn Controller>, Error> {
+        use ControllerId as C;
+        let name = self.as_str();
+        let unknown = || self.unknown_on(params.name());
+        match params {
+            RigParams::CarbonellPma(p) => {
+                let model = PmaBounds::of(p);
+                Ok(match self {
+                    C::Backstepping => Box::new(Backstepping::new(
+                        name,
+                        BacksteppingGains::default(),
+                        model,
+                    )?),
+                    C::BacksteppingHighGain => {
+                        Box::new(Backstepping::new(name, high_gains(), model)?)
+                    }
+                    C::SlidingMode => {
+                        Box::new(SlidingMode::new(name, SlidingModeGains::SIGN, model)?)
+                    }
+                    C::SlidingModeSat => {
+                        Box::new(SlidingMode::new(name, SlidingModeGains::SATURATED, model)?)
+                    }
+                    C::GainScheduling => Box::new(GainScheduledLqr::new(
+                        &GainScheduleSettings::default(),
+                        &model,
+                    )?),
+                    _ => return Err(unknown()),
+                })
             }
-            if name == "enhanced-pid" {
-                return Ok(Box::new(EnhancedPid::new(
+            RigParams::LinearAxis(_) => Err(needs_scenario(name)),
+            RigParams::HighSpeedAxis(p) => {
+                // (inner loop, adaptive, ASPI compensation): Fig. 5's a), b), c) and Fig. 4's
+                // force cascade.
+                let (inner, adaptive, aspi) = match self {
+                    C::AdaptiveBacksteppingAspi => (InnerLoop::Pressure, true, true),
+                    C::BacksteppingAspi => (InnerLoop::Pressure, false, true),
+                    C::Backstepping => (InnerLoop::Pressure, false, false),
+                    C::AdaptiveBacksteppingForce => (InnerLoop::Force, true, true),
+                    _ => return Err(unknown()),
+                };
+                Ok(Box::new(Seed003Cascade::new(
+                    name,
+                    p,
+                    inner,
+                    adaptive,
+                    aspi,
+                    sample_time_s,
+                )?))
+            }
+            RigParams::IkerlanArm(p) => Ok(match self {
+                C::PressureLoops => Box::new(PressureLoops::new(PressureLoopGains::SEED, p.valve)),
+                C::EnhancedPid => Box::new(EnhancedPid::new(
                     EnhancedPidGains::SEED,
                     ENHANCED_PID_FILTER,
                     sample_time_s,
                     p.valve.full_scale_v,
-                )?));
-            }
-            if name == "sliding-mode-observer" {
-                let design = SlidingModeObserverDesign::derive(
-                    &IkerlanLinearModel::G3N.transfer_function(),
-                    &SlidingModeSpec::SEED,
-                )?;
-                return Ok(Box::new(SlidingModeObserver::new(
-                    design,
+                )?),
+                C::SlidingModeObserver => {
+                    let design = SlidingModeObserverDesign::derive(
+                        &IkerlanLinearModel::G3N.transfer_function(),
+                        &SlidingModeSpec::SEED,
+                    )?;
+                    Box::new(SlidingModeObserver::new(
+                        design,
+                        sample_time_s,
+                        p.valve.full_scale_v,
+                    )?)
+                }
+                C::Pi => {
+                    let tf = pi_transfer_function(PI_GAINS.0, PI_GAINS.1)?;
+                    Box::new(LinearController::new(name, &tf, sample_time_s)?)
+                }
+                C::Hinf => Box::new(LinearController::new(
+                    name,
+                    &hinf_transfer_function(),
                     sample_time_s,
-                    p.valve.full_scale_v,
-                )?));
-            }
-            let tf = match name {
-                "pi" => pi_transfer_function(PI_GAINS.0, PI_GAINS.1)?,
-                "hinf" => hinf_transfer_function(),
-                _ => return Err(unknown(RigName::IkerlanArm)),
-            };
-            Ok(Box::new(LinearController::new(name, &tf, sample_time_s)?))
+                )?),
+                _ => return Err(unknown()),
+            }),
+        }
+    }
+
+    /// This controller named on `rig`, where it does not run.
+    fn unknown_on(self, rig: RigName) -> Error {
+        Error::UnknownName {
+            what: "controller",
+            name: self.as_str().into(),
+            valid: ControllerId::valid_on(rig),
         }
     }
 }

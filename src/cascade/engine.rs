@@ -113,6 +113,20 @@ pub struct EngineRun {
     pub failed_steps: u64,
 }
 
+impl EngineRun {
+    /// The run if it reached its end; else `Error::Stopped` with what stopped it and the log
+    /// of every sample before.
+    pub fn finished(mut self) -> Result<EngineRun, Error> {
+        match self.error.take() {
+            Some(error) => Err(Error::Stopped {
+                error: Box::new(error),
+                log: Box::new(self.log),
+            }),
+            None => Ok(self),
+        }
+    }
+}
+
 /// The per-sample buffers, allocated before the first sample.
 struct Buffers {
     y: Vec<Jet>,

@@ -200,10 +200,19 @@ pub const RECOVERY_S: f64 = 1.0;
 /// The reports of every fault of `schedule` in `log` (columns `t_s`, `e_x_m`, `step_failed`,
 /// `outer_status`).
 pub fn fault_reports(log: &Log, schedule: &FaultSchedule) -> Vec<FaultReport> {
+    fault_reports_on(log, schedule, "e_x_m")
+}
+
+/// [`fault_reports`] with the tracking error in the column `error_column` (a user's rig).
+pub fn fault_reports_on(
+    log: &Log,
+    schedule: &FaultSchedule,
+    error_column: &str,
+) -> Vec<FaultReport> {
     let column = |name: &str| log.column(name).unwrap_or_default();
     let (t, e, failed, status) = (
         column("t_s"),
-        column("e_x_m"),
+        column(error_column),
         column("step_failed"),
         column("outer_status"),
     );

@@ -3,16 +3,17 @@
 //! forces are the plant's, hysteresis included, as the seed's strain gauges measure them), from
 //! rest at the reference's initial position and mean pressure.
 //!
-//! On `seed003-mismatch` the plant is `crate::cascade::seed003_mismatch`'s perturbed rig and
-//! the measurement passes through its sensor model (noise, 10 um encoder); the controller keeps
-//! the nominal model it was built from.
+//! On the mismatch plant (`seed003-mismatch`, `Scenario::plant`) the plant is
+//! `crate::cascade::seed003_mismatch`'s perturbed rig; the controller keeps the nominal model it
+//! was built from. The measurement passes through the scenario's sensor model, if it has one
+//! (`seed003-mismatch`'s noise and 10 um encoder).
 
 pub use crate::cascade::controller::ControllerStep;
 use crate::cascade::controller::StepFn;
 use crate::cascade::engine::{run_engine, LoopSpec, Rig};
 use crate::cascade::ode::{drive_row, Ode};
 use crate::cascade::scenario::Scenario;
-use crate::cascade::seed003_mismatch::{mismatch_plant, seed003_sensors};
+use crate::cascade::seed003_mismatch::mismatch_plant;
 use crate::error::{keep_log, Error};
 use crate::log::Log;
 use crate::plant::drive::{at_rest, AntagonisticDrive};
@@ -37,8 +38,8 @@ pub struct HighSpeedRig {
 }
 
 impl HighSpeedRig {
-    /// The plant of `scenario` (the perturbed rig on `seed003-mismatch`) at rest at the
-    /// reference's initial position and mean pressure, and its sensor model.
+    /// The plant of `scenario` (the perturbed rig on its mismatch plant) at rest at the
+    /// reference's initial position and mean pressure, and the scenario's sensor model.
     pub fn new(
         params: &HighSpeedAxisParams,
         scenario: &Scenario,
@@ -63,7 +64,7 @@ impl HighSpeedRig {
             options: *options,
             disturbance: plant_params.disturbance,
         };
-        Ok((HighSpeedRig { ode }, mismatch.then(seed003_sensors)))
+        Ok((HighSpeedRig { ode }, scenario.sensors.clone()))
     }
 }
 

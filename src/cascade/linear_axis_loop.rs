@@ -3,9 +3,10 @@
 //! reference's initial position and mean pressure (the nominal model's equilibrium pressures
 //! there).
 //!
-//! On `seed001-mismatch` the plant is `crate::cascade::seed001_mismatch`'s perturbed rig (with
-//! spool dynamics, so six states) and the measurement passes through its sensor model; the
-//! controller keeps the nominal model it was built from.
+//! On the mismatch plant (`seed001-mismatch`, `Scenario::plant`) the plant is
+//! `crate::cascade::seed001_mismatch`'s perturbed rig (with spool dynamics, so six states);
+//! the controller keeps the nominal model it was built from. The measurement passes through
+//! the scenario's sensor model, if it has one (`seed001-mismatch`'s encoder and noise).
 //!
 //! Log columns: the true state, the valve commands, the injected disturbance, the reference and
 //! the errors of both flat outputs, the measured position and velocity, then the controller's
@@ -17,13 +18,12 @@ use crate::cascade::faults::{FaultKind, FaultSchedule, MASS_FACTOR, SUPPLY_FACTO
 use crate::cascade::ode::{drive_row, Ode};
 use crate::cascade::reference::Reference;
 use crate::cascade::scenario::Scenario;
-use crate::cascade::seed001_mismatch::{mismatch_plant, seed001_sensors};
+use crate::cascade::seed001_mismatch::mismatch_plant;
 use crate::control::drive_inverse::DriveInverse;
 use crate::error::Error;
 use crate::plant::drive::at_rest;
 use crate::plant::linear_axis::LinearAxisParams;
 use crate::plant::model::{dual_jacobians, ContinuousModel};
-use crate::plant::sensors::Sensors;
 use crate::plant::simulate::SimOptions;
 use nalgebra::{SMatrix, SVector};
 use pamkit_flatness::{Jet, JET_LEN};
@@ -77,16 +77,11 @@ pub fn run_linear_axis(
         let (nominal, degraded) = (mismatch_plant(params, x0)?, mismatch_plant(&low, x0)?);
         let state = nominal.state(&x_rest);
         let mut rig = FaultyPlant::new([nominal, degraded]).ode(state, params, options);
-        let sensors = Some(seed001_sensors());
-        drive(
-            &mut rig, scenario, options, sensors, controller, stream, progress,
-        )
+        drive(&mut rig, scenario, options, controller, stream, progress)
     } else {
         let mut rig =
             FaultyPlant::new([params.build()?, low.build()?]).ode(x_rest, params, options);
-        drive(
-            &mut rig, scenario, options, None, controller, stream, progress,
-        )
+        drive(&mut rig, scenario, options, controller, stream, progress)
     }
 }
 
@@ -110,18 +105,18 @@ pub fn rest_state(
     Ok(x_rest)
 }
 
-/// The engine on the linear axis `rig`: faults, the controller's signals and the stream on.
+/// The engine on the linear axis `rig`: the scenario's sensors and faults, the controller's
+/// signals and the stream on.
 fn drive(
     rig: &mut dyn Rig,
     scenario: &Scenario,
     options: &SimOptions,
-    sensors: Option<Sensors>,
     controller: &mut dyn Controller,
     stream: Option<&Path>,
     progress: &mut dyn FnMut(u64, u64),
 ) -> Result<LinearAxisRun, Error> {
     let spec = LoopSpec {
-        sensors,
+        sensors: scenario.sensors.clone(),
         faults: Some(&scenario.faults),
         signals: true,
         stream,

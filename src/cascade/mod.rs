@@ -6,14 +6,16 @@
 //! implements once ([`rigs`]: single muscle and nonlinear arm, [`linear_arm_rig`],
 //! [`high_speed_loop`], [`linear_axis_loop`], the NMPC outer loop's carriage in
 //! [`outer_loop`] and the open-loop simulators in [`open_loop`]; the continuous ones through
-//! [`ode`]). [`closed_loop`] picks the adapter of a scenario and [`summary`] makes the
-//! summary; the outer loop's solvers are a controller in [`outer_controller`], and the
+//! [`ode`]). [`closed_loop`] picks the adapter of a scenario's typed fields ([`scenario`]),
+//! [`rig_run`] runs a user's own adapter, [`controllers`] builds the built-in controllers by
+//! their typed id ([`controller_id`]) and [`summary`] makes the summary; the outer loop's solvers are a controller in [`outer_controller`], and the
 //! open-loop input signal (also the feedforward of [`feedforward`]) is one too.
 
 pub mod cascade_settings;
 pub mod closed_loop;
 pub mod compare;
 pub mod controller;
+pub mod controller_id;
 pub mod controllers;
 pub mod effort;
 pub mod engine;
@@ -31,9 +33,11 @@ pub mod outer_controller;
 pub mod outer_loop;
 pub mod phase_compare;
 pub mod reference;
+pub mod rig_run;
 pub mod rigs;
 pub mod scenario;
 pub mod scenario_name;
+pub mod scenario_plant;
 pub mod seed001_figures;
 pub mod seed001_mismatch;
 pub mod seed003_mismatch;

@@ -36,30 +36,55 @@
 //! the single-valve controllers on the seed's linear model of the load instead (G0, G3N, G6,
 //! section III), from 0 degrees; the pressure loops have no linear model and do not run there.
 //!
+//! Each built-in says what it is in the fields of [`Scenario`] (plant, initial state, load,
+//! sensors, sample time), filled here; nothing is derived from its name, which is a label.
 //! `--reference FILE` replaces a scenario's reference (the reference CSV of DESIGN.md, or a
-//! waypoint list `.json`) and keeps its rig.
+//! waypoint list `.json`) and its duration, and keeps every other field.
 
 use crate::cascade::faults::FaultSchedule;
 use crate::cascade::reference::{Reference, Sine};
+use crate::cascade::seed001_mismatch::seed001_sensors;
+use crate::cascade::seed003_mismatch::seed003_sensors;
 use crate::cascade::setpoints::Schedule;
 use crate::cascade::waypoint_file::read_waypoint_file;
 use crate::error::Error;
 use crate::plant::ikerlan_arm::{ArmModel, IkerlanArmParams};
+use crate::plant::sensors::Sensors;
 use crate::plant::RigName;
 use pamkit_flatness::{moves_from_waypoints, MotionBounds, MoveList, MoveShape, Waypoint};
 use std::path::Path;
 
 pub use crate::cascade::scenario_name::ScenarioName;
+pub use crate::cascade::scenario_plant::{InitialState, ScenarioPlant};
 
-/// A rig, the reference of its flat outputs and how long to run.
+/// What a run is: a rig, the reference of its flat outputs, the plant and where it starts,
+/// the load, the sensors and faults, and how long (and at what sample time) to run. Every
+/// behaviour of a closed loop on it comes from these fields; `name` is only a label.
 #[derive(Clone, Debug, PartialEq)]
 pub struct Scenario {
-    /// The scenario's name (or the reference file's, once replaced).
+    /// A label for the summary and the plots (the built-in scenario's name, `builtin+file`
+    /// once `--reference` replaced its reference, or the reference file's).
     pub name: String,
     /// The rig it runs on.
     pub rig: RigName,
     /// The flat-output reference.
     pub reference: Reference,
+    /// The plant beside the rig's parameters: nominal, the seed's mismatch plant, or a fixed
+    /// arm model.
+    pub plant: ScenarioPlant,
+    /// The state a closed-loop run starts from, where the scenario prescribes one; `None`: the
+    /// rig's own start (the single muscle and the arm from their parameters' initial state,
+    /// the linear and high-speed axes always at rest at the reference's start).
+    pub initial_state: Option<InitialState>,
+    /// The load: the nonlinear arm's tip mass, kg, replacing the rig file's; `None`: the rig
+    /// file's.
+    pub tip_mass_kg: Option<f64>,
+    /// The sensor model between the plant and the controller (the mismatch scenarios' encoder
+    /// and noise); `None`: exact measurements. Used on the linear and high-speed axes.
+    pub sensors: Option<Sensors>,
+    /// The sample time the scenario is meant to run at, s (seed 002's 2 ms), where it
+    /// prescribes one; `pamkit compare` uses it unless `--sample-time-s` is given.
+    pub sample_time_s: Option<f64>,
     /// Simulated time, s.
     pub duration_s: f64,
     /// Faults injected into the run (`--fault`; none in the built-in scenarios).
@@ -98,109 +123,85 @@ pub const MEAN_PRESSURE_BOUNDS: MotionBounds = MotionBounds {
 };
 
 impl Scenario {
+    /// A scenario on `rig` along `reference` for `duration_s`, labelled `name`: the nominal
+    /// plant from the rig's own start, the rig file's load, exact sensors, no faults and no
+    /// prescribed sample time. Change the fields to say more.
+    pub fn new(name: &str, rig: RigName, reference: Reference, duration_s: f64) -> Scenario {
+        Scenario {
+            name: name.into(),
+            rig,
+            reference,
+            plant: ScenarioPlant::Nominal,
+            initial_state: None,
+            tip_mass_kg: None,
+            sensors: None,
+            sample_time_s: None,
+            duration_s,
+            faults: FaultSchedule::default(),
+        }
+    }
+
     /// The built-in scenario.
     pub fn builtin(name: ScenarioName) -> Scenario {
+        use ScenarioName as N;
+        let linear = |model| ScenarioPlant::Arm(model);
         match name {
-            ScenarioName::Seed000 => seed000(name, SEED000_FREQUENCY_HZ, 20.0),
-            ScenarioName::Seed000Slow => seed000(name, SEED000_SLOW_FREQUENCY_HZ, 40.0),
-            ScenarioName::Seed002Ramp10 | ScenarioName::Seed002Ramp10Linear => {
-                seed002_ramp(name, 0.0, 10.0, 0.5, 4.0)
-            }
-            ScenarioName::Seed002Ramp10Upper => seed002_ramp(name, 15.0, 10.0, 1.0, 4.0),
-            ScenarioName::Seed002Ramp10Middle => seed002_ramp(name, -5.0, 10.0, 1.0, 4.0),
-            ScenarioName::Seed002Ramp10Lower => seed002_ramp(name, -25.0, 10.0, 1.0, 4.0),
-            ScenarioName::Seed002Ramp40Kg0
-            | ScenarioName::Seed002Ramp40Kg3
-            | ScenarioName::Seed002Ramp40Kg6 => seed002_ramp(name, -20.0, 40.0, 0.5, 6.0),
-            ScenarioName::Seed002Ramp40Kg0Linear
-            | ScenarioName::Seed002Ramp40Kg3Linear
-            | ScenarioName::Seed002Ramp40Kg6Linear => seed002_ramp(name, 0.0, 40.0, 0.5, 6.0),
-            ScenarioName::Seed001 | ScenarioName::Seed001Mismatch => {
+            N::Seed000 => seed000(name, SEED000_FREQUENCY_HZ, 20.0),
+            N::Seed000Slow => seed000(name, SEED000_SLOW_FREQUENCY_HZ, 40.0),
+            N::Seed002Ramp10 => seed002_ramp(name, 0.0, 10.0, 0.5, 4.0),
+            N::Seed002Ramp10Upper => seed002_ramp(name, 15.0, 10.0, 1.0, 4.0),
+            N::Seed002Ramp10Middle => seed002_ramp(name, -5.0, 10.0, 1.0, 4.0),
+            N::Seed002Ramp10Lower => seed002_ramp(name, -25.0, 10.0, 1.0, 4.0),
+            N::Seed002Ramp40Kg0 => with_tip_mass(seed002_ramp(name, -20.0, 40.0, 0.5, 6.0), 0.0),
+            N::Seed002Ramp40Kg3 => with_tip_mass(seed002_ramp(name, -20.0, 40.0, 0.5, 6.0), 3.0),
+            N::Seed002Ramp40Kg6 => with_tip_mass(seed002_ramp(name, -20.0, 40.0, 0.5, 6.0), 6.0),
+            N::Seed002Ramp10Linear => seed002_linear(name, 10.0, 4.0, linear(ArmModel::G3n)),
+            N::Seed002Ramp40Kg0Linear => seed002_linear(name, 40.0, 6.0, linear(ArmModel::G0)),
+            N::Seed002Ramp40Kg3Linear => seed002_linear(name, 40.0, 6.0, linear(ArmModel::G3n)),
+            N::Seed002Ramp40Kg6Linear => seed002_linear(name, 40.0, 6.0, linear(ArmModel::G6)),
+            N::Seed001 | N::Seed001Mismatch => {
                 let schedule = Schedule::seed001_experiment();
-                Scenario {
-                    name: name.as_str().into(),
-                    rig: RigName::LinearAxis,
-                    reference: Reference::new(
-                        vec!["x_m".into(), "p_mean_bar".into()],
-                        schedule.move_list().clone(),
-                    )
-                    .expect("two outputs"),
-                    duration_s: 80.0,
-                    faults: FaultSchedule::default(),
+                let reference = Reference::new(
+                    vec!["x_m".into(), "p_mean_bar".into()],
+                    schedule.move_list().clone(),
+                )
+                .expect("two outputs");
+                let nominal = Scenario::new(name.as_str(), RigName::LinearAxis, reference, 80.0);
+                match name {
+                    N::Seed001Mismatch => Scenario {
+                        plant: ScenarioPlant::Mismatch,
+                        sensors: Some(seed001_sensors()),
+                        ..nominal
+                    },
+                    _ => nominal,
                 }
             }
-            ScenarioName::Seed003 | ScenarioName::Seed003Mismatch => Scenario {
-                name: name.as_str().into(),
-                rig: RigName::HighSpeedAxis,
-                reference: seed003_reference(),
-                duration_s: 18.0,
-                faults: FaultSchedule::default(),
-            },
+            N::Seed003 | N::Seed003Mismatch => {
+                let reference = seed003_reference();
+                let nominal = Scenario::new(name.as_str(), RigName::HighSpeedAxis, reference, 18.0);
+                match name {
+                    N::Seed003Mismatch => Scenario {
+                        plant: ScenarioPlant::Mismatch,
+                        sensors: Some(seed003_sensors()),
+                        ..nominal
+                    },
+                    _ => nominal,
+                }
+            }
         }
     }
 
-    /// The built-in scenario this one is or was made from (a scenario whose reference was
-    /// replaced by `--reference` is named `builtin+file` and keeps the built-in's plant).
-    pub fn builtin_name(&self) -> Option<ScenarioName> {
-        let base = self
-            .name
-            .split_once('+')
-            .map_or(self.name.as_str(), |(b, _)| b);
-        base.parse().ok()
-    }
-
-    /// Whether the scenario runs on a plant that differs from the controllers' model
-    /// (`seed001-mismatch`, `seed003-mismatch`, also with a replaced reference).
+    /// Whether the scenario runs on the seed's plant that differs from the controllers' model
+    /// (its `plant` is [`ScenarioPlant::Mismatch`]).
     pub fn is_mismatch(&self) -> bool {
-        matches!(
-            self.builtin_name(),
-            Some(ScenarioName::Seed001Mismatch | ScenarioName::Seed003Mismatch)
-        )
+        self.plant == ScenarioPlant::Mismatch
     }
 
-    /// The state a closed-loop run starts from when the scenario prescribes one (seed 000:
-    /// `x(0) = (1, 0)` in seed units, i.e. one unit above the sine's centre, at rest); `None`:
-    /// the reference's initial state.
-    pub fn initial_state(&self) -> Option<Vec<f64>> {
-        match self.name.parse::<ScenarioName>() {
-            Ok(ScenarioName::Seed000 | ScenarioName::Seed000Slow) => {
-                Some(vec![SEED000_CENTRE_M + SEED000_UNIT_M, 0.0])
-            }
-            Ok(n) if n.on_nonlinear_arm() => {
-                let mut y = [[0.0; pamkit_flatness::JET_LEN]; 1];
-                self.reference.sample_si(0.0, &mut y);
-                // At rest at P0 = 3 bar gauge (seed 002 section IV.D) in both muscles.
-                Some(vec![y[0][0], 0.0, 4e5, 4e5])
-            }
-            _ => None,
-        }
-    }
-
-    /// The arm model a seed 002 scenario runs on: the nonlinear arm, or with `-linear` the
-    /// linear model of its tip mass (G0, G3N or G6).
-    pub fn arm_model(&self) -> Option<ArmModel> {
-        match self.builtin_name() {
-            Some(ScenarioName::Seed002Ramp40Kg0Linear) => Some(ArmModel::G0),
-            Some(ScenarioName::Seed002Ramp10Linear | ScenarioName::Seed002Ramp40Kg3Linear) => {
-                Some(ArmModel::G3n)
-            }
-            Some(ScenarioName::Seed002Ramp40Kg6Linear) => Some(ArmModel::G6),
-            Some(n) if n.on_nonlinear_arm() => Some(ArmModel::Nonlinear),
-            _ => None,
-        }
-    }
-
-    /// The nonlinear arm's parameters for this scenario: the 40 degree ramps set their tip
-    /// mass (0, 3 or 6 kg, seed 002 Fig. 9-10), every other scenario keeps `p`'s.
+    /// The nonlinear arm's parameters for this scenario: `p` with the scenario's tip mass,
+    /// where it sets one ([`Scenario::tip_mass_kg`]).
     pub fn arm_params(&self, p: &IkerlanArmParams) -> IkerlanArmParams {
-        let tip_mass_kg = match self.builtin_name() {
-            Some(ScenarioName::Seed002Ramp40Kg0) => 0.0,
-            Some(ScenarioName::Seed002Ramp40Kg3) => 3.0,
-            Some(ScenarioName::Seed002Ramp40Kg6) => 6.0,
-            _ => p.tip_mass_kg,
-        };
         IkerlanArmParams {
-            tip_mass_kg,
+            tip_mass_kg: self.tip_mass_kg.unwrap_or(p.tip_mass_kg),
             ..p.clone()
         }
     }
@@ -215,24 +216,30 @@ impl Scenario {
         }
     }
 
-    /// The scenario with its reference replaced by the file at `path`; it runs until the last
-    /// move has ended plus [`SETTLE_AFTER_REFERENCE_S`].
+    /// The scenario with its reference replaced by the file at `path`, labelled
+    /// `name+file`; it runs until the last move has ended plus [`SETTLE_AFTER_REFERENCE_S`].
+    /// Every other field (plant, initial state, load, sensors, faults, sample time) stays.
     pub fn with_reference_file(self, path: &Path) -> Result<Scenario, Error> {
-        let mut s = Scenario::from_reference_file(self.rig, path)?;
-        s.name = format!("{}+{}", self.name, s.name);
-        Ok(s)
+        let file = Scenario::from_reference_file(self.rig, path)?;
+        Ok(Scenario {
+            name: format!("{}+{}", self.name, file.name),
+            reference: file.reference,
+            duration_s: file.duration_s,
+            ..self
+        })
     }
 
-    /// A scenario on `rig` made of the reference file at `path` alone, named after the file.
+    /// A scenario on `rig` made of the reference file at `path` alone, named after the file
+    /// (otherwise as [`Scenario::new`]).
     pub fn from_reference_file(rig: RigName, path: &Path) -> Result<Scenario, Error> {
         let reference = read_reference_for(rig, path)?;
-        Ok(Scenario {
-            name: path.display().to_string(),
-            duration_s: reference.end_s() + SETTLE_AFTER_REFERENCE_S,
-            reference,
+        let duration_s = reference.end_s() + SETTLE_AFTER_REFERENCE_S;
+        Ok(Scenario::new(
+            &path.display().to_string(),
             rig,
-            faults: FaultSchedule::default(),
-        })
+            reference,
+            duration_s,
+        ))
     }
 }
 
@@ -268,14 +275,16 @@ fn seed000(name: ScenarioName, frequency_hz: f64, duration_s: f64) -> Scenario {
         amplitude: SEED000_UNIT_M,
         frequency_hz,
     };
+    let reference = Reference::new(vec!["x".into()], hold)
+        .expect("one output")
+        .with_sine(sine);
     Scenario {
-        name: name.as_str().into(),
-        rig: RigName::CarbonellPma,
-        reference: Reference::new(vec!["x".into()], hold)
-            .expect("one output")
-            .with_sine(sine),
-        duration_s,
-        faults: FaultSchedule::default(),
+        // x(0) = (1, 0) in seed units: one unit above the sine's centre, at rest.
+        initial_state: Some(InitialState::State(vec![
+            SEED000_CENTRE_M + SEED000_UNIT_M,
+            0.0,
+        ])),
+        ..Scenario::new(name.as_str(), RigName::CarbonellPma, reference, duration_s)
     }
 }
 
@@ -290,6 +299,11 @@ fn seed002_bounds() -> MotionBounds {
     }
 }
 
+/// Seed 002's sample time, s (2 ms).
+pub const SEED002_SAMPLE_TIME_S: f64 = 2e-3;
+
+/// A seed 002 ramp on the nonlinear arm: from rest at the reference's start at the rig's
+/// initial pressure (3 bar gauge in both muscles, P0 of section IV.D), the rig file's tip mass.
 fn seed002_ramp(
     name: ScenarioName,
     from_deg: f64,
@@ -308,12 +322,35 @@ fn seed002_ramp(
         .expect("the built-in ramp is valid");
     let list = MoveList::new(vec![from], moves, MoveShape::JerkLimited(bounds.to_vec()))
         .expect("the built-in ramp is valid");
+    let reference = Reference::new(vec!["theta_rad".into()], list).expect("one output");
     Scenario {
-        name: name.as_str().into(),
-        rig: RigName::IkerlanArm,
-        reference: Reference::new(vec!["theta_rad".into()], list).expect("one output"),
-        duration_s,
-        faults: FaultSchedule::default(),
+        plant: ScenarioPlant::Arm(ArmModel::Nonlinear),
+        initial_state: Some(InitialState::AtRestAtReference),
+        sample_time_s: Some(SEED002_SAMPLE_TIME_S),
+        ..Scenario::new(name.as_str(), RigName::IkerlanArm, reference, duration_s)
+    }
+}
+
+/// A seed 002 ramp of `amplitude_deg` from 0 after 0.5 s on the linear model `plant`, from
+/// rest (the linear models' own start).
+fn seed002_linear(
+    name: ScenarioName,
+    amplitude_deg: f64,
+    duration_s: f64,
+    plant: ScenarioPlant,
+) -> Scenario {
+    Scenario {
+        plant,
+        initial_state: None,
+        ..seed002_ramp(name, 0.0, amplitude_deg, 0.5, duration_s)
+    }
+}
+
+/// `scenario` with `tip_mass_kg` at the arm's tip (seed 002 Fig. 9-10).
+fn with_tip_mass(scenario: Scenario, tip_mass_kg: f64) -> Scenario {
+    Scenario {
+        tip_mass_kg: Some(tip_mass_kg),
+        ..scenario
     }
 }
 

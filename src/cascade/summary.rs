@@ -137,6 +137,33 @@ pub fn summarise(
     options: &crate::plant::simulate::SimOptions,
     spec: SummarySpec<'_>,
 ) -> SimSummary {
+    let rig = RigColumns {
+        rig: scenario.rig.as_str(),
+        inputs: &crate::cascade::effort::rig_inputs(params),
+    };
+    summarise_rig(run, rig, scenario, controller, options, spec)
+}
+
+/// What the summary of a run on any rig names: the rig, and its input columns with their
+/// ranges `(low, high)` for the effort (`None`: no limits).
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct RigColumns<'a> {
+    /// The rig's name in the summary.
+    pub rig: &'a str,
+    /// The input columns of the log and their ranges.
+    pub inputs: &'a [(&'a str, Option<(f64, f64)>)],
+}
+
+/// [`summarise`] for a run on any rig (a built-in one or a user's `Rig`): the effort of
+/// `rig.inputs`, the rig named `rig.rig`.
+pub fn summarise_rig(
+    run: &crate::cascade::engine::EngineRun,
+    rig: RigColumns<'_>,
+    scenario: &crate::cascade::scenario::Scenario,
+    controller: &dyn crate::cascade::controller::Controller,
+    options: &crate::plant::simulate::SimOptions,
+    spec: SummarySpec<'_>,
+) -> SimSummary {
     let log = &run.log;
     let (max, rms) = error_stats(log, spec.error_column);
     let solver = match controller.outer_solves() {
@@ -151,7 +178,7 @@ pub fn summarise(
     };
     let estimate = spec.estimate_column;
     SimSummary {
-        rig: scenario.rig.as_str().into(),
+        rig: rig.rig.into(),
         scenario: scenario.name.clone(),
         controller: controller.name().into(),
         duration_s: options.duration_s,
@@ -163,7 +190,7 @@ pub fn summarise(
             mean_force_max_abs_n: None,
         },
         solver,
-        effort: crate::cascade::effort::rig_effort(log, params, options.sample_time_s),
+        effort: crate::cascade::effort::log_effort(log, rig.inputs, options.sample_time_s),
         phases: estimate.map(|d| {
             crate::cascade::motion_metrics::motion_metrics(
                 log,

@@ -13,6 +13,9 @@ use crate::plot::plot_log;
 use clap::Args;
 use std::path::PathBuf;
 
+/// Sample time of a comparison whose scenario prescribes none, s.
+const DEFAULT_SAMPLE_TIME_S: f64 = 1e-3;
+
 #[derive(Args, Debug)]
 pub(crate) struct CompareArgs {
     /// Built-in scenario: seed000, seed000-slow (carbonell-pma), seed002-ramp-10deg[-upper|
@@ -47,10 +50,10 @@ pub(crate) fn run(args: CompareArgs) -> Result<(), Error> {
         None => RigParams::default_for(scenario.rig),
     };
     let sim = params.simulator()?;
-    let sample_time_s = args.sample_time_s.unwrap_or(match scenario.rig {
-        RigName::IkerlanArm => 2e-3,
-        _ => 1e-3,
-    });
+    let sample_time_s = args
+        .sample_time_s
+        .or(scenario.sample_time_s)
+        .unwrap_or(DEFAULT_SAMPLE_TIME_S);
     let options = SimOptions {
         duration_s: args.duration.unwrap_or(scenario.duration_s),
         sample_time_s,

@@ -1,7 +1,7 @@
 //! `pamkit robustness`: closed-loop Monte Carlo over a fit's uncertainty and parameter
 //! spreads (`crate::robustness`), with `--shard K/N` and `pamkit robustness merge`.
 
-use crate::cascade::controllers::{controller_names, controllers_for};
+use crate::cascade::controllers::{controller_names, controller_names_of, controllers_for};
 use crate::cascade::scenario::Scenario;
 use crate::error::Error;
 use crate::plant::integrate::FixedMethod;
@@ -129,7 +129,7 @@ fn run_merge(args: MergeArgs) -> Result<(), Error> {
 /// The scenario `name` on `rig` with a closed-loop controller that fits it.
 fn scenario_for(rig: RigName, name: &str, controller: &str) -> Result<Scenario, Error> {
     let scenario = crate::api::scenario_run::builtin_on(rig, name)?;
-    let fitting = controllers_for(&scenario);
+    let fitting = controller_names_of(&controllers_for(&scenario));
     if !fitting.contains(&controller) {
         let known = controller_names(rig).contains(&controller);
         return Err(Error::invalid(

@@ -18,6 +18,7 @@
 //! a backward difference of the error.
 
 use crate::cascade::closed_loop::{Controller, StepStatus};
+use crate::plant::ikerlan_arm_circuit::ValveCircuit;
 use crate::plant::valve::ValveParams;
 use pamkit_flatness::Jet;
 
@@ -81,6 +82,10 @@ impl PressureLoops {
 impl Controller for PressureLoops {
     fn name(&self) -> &str {
         "pressure-loops"
+    }
+    /// One valve per muscle: each loop commands its own muscle's valve (section IV.D).
+    fn valve_circuit(&self) -> ValveCircuit {
+        ValveCircuit::Two
     }
     fn reset(&mut self, t_s: f64, measurement: &[f64]) {
         // Bumpless start: the position integral holds the measured half-difference of the

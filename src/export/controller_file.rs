@@ -14,7 +14,7 @@
 use crate::cascade::linear_axis_cascade::{
     cascade_settings, inner_loop_settings, CascadeSettings, CASCADE_NAMES,
 };
-use crate::cascade::scenario::{Scenario, ScenarioName};
+use crate::cascade::scenario::Scenario;
 use crate::control::inner_pressure_loops::{InnerPressureLoops, DEFAULT_TABLE_GRID};
 use crate::control::linear_axis_nmpc::outer_loop_settings;
 use crate::control::pressure_loop::{MuscleSide, PressureLoop, PressureLoopTable};
@@ -150,9 +150,10 @@ impl ControllerFile {
         if !scenario.faults.faults.is_empty() {
             return Err(Error::invalid("fault", "faults are not part of an export"));
         }
-        let plant = match scenario.builtin_name() {
-            Some(ScenarioName::Seed001Mismatch) => PlantKind::Seed001Mismatch,
-            _ => PlantKind::Nominal,
+        let plant = if scenario.is_mismatch() {
+            PlantKind::Seed001Mismatch
+        } else {
+            PlantKind::Nominal
         };
         let Integrator::Fixed { method, substeps } = options.integrator else {
             return Err(Error::invalid(

@@ -16,9 +16,11 @@
 //! so the single-valve arm is the two-valve drive with its commands tied ([`SingleValveArm`],
 //! input `du` in V, +-5 V full scale). Each port of the MPYE-5 has the flow of one MPYE-5 of the
 //! two-valve circuit (same valve type, seed 002 section IV.D). The two-valve circuit of the
-//! pressure loops is [`TwoValveArm`]. [`ArmValves`] (rig-file field `valves`) chooses: by default
-//! each controller runs on its own circuit as in the seed (the pressure loops on two valves,
-//! PI, enhanced PID, H-infinity and the sliding mode on one).
+//! pressure loops is [`TwoValveArm`]. Each controller declares the circuit it drives
+//! ([`ValveCircuit`], `Controller::valve_circuit`: one valve unless it says two, as the
+//! pressure loops do); [`ArmValves`] (rig-file field `valves`) chooses: by default each
+//! controller runs on the circuit it declares, as in the seed (the pressure loops on two
+//! valves, PI, enhanced PID, H-infinity and the sliding mode on one).
 //!
 //! # Friction over the range
 //!
@@ -54,40 +56,50 @@ use nalgebra::{SMatrix, SVector};
 use pamkit_poly::Scalar;
 use serde::{Deserialize, Serialize};
 
+/// The valve circuit a controller drives on a rig that offers a choice (the Ikerlan arm),
+/// declared by the controller (`Controller::valve_circuit`).
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+pub enum ValveCircuit {
+    /// One 5/3 valve for both muscles, input the command deviation `du` from neutral
+    /// ([`SingleValveArm`], seed 002 section II, the standard set-up).
+    #[default]
+    Single,
+    /// One valve per muscle, inputs `(u_1, u_2)` ([`TwoValveArm`], section IV.D).
+    Two,
+}
+
 /// Which valve circuit the nonlinear arm runs on (rig-file field `valves`).
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Serialize, Deserialize)]
 #[serde(rename_all = "kebab-case")]
 pub enum ArmValves {
-    /// As in the seed: `pressure-loops` on two valves, every other controller on one.
+    /// As in the seed: each controller on the circuit it declares (the pressure loops on two
+    /// valves, every other controller of seed 002 on one).
     #[default]
     PerController,
-    /// One MPYE-5 for both muscles (seed 002 section II, the standard set-up); the
-    /// pressure loops cannot run.
+    /// One MPYE-5 for both muscles (seed 002 section II, the standard set-up); a controller
+    /// that declares two valves cannot run.
     Single,
-    /// One valve per muscle (section IV.D); the single-valve controllers cannot run.
+    /// One valve per muscle (section IV.D); a controller that declares one valve cannot run.
     Two,
 }
 
-/// The controllers that need one valve per muscle (seed 002 section IV.D).
-pub const TWO_VALVE_CONTROLLERS: [&str; 1] = ["pressure-loops"];
-
 impl ArmValves {
-    /// Whether `controller` runs on two valves in this circuit (`false`: on one); an error
-    /// when the circuit is fixed to the one the controller cannot drive.
-    pub fn two_valves_for(self, controller: &str) -> Result<bool, Error> {
-        let needs_two = TWO_VALVE_CONTROLLERS.contains(&controller);
-        match (self, needs_two) {
-            (ArmValves::PerController, _) => Ok(needs_two),
-            (ArmValves::Single, true) => Err(Error::invalid(
+    /// The circuit the controller `name`, which declares `declared`, runs on in this setting;
+    /// an error when the rig file fixes the circuit to the other one.
+    pub fn circuit_for(self, name: &str, declared: ValveCircuit) -> Result<ValveCircuit, Error> {
+        match (self, declared) {
+            (ArmValves::PerController, c) => Ok(c),
+            (ArmValves::Single, ValveCircuit::Two) => Err(Error::invalid(
                 "valves",
-                format!("{controller} needs one valve per muscle; the rig file sets \"single\""),
+                format!("{name} needs one valve per muscle; the rig file sets \"single\""),
             )),
-            (ArmValves::Two, false) => Err(Error::invalid(
+            (ArmValves::Two, ValveCircuit::Single) => Err(Error::invalid(
                 "valves",
-                format!("{controller} drives one 5/3 valve; the rig file sets \"two\""),
+                format!("{name} drives one 5/3 valve; the rig file sets \"two\""),
             )),
-            (ArmValves::Single, false) => Ok(false),
-            (ArmValves::Two, true) => Ok(true),
+            (ArmValves::Single, ValveCircuit::Single) | (ArmValves::Two, ValveCircuit::Two) => {
+                Ok(declared)
+            }
         }
     }
 }

@@ -103,6 +103,16 @@ impl RigParams {
         }
     }
 
+    /// The rig these are the parameters of.
+    pub fn name(&self) -> RigName {
+        match self {
+            RigParams::CarbonellPma(_) => RigName::CarbonellPma,
+            RigParams::LinearAxis(_) => RigName::LinearAxis,
+            RigParams::HighSpeedAxis(_) => RigName::HighSpeedAxis,
+            RigParams::IkerlanArm(_) => RigName::IkerlanArm,
+        }
+    }
+
     /// Parses parameters of rig `name` from JSON text (every field required, unknown fields
     /// rejected) and validates them; `origin` names the source in errors.
     pub fn from_json(name: RigName, text: &str, origin: &Path) -> Result<RigParams, Error> {

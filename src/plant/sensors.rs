@@ -8,7 +8,7 @@ use rand::{RngExt, SeedableRng};
 use rand_xorshift::XorShiftRng;
 
 /// A seeded sensor model (see the module docs).
-#[derive(Clone, Debug)]
+#[derive(Clone, Debug, PartialEq)]
 pub struct Sensors {
     rng: XorShiftRng,
     /// Encoder resolution, m.
