@@ -1,8 +1,8 @@
 //! Closed loops: a [`Controller`] on a rig along a scenario, through the one engine
-//! (`crate::cascade::engine`): this module picks the rig adapter of the scenario's plant
-//! (single muscle, nonlinear arm on one or two valves, linear arm model, high-speed axis,
-//! linear axis), the initial state, what the controller is reset with and which columns the
-//! summary reads. At each sample `t_k` the controller sees the reference jets of the flat
+//! (`crate::cascade::engine`): this module picks the rig adapter of the scenario's typed
+//! plant (single muscle, nonlinear arm on the valve circuit the controller declares, linear
+//! arm model, high-speed axis, linear axis), the initial state the scenario prescribes, what
+//! the controller is reset with and which columns the summary reads. At each sample `t_k` the controller sees the reference jets of the flat
 //! outputs and the measured state `x(t_k)` (without a sample of delay), and writes the input
 //! held over `[t_k, t_k + t_s)`.
 

@@ -159,35 +159,10 @@ impl Scenario {
             N::Seed002Ramp40Kg0Linear => seed002_linear(name, 40.0, 6.0, linear(ArmModel::G0)),
             N::Seed002Ramp40Kg3Linear => seed002_linear(name, 40.0, 6.0, linear(ArmModel::G3n)),
             N::Seed002Ramp40Kg6Linear => seed002_linear(name, 40.0, 6.0, linear(ArmModel::G6)),
-            N::Seed001 | N::Seed001Mismatch => {
-                let schedule = Schedule::seed001_experiment();
-                let reference = Reference::new(
-                    vec!["x_m".into(), "p_mean_bar".into()],
-                    schedule.move_list().clone(),
-                )
-                .expect("two outputs");
-                let nominal = Scenario::new(name.as_str(), RigName::LinearAxis, reference, 80.0);
-                match name {
-                    N::Seed001Mismatch => Scenario {
-                        plant: ScenarioPlant::Mismatch,
-                        sensors: Some(seed001_sensors()),
-                        ..nominal
-                    },
-                    _ => nominal,
-                }
-            }
-            N::Seed003 | N::Seed003Mismatch => {
-                let reference = seed003_reference();
-                let nominal = Scenario::new(name.as_str(), RigName::HighSpeedAxis, reference, 18.0);
-                match name {
-                    N::Seed003Mismatch => Scenario {
-                        plant: ScenarioPlant::Mismatch,
-                        sensors: Some(seed003_sensors()),
-                        ..nominal
-                    },
-                    _ => nominal,
-                }
-            }
+            N::Seed001 => seed001(name),
+            N::Seed001Mismatch => on_mismatch(seed001(name), seed001_sensors()),
+            N::Seed003 => seed003(name),
+            N::Seed003Mismatch => on_mismatch(seed003(name), seed003_sensors()),
         }
     }
 
@@ -351,6 +326,36 @@ fn with_tip_mass(scenario: Scenario, tip_mass_kg: f64) -> Scenario {
     Scenario {
         tip_mass_kg: Some(tip_mass_kg),
         ..scenario
+    }
+}
+
+/// Seed 001's experiment on the nominal linear axis, 80 s.
+fn seed001(name: ScenarioName) -> Scenario {
+    let schedule = Schedule::seed001_experiment();
+    let reference = Reference::new(
+        vec!["x_m".into(), "p_mean_bar".into()],
+        schedule.move_list().clone(),
+    )
+    .expect("two outputs");
+    Scenario::new(name.as_str(), RigName::LinearAxis, reference, 80.0)
+}
+
+/// Seed 003's experiment on the nominal high-speed axis, 18 s.
+fn seed003(name: ScenarioName) -> Scenario {
+    Scenario::new(
+        name.as_str(),
+        RigName::HighSpeedAxis,
+        seed003_reference(),
+        18.0,
+    )
+}
+
+/// `nominal` on the seed's mismatch plant, measured through `sensors`.
+fn on_mismatch(nominal: Scenario, sensors: Sensors) -> Scenario {
+    Scenario {
+        plant: ScenarioPlant::Mismatch,
+        sensors: Some(sensors),
+        ..nominal
     }
 }
 

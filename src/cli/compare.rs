@@ -32,7 +32,8 @@ pub(crate) struct CompareArgs {
     /// Simulated time, seconds; default: the scenario's.
     #[arg(long, value_name = "SECONDS")]
     duration: Option<f64>,
-    /// Controller sample time, seconds; default 1 ms, 2 ms on the arm (seed 002 section V).
+    /// Controller sample time, seconds; default: the scenario's (2 ms on seed 002's, section
+    /// V), else 1 ms.
     #[arg(long, value_name = "SECONDS")]
     sample_time_s: Option<f64>,
     /// Comparison JSON (`{"scenario", "rows": [{"controller", "metrics"}]}`).

@@ -15,6 +15,7 @@ use crate::cascade::linear_axis_cascade::{
     cascade_settings, inner_loop_settings, CascadeSettings, CASCADE_NAMES,
 };
 use crate::cascade::scenario::Scenario;
+use crate::cascade::seed001_mismatch::seed001_sensors;
 use crate::control::inner_pressure_loops::{InnerPressureLoops, DEFAULT_TABLE_GRID};
 use crate::control::linear_axis_nmpc::outer_loop_settings;
 use crate::control::pressure_loop::{MuscleSide, PressureLoop, PressureLoopTable};
@@ -155,6 +156,16 @@ impl ControllerFile {
         } else {
             PlantKind::Nominal
         };
+        // The file's plant carries its own sensors: seed 001's on the mismatch plant, none
+        // on the nominal one.
+        let sensors = scenario.is_mismatch().then(seed001_sensors);
+        if scenario.sensors != sensors {
+            return Err(Error::invalid(
+                "sensors",
+                "an export carries seed 001's sensors on the mismatch plant and none on the \
+                 nominal one",
+            ));
+        }
         let Integrator::Fixed { method, substeps } = options.integrator else {
             return Err(Error::invalid(
                 "integrator",
