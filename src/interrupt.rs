@@ -1,28 +1,26 @@
-//! A graceful stop: after [`install`], SIGTERM or SIGINT only raises a flag, which the
-//! simulation loops read between samples ([`requested`]); they then end with
+//! A graceful stop: a front end routes SIGTERM and SIGINT (or its own stop request) to the
+//! stop flag ([`stop_flag`]; the command line does it with signal-hook), and the simulation
+//! loops read it between samples ([`requested`]); they then end with
 //! [`crate::error::Error::Interrupted`], and the caller keeps the log up to the last sample.
+//! The library installs no signal handler itself: that is the embedding program's choice.
 
-use crate::error::Error;
 use std::sync::atomic::{AtomicBool, Ordering};
 use std::sync::{Arc, OnceLock};
 
 static STOP: OnceLock<Arc<AtomicBool>> = OnceLock::new();
 
-/// Routes SIGTERM and SIGINT to the stop flag (once per process; later calls do nothing).
-pub fn install() -> Result<(), Error> {
-    if STOP.get().is_some() {
-        return Ok(());
-    }
-    let flag = Arc::new(AtomicBool::new(false));
-    for signal in [signal_hook::consts::SIGTERM, signal_hook::consts::SIGINT] {
-        signal_hook::flag::register(signal, Arc::clone(&flag))
-            .map_err(|e| Error::invalid("signal", format!("cannot install the handler: {e}")))?;
-    }
-    let _ = STOP.set(flag);
-    Ok(())
+/// The process-wide stop flag: set it (from a signal handler, another thread or
+/// [`request_stop`]) and every running simulation ends after its current sample.
+pub fn stop_flag() -> &'static Arc<AtomicBool> {
+    STOP.get_or_init(|| Arc::new(AtomicBool::new(false)))
 }
 
-/// Whether a stop was requested (never, before [`install`]).
+/// Asks every running simulation to stop after its current sample.
+pub fn request_stop() {
+    stop_flag().store(true, Ordering::Relaxed);
+}
+
+/// Whether a stop was requested (never, unless the flag was set).
 #[inline]
 pub fn requested() -> bool {
     STOP.get().is_some_and(|f| f.load(Ordering::Relaxed))

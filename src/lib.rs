@@ -44,14 +44,15 @@ pub mod cli;
 pub mod control;
 pub mod error;
 pub mod export;
+pub mod figure;
 pub mod interrupt;
 pub mod limits;
 pub mod log;
 pub mod plant;
-pub mod plot;
 pub mod robustness;
 #[cfg(test)]
 mod scratch_file;
 pub mod table;
+pub mod units;
 
 pub use error::Error;

@@ -295,7 +295,7 @@ impl Comparison {
     }
 }
 
-/// The overlay, for `crate::plot::plot_log` (one panel per unit). Runs with a feedforward
+/// The overlay, for the command line's `plot_log` (one panel per unit). Runs with a feedforward
 /// column (`u_ff_n`, the single muscle), after the transient: each run's tracking error
 /// (`e_<controller>_m`) and feedback share of the input, `u - u_ff` (`du_<controller>_n`,
 /// where chattering shows). Other runs, whole: the reference and each run's output
@@ -306,7 +306,7 @@ pub fn overlay(comparison: &Comparison, runs: &[ClosedLoopRun]) -> Log {
     };
     let column = |run: &ClosedLoopRun, name: &str| run.log.column(name).unwrap_or_default();
     let tracking = first.log.column("u_ff_n").is_some();
-    let unit = |c: &str| crate::plot::unit_of(c).to_string();
+    let unit = |c: &str| crate::units::unit_of(c).to_string();
     let (out_unit, in_unit) = (unit(first.output_column), unit(first.input_column));
     let mut columns = vec!["t_s".to_string()];
     let mut series: Vec<Vec<f64>> = Vec::new();

@@ -26,6 +26,7 @@ pub mod linear_axis_loop;
 pub mod motion_metrics;
 pub mod ode;
 pub mod open_loop;
+#[cfg(feature = "open-peer")]
 pub mod open_outer;
 pub mod outer_controller;
 pub mod outer_loop;

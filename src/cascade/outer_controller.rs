@@ -7,6 +7,7 @@
 //! divides them by the samples run).
 
 use crate::cascade::controller::{Controller, StepStatus};
+#[cfg(feature = "open-peer")]
 use crate::cascade::open_outer::OpenOuterSolver;
 use crate::cascade::outer_loop::{schedule_target, OuterLoop, OuterLoopRun, OuterSolver};
 use crate::cascade::setpoints::Schedule;
@@ -30,6 +31,7 @@ enum Solve {
     /// The constrained QP NMPC.
     Qp(Box<LinearAxisQpNmpc>),
     /// OpEn's PANOC on the same merit.
+    #[cfg(feature = "open-peer")]
     Open(Box<OpenOuterSolver>),
 }
 
@@ -68,6 +70,7 @@ impl<'a> OuterController<'a> {
                 start.x_m,
                 start.p_mean_pa,
             )?)),
+            #[cfg(feature = "open-peer")]
             OuterSolver::Open(peer) => Solve::Open(Box::new(OpenOuterSolver::with_settings(
                 params,
                 settings,
@@ -155,6 +158,7 @@ impl<'a> OuterController<'a> {
                 let ok = !info.status.is_fallback() && info.status != Status::NonFinite;
                 (u, ok, info.iterations > 0)
             }
+            #[cfg(feature = "open-peer")]
             Solve::Open(p) => p.solve(x, &target),
         };
         f.iterated.push(iterated);

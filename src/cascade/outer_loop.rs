@@ -18,6 +18,7 @@
 //! solver rejects is an error.
 
 use crate::cascade::engine::{run_engine, Clock, LoopSpec, Rig};
+#[cfg(feature = "open-peer")]
 pub use crate::cascade::open_outer::OpenOuterSolver;
 use crate::cascade::outer_controller::OuterController;
 use crate::cascade::setpoints::Schedule;
@@ -25,6 +26,7 @@ use crate::control::linear_axis_nmpc::{
     outer_loop_qp_settings, outer_loop_settings, outer_target, LinearAxisMechanics, LinearAxisNmpc,
     OUTER_SAMPLE_TIME_S,
 };
+#[cfg(feature = "open-peer")]
 use crate::control::open_peer::OpenPeerSettings;
 use crate::error::Error;
 use crate::log::Log;
@@ -65,7 +67,8 @@ pub enum OuterSolver {
     /// 2, eq. 41-43): every sample starts from the inverse dynamics' pressures along the
     /// reference (`crate::control::flat_guess::FlatGuess`) instead of the shifted sequence.
     NewtonWarmStarted,
-    /// OpEn PANOC on the same merit, with the given settings.
+    /// OpEn PANOC on the same merit, with the given settings (feature `open-peer`).
+    #[cfg(feature = "open-peer")]
     Open(OpenPeerSettings),
     /// The constrained Gauss-Newton QP NMPC with the given QP settings (back end included).
     Qp(QpSettings),

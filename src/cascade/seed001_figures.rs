@@ -23,7 +23,7 @@ const FIG4: [(&str, &str, f64); 11] = [
 ];
 
 /// The Fig. 4 signals of a linear-axis cascade log (columns of
-/// `crate::cascade::linear_axis_loop`), for `crate::plot::plot_log`.
+/// `crate::cascade::linear_axis_loop`), for the command line's `plot_log`.
 pub fn fig4_log(log: &Log) -> Result<Log, Error> {
     let column = |name: &str| {
         log.column(name)

@@ -212,7 +212,7 @@ fn nmpc(args: NmpcArgs) -> Result<(), Error> {
     };
     let schedule = Schedule::seed001_experiment();
     let budget_us = OUTER_SAMPLE_TIME_S * 1e6;
-    crate::interrupt::install()?;
+    crate::cli::signals::install()?;
     // One timed closed loop with its progress bar (a SIGINT/SIGTERM ends it early).
     let timed = |solver: OuterSolver| {
         let bar = super::sim::progress_bar(args.steps as u64);
@@ -351,7 +351,7 @@ fn nmpc(args: NmpcArgs) -> Result<(), Error> {
         if let Some(p) = &peer_run {
             series.push(("open-panoc", p.solve_us.clone()));
         }
-        crate::plot::plot_histogram(
+        crate::cli::plot::plot_histogram(
             &series,
             Some(OUTER_SAMPLE_TIME_S * 1e6),
             path,

@@ -44,7 +44,7 @@ pub(crate) fn cascade(args: CascadeArgs) -> Result<(), Error> {
     }
     crate::limits::check(&crate::limits::BENCH_RUNS, "runs", args.runs)?;
     // Every run is a simulation that stops between samples on SIGINT/SIGTERM.
-    crate::interrupt::install()?;
+    crate::cli::signals::install()?;
     let params = RigParams::default_for(RigName::LinearAxis);
     let sample_time_s = 1e-3;
     let options = SimOptions {

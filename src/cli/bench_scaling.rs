@@ -6,11 +6,11 @@
 
 use crate::cascade::outer_loop::{OuterLoop, OuterSolver};
 use crate::cascade::setpoints::Schedule;
+use crate::cli::plot::{plot_xy, XySeries, XyStyle};
 use crate::control::linear_axis_nmpc::{outer_loop_qp_settings, OUTER_SAMPLE_TIME_S};
 use crate::control::open_peer::OpenPeerSettings;
 use crate::error::Error;
 use crate::plant::linear_axis::LinearAxisParams;
-use crate::plot::{plot_xy, XySeries, XyStyle};
 use crate::table::write_atomically;
 use clap::Args;
 use pamkit_nmpc::{QpBackendKind, QpSettings, TimingStats};

@@ -5,11 +5,11 @@
 use crate::cascade::compare::{overlay, run_comparison, DisplayUnits, TRANSIENT_S};
 use crate::cascade::phase_compare::{phase_markdown, phase_overlay};
 use crate::cascade::scenario::{Scenario, ScenarioName};
+use crate::cli::plot::plot_log;
 use crate::error::Error;
 use crate::plant::integrate::FixedMethod;
 use crate::plant::simulate::{Integrator, SimOptions};
 use crate::plant::{RigName, RigParams};
-use crate::plot::plot_log;
 use clap::Args;
 use std::path::PathBuf;
 

@@ -5,8 +5,8 @@
 
 use crate::cli::fit_kinds::{fit_kind, FitOutcome, KindArgs};
 use crate::cli::fit_log::{read_log, sources, LogData};
+use crate::cli::plot::plot_xy;
 use crate::error::Error;
-use crate::plot::plot_xy;
 use crate::table::{write_atomically, LogSource};
 use clap::{Args, Subcommand};
 use pamkit_identification::{residual_autocorrelation, train_count, FitMetrics};

@@ -4,8 +4,8 @@
 
 use crate::cli::fit_kinds::{pairs, FitOutcome, KindArgs, PlotSpec};
 use crate::cli::fit_log::LogData;
+use crate::cli::plot::{XySeries, XyStyle};
 use crate::error::Error;
-use crate::plot::{XySeries, XyStyle};
 use pamkit_identification::dynamic::{fit_dynamic_hysteresis, DynamicSettings, Run};
 use pamkit_identification::FitMetrics;
 use serde_json::json;

@@ -3,8 +3,8 @@
 
 use crate::cli::fit_kinds::{pairs, FitOutcome, KindArgs, PlotSpec};
 use crate::cli::fit_log::LogData;
+use crate::cli::plot::{XySeries, XyStyle};
 use crate::error::Error;
-use crate::plot::{XySeries, XyStyle};
 use pamkit_identification::aspi::{fit_aspi, AspiSettings};
 use pamkit_identification::hysteresis::{fit_pi, HysteresisFit, PiSettings};
 use pamkit_identification::FitMetrics;

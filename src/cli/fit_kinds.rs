@@ -2,9 +2,10 @@
 //! validation score, the model file and the plot of each kind.
 
 use crate::cli::fit_log::LogData;
+use crate::cli::plot::{XySeries, XyStyle};
 use crate::error::Error;
 use crate::plant::muscle::P_ATM_PA;
-use crate::plot::{unit_of, XySeries, XyStyle};
+use crate::units::unit_of;
 use clap::Args;
 use pamkit_identification::force::{fit_force, ForceForm};
 use pamkit_identification::savgol::SavGolSettings;

@@ -11,8 +11,8 @@
 
 use crate::error::Error;
 use crate::plant::{RigName, RigParams};
-use crate::plot::unit_of;
 use crate::table::write_atomically;
+use crate::units::unit_of;
 use clap::Args;
 use serde_json::{json, Value};
 use std::path::PathBuf;

@@ -4,8 +4,8 @@
 
 use super::fit_kinds::{covariance_rows, pairs, savgol, FitOutcome, KindArgs, PlotSpec, Series3};
 use crate::cli::fit_log::LogData;
+use crate::cli::plot::{XySeries, XyStyle};
 use crate::error::Error;
-use crate::plot::{XySeries, XyStyle};
 use pamkit_identification::pma::{fit_pma, PmaSettings};
 use pamkit_identification::FitMetrics;
 use serde_json::json;

@@ -19,11 +19,11 @@ use crate::cli::fit_kinds::{
     contraction_m, gauge_pa, pairs, savgol, FitOutcome, KindArgs, PlotSpec,
 };
 use crate::cli::fit_log::LogData;
+use crate::cli::plot::{XySeries, XyStyle};
 use crate::error::Error;
 use crate::plant::muscle::{Muscle, P_ATM_PA};
 use crate::plant::valve::{Valve, ValveParams};
 use crate::plant::{RigName, RigParams};
-use crate::plot::{XySeries, XyStyle};
 use pamkit_identification::pressure::{fit_polytropic, VolumeSample};
 use pamkit_identification::separable::{
     fit_separable, SeparableFit, SeparableSettings, SeparableStatus,

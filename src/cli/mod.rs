@@ -26,10 +26,13 @@ pub(crate) mod fit_merge;
 mod fit_pma;
 mod fit_pressure;
 mod inspect;
+pub mod plot;
 mod reference;
 mod rigs;
 mod robustness;
+mod robustness_output;
 mod scenario_run;
+mod signals;
 mod sim;
 mod synth;
 

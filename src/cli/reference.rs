@@ -4,10 +4,10 @@
 
 use crate::cascade::feedforward::feedforward_for;
 use crate::cascade::scenario::{Scenario, ScenarioName};
+use crate::cli::plot::plot_log;
 use crate::error::Error;
 use crate::log::Log;
 use crate::plant::{RigName, RigParams};
-use crate::plot::plot_log;
 use clap::Args;
 use pamkit_flatness::JET_LEN;
 use std::path::PathBuf;

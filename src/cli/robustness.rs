@@ -3,12 +3,12 @@
 
 use crate::cascade::controllers::{controller_names, controllers_for};
 use crate::cascade::scenario::Scenario;
+use crate::cli::robustness_output::write_outputs;
 use crate::error::Error;
 use crate::plant::integrate::FixedMethod;
 use crate::plant::simulate::{Integrator, SimOptions};
 use crate::plant::{RigName, RigParams};
 use crate::robustness::force_fit::ForceFit;
-use crate::robustness::output::write_outputs;
 use crate::robustness::plan::SweepPlan;
 use crate::robustness::report::{merge, Report, Shard, SweepSpec};
 use crate::robustness::spread::parse_spreads;

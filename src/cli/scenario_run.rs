@@ -7,10 +7,10 @@ use crate::cascade::closed_loop::simulated_s;
 use crate::cascade::controllers::controller_names;
 use crate::cascade::seed001_figures::{fig4_log, outer_solve_times};
 use crate::cascade::summary::SimSummary;
+use crate::cli::plot::{plot_histogram, plot_log};
 use crate::error::Error;
 use crate::plant::simulate::SimOptions;
 use crate::plant::{RigName, RigParams};
-use crate::plot::{plot_histogram, plot_log};
 
 /// Controllers a scenario run accepts on `rig`.
 fn controllers(rig: &str) -> String {
@@ -59,7 +59,7 @@ pub(super) fn run(args: &SimArgs) -> Result<SimSummary, Error> {
     let started = std::time::Instant::now();
     let mut progress = |done, _| bar.set_position(done);
     let streamed = streams_log(rig, controller);
-    crate::interrupt::install()?;
+    crate::cli::signals::install()?;
     let run = run_scenario(
         &params,
         &scenario,

@@ -4,12 +4,12 @@
 use crate::api::open_loop::{
     generated, integrator_named, run_open_loop, OPEN_LOOP_DURATION_S, STEP_TIME_S,
 };
+use crate::cli::plot::plot_log;
 use crate::error::Error;
 use crate::plant::rig::SimRig;
 use crate::plant::signal::{InputSource, InputTable, Waveform};
 use crate::plant::simulate::{Integrator, SimOptions};
 use crate::plant::{RigName, RigParams};
-use crate::plot::plot_log;
 use clap::Args;
 use indicatif::{ProgressBar, ProgressStyle};
 use std::path::PathBuf;
@@ -168,7 +168,7 @@ pub(crate) fn run(args: SimArgs) -> Result<(), Error> {
     }
     let bar = progress_bar(options.steps());
     let started = std::time::Instant::now();
-    crate::interrupt::install()?;
+    crate::cli::signals::install()?;
     let run = run_open_loop(sim.as_mut(), source, &options, &mut |done, _| {
         bar.set_position(done)
     });

@@ -2,12 +2,12 @@
 //! synthesis from a polynomial-system file, the linear axis's scheduled pressure-loop table,
 //! and evaluating a law file.
 
+use crate::cli::plot::{plot_xy, XySeries, XyStyle};
 use crate::control::pressure_loop::{
     PressureLoop, PressureLoopSettings, PressureLoopTable, BAR_PA,
 };
 use crate::error::Error;
 use crate::plant::{RigName, RigParams};
-use crate::plot::{plot_xy, XySeries, XyStyle};
 use crate::table::write_atomically;
 use clap::{Args, Subcommand};
 use indicatif::{ProgressBar, ProgressStyle};

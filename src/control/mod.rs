@@ -13,6 +13,7 @@ pub mod gain_scheduled_lqr;
 pub mod inner_pressure_loops;
 pub mod linear_axis_nmpc;
 pub mod linear_controller;
+#[cfg(feature = "open-peer")]
 pub mod open_peer;
 pub mod plant_dynamics;
 pub mod pma_bounds;

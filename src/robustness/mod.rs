@@ -23,7 +23,6 @@
 pub mod figures;
 pub mod force_fit;
 pub mod mvn;
-pub mod output;
 pub mod plan;
 pub mod report;
 pub mod rng;

@@ -3,7 +3,7 @@
 //! under a `_m` header), where the fit or run would otherwise go on with numbers off by 1e3
 //! to 1e5.
 
-use crate::plot::unit_of;
+use crate::units::unit_of;
 
 /// A unit suffix, the largest magnitude a pneumatic-muscle rig can show in it, and the hint
 /// given when a value exceeds it.

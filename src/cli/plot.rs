@@ -10,7 +10,9 @@ use std::path::Path;
 use std::sync::Once;
 
 mod xy;
-pub use xy::{plot_xy, plot_xy_scaled, XySeries, XyStyle};
+pub use crate::figure::{XySeries, XyStyle};
+use crate::units::unit_of;
+pub use xy::{plot_xy, plot_xy_scaled};
 
 const FONT: &str = "pamkit-sans";
 
@@ -33,11 +35,6 @@ fn draw_legend<'a, DB: DrawingBackend + 'a, CT: plotters::coord::CoordTranslate>
         .label_font((FONT, 13).into_font())
         .draw()
         .map_err(|err| err.to_string())
-}
-
-/// The unit suffix of a column name (`p_l_bar` -> `bar`), or the whole name.
-pub fn unit_of(column: &str) -> &str {
-    column.rsplit_once('_').map_or(column, |(_, u)| u)
 }
 
 /// A human-readable axis label for a unit suffix.

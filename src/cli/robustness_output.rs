@@ -5,8 +5,8 @@
 //! (the worst sample re-run: the Fig. 4 panels of a linear-axis cascade, else its log).
 
 use crate::cascade::seed001_figures::fig4_log;
+use crate::cli::plot::{plot_log, plot_xy, XySeries, XyStyle};
 use crate::error::Error;
-use crate::plot::{plot_log, plot_xy, XySeries, XyStyle};
 use crate::robustness::plan::SweepPlan;
 use crate::robustness::report::Report;
 use crate::robustness::sweep::SweepLoop;

@@ -3,30 +3,11 @@
 
 use super::{draw_legend, render, Figure, FONT};
 use crate::error::Error;
+use crate::figure::{XySeries, XyStyle};
 use plotters::coord::ranged1d::ValueFormatter;
 use plotters::coord::Shift;
 use plotters::prelude::*;
 use std::path::Path;
-
-/// How an [`XySeries`] is drawn.
-#[derive(Clone, Copy, Debug, PartialEq, Eq)]
-pub enum XyStyle {
-    /// A polyline through the points in order (a hysteresis loop, a time series).
-    Line,
-    /// Small dots (measured against predicted).
-    Points,
-}
-
-/// One series of an x-y chart.
-#[derive(Clone, Debug)]
-pub struct XySeries {
-    /// Legend label.
-    pub label: String,
-    /// Points in drawing order.
-    pub points: Vec<(f64, f64)>,
-    /// Line or dots.
-    pub style: XyStyle,
-}
 
 struct XyChart<'a> {
     series: &'a [XySeries],
