@@ -12,10 +12,15 @@
 use crate::error::Error;
 pub use pamkit_poly::limits::{Limit, MEMORY_BUDGET_BYTES};
 
+/// Most samples one run may have: 1e8 is 28 hours at the seeds' fastest 1 kHz sampling, and
+/// a log of about 10 GB; beyond it a run is a typo (a sample time in the wrong unit), and the
+/// sample counter or the log's allocation would overflow first.
+pub const MAX_SAMPLES: f64 = 1e8;
+
 /// Samples of one simulation (`duration_s` / `sample_time_s`), [`crate::plant::simulate`].
 pub const SAMPLES: Limit = Limit {
     field: "duration_s (--duration / --sample-time)",
-    max: crate::plant::simulate::MAX_SAMPLES as u64,
+    max: MAX_SAMPLES as u64,
     unit: "samples",
     reason: "memory and time: 28 hours at the seeds' fastest 1 kHz and a log of about 10 GB; \
              beyond it the sample time is in the wrong unit",

@@ -43,6 +43,6 @@ fn every_bound_has_a_field_a_positive_limit_a_unit_and_a_reason() {
     assert_eq!(fields.len(), count, "a field is listed twice");
     assert_eq!(
         pamkit::limits::SAMPLES.max as f64,
-        pamkit::plant::simulate::MAX_SAMPLES
+        pamkit::limits::MAX_SAMPLES
     );
 }

@@ -10,10 +10,7 @@ use crate::plant::integrate::{
 use crate::plant::model::ContinuousModel;
 use nalgebra::SVector;
 
-/// Most samples one run may have: 1e8 is 28 hours at the seeds' fastest 1 kHz sampling, and
-/// a log of about 10 GB; beyond it a run is a typo (a sample time in the wrong unit), and the
-/// sample counter or the log's allocation would overflow first.
-pub const MAX_SAMPLES: f64 = 1e8;
+pub use crate::limits::MAX_SAMPLES;
 
 /// The number of samples after the initial one of a run of `duration_s` at `sample_time_s`
 /// (both already checked positive), or an error naming `duration_s` beyond [`MAX_SAMPLES`].
