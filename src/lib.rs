@@ -44,6 +44,7 @@ pub mod cli;
 pub mod control;
 pub mod error;
 pub mod export;
+pub mod fit;
 pub mod interrupt;
 pub mod limits;
 pub mod log;

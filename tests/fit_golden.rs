@@ -209,12 +209,7 @@ const FITS: &[FitCase] = &[
     FitCase {
         name: "pma",
         kind: "pma",
-        args: &[
-            "--log",
-            "tests/data/fit_golden/pma.csv",
-            "--split",
-            "0.75",
-        ],
+        args: &["--log", "tests/data/fit_golden/pma.csv", "--split", "0.75"],
     },
     FitCase {
         name: "pma-known-mass",
@@ -259,7 +254,11 @@ const MERGES: &[(&str, &str, &str)] = &[
     ("merge-pressure", "high-speed-axis", "pressure"),
     ("merge-pressure-valve", "linear-axis", "pressure-valve"),
     ("merge-pma", "carbonell-pma", "pma"),
-    ("merge-hysteresis", "high-speed-axis", "hysteresis-contraction"),
+    (
+        "merge-hysteresis",
+        "high-speed-axis",
+        "hysteresis-contraction",
+    ),
     ("merge-aspi", "high-speed-axis", "aspi-contraction"),
 ];
 
@@ -289,7 +288,9 @@ fn check(written: &Path, name: &str, diffs: &mut Vec<String>) {
     match std::fs::read(&golden) {
         Ok(recorded) if recorded == now => {}
         Ok(_) => diffs.push(format!("{name}: differs from {}", golden.display())),
-        Err(e) => diffs.push(format!("{name}: {e} (record with PAMKIT_RECORD_FIT_GOLDEN=1)")),
+        Err(e) => diffs.push(format!(
+            "{name}: {e} (record with PAMKIT_RECORD_FIT_GOLDEN=1)"
+        )),
     }
 }
 

@@ -25,33 +25,14 @@ __all__ = [
 ]
 
 
-def _flags(options: Mapping[str, Any]) -> list:
-    """The keyword options of ``fit`` as the command line's flags of ``pamkit fit KIND``:
-    ``f1_degree=3`` is ``--f1-degree 3``, ``free_weights=True`` is ``--free-weights``, a list
-    is comma separated, ``column={"input": "pressure_kpa"}`` is ``--column input=pressure_kpa``.
-    The Rust side parses them with the command line's own definitions (and names a wrong one).
-    """
-    flags = []
-    for key, value in options.items():
-        flag = "--" + key.replace("_", "-")
-        if key == "column" and isinstance(value, Mapping):
-            for role, name in value.items():
-                flags += [flag, f"{role}={name}"]
-        elif value is True:
-            flags.append(flag)
-        elif value is False or value is None:
-            continue
-        elif isinstance(value, (list, tuple)):
-            flags += [flag, ",".join(repr(v) if isinstance(v, float) else str(v) for v in value)]
-        else:
-            flags += [flag, repr(value) if isinstance(value, float) else str(value)]
-    return flags
-
-
 def fit(kind: str, data: Mapping[str, Any], validate: Optional[Mapping[str, Any]] = None, **options: Any):
     """Fits a model class (``force``, ``volume``, ``hysteresis``, ``aspi``,
     ``dynamic-hysteresis``, ``pma``, ``pressure``) to ``data``, a mapping of the kind's
     default column names to 1-D arrays (a pandas DataFrame works); returns ``(model,
     report)`` as ``pamkit fit KIND --out --report`` writes them. ``validate`` scores the fit on
-    other data with the same columns; ``options`` are the kind's command-line options."""
-    return _native.fit(kind, data, validate, _flags(options))
+    other data with the same columns. ``options`` are the fields of the Rust ``FitOptions``
+    (the kind's command-line options with ``_`` for ``-``: ``f1_degree=3``,
+    ``free_weights=True``, ``thresholds=[0.0, 50.0]``, ``column={"input": "pressure_kpa"}``);
+    they go to Rust as a dict through serde, so an option left out takes its documented
+    default and an unknown one raises ``PamkitError`` naming it."""
+    return _native.fit(kind, data, validate, options)

@@ -2,18 +2,18 @@
 //! fits of the command line, on Python values.
 
 use crate::convert::{call, column, err, from_py, invalid, log_dict, matrix, released, to_py};
-use pamkit::api::fit_columns::{fit_columns, fit_roles, merge_model};
+use pamkit::api::fit_columns::fit_columns;
 use pamkit::api::open_loop::{
     generated, integrator_named, run_open_loop, OPEN_LOOP_DURATION_S, STEP_TIME_S,
 };
 use pamkit::api::scenario_run::{prepare_scenario, run_scenario, ScenarioRequest};
+use pamkit::fit::{FitKind, FitOptions, FittedModel};
 use pamkit::plant::signal::{InputSource, InputTable, Waveform};
 use pamkit::plant::simulate::SimOptions;
 use pamkit::plant::{RigName, RigParams};
 use pamkit::Error;
 use pyo3::prelude::*;
 use pyo3::types::{PyDict, PyTuple};
-use serde_json::Value;
 use std::path::Path;
 
 fn rig_name(name: &str) -> PyResult<RigName> {
@@ -188,32 +188,40 @@ fn columns(
 }
 
 /// A fit of `kind` to the columns `data` (validated on `validate`): `(model, report)` as
-/// `pamkit fit KIND --out --report` writes them; `options` are the command line's flags.
+/// `pamkit fit KIND --out --report` writes them; `options` a dict of [`FitOptions`] fields
+/// (through serde: the fields left out take their defaults, an unknown one is an error).
 #[pyfunction]
-#[pyo3(signature = (kind, data, validate = None, options = Vec::new()))]
+#[pyo3(signature = (kind, data, validate = None, options = None))]
 pub fn fit<'py>(
     py: Python<'py>,
     kind: &str,
     data: &Bound<'py, PyAny>,
     validate: Option<&Bound<'py, PyAny>>,
-    options: Vec<String>,
+    options: Option<&Bound<'py, PyAny>>,
 ) -> PyResult<Bound<'py, PyTuple>> {
-    let (roles, _) = fit_roles(kind).map_err(err)?;
-    // The kind's default column names and the names its `--column ROLE=NAME` options give.
-    let renamed: Vec<String> = options
-        .iter()
-        .filter_map(|o| o.split_once('=').map(|(_, n)| n.to_string()))
-        .collect();
-    let keep = |n: &str| roles.iter().any(|(_, d)| *d == n) || renamed.iter().any(|r| r == n);
+    let kind: FitKind = kind.parse().map_err(err)?;
+    let options = match options {
+        Some(o) => FitOptions::from_value(from_py("options", o)?).map_err(err)?,
+        None => FitOptions::default(),
+    };
+    // The kind's default column names and the names its column renames give.
+    let keep = |n: &str| {
+        kind.roles().iter().any(|(_, d)| *d == n) || options.columns.values().any(|r| r == n)
+    };
     let train = columns("data", data, &keep)?;
     let check = validate
         .map(|v| columns("validate", v, &keep))
         .transpose()?;
-    let kind = kind.to_string();
-    let (model, report): (Value, Value) = released(py, move || {
-        fit_columns(&kind, &train, check.as_deref(), &options)
+    let result = released(py, move || {
+        fit_columns(kind, &train, check.as_deref(), &options)
     })?;
-    PyTuple::new(py, [to_py(py, &model)?, to_py(py, &report)?])
+    PyTuple::new(
+        py,
+        [
+            to_py(py, &result.model.to_json())?,
+            to_py(py, &result.report.to_json())?,
+        ],
+    )
 }
 
 /// The rig's parameters (`rig_params`, default the embedded ones) with a fitted `model` (the
@@ -230,7 +238,11 @@ pub fn merge<'py>(
     let name = rig_name(rig)?;
     let base = params(name, rig_params)?;
     let model = from_py("model", model)?;
-    let (merged, warnings) = call(|| merge_model(name, &base, &model))?;
+    let mut merged = base;
+    let warnings = call(|| {
+        let model = FittedModel::from_json(model, Path::new("model"))?;
+        merged.apply(&model)
+    })?;
     if !warnings.is_empty() {
         let text = warnings.join("; ");
         let w = py.import("warnings")?;

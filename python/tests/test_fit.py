@@ -79,7 +79,7 @@ def test_pandas_like_mapping_extra_columns_ignored():
         ("force", {"dl_m": [0.1, np.nan], "p_bar": [2.0, 3.0], "force_n": [1.0, 2.0]}, {}, "not finite"),
         ("force", {"dl_m": [[0.1]], "p_bar": [2.0], "force_n": [1.0]}, {}, "1-D"),
         ("force", {"dl_m": [0.1, 0.2], "p_bar": [2.0], "force_n": [1.0, 2.0]}, {}, "rows"),
-        ("force", {"dl_m": [0.1], "p_bar": [2.0], "force_n": [1.0]}, {"f1_degre": 3}, "--f1-degre"),
+        ("force", {"dl_m": [0.1], "p_bar": [2.0], "force_n": [1.0]}, {"f1_degre": 3}, "unknown field `f1_degre`"),
         ("hysteresis", {"input": [0.0], "output": [0.0]}, {"column": {"bogus": "x"}}, "bogus"),
     ],
 )

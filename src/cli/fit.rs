@@ -3,14 +3,15 @@
 //! report (the DESIGN.md fit-report contract) and a plot; `pamkit fit merge` writes a fitted
 //! model into a rig parameter file for `--rig-file`.
 
-use crate::cli::fit_kinds::{fit_kind, FitOutcome, KindArgs};
-use crate::cli::fit_log::{read_log, sources, LogData};
+use crate::cli::fit_kinds::KindArgs;
+use crate::cli::fit_log::{read_log, sources};
 use crate::error::Error;
+use crate::fit::{fit, FitData, FitKind};
 use crate::plot::plot_xy;
 use crate::table::{write_atomically, LogSource};
 use clap::{Args, Subcommand};
-use pamkit_identification::{residual_autocorrelation, train_count, FitMetrics};
-use serde_json::{json, Value};
+use pamkit_identification::train_count;
+use serde_json::Value;
 use std::path::{Path, PathBuf};
 
 #[derive(Subcommand, Debug)]
@@ -80,53 +81,25 @@ pub(crate) struct FitArgs {
     pub(crate) kind: KindArgs,
 }
 
-/// The kinds and their column roles with the default names (DESIGN.md).
-pub(crate) fn roles(kind: &str) -> &'static [(&'static str, &'static str)] {
-    match kind {
-        "force" => &[("dl", "dl_m"), ("p", "p_bar"), ("force", "force_n")],
-        "volume" => &[("dl", "dl_m"), ("p", "p_bar"), ("volume", "volume_m3")],
-        "hysteresis" | "aspi" => &[("input", "input"), ("output", "output")],
-        "dynamic-hysteresis" => &[("input", "input"), ("output", "output"), ("t", "time_s")],
-        "pma" => &[("t", "t_s"), ("x", "x_m"), ("u", "u_n")],
-        _ => &[
-            ("t", "t_s"),
-            ("p", "p_bar"),
-            ("dl", "dl_m"),
-            ("mdot", "mdot_kgps"),
-            ("u", "u_v"),
-        ],
-    }
-}
-
-/// Trailing roles of `roles(kind)` that a log may lack (unless renamed by `--column`): the
-/// pressure log's valve command.
-pub(crate) fn optional_roles(kind: &str) -> usize {
-    usize::from(kind == "pressure" || kind == "dynamic-hysteresis")
-}
-
 pub(crate) fn run(action: FitAction) -> Result<(), Error> {
     let (kind, args) = match action {
-        FitAction::Force(a) => ("force", a),
-        FitAction::Volume(a) => ("volume", a),
-        FitAction::Hysteresis(a) => ("hysteresis", a),
-        FitAction::Aspi(a) => ("aspi", a),
-        FitAction::DynamicHysteresis(a) => ("dynamic-hysteresis", a),
-        FitAction::Pma(a) => ("pma", a),
-        FitAction::Pressure(a) => ("pressure", a),
+        FitAction::Force(a) => (FitKind::Force, a),
+        FitAction::Volume(a) => (FitKind::Volume, a),
+        FitAction::Hysteresis(a) => (FitKind::Hysteresis, a),
+        FitAction::Aspi(a) => (FitKind::Aspi, a),
+        FitAction::DynamicHysteresis(a) => (FitKind::DynamicHysteresis, a),
+        FitAction::Pma(a) => (FitKind::Pma, a),
+        FitAction::Pressure(a) => (FitKind::Pressure, a),
         FitAction::Merge(m) => return crate::cli::fit_merge::run(*m),
     };
-    args.kind.check_sizes()?;
+    let options = args.kind.options(&args.columns)?;
+    options.validate()?;
     let logs = sources(&args.log, &args.variable, &args.mat_columns)?;
     let mut runs = logs
         .iter()
-        .map(|s| read_log(s, kind, &args.columns))
+        .map(|s| read_log(s, kind, &options.columns))
         .collect::<Result<Vec<_>, Error>>()?;
-    if runs.len() > 1
-        && !matches!(
-            kind,
-            "force" | "volume" | "hysteresis" | "aspi" | "dynamic-hysteresis"
-        )
-    {
+    if runs.len() > 1 && !kind.joint_logs() {
         return Err(Error::invalid(
             "--log",
             format!(
@@ -135,13 +108,13 @@ pub(crate) fn run(action: FitAction) -> Result<(), Error> {
             ),
         ));
     }
-    if runs.len() > 1 && matches!(kind, "hysteresis" | "aspi") {
+    if runs.len() > 1 && matches!(kind, FitKind::Hysteresis | FitKind::Aspi) {
         let n = runs.len();
         runs[0].warnings.push(format!(
             "{n} logs fitted end to end: the operators' state runs on from one log into the next"
         ));
     }
-    let full = LogData::concat(runs);
+    let full = FitData::concat(runs);
     let (train, validation) = match (&args.validate, args.split) {
         (Some(path), _) => {
             let source = LogSource {
@@ -149,9 +122,9 @@ pub(crate) fn run(action: FitAction) -> Result<(), Error> {
                 variable: args.validate_variable.clone(),
                 columns: logs[0].columns.clone(),
             };
-            (full, Some(read_log(&source, kind, &args.columns)?))
+            (full, Some(read_log(&source, kind, &options.columns)?))
         }
-        (None, Some(_)) if !full.parts.is_empty() && kind == "dynamic-hysteresis" => {
+        (None, Some(_)) if !full.parts.is_empty() && kind == FitKind::DynamicHysteresis => {
             return Err(Error::invalid(
                 "--split",
                 "splits one log; with several --log, validate on another with --validate",
@@ -179,16 +152,17 @@ pub(crate) fn run(action: FitAction) -> Result<(), Error> {
     {
         eprintln!("warning: {w}");
     }
-    let (outcome, report) = fit_and_report(kind, &args.kind, &train, validation.as_ref())?;
-    write_json(&args.out, &outcome.model)?;
-    write_json(&args.report, &report)?;
+    let result = fit(kind, &options, &train, validation.as_ref())?;
+    write_json(&args.out, &result.model.to_json())?;
+    let report = &result.report;
+    write_json(&args.report, &report.to_json())?;
     say!(
         "{kind}: {} samples, NRMSE {:.4}, fit {:.2} %, R^2 {:.5}{}",
-        outcome.metrics.samples,
-        outcome.metrics.nrmse,
-        outcome.metrics.fit_percent,
-        outcome.metrics.r2,
-        outcome
+        report.samples,
+        report.nrmse,
+        report.fit_percent,
+        report.r2,
+        report
             .validation
             .as_ref()
             .map_or(String::new(), |v| format!(
@@ -198,61 +172,11 @@ pub(crate) fn run(action: FitAction) -> Result<(), Error> {
     );
     say!("wrote {} and {}", args.out.display(), args.report.display());
     if let Some(plot) = &args.plot {
-        let p = &outcome.plot;
+        let p = &result.plot;
         plot_xy(&p.series, plot, &p.title, &p.x_label, &p.y_label)?;
         say!("wrote {}", plot.display());
     }
     Ok(())
-}
-
-/// Fits `kind` to `train` (scored on `validation` too) and builds the fit report: the step
-/// that `pamkit fit KIND` and [`crate::api::fit_columns`] share.
-pub(crate) fn fit_and_report(
-    kind: &str,
-    options: &KindArgs,
-    train: &LogData,
-    validation: Option<&LogData>,
-) -> Result<(FitOutcome, Value), Error> {
-    let outcome = fit_kind(kind, options, train, validation)?;
-    let report = report_json(kind, train, validation, &outcome);
-    Ok((outcome, report))
-}
-
-/// The fit report (DESIGN.md contract plus uncertainty and diagnostics).
-fn report_json(kind: &str, train: &LogData, validation: Option<&LogData>, o: &FitOutcome) -> Value {
-    let m: &FitMetrics = &o.metrics;
-    let acf = residual_autocorrelation(&o.residuals, 10);
-    let validation = match (&o.validation, validation) {
-        (Some(v), Some(log)) => json!({
-            "log": log.label,
-            "samples": v.samples,
-            "nrmse": v.nrmse,
-            "fit_percent": v.fit_percent,
-            "r2": v.r2,
-            "rmse": v.rmse,
-        }),
-        _ => Value::Null,
-    };
-    json!({
-        "kind": kind,
-        "log": train.label,
-        "columns": train.names,
-        "samples": m.samples,
-        "nrmse": m.nrmse,
-        "fit_percent": m.fit_percent,
-        "r2": m.r2,
-        "rmse": m.rmse,
-        "coefficient_names": o.names,
-        "coefficients": o.coefficients,
-        "std_errors": o.std_errors,
-        "covariance": if o.covariance.is_empty() { Value::Null } else { json!(o.covariance) },
-        "condition_number": o.condition,
-        "residual_autocorrelation": acf,
-        "autocorrelation_band_95": 1.96 / (o.residuals.len().max(1) as f64).sqrt(),
-        "solver": o.solver,
-        "warnings": train.warnings.iter().chain(o.warnings.iter()).collect::<Vec<_>>(),
-        "validation": validation,
-    })
 }
 
 fn write_json(path: &Path, value: &Value) -> Result<(), Error> {

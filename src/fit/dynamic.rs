@@ -2,16 +2,16 @@
 //! `pamkit_identification::dynamic` fitted to one or more runs jointly (each run's states start
 //! afresh), scored in free run on the validation log, plotted over time.
 
-use crate::cli::fit_kinds::{pairs, FitOutcome, KindArgs, PlotSpec};
-use crate::cli::fit_log::LogData;
 use crate::error::Error;
+use crate::fit::outcome::{pairs, FitPlot, Outcome};
+use crate::fit::{FitData, FitOptions, FittedModel};
 use crate::plot::{XySeries, XyStyle};
 use pamkit_identification::dynamic::{fit_dynamic_hysteresis, DynamicSettings, Run};
 use pamkit_identification::FitMetrics;
 use serde_json::json;
 
 /// The sample time of a run: its time column's mean step (role 2), else `--sample-time-s`.
-fn sample_time(log: &LogData, args: &KindArgs) -> Result<f64, Error> {
+fn sample_time(log: &FitData, args: &FitOptions) -> Result<f64, Error> {
     match (log.dt, args.sample_time_s) {
         (Some(dt), _) => Ok(dt),
         (None, Some(dt)) if dt > 0.0 && dt.is_finite() => Ok(dt),
@@ -28,11 +28,11 @@ fn sample_time(log: &LogData, args: &KindArgs) -> Result<f64, Error> {
 
 /// Fits the model on `runs` (jointly), scores `validation` in free run.
 pub(crate) fn fit(
-    args: &KindArgs,
-    train: &LogData,
-    validation: Option<&LogData>,
-) -> Result<FitOutcome, Error> {
-    let runs: Vec<&LogData> = if train.parts.is_empty() {
+    args: &FitOptions,
+    train: &FitData,
+    validation: Option<&FitData>,
+) -> Result<Outcome, Error> {
+    let runs: Vec<&FitData> = if train.parts.is_empty() {
         vec![train]
     } else {
         train.parts.iter().map(|(_, p)| p).collect()
@@ -73,8 +73,12 @@ pub(crate) fn fit(
     };
     let cubic = fit_dynamic_hysteresis(&series, dt, &cubic).map_err(|e| train.fit_error(e))?;
     let poles = fit.model.poles();
-    let model = json!({"kind": "dynamic-hysteresis", "input_column": runs[0].names[0],
-        "output_column": runs[0].names[1], "dynamic": fit.model, "poles": poles});
+    let model = FittedModel::DynamicHysteresis {
+        input_column: runs[0].names[0].clone(),
+        output_column: runs[0].names[1].clone(),
+        dynamic: fit.model.clone(),
+        poles: poles.clone(),
+    };
     let vhat = validation.map(|v| fit.model.simulate(v.col(0)));
     let vmetrics = match (validation, &vhat) {
         (Some(v), Some(h)) => {
@@ -82,7 +86,7 @@ pub(crate) fn fit(
         }
         _ => None,
     };
-    let t = |log: &LogData| -> Vec<f64> {
+    let t = |log: &FitData| -> Vec<f64> {
         let d = log.dt.unwrap_or(dt);
         (0..log.len()).map(|k| k as f64 * d).collect()
     };
@@ -117,7 +121,7 @@ pub(crate) fn fit(
             style: XyStyle::Line,
         });
     }
-    Ok(FitOutcome {
+    Ok(Outcome {
         model,
         metrics: fit.metrics,
         validation: vmetrics,
@@ -132,7 +136,7 @@ pub(crate) fn fit(
                        "runs": runs.len(), "sample_time_s": dt, "poles": poles,
                        "free_run": "no output feedback: the fitted values are the free-run simulation"}),
         warnings: Vec::new(),
-        plot: PlotSpec {
+        plot: FitPlot {
             series: plot,
             title: format!("dynamic hysteresis: {} over time, free run", first.names[1]),
             x_label: "t, s".into(),

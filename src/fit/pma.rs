@@ -2,19 +2,20 @@
 //! of seed 000 eq. 1-3 from a motion log (`pamkit_identification::pma`), its validation
 //! score and model file.
 
-use super::fit_kinds::{covariance_rows, pairs, savgol, FitOutcome, KindArgs, PlotSpec, Series3};
-use crate::cli::fit_log::LogData;
 use crate::error::Error;
+use crate::fit::outcome::{covariance_rows, pairs, savgol, FitPlot, Outcome, Series3};
+use crate::fit::{FitData, FitOptions, FittedModel};
 use crate::plot::{XySeries, XyStyle};
 use pamkit_identification::pma::{fit_pma, PmaSettings};
 use pamkit_identification::FitMetrics;
 use serde_json::json;
 
-pub(crate) fn fit_pma_kind(
-    args: &KindArgs,
-    train: &LogData,
-    validation: Option<&LogData>,
-) -> Result<FitOutcome, Error> {
+/// Fits the pma model on `train`, scores `validation`.
+pub(crate) fn fit(
+    args: &FitOptions,
+    train: &FitData,
+    validation: Option<&FitData>,
+) -> Result<Outcome, Error> {
     let mut settings = PmaSettings {
         mass_kg: args.mass_kg,
         savgol: savgol(args),
@@ -25,7 +26,7 @@ pub(crate) fn fit_pma_kind(
     }
     let dt = train.dt.expect("pma logs have a time column");
     let fit = fit_pma(train.col(1), train.col(2), dt, &settings).map_err(|e| train.fit_error(e))?;
-    let score = |log: &LogData| -> Result<Series3, Error> {
+    let score = |log: &FitData| -> Result<Series3, Error> {
         let (used, uhat) = fit
             .predict(log.col(1), log.dt.expect("time column"), &settings)
             .map_err(|e| log.fit_error(e))?;
@@ -42,10 +43,14 @@ pub(crate) fn fit_pma_kind(
         .map(|(_, a, b)| FitMetrics::compute(a, b))
         .transpose()
         .map_err(|e| Error::Fit(e.into()))?;
-    let model = json!({"kind": "pma", "mass_kg": fit.mass_kg, "spring_inflation": fit.spring_inflation,
-        "spring_deflation": fit.spring_deflation, "damping_inflation": fit.damping_inflation,
-        "damping_deflation": fit.damping_deflation});
-    Ok(FitOutcome {
+    let model = FittedModel::Pma {
+        mass_kg: fit.mass_kg,
+        spring_inflation: fit.spring_inflation,
+        spring_deflation: fit.spring_deflation,
+        damping_inflation: fit.damping_inflation,
+        damping_deflation: fit.damping_deflation,
+    };
+    Ok(Outcome {
         model,
         metrics: fit.metrics,
         validation: vmetrics,
@@ -58,7 +63,7 @@ pub(crate) fn fit_pma_kind(
         solver: json!({"factorization": "qr", "savgol": settings.savgol, "min_speed_mps": settings.min_speed_mps,
                        "samples_left_out": train.col(0).len() - fit.used.len()}),
         warnings: Vec::new(),
-        plot: PlotSpec {
+        plot: FitPlot {
             series: vec![
                 XySeries {
                     label: "measured u".into(),

@@ -1,9 +1,9 @@
-//! `pamkit fit hysteresis|aspi`: PI (with its inverse) and ASPI fits of an input/output log,
+//! `pamkit fit hysteresis|aspi` (`pamkit::fit`): PI (with its inverse) and ASPI fits of an input/output log,
 //! scored, written and plotted the same way.
 
-use crate::cli::fit_kinds::{pairs, FitOutcome, KindArgs, PlotSpec};
-use crate::cli::fit_log::LogData;
 use crate::error::Error;
+use crate::fit::outcome::{pairs, FitPlot, Outcome};
+use crate::fit::{FitData, FitKind, FitOptions, FittedModel};
 use crate::plot::{XySeries, XyStyle};
 use pamkit_identification::aspi::{fit_aspi, AspiSettings};
 use pamkit_identification::hysteresis::{fit_pi, HysteresisFit, PiSettings};
@@ -21,7 +21,7 @@ type Simulate = Box<dyn Fn(&[f64]) -> Vec<f64>>;
 
 /// A fitted PI or ASPI model, type-erased for the shared scoring and plotting.
 struct HysteresisPart {
-    model: Value,
+    model: FittedModel,
     simulate: Simulate,
     names: Vec<String>,
     solver: Value,
@@ -33,7 +33,7 @@ struct HysteresisPart {
 impl HysteresisPart {
     fn new<M: 'static>(
         fit: HysteresisFit<M>,
-        model: Value,
+        model: FittedModel,
         simulate: impl Fn(&M, &[f64]) -> Vec<f64> + 'static,
     ) -> HysteresisPart {
         let solver = hysteresis_solver(&fit);
@@ -52,16 +52,15 @@ impl HysteresisPart {
 
 /// Fits `kind` (`hysteresis` or `aspi`) on `train`, scores `validation`.
 pub(crate) fn fit(
-    kind: &str,
-    args: &KindArgs,
-    train: &LogData,
-    validation: Option<&LogData>,
-) -> Result<FitOutcome, Error> {
+    kind: FitKind,
+    args: &FitOptions,
+    train: &FitData,
+    validation: Option<&FitData>,
+) -> Result<Outcome, Error> {
     let (z, y) = (train.col(0), train.col(1));
-    let mut model =
-        json!({"kind": kind, "input_column": train.names[0], "output_column": train.names[1]});
+    let (input_column, output_column) = (train.names[0].clone(), train.names[1].clone());
     let mut warnings = Vec::new();
-    let part = if kind == "hysteresis" {
+    let part = if kind == FitKind::Hysteresis {
         let settings = PiSettings {
             operators: args.operators.unwrap_or(10),
             thresholds: args.thresholds.clone(),
@@ -70,14 +69,19 @@ pub(crate) fn fit(
             ..PiSettings::default()
         };
         let fit = fit_pi(z, y, &settings).map_err(|e| train.fit_error(e))?;
-        model["inverse"] = match fit.model.inverse() {
-            Ok(inv) => serde_json::to_value(inv).expect("serialises"),
+        let inverse = match fit.model.inverse() {
+            Ok(inv) => Some(inv),
             Err(e) => {
                 warnings.push(format!("no inverse: {e}"));
-                Value::Null
+                None
             }
         };
-        model["pi"] = serde_json::to_value(&fit.model).expect("serialises");
+        let model = FittedModel::Hysteresis {
+            input_column,
+            output_column,
+            pi: fit.model.clone(),
+            inverse,
+        };
         HysteresisPart::new(fit, model, |m, z| m.simulate(z))
     } else {
         let mut settings = AspiSettings {
@@ -96,7 +100,11 @@ pub(crate) fn fit(
             settings.g_degree = d;
         }
         let fit = fit_aspi(z, y, &settings).map_err(|e| train.fit_error(e))?;
-        model["aspi"] = serde_json::to_value(&fit.model).expect("serialises");
+        let model = FittedModel::Aspi {
+            input_column,
+            output_column,
+            aspi: fit.model.clone(),
+        };
         HysteresisPart::new(fit, model, |m, z| m.simulate(z))
     };
     let yhat = (part.simulate)(z);
@@ -143,7 +151,7 @@ pub(crate) fn fit(
             style: XyStyle::Line,
         });
     }
-    Ok(FitOutcome {
+    Ok(Outcome {
         model,
         metrics,
         validation: vmetrics,
@@ -155,7 +163,7 @@ pub(crate) fn fit(
         residuals: sol.residuals.clone(),
         solver,
         warnings: std::mem::take(&mut warnings),
-        plot: PlotSpec {
+        plot: FitPlot {
             series,
             title: format!("{kind} loop: {} against {}", train.names[1], train.names[0]),
             x_label: train.names[0].clone(),

@@ -15,14 +15,13 @@
 //! the nominal flow that gives this `C` at that `b` (the rig's parameterisation);
 //! `pamkit fit merge` writes both into the rig.
 
-use crate::cli::fit_kinds::{
-    contraction_m, gauge_pa, pairs, savgol, FitOutcome, KindArgs, PlotSpec,
-};
-use crate::cli::fit_log::LogData;
 use crate::error::Error;
+use crate::fit::outcome::{pairs, savgol, FitPlot, Outcome};
+use crate::fit::units::{contraction_m, gauge_pa};
+use crate::fit::{FitData, FitOptions, FittedModel, ValveModel};
 use crate::plant::muscle::{Muscle, P_ATM_PA};
 use crate::plant::valve::{Valve, ValveParams};
-use crate::plant::{RigName, RigParams};
+use crate::plant::RigParams;
 use crate::plot::{XySeries, XyStyle};
 use pamkit_identification::pressure::{fit_polytropic, VolumeSample};
 use pamkit_identification::separable::{
@@ -85,7 +84,7 @@ fn valve_json(
     base: &ValveParams,
     fit: &SeparableFit,
     validation: Option<&FitMetrics>,
-) -> (Value, Value) {
+) -> (ValveModel, Value) {
     let (c, b) = (fit.linear[0], fit.beta);
     // The rig stores the nominal flow; C is proportional to it at fixed b.
     let per_l_per_min = ValveParams {
@@ -94,11 +93,11 @@ fn valve_json(
         ..*base
     }
     .conductance();
-    let model = json!({
-        "conductance_kg_per_s_pa": c,
-        "critical_pressure_ratio": b,
-        "nominal_flow_l_per_min": c / per_l_per_min,
-    });
+    let model = ValveModel {
+        conductance_kg_per_s_pa: c,
+        critical_pressure_ratio: b,
+        nominal_flow_l_per_min: c / per_l_per_min,
+    };
     let m = &fit.metrics;
     let metrics = |m: &FitMetrics| {
         json!({"samples": m.samples, "nrmse": m.nrmse,
@@ -117,19 +116,20 @@ fn valve_json(
 }
 
 /// Absolute pressure (Pa) of a pressure log.
-fn p_abs(log: &LogData, args: &KindArgs) -> Result<Vec<f64>, Error> {
-    Ok(gauge_pa(log, 1, &args.pressure_reference)?
+fn p_abs(log: &FitData, args: &FitOptions) -> Result<Vec<f64>, Error> {
+    Ok(gauge_pa(log, 1, args.pressure_reference)?
         .iter()
         .map(|p| p + P_ATM_PA)
         .collect())
 }
 
-pub(crate) fn fit_pressure_kind(
-    args: &KindArgs,
-    train: &LogData,
-    validation: Option<&LogData>,
-) -> Result<FitOutcome, Error> {
-    let rig: RigName = args.rig.parse()?;
+/// Fits the pressure dynamics (and the valve, with a command column) on `train`.
+pub(crate) fn fit(
+    args: &FitOptions,
+    train: &FitData,
+    validation: Option<&FitData>,
+) -> Result<Outcome, Error> {
+    let rig = args.rig;
     let params = match &args.rig_file {
         Some(path) => RigParams::from_file(rig, path)?,
         None => RigParams::default_for(rig),
@@ -172,7 +172,7 @@ pub(crate) fn fit_pressure_kind(
     )
     .map_err(|e| train.fit_error(e))?;
     let mut warnings = Vec::new();
-    let mut model = json!({"kind": "pressure", "polytropic_exponent": fit.exponent});
+    let mut valve_model = None;
     let mut solver = json!({"factorization": "qr", "rig": rig.as_str(), "rt_j_per_kg": gas.rt()});
     let mut names = vec!["polytropic_exponent".to_string()];
     let mut coefficients = fit.ls.theta.clone();
@@ -216,7 +216,7 @@ pub(crate) fn fit_pressure_kind(
             ));
         }
         let (vmodel, vsolver) = valve_json(&valve, &vfit, vmetrics.as_ref());
-        model["valve"] = vmodel;
+        valve_model = Some(vmodel);
         solver["valve"] = vsolver;
         names.extend([
             "valve_conductance_kg_per_s_pa".into(),
@@ -253,8 +253,11 @@ pub(crate) fn fit_pressure_kind(
     } else {
         "p, bar (abs)"
     };
-    Ok(FitOutcome {
-        model,
+    Ok(Outcome {
+        model: FittedModel::Pressure {
+            polytropic_exponent: fit.exponent,
+            valve: valve_model,
+        },
         metrics: fit.metrics,
         validation: None,
         names,
@@ -265,7 +268,7 @@ pub(crate) fn fit_pressure_kind(
         residuals: fit.ls.residuals.clone(),
         solver,
         warnings,
-        plot: PlotSpec {
+        plot: FitPlot {
             series,
             title,
             x_label: "t, s".into(),
