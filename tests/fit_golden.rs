@@ -18,63 +18,70 @@ use std::path::{Path, PathBuf};
 const DIR: &str = "tests/data/fit_golden";
 
 /// One fit: its name (the recorded `NAME.model.json`, `NAME.report.json`), kind and flags
-/// besides `--out` and `--report`.
+/// besides `--out` and `--report` (pieces, joined).
 struct FitCase {
     name: &'static str,
     kind: &'static str,
-    args: &'static [&'static str],
+    args: &'static [&'static [&'static str]],
 }
+
+/// The datasheet force table with its columns' renames and units.
+const DATASHEET: &[&str] = &[
+    "--log",
+    "data/festo-dmsp20-datasheet-force.csv",
+    "--column",
+    "p=pressure_kpa",
+    "--column",
+    "dl=contraction",
+    "--pressure-reference",
+    "gauge",
+    "--nominal-length-m",
+    "1.5",
+];
+
+/// The bench logs' force against pressure.
+const BENCH_COLUMNS: &[&str] = &[
+    "--column",
+    "input=pressure_kpa",
+    "--column",
+    "output=force_n",
+];
+
+/// The pma log's force against position.
+const PMA_COLUMNS: &[&str] = &["--column", "input=x_m", "--column", "output=u_n"];
 
 const FITS: &[FitCase] = &[
     FitCase {
         name: "force-separable",
         kind: "force",
-        args: &[
-            "--log",
-            "data/festo-dmsp20-datasheet-force.csv",
-            "--column",
-            "p=pressure_kpa",
-            "--column",
-            "dl=contraction",
-            "--pressure-reference",
-            "gauge",
-            "--nominal-length-m",
-            "1.5",
-        ],
+        args: &[DATASHEET],
     },
     FitCase {
         name: "force-double-sum",
         kind: "force",
         args: &[
-            "--log",
-            "data/festo-dmsp20-datasheet-force.csv",
-            "--column",
-            "p=pressure_kpa",
-            "--column",
-            "dl=contraction",
-            "--pressure-reference",
-            "gauge",
-            "--nominal-length-m",
-            "1.5",
-            "--form",
-            "double-sum",
-            "--p-degree",
-            "2",
-            "--dl-degree",
-            "3",
-            "--split",
-            "0.8",
+            DATASHEET,
+            &[
+                "--form",
+                "double-sum",
+                "--p-degree",
+                "2",
+                "--dl-degree",
+                "3",
+                "--split",
+                "0.8",
+            ],
         ],
     },
     FitCase {
         name: "volume-product",
         kind: "volume",
-        args: &["--log", "tests/data/fit_golden/volume.csv"],
+        args: &[&["--log", "tests/data/fit_golden/volume.csv"]],
     },
     FitCase {
         name: "volume-bivariate",
         kind: "volume",
-        args: &[
+        args: &[&[
             "--log",
             "tests/data/fit_golden/volume.csv",
             "--form",
@@ -85,136 +92,109 @@ const FITS: &[FitCase] = &[
             "2",
             "--split",
             "0.6",
-        ],
+        ]],
     },
     FitCase {
         name: "hysteresis",
         kind: "hysteresis",
         args: &[
-            "--log",
-            "tests/data/fit_golden/bench30.csv",
-            "--column",
-            "input=pressure_kpa",
-            "--column",
-            "output=force_n",
-            "--split",
-            "0.7",
+            &["--log", "tests/data/fit_golden/bench30.csv"],
+            BENCH_COLUMNS,
+            &["--split", "0.7"],
         ],
     },
     FitCase {
         name: "hysteresis-joint-free",
         kind: "hysteresis",
         args: &[
-            "--log",
-            "tests/data/fit_golden/bench30.csv",
-            "--log",
-            "tests/data/fit_golden/bench23.csv",
-            "--column",
-            "input=pressure_kpa",
-            "--column",
-            "output=force_n",
-            "--thresholds",
-            "0,50,150,300",
-            "--free-weights",
-            "--no-offset",
+            &[
+                "--log",
+                "tests/data/fit_golden/bench30.csv",
+                "--log",
+                "tests/data/fit_golden/bench23.csv",
+            ],
+            BENCH_COLUMNS,
+            &[
+                "--thresholds",
+                "0,50,150,300",
+                "--free-weights",
+                "--no-offset",
+            ],
         ],
     },
     FitCase {
         name: "aspi",
         kind: "aspi",
         args: &[
-            "--log",
-            "tests/data/fit_golden/bench30.csv",
-            "--validate",
-            "tests/data/fit_golden/bench23.csv",
-            "--column",
-            "input=pressure_kpa",
-            "--column",
-            "output=force_n",
-            "--operators",
-            "3",
-            "--shift-factors",
-            "0.6,0.8",
+            &[
+                "--log",
+                "tests/data/fit_golden/bench30.csv",
+                "--validate",
+                "tests/data/fit_golden/bench23.csv",
+            ],
+            BENCH_COLUMNS,
+            &["--operators", "3", "--shift-factors", "0.6,0.8"],
         ],
     },
     FitCase {
         name: "hysteresis-contraction",
         kind: "hysteresis",
         args: &[
-            "--log",
-            "tests/data/fit_golden/pma.csv",
-            "--column",
-            "input=x_m",
-            "--column",
-            "output=u_n",
-            "--operators",
-            "4",
+            &["--log", "tests/data/fit_golden/pma.csv"],
+            PMA_COLUMNS,
+            &["--operators", "4"],
         ],
     },
     FitCase {
         name: "aspi-contraction",
         kind: "aspi",
         args: &[
-            "--log",
-            "tests/data/fit_golden/pma.csv",
-            "--column",
-            "input=x_m",
-            "--column",
-            "output=u_n",
-            "--operators",
-            "3",
-            "--no-shifts",
-            "--g-degree",
-            "1",
+            &["--log", "tests/data/fit_golden/pma.csv"],
+            PMA_COLUMNS,
+            &["--operators", "3", "--no-shifts", "--g-degree", "1"],
         ],
     },
     FitCase {
         name: "dynamic-hysteresis",
         kind: "dynamic-hysteresis",
         args: &[
-            "--log",
-            "tests/data/fit_golden/bench30.csv",
-            "--validate",
-            "tests/data/fit_golden/bench23.csv",
-            "--column",
-            "input=pressure_kpa",
-            "--column",
-            "output=force_n",
-            "--operators",
-            "2",
-            "--time-constants-s",
-            "0.5",
+            &[
+                "--log",
+                "tests/data/fit_golden/bench30.csv",
+                "--validate",
+                "tests/data/fit_golden/bench23.csv",
+            ],
+            BENCH_COLUMNS,
+            &["--operators", "2", "--time-constants-s", "0.5"],
         ],
     },
     FitCase {
         name: "dynamic-hysteresis-no-time",
         kind: "dynamic-hysteresis",
         args: &[
-            "--log",
-            "tests/data/fit_golden/pma.csv",
-            "--column",
-            "input=x_m",
-            "--column",
-            "output=u_n",
-            "--operators",
-            "1",
-            "--g-degree",
-            "2",
-            "--time-constants-s",
-            "0.2",
-            "--sample-time-s",
-            "0.002",
+            &["--log", "tests/data/fit_golden/pma.csv"],
+            PMA_COLUMNS,
+            &[
+                "--operators",
+                "1",
+                "--g-degree",
+                "2",
+                "--time-constants-s",
+                "0.2",
+                "--sample-time-s",
+                "0.002",
+            ],
         ],
     },
     FitCase {
         name: "pma",
         kind: "pma",
-        args: &["--log", "tests/data/fit_golden/pma.csv", "--split", "0.75"],
+        args: &[&["--log", "tests/data/fit_golden/pma.csv", "--split", "0.75"]],
     },
     FitCase {
         name: "pma-known-mass",
         kind: "pma",
-        args: &[
+        args: &[&[
             "--log",
             "tests/data/fit_golden/pma.csv",
             "--mass-kg",
@@ -223,17 +203,17 @@ const FITS: &[FitCase] = &[
             "0.01",
             "--half-window",
             "6",
-        ],
+        ]],
     },
     FitCase {
         name: "pressure",
         kind: "pressure",
-        args: &["--log", "tests/data/fit_golden/pressure.csv"],
+        args: &[&["--log", "tests/data/fit_golden/pressure.csv"]],
     },
     FitCase {
         name: "pressure-valve",
         kind: "pressure",
-        args: &[
+        args: &[&[
             "--log",
             "tests/data/fit_golden/pressure-valve.csv",
             "--validate",
@@ -242,7 +222,7 @@ const FITS: &[FitCase] = &[
             "linear-axis",
             "--half-window",
             "8",
-        ],
+        ]],
     },
 ];
 
@@ -305,7 +285,7 @@ fn every_fit_kind_and_merge_reproduce_the_recorded_files_byte_for_byte() {
             out(format!("{}.report.json", case.name)),
         );
         let mut args = vec!["fit", case.kind];
-        args.extend_from_slice(case.args);
+        args.extend(case.args.iter().flat_map(|a| a.iter().copied()));
         args.extend([
             "--out",
             model.to_str().unwrap(),

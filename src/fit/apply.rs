@@ -183,3 +183,55 @@ impl RigParams {
         Ok(warnings)
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::fit::ValveModel;
+
+    fn pressure(valve: Option<ValveModel>) -> FittedModel {
+        FittedModel::Pressure {
+            polytropic_exponent: 1.31,
+            valve,
+        }
+    }
+
+    #[test]
+    fn a_pressure_model_sets_the_exponent_and_the_valve_and_nothing_else() {
+        let base = RigParams::default_for(RigName::LinearAxis);
+        let mut rig = base.clone();
+        assert!(rig.apply(&pressure(None)).unwrap().is_empty());
+        let RigParams::LinearAxis(p) = &rig else {
+            panic!("linear axis")
+        };
+        let RigParams::LinearAxis(b) = &base else {
+            panic!("linear axis")
+        };
+        assert_eq!(p.gas.polytropic_exponent, 1.31);
+        assert_eq!(p.valve, b.valve);
+        let valve = ValveModel {
+            conductance_kg_per_s_pa: 1.0e-8,
+            critical_pressure_ratio: 0.4,
+            nominal_flow_l_per_min: 500.0,
+        };
+        rig.apply(&pressure(Some(valve))).unwrap();
+        let RigParams::LinearAxis(p) = &rig else {
+            panic!("linear axis")
+        };
+        assert_eq!(p.valve.nominal_flow_l_per_min, 500.0);
+        assert_eq!(p.valve.critical_pressure_ratio, 0.4);
+        assert_eq!(p.muscle, b.muscle);
+    }
+
+    #[test]
+    fn a_model_the_rig_cannot_hold_is_an_error_and_leaves_the_parameters_unchanged() {
+        let base = RigParams::default_for(RigName::CarbonellPma);
+        let mut rig = base.clone();
+        let e = rig.apply(&pressure(None)).unwrap_err().to_string();
+        assert!(
+            e.contains("carbonell-pma has no `gas.polytropic_exponent`"),
+            "{e}"
+        );
+        assert_eq!(rig, base);
+    }
+}

@@ -14,32 +14,8 @@
 //! Reading files (CSV, MAT-file variables, several for a joint fit, `--split`) and drawing
 //! the plot stay with the caller (`pamkit fit`).
 //!
-//! ```
-//! use pamkit::fit::{fit, FitData, FitKind, FitOptions, FittedModel};
-//!
-//! // F = F1(dl) p - F2(dl) sampled on a grid: dl in m, p absolute in bar, F in N.
-//! let (mut dl, mut p, mut force) = (Vec::new(), Vec::new(), Vec::new());
-//! for i in 0..12 {
-//!     for k in 1..8 {
-//!         let (x, p_bar) = (0.01 * i as f64, 1.0 + k as f64);
-//!         let gauge_pa = (p_bar - 1.0) * 1e5;
-//!         dl.push(x);
-//!         p.push(p_bar);
-//!         force.push((2.0e-3 - 1.0e-2 * x) * gauge_pa - 40.0 * x);
-//!     }
-//! }
-//! let data = vec![
-//!     ("dl_m".to_string(), dl),
-//!     ("p_bar".to_string(), p),
-//!     ("force_n".to_string(), force),
-//! ];
-//! let options = FitOptions { f1_degree: 1, f2_degree: 1, ..FitOptions::default() };
-//! let train = FitData::from_columns(FitKind::Force, &options, "data", &data)?;
-//! let result = fit(FitKind::Force, &options, &train, None)?;
-//! assert!(result.report.fit_percent > 99.9);
-//! assert!(matches!(result.model, FittedModel::Force { .. }));
-//! # Ok::<(), pamkit::Error>(())
-//! ```
+//! The crate's front page fits a force polynomial from columns in memory; docs/identification.md
+//! (tested with the crate's doctests) fits one and writes it into a rig.
 
 mod apply;
 mod data;
@@ -54,6 +30,11 @@ mod pressure;
 mod report;
 mod static_fit;
 mod units;
+
+/// docs/identification.md, whose Rust example runs with the doctests.
+#[cfg(doctest)]
+#[doc = include_str!("../../docs/identification.md")]
+pub struct IdentificationDoc;
 
 pub use data::FitData;
 pub use kind::FitKind;
