@@ -15,13 +15,13 @@ use pamkit::cascade::linear_axis_cascade::{
     cascade_settings, CascadeSettings, LinearAxisCascade, DEFAULT_INNER_TOLERANCE_BAR,
 };
 use pamkit::cascade::scenario::{Scenario, ScenarioName};
-use pamkit::cli::plot::plot_xy_scaled;
 use pamkit::control::pressure_estimator::DEFAULT_ESTIMATOR_BANDWIDTH_RADPS;
 use pamkit::figure::{XySeries, XyStyle};
 use pamkit::plant::integrate::FixedMethod;
 use pamkit::plant::linear_axis::LinearAxisParams;
 use pamkit::plant::simulate::{Integrator, SimOptions};
 use pamkit::plant::RigParams;
+use pamkit_cli::plot::plot_xy_scaled;
 use std::path::PathBuf;
 
 /// Inner-loop tolerances swept, bar: seed 001's Bryson 0.1 bar to seven times it (at 1 bar the

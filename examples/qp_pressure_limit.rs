@@ -88,7 +88,7 @@ fn main() -> Result<(), pamkit::Error> {
     }
     std::fs::create_dir_all(&out).map_err(|e| pamkit::Error::io(&out, e))?;
     log.write_csv(&out.join("qp_pressure_limit.csv"))?;
-    pamkit::cli::plot::plot_log(
+    pamkit_cli::plot::plot_log(
         &log,
         &out.join("qp_pressure_limit.png"),
         "x = 0.03 m at 6.5 bar mean: penalty vs hard pressure bounds (7 bar)",

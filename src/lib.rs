@@ -78,7 +78,6 @@
 
 pub mod api;
 pub mod cascade;
-pub mod cli;
 pub mod control;
 pub mod error;
 pub mod export;

@@ -3,9 +3,9 @@
 //! afresh), scored in free run on the validation log, plotted over time.
 
 use crate::error::Error;
+use crate::figure::{XySeries, XyStyle};
 use crate::fit::outcome::{pairs, FitPlot, Outcome};
 use crate::fit::{FitData, FitOptions, FittedModel};
-use crate::figure::{XySeries, XyStyle};
 use pamkit_identification::dynamic::{fit_dynamic_hysteresis, DynamicSettings, Run};
 use pamkit_identification::FitMetrics;
 use serde_json::json;

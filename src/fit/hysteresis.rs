@@ -2,9 +2,9 @@
 //! scored, written and plotted the same way.
 
 use crate::error::Error;
+use crate::figure::{XySeries, XyStyle};
 use crate::fit::outcome::{pairs, FitPlot, Outcome};
 use crate::fit::{FitData, FitKind, FitOptions, FittedModel};
-use crate::figure::{XySeries, XyStyle};
 use pamkit_identification::aspi::{fit_aspi, AspiSettings};
 use pamkit_identification::hysteresis::{fit_pi, HysteresisFit, PiSettings};
 use pamkit_identification::FitMetrics;

@@ -1,8 +1,8 @@
 //! What every per-kind fitter hands back ([`Outcome`]: the model, scores, coefficients,
 //! residuals, solver diagnostics and plot), and the small helpers they share.
 
-use crate::fit::{FitOptions, FittedModel};
 use crate::figure::XySeries;
+use crate::fit::{FitOptions, FittedModel};
 use pamkit_identification::savgol::SavGolSettings;
 use pamkit_identification::{FitMetrics, LeastSquares};
 use serde_json::Value;

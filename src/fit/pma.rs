@@ -3,9 +3,9 @@
 //! score and model file.
 
 use crate::error::Error;
+use crate::figure::{XySeries, XyStyle};
 use crate::fit::outcome::{covariance_rows, pairs, savgol, FitPlot, Outcome, Series3};
 use crate::fit::{FitData, FitOptions, FittedModel};
-use crate::figure::{XySeries, XyStyle};
 use pamkit_identification::pma::{fit_pma, PmaSettings};
 use pamkit_identification::FitMetrics;
 use serde_json::json;

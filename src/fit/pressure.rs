@@ -16,13 +16,13 @@
 //! `pamkit fit merge` writes both into the rig.
 
 use crate::error::Error;
+use crate::figure::{XySeries, XyStyle};
 use crate::fit::outcome::{pairs, savgol, FitPlot, Outcome};
 use crate::fit::units::{contraction_m, gauge_pa};
 use crate::fit::{FitData, FitOptions, FittedModel, ValveModel};
 use crate::plant::muscle::{Muscle, P_ATM_PA};
 use crate::plant::valve::{Valve, ValveParams};
 use crate::plant::RigParams;
-use crate::figure::{XySeries, XyStyle};
 use pamkit_identification::pressure::{fit_polytropic, VolumeSample};
 use pamkit_identification::separable::{
     fit_separable, SeparableFit, SeparableSettings, SeparableStatus,

@@ -2,10 +2,10 @@
 //! eq. 2 and 4 and seed 003 eq. 4, fitted and scored on their columns.
 
 use crate::error::Error;
+use crate::figure::{XySeries, XyStyle};
 use crate::fit::outcome::{covariance_rows, pairs, FitPlot, Outcome, Series3};
 use crate::fit::units::{contraction_m, gauge_pa};
 use crate::fit::{FitData, FitKind, FitOptions, FittedModel};
-use crate::figure::{XySeries, XyStyle};
 use pamkit_identification::force::{fit_force, ForceForm};
 use pamkit_identification::volume::{fit_volume_bivariate, fit_volume_product};
 use pamkit_identification::{FitMetrics, LsSettings, PolynomialFit};

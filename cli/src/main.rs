@@ -1,0 +1,5 @@
+//! The `pamkit` command line.
+
+fn main() -> std::process::ExitCode {
+    pamkit_cli::main()
+}

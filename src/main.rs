@@ -1,5 +1,0 @@
-//! The `pamkit` command line.
-
-fn main() -> std::process::ExitCode {
-    pamkit::cli::main()
-}
