@@ -16,11 +16,12 @@ use pamkit::cascade::linear_axis_cascade::{
 };
 use pamkit::cascade::scenario::{Scenario, ScenarioName};
 use pamkit::control::pressure_estimator::DEFAULT_ESTIMATOR_BANDWIDTH_RADPS;
+use pamkit::figure::{XySeries, XyStyle};
 use pamkit::plant::integrate::FixedMethod;
 use pamkit::plant::linear_axis::LinearAxisParams;
 use pamkit::plant::simulate::{Integrator, SimOptions};
 use pamkit::plant::RigParams;
-use pamkit::plot::{plot_xy_scaled, XySeries, XyStyle};
+use pamkit_cli::plot::plot_xy_scaled;
 use std::path::PathBuf;
 
 /// Inner-loop tolerances swept, bar: seed 001's Bryson 0.1 bar to seven times it (at 1 bar the
