@@ -79,16 +79,6 @@ fn aspi_params(input: &str, aspi: &AspiModel, warnings: &mut Vec<String>) -> Res
 }
 
 impl RigParams {
-    /// The rig these parameters belong to.
-    pub fn name(&self) -> RigName {
-        match self {
-            RigParams::CarbonellPma(_) => RigName::CarbonellPma,
-            RigParams::LinearAxis(_) => RigName::LinearAxis,
-            RigParams::HighSpeedAxis(_) => RigName::HighSpeedAxis,
-            RigParams::IkerlanArm(_) => RigName::IkerlanArm,
-        }
-    }
-
     /// Writes the fitted `model` into these parameters, validated as a parameter file:
     ///
     /// | model kind | rig field(s) |
