@@ -132,6 +132,31 @@ fn bench_nmpc_takes_edited_settings_and_names_bad_fields() {
 }
 
 #[test]
+fn bench_nmpc_settings_may_name_only_what_they_change() {
+    let dir = tempfile::tempdir().unwrap();
+    let file = dir.path().join("nmpc.json");
+    let json = dir.path().join("bench.json");
+    std::fs::write(&file, r#"{"horizon": 20}"#).unwrap();
+    let path = file.to_str().unwrap();
+    let run = |extra: &[&str]| {
+        let mut args = vec!["bench", "nmpc", "--steps", "5", "--settings", path];
+        args.extend_from_slice(extra);
+        pamkit(&args)
+    };
+    let o = run(&["--json", json.to_str().unwrap()]);
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    let report: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(&json).unwrap()).unwrap();
+    assert_eq!(report["horizon"], 20, "the file's horizon is used");
+    // Still validated after the defaults are filled in.
+    std::fs::write(&file, r#"{"horizon": 0}"#).unwrap();
+    let o = run(&[]);
+    assert_eq!(o.status.code(), Some(1));
+    let err = String::from_utf8_lossy(&o.stderr);
+    assert!(err.contains("horizon") && err.contains("at least 1"), "{err}");
+}
+
+#[test]
 fn bench_nmpc_qp_variants_write_the_same_report() {
     let dir = tempfile::tempdir().unwrap();
     let newton_json = dir.path().join("newton.json");

@@ -88,9 +88,12 @@ pub struct StateBound {
 }
 
 /// Settings of the QP variant (the NMPC settings give horizon, weights, input bounds and scale,
-/// time limit; their penalty is not used: the bounds are hard).
+/// time limit; their penalty is not used: the bounds are hard). As JSON, a field left out takes
+/// its default ([`QpSettings::default`], the one documented on each field; the nested
+/// [`ClarabelTuning`] too), and an unknown one is an error naming it. A [`QpMode`] names its
+/// `kind` and every field of it.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
-#[serde(deny_unknown_fields)]
+#[serde(default, deny_unknown_fields)]
 pub struct QpSettings {
     /// Back end. Default [`QpBackendKind::Box`].
     pub backend: QpBackendKind,
@@ -128,8 +131,7 @@ pub struct QpSettings {
     /// states of stages without cost or constraint are eliminated inside blocks of at most
     /// this many stages (1: every state is a variable, multiple shooting; 0: the whole
     /// horizon, only the costed and constrained states remain). Default
-    /// [`DEFAULT_CONDENSING_BLOCK`]. Optional in the JSON.
-    #[serde(default = "default_condensing_block")]
+    /// [`DEFAULT_CONDENSING_BLOCK`].
     pub condensing_block: usize,
 }
 
@@ -142,10 +144,6 @@ pub struct QpSettings {
 /// a smaller KKT system (`3 M m + 2 n` rows with input bounds only, against `3 M m + 2 M n`
 /// for multiple shooting), and Clarabel's cost per iteration grows with its size.
 pub const DEFAULT_CONDENSING_BLOCK: usize = 0;
-
-fn default_condensing_block() -> usize {
-    DEFAULT_CONDENSING_BLOCK
-}
 
 impl Default for QpSettings {
     fn default() -> Self {

@@ -40,9 +40,10 @@ impl Default for Regularisation {
     }
 }
 
-/// Armijo backtracking on the merit `1/2 ||e||^2` (seed 001 eq. 30).
+/// Armijo backtracking on the merit `1/2 ||e||^2` (seed 001 eq. 30). As JSON, a field left out
+/// takes its default (an unknown one is an error naming it).
 #[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
-#[serde(deny_unknown_fields)]
+#[serde(default, deny_unknown_fields)]
 pub struct LineSearch {
     /// Off: always take the full Newton step (`eta = 1`). Default on.
     pub enabled: bool,
@@ -95,7 +96,11 @@ impl LineSearch {
     }
 }
 
-/// NMPC settings for a model with `N` states and `M` inputs.
+/// NMPC settings for a model with `N` states and `M` inputs. The weights and bounds have no
+/// default of their own (the rig's controller sets them), so as JSON every field is named; a
+/// file that names only what it changes is laid over a rig's defaults by the caller
+/// (`pamkit::api::partial_settings`). The [`LineSearch`] inside may be partial; a
+/// [`Regularisation`] names its `kind` and every field of it.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct NmpcSettings<const N: usize, const M: usize> {

@@ -3,18 +3,18 @@ seed 001 NMPC) as a NumPy-native module.
 
 Every function calls the Rust library (``pamkit._native``, built with PyO3 and maturin); the
 numbers are those of the ``pamkit`` command line on the same input. Bad input raises
-``PamkitError`` (a ``ValueError``) with the command line's message. See docs/python.md.
+``PamkitError`` (a ``ValueError``) with the command line's message. See docs/python.md; the
+types are in ``__init__.pyi``.
 """
 
-from typing import Any, Mapping, Optional
-
 from . import _native
-from ._native import Law, Nmpc, PamkitError, merge, rig, rigs, run, simulate, synth_hjb
+from ._native import Law, Nmpc, PamkitError, compare, merge, rig, rigs, run, simulate, synth_hjb
 
 __all__ = [
     "Law",
     "Nmpc",
     "PamkitError",
+    "compare",
     "fit",
     "merge",
     "rig",
@@ -25,7 +25,7 @@ __all__ = [
 ]
 
 
-def _flags(options: Mapping[str, Any]) -> list:
+def _flags(options) -> list:
     """The keyword options of ``fit`` as the command line's flags of ``pamkit fit KIND``:
     ``f1_degree=3`` is ``--f1-degree 3``, ``free_weights=True`` is ``--free-weights``, a list
     is comma separated, ``column={"input": "pressure_kpa"}`` is ``--column input=pressure_kpa``.
@@ -34,7 +34,7 @@ def _flags(options: Mapping[str, Any]) -> list:
     flags = []
     for key, value in options.items():
         flag = "--" + key.replace("_", "-")
-        if key == "column" and isinstance(value, Mapping):
+        if key == "column" and hasattr(value, "items"):
             for role, name in value.items():
                 flags += [flag, f"{role}={name}"]
         elif value is True:
@@ -48,7 +48,7 @@ def _flags(options: Mapping[str, Any]) -> list:
     return flags
 
 
-def fit(kind: str, data: Mapping[str, Any], validate: Optional[Mapping[str, Any]] = None, **options: Any):
+def fit(kind, data, validate=None, **options):
     """Fits a model class (``force``, ``volume``, ``hysteresis``, ``aspi``,
     ``dynamic-hysteresis``, ``pma``, ``pressure``) to ``data``, a mapping of the kind's
     default column names to 1-D arrays (a pandas DataFrame works); returns ``(model,

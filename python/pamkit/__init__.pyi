@@ -1,6 +1,6 @@
 """Typed stubs of pamkit (the Rust module pamkit._native and the fit wrapper)."""
 
-from typing import Any, Dict, List, Mapping, Optional, Sequence, Tuple, Union
+from typing import Any, Callable, Dict, List, Mapping, Optional, Sequence, Tuple, Union
 
 import numpy as np
 import numpy.typing as npt
@@ -14,7 +14,8 @@ def rigs() -> List[str]:
     """The built-in rigs' names (as `pamkit rigs`)."""
 
 def rig(name: str) -> Dict[str, Any]:
-    """The rig's parameters, the JSON object of `pamkit rig show NAME`."""
+    """The rig's parameters, the JSON object of `pamkit rig show NAME`, and the names of a
+    Python controller's vectors: "measurement", "reference", "input" (lists of str)."""
 
 def simulate(
     rig: str,
@@ -26,16 +27,29 @@ def simulate(
     """Open loop: `input` is "step" (default), "sine", "chirp" or an array (samples, inputs),
     row k held from k * sample_time_s; returns the log's columns (t_s, x_m, ...)."""
 
+Controller = Callable[[float, npt.NDArray[np.float64], npt.NDArray[np.float64]], ArrayLike]
+
 def run(
     rig: str,
     scenario: str,
-    controller: str,
+    controller: Union[str, Controller],
     duration_s: Optional[float] = ...,
     faults: Optional[Sequence[str]] = ...,
     rig_params: Optional[Mapping[str, Any]] = ...,
     sample_time_s: float = ...,
 ) -> Tuple[Dict[str, Any], Dict[str, npt.NDArray[np.float64]]]:
-    """A scenario run: (summary as summary.json, log columns), as `pamkit sim --scenario`."""
+    """A scenario run: (summary as summary.json, log columns), as `pamkit sim --scenario`.
+    `controller` is a built-in name or a callable (t_s, measurement, reference) -> input
+    called once per sample; an exception in it is re-raised with the log so far as `.log`."""
+
+def compare(
+    scenario: str,
+    duration_s: Optional[float] = ...,
+    sample_time_s: Optional[float] = ...,
+    rig_params: Optional[Mapping[str, Any]] = ...,
+) -> Dict[str, Any]:
+    """Every controller of the scenario's rig: {"scenario", "rows": [{"controller",
+    "metrics"}]}, as `pamkit compare --scenario S --json F`."""
 
 def fit(
     kind: str,

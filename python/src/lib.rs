@@ -7,6 +7,8 @@
 //! the command line prints after `error: `; a panic is caught at the boundary and raised as
 //! `PamkitError` too. Long calls run with the GIL released.
 
+mod callback;
+mod compare;
 mod convert;
 mod hjb;
 mod nmpc;
@@ -28,6 +30,7 @@ fn _native(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_function(wrap_pyfunction!(run::rig, m)?)?;
     m.add_function(wrap_pyfunction!(run::simulate, m)?)?;
     m.add_function(wrap_pyfunction!(run::run, m)?)?;
+    m.add_function(wrap_pyfunction!(compare::compare, m)?)?;
     m.add_function(wrap_pyfunction!(run::fit, m)?)?;
     m.add_function(wrap_pyfunction!(run::merge, m)?)?;
     m.add_function(wrap_pyfunction!(hjb::synth_hjb, m)?)?;

@@ -12,6 +12,7 @@ use crate::convert::array;
 use crate::convert::{call, from_py, invalid, to_py, vector};
 use nalgebra::SVector;
 use numpy::{PyArray1, PyArrayMethods};
+use pamkit::api::partial_settings::overlay;
 use pamkit::cascade::outer_loop::schedule_target;
 use pamkit::cascade::setpoints::Schedule;
 use pamkit::control::linear_axis_nmpc::{
@@ -93,8 +94,8 @@ impl Nmpc {
 
 #[pymethods]
 impl Nmpc {
-    /// The NMPC with `settings` (a dict as `pamkit bench nmpc --print-settings` prints;
-    /// default: those for M = 15), starting at rest at `x0_m` with mean pressure `p_mean_pa`
+    /// The NMPC with `settings` (a dict as `pamkit bench nmpc --print-settings` prints, or
+    /// only the fields it changes, the others those for M = 15; default: those for M = 15), starting at rest at `x0_m` with mean pressure `p_mean_pa`
     /// (default: the start of the seed 001 experiment).
     #[new]
     #[pyo3(signature = (settings = None, x0_m = None, p_mean_pa = None))]
@@ -106,8 +107,11 @@ impl Nmpc {
         let params = LinearAxisParams::default();
         let settings: NmpcSettings<2, 2> = match settings {
             None => outer_loop_settings(&params, HORIZON),
-            Some(obj) => serde_json::from_value(from_py("settings", obj)?)
-                .map_err(|e| invalid("settings", e.to_string()))?,
+            Some(obj) => overlay(
+                &outer_loop_settings(&params, HORIZON),
+                from_py("settings", obj)?,
+            )
+            .map_err(|e| invalid("settings", e.to_string()))?,
         };
         settings
             .validate()

@@ -1,12 +1,17 @@
 //! `rigs`, `rig`, `simulate`, `run` and `fit`: the rigs, open-loop runs, scenario runs and
 //! fits of the command line, on Python values.
 
+use crate::callback::{self, reference_names, vectors, PyController};
 use crate::convert::{call, column, err, from_py, invalid, log_dict, matrix, released, to_py};
 use pamkit::api::fit_columns::{fit_columns, fit_roles, merge_model};
 use pamkit::api::open_loop::{
     generated, integrator_named, run_open_loop, OPEN_LOOP_DURATION_S, STEP_TIME_S,
 };
 use pamkit::api::scenario_run::{prepare_scenario, run_scenario, ScenarioRequest};
+use pamkit::cascade::closed_loop::run_closed_loop_streamed;
+use pamkit::cascade::scenario::Scenario;
+use pamkit::cascade::summary::SimSummary;
+use pamkit::log::Log;
 use pamkit::plant::signal::{InputSource, InputTable, Waveform};
 use pamkit::plant::simulate::SimOptions;
 use pamkit::plant::{RigName, RigParams};
@@ -20,13 +25,43 @@ fn rig_name(name: &str) -> PyResult<RigName> {
     name.parse::<RigName>().map_err(err)
 }
 
+/// The keys [`rig`] adds to the rig's parameters, the names of a Python controller's vectors
+/// (`measurement`, `reference`, `input`), as JSON.
+fn vectors_json(rig: RigName) -> [(&'static str, Value); 3] {
+    let v = vectors(rig);
+    [
+        ("measurement", Value::from(v.measurement.to_vec())),
+        ("reference", Value::from(reference_names(v.outputs))),
+        ("input", Value::from(v.input.to_vec())),
+    ]
+}
+
 /// The rig's parameters: `rig_params` (a dict as `pamkit rig show` prints, checked like a
-/// `--rig-file`) or the embedded default.
-fn params(rig: RigName, rig_params: Option<&Bound<'_, PyAny>>) -> PyResult<RigParams> {
+/// `--rig-file`; the descriptive keys of [`rig`] are dropped when they hold the rig's names)
+/// or the embedded default.
+pub fn params(rig: RigName, rig_params: Option<&Bound<'_, PyAny>>) -> PyResult<RigParams> {
     match rig_params {
         None => Ok(RigParams::default_for(rig)),
         Some(obj) => {
-            let text = from_py("rig_params", obj)?.to_string();
+            let mut value = from_py("rig_params", obj)?;
+            if let Some(map) = value.as_object_mut() {
+                for (key, names) in vectors_json(rig) {
+                    match map.remove(key) {
+                        Some(given) if given != names => {
+                            return Err(invalid(
+                                &format!("rig_params.{key}"),
+                                format!(
+                                    "describes the rig (pamkit.rig(\"{}\")[\"{key}\"]), it is \
+                                     not a parameter: leave it out or as shown",
+                                    rig.as_str()
+                                ),
+                            ))
+                        }
+                        _ => {}
+                    }
+                }
+            }
+            let text = value.to_string();
             call(|| RigParams::from_json(rig, &text, Path::new("rig_params")))
         }
     }
@@ -38,12 +73,17 @@ pub fn rigs() -> Vec<&'static str> {
     RigName::ALL.map(RigName::as_str).to_vec()
 }
 
-/// The rig's parameters as `pamkit rig show NAME` prints them.
+/// The rig's parameters as `pamkit rig show NAME` prints them, and the names of a Python
+/// controller's vectors: `measurement`, `reference` and `input` (`crate::callback`).
 #[pyfunction]
 pub fn rig<'py>(py: Python<'py>, name: &str) -> PyResult<Bound<'py, PyAny>> {
     let rig = rig_name(name)?;
     let text = RigParams::default_for(rig).to_json();
-    py.import("json")?.call_method1("loads", (text,))
+    let dict = py.import("json")?.call_method1("loads", (text,))?;
+    for (key, names) in vectors_json(rig) {
+        dict.set_item(key, to_py(py, &names)?)?;
+    }
+    Ok(dict)
 }
 
 /// Open-loop simulation; `input` is `"step"`, `"sine"`, `"chirp"` or an array of shape
@@ -105,8 +145,27 @@ pub fn simulate<'py>(
     log_dict(py, &log)
 }
 
+/// The checked scenario of a run of `controller` and its simulation options (RK4 with the
+/// rig's substeps, as `pamkit sim`).
+fn scenario_setup(
+    params: &RigParams,
+    request: &ScenarioRequest<'_>,
+    duration_s: Option<f64>,
+) -> Result<(Scenario, SimOptions), Error> {
+    let scenario = prepare_scenario(request)?;
+    let sim = params.simulator()?;
+    let ts = request.sample_time_s;
+    let options = SimOptions {
+        duration_s: duration_s.unwrap_or(scenario.duration_s),
+        sample_time_s: ts,
+        integrator: integrator_named("rk4", None, sim.as_ref(), ts)?,
+    };
+    Ok((scenario, options))
+}
+
 /// A scenario run: `(summary, log)` as `pamkit sim --scenario S --controller C --summary F
-/// --log L` writes them.
+/// --log L` writes them. `controller` is a built-in controller's name or a Python callable
+/// `(t_s, measurement, reference) -> input` (`crate::callback`).
 #[pyfunction]
 #[pyo3(signature = (rig, scenario, controller, duration_s = None, faults = None, rig_params = None, sample_time_s = 1e-3))]
 #[allow(clippy::too_many_arguments)]
@@ -114,7 +173,7 @@ pub fn run<'py>(
     py: Python<'py>,
     rig: &str,
     scenario: &str,
-    controller: &str,
+    controller: &Bound<'py, PyAny>,
     duration_s: Option<f64>,
     faults: Option<Vec<String>>,
     rig_params: Option<&Bound<'py, PyAny>>,
@@ -122,27 +181,47 @@ pub fn run<'py>(
 ) -> PyResult<Bound<'py, PyTuple>> {
     let name = rig_name(rig)?;
     let params = params(name, rig_params)?;
-    let (scenario, controller) = (scenario.to_string(), controller.to_string());
     let faults = faults.unwrap_or_default();
+    let controller_name = match controller.extract::<String>() {
+        Ok(n) => n,
+        Err(_) if controller.is_callable() => {
+            let request = ScenarioRequest {
+                rig: name,
+                scenario: Some(scenario),
+                reference: None,
+                controller: callback::NAME,
+                faults: &faults,
+                sample_time_s,
+            };
+            let (scenario, options) = call(|| scenario_setup(&params, &request, duration_s))?;
+            return run_callable(py, controller, name, &params, &scenario, &options);
+        }
+        Err(_) => {
+            return Err(invalid(
+                "controller",
+                format!(
+                    "must be a controller's name or a callable (t_s, measurement, reference) \
+                     -> input, got {}",
+                    controller.get_type().name()?
+                ),
+            ))
+        }
+    };
+    let scenario = scenario.to_string();
     let run = released(py, move || {
-        let scenario = prepare_scenario(&ScenarioRequest {
+        let request = ScenarioRequest {
             rig: name,
             scenario: Some(&scenario),
             reference: None,
-            controller: &controller,
+            controller: &controller_name,
             faults: &faults,
             sample_time_s,
-        })?;
-        let sim = params.simulator()?;
-        let options = SimOptions {
-            duration_s: duration_s.unwrap_or(scenario.duration_s),
-            sample_time_s,
-            integrator: integrator_named("rk4", None, sim.as_ref(), sample_time_s)?,
         };
+        let (scenario, options) = scenario_setup(&params, &request, duration_s)?;
         let run = run_scenario(
             &params,
             &scenario,
-            &controller,
+            &controller_name,
             &options,
             None,
             None,
@@ -157,12 +236,48 @@ pub fn run<'py>(
             None => Ok(run),
         }
     })?;
-    let summary =
-        serde_json::to_value(&run.summary).map_err(|e| invalid("summary", e.to_string()))?;
-    PyTuple::new(
-        py,
-        [to_py(py, &summary)?, log_dict(py, &run.log)?.into_any()],
-    )
+    summary_and_log(py, &run.summary, &run.log)
+}
+
+/// `(summary, log)` as Python objects.
+fn summary_and_log<'py>(
+    py: Python<'py>,
+    summary: &SimSummary,
+    log: &Log,
+) -> PyResult<Bound<'py, PyTuple>> {
+    let summary = serde_json::to_value(summary).map_err(|e| invalid("summary", e.to_string()))?;
+    PyTuple::new(py, [to_py(py, &summary)?, log_dict(py, log)?.into_any()])
+}
+
+/// A run of the Python `callable` ([`PyController`]) along `scenario`, with the GIL held. A
+/// run it stops (an exception in it, a bad return) or that stops otherwise (divergence)
+/// raises, the exception carrying the log of the samples before the stop as `log`: the
+/// callable's own exception, type and traceback kept, or `PamkitError`.
+fn run_callable<'py>(
+    py: Python<'py>,
+    callable: &Bound<'py, PyAny>,
+    rig: RigName,
+    params: &RigParams,
+    scenario: &Scenario,
+    options: &SimOptions,
+) -> PyResult<Bound<'py, PyTuple>> {
+    let mut controller = PyController::new(callable.clone(), vectors(rig).input);
+    let outcome = call(|| {
+        match run_closed_loop_streamed(params, scenario, &mut controller, options, None, &mut |_, _| {}) {
+            Ok((run, None)) => Ok(Ok(run)),
+            Ok((run, Some(error))) => Ok(Err((error, run.log))),
+            Err(Error::Stopped { error, log }) => Ok(Err((*error, *log))),
+            Err(other) => Err(other),
+        }
+    })?;
+    match outcome {
+        Ok(run) => summary_and_log(py, &run.summary, &run.log),
+        Err((error, log)) => {
+            let exception = controller.raised.take().unwrap_or_else(|| err(error));
+            exception.value(py).setattr("log", log_dict(py, &log)?)?;
+            Err(exception)
+        }
+    }
 }
 
 /// The columns of a mapping (dict, pandas DataFrame) that `keep` names: name and 1-D

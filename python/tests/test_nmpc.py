@@ -44,6 +44,13 @@ def test_settings_are_print_settings(cli):
     assert pamkit.Nmpc(printed).settings()["horizon"] == 10
 
 
+def test_partial_settings_take_the_printed_defaults(cli):
+    printed = json.loads(cli("bench", "nmpc", "--print-settings", "--horizon", "20").stdout)
+    assert pamkit.Nmpc({"horizon": 20}).settings() == printed
+    with pytest.raises(pamkit.PamkitError, match="unknown field `horizn`"):
+        pamkit.Nmpc({"horizn": 20})
+
+
 def test_target_is_the_inverse_model_target():
     nmpc = pamkit.Nmpc()
     t = nmpc.target(0.1, 0.0, 0.0, 4e5, 4e5)
@@ -68,7 +75,8 @@ def test_bad_steps_raise(state, target, needle):
 
 
 def test_bad_settings_raise():
-    with pytest.raises(pamkit.PamkitError, match="settings"):
+    # Validated after the defaults are filled in.
+    with pytest.raises(pamkit.PamkitError, match="horizon.*at least 1"):
         pamkit.Nmpc({"horizon": 0})
     s = pamkit.Nmpc().settings()
     s["horizon"] = 0

@@ -26,9 +26,20 @@ def test_rigs_are_the_cli_list(cli):
     assert pamkit.rigs() == names
 
 
+# The keys `rig` adds to the parameters: the names of a Python controller's vectors.
+VECTORS = ("measurement", "reference", "input")
+
+
+def parameters(rig):
+    """The parameters alone (as a rig file holds them)."""
+    return {k: v for k, v in rig.items() if k not in VECTORS}
+
+
 @pytest.mark.parametrize("name", ["carbonell-pma", "linear-axis", "high-speed-axis", "ikerlan-arm"])
 def test_rig_is_rig_show(cli, name):
-    assert pamkit.rig(name) == json.loads(cli("rig", "show", name).stdout)
+    rig = pamkit.rig(name)
+    assert parameters(rig) == json.loads(cli("rig", "show", name).stdout)
+    assert all(isinstance(rig[k], list) and rig[k] for k in VECTORS)
 
 
 @pytest.mark.parametrize("name", ["carbonell-pma", "linear-axis"])
@@ -58,7 +69,7 @@ def test_simulate_with_rig_params(cli, tmp_path):
     params = pamkit.rig("carbonell-pma")
     params["mass_kg"] *= 2.0
     path = tmp_path / "rig.json"
-    path.write_text(json.dumps(params))
+    path.write_text(json.dumps(parameters(params)))
     py = pamkit.simulate("carbonell-pma", "sine", duration_s=0.5, rig_params=params)
     log = tmp_path / "log.csv"
     cli("sim", "--rig", "carbonell-pma", "--rig-file", path, "--input", "sine", "--duration", 0.5, "--log", log)

@@ -21,10 +21,11 @@ pub enum OuterVariant {
 }
 
 /// What the cascade is made of (defaults: the full structure of seed 001). As data (the
-/// `cascade` of an exported controller file, `crate::export::controller_file`) every field is
-/// required and an unknown one is refused.
+/// `cascade` of an exported controller file, `crate::export::controller_file`) a field left
+/// out takes its default ([`CascadeSettings::default`]) and an unknown one is refused, named.
+/// `pressure_estimator_bandwidth_radps` left out is the default estimator; `null` turns it off.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
-#[serde(deny_unknown_fields)]
+#[serde(default, deny_unknown_fields)]
 pub struct CascadeSettings {
     /// Outer-loop sample time, s: 5 ms (seed 001 section 6).
     pub outer_sample_time_s: f64,

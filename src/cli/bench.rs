@@ -5,6 +5,7 @@
 //! its back ends: dense box or Clarabel on the condensed QP, Riccati or Clarabel on the
 //! stage-wise one.
 
+use crate::api::partial_settings::overlay_file;
 use crate::cascade::outer_loop::{OuterLoop, OuterLoopRun, OuterSolver};
 use crate::cascade::setpoints::Schedule;
 use crate::control::linear_axis_nmpc::OUTER_SAMPLE_TIME_S;
@@ -39,11 +40,13 @@ pub(crate) struct NmpcArgs {
     /// Rig parameter file (JSON, as printed by `pamkit rig show`).
     #[arg(long, value_name = "FILE")]
     rig_file: Option<PathBuf>,
-    /// Prediction horizon M, samples of 5 ms (ignored with --settings, which has its own).
+    /// Prediction horizon M, samples of 5 ms (with --settings: the horizon of a file that does
+    /// not name its own).
     #[arg(long, default_value_t = 15)]
     horizon: usize,
     /// NMPC settings file (JSON, as printed by --print-settings): weights, horizon,
-    /// iterations, bounds, penalty, regularisation, line search.
+    /// iterations, bounds, penalty, regularisation, line search. It may name only the fields
+    /// it changes (e.g. `{"horizon": 20}`); the others are those --print-settings prints.
     #[arg(long, value_name = "FILE")]
     settings: Option<PathBuf>,
     /// Print the default NMPC settings for --horizon as JSON and exit.
@@ -55,8 +58,9 @@ pub(crate) struct NmpcArgs {
     /// stage-wise QP through Clarabel).
     #[arg(long, default_value = "newton")]
     variant: String,
-    /// QP settings file (JSON, the fields of pamkit_nmpc::QpSettings) for the qp variants;
-    /// its `backend` is overridden by --variant.
+    /// QP settings file (JSON, the fields of pamkit_nmpc::QpSettings, each optional: a field
+    /// left out takes its default) for the qp variants; its `backend` is overridden by
+    /// --variant.
     #[arg(long, value_name = "FILE")]
     qp_settings: Option<PathBuf>,
     /// Closed-loop samples to time (4000 = 20 s of the seed 001 experiment).
@@ -149,9 +153,8 @@ fn nmpc(args: NmpcArgs) -> Result<(), Error> {
     crate::limits::check(&crate::limits::BENCH_STEPS, "steps", args.steps)?;
     let settings = match &args.settings {
         Some(path) => {
-            let text = std::fs::read_to_string(path).map_err(|e| Error::io(path, e))?;
-            let s: NmpcSettings<2, 2> =
-                serde_json::from_str(&text).map_err(|e| Error::json(path, &e))?;
+            let defaults = outer_loop_settings(&params, args.horizon);
+            let s: NmpcSettings<2, 2> = overlay_file(&defaults, path)?;
             s.validate().map_err(|e| {
                 Error::invalid(format!("{}: {}", path.display(), e.field), e.reason)
             })?;

@@ -33,7 +33,8 @@ pub(crate) struct ScalingArgs {
         default_value = "newton,qp-box,qp-clarabel,qp-riccati,qp-clarabel-sparse,open-panoc"
     )]
     variants: Vec<String>,
-    /// QP settings file (JSON, the fields of pamkit_nmpc::QpSettings) for the qp variants,
+    /// QP settings file (JSON, the fields of pamkit_nmpc::QpSettings, each optional: a field
+    /// left out takes its default) for the qp variants,
     /// its `backend` overridden by each variant; variants whose back end cannot take its
     /// general rows (qp-box, qp-riccati with state bounds, say) are skipped.
     #[arg(long, value_name = "FILE")]

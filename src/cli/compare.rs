@@ -2,12 +2,11 @@
 //! scenario's rig on the scenario; a Markdown table on stdout, the comparison JSON of
 //! DESIGN.md and an overlay plot of the tracking errors and inputs.
 
-use crate::cascade::compare::{overlay, run_comparison, DisplayUnits, TRANSIENT_S};
+use crate::api::compare::compare_scenario;
+use crate::cascade::compare::{overlay, DisplayUnits, TRANSIENT_S};
 use crate::cascade::phase_compare::{phase_markdown, phase_overlay};
 use crate::cascade::scenario::{Scenario, ScenarioName};
 use crate::error::Error;
-use crate::plant::integrate::FixedMethod;
-use crate::plant::simulate::{Integrator, SimOptions};
 use crate::plant::{RigName, RigParams};
 use crate::plot::plot_log;
 use clap::Args;
@@ -46,21 +45,8 @@ pub(crate) fn run(args: CompareArgs) -> Result<(), Error> {
         Some(path) => RigParams::from_file(scenario.rig, path)?,
         None => RigParams::default_for(scenario.rig),
     };
-    let sim = params.simulator()?;
-    let sample_time_s = args.sample_time_s.unwrap_or(match scenario.rig {
-        RigName::IkerlanArm => 2e-3,
-        _ => 1e-3,
-    });
-    let options = SimOptions {
-        duration_s: args.duration.unwrap_or(scenario.duration_s),
-        sample_time_s,
-        integrator: Integrator::Fixed {
-            method: FixedMethod::Rk4,
-            substeps: sim.default_substeps(sample_time_s),
-        },
-    };
-    options.validate()?;
-    let (comparison, runs) = run_comparison(&params, &scenario, &options)?;
+    let (comparison, runs, options) =
+        compare_scenario(&params, &scenario, args.duration, args.sample_time_s)?;
     let window = match scenario.reference.sine() {
         Some(_) => format!("tracking metrics after {} s", TRANSIENT_S),
         None => "metrics from the start of the move".into(),

@@ -43,7 +43,8 @@ pub(crate) struct TableArgs {
     /// Rig parameter file (JSON, as printed by `pamkit rig show NAME`); default: embedded.
     #[arg(long, value_name = "FILE")]
     rig_file: Option<PathBuf>,
-    /// Pressure-loop settings file (JSON, as printed by --print-settings).
+    /// Pressure-loop settings file (JSON, as printed by --print-settings; each field optional,
+    /// a field left out takes the default --print-settings prints).
     #[arg(long, value_name = "FILE")]
     settings: Option<PathBuf>,
     /// Print the default pressure-loop settings as JSON and exit.

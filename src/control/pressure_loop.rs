@@ -55,9 +55,11 @@ pub enum MuscleSide {
     Right,
 }
 
-/// Settings of the pressure-loop synthesis (defaults: see the module docs).
+/// Settings of the pressure-loop synthesis (defaults: see the module docs and each field). As
+/// JSON (`pamkit synth pressure-table --settings`, a table's metadata), a field left out takes
+/// its default and an unknown one is an error naming it.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
-#[serde(deny_unknown_fields)]
+#[serde(default, deny_unknown_fields)]
 pub struct PressureLoopSettings {
     /// The muscle: left (seed 001 Fig. 2).
     pub side: MuscleSide,

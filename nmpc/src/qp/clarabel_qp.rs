@@ -25,9 +25,10 @@ use super::clarabel_core::{ClarabelCore, ClarabelSetupError, Pattern};
 use super::{CondensedQp, QpOutcome, QpSolver};
 use serde::{Deserialize, Serialize};
 
-/// Clarabel settings the NMPC exposes, with defaults tuned for the condensed NMPC QP.
+/// Clarabel settings the NMPC exposes, with defaults tuned for the condensed NMPC QP. As JSON,
+/// a field left out takes its default (an unknown one is an error naming it).
 #[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
-#[serde(deny_unknown_fields)]
+#[serde(default, deny_unknown_fields)]
 pub struct ClarabelTuning {
     /// Interior-point iteration cap. Default 30: the NMPC QPs of the linear axis solve in
     /// 8-15 iterations from Clarabel's cold start; the cap bounds the worst sample.
