@@ -153,7 +153,10 @@ fn bench_nmpc_settings_may_name_only_what_they_change() {
     let o = run(&[]);
     assert_eq!(o.status.code(), Some(1));
     let err = String::from_utf8_lossy(&o.stderr);
-    assert!(err.contains("horizon") && err.contains("at least 1"), "{err}");
+    assert!(
+        err.contains("horizon") && err.contains("at least 1"),
+        "{err}"
+    );
 }
 
 #[test]

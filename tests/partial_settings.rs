@@ -16,12 +16,23 @@ use serde_json::{json, Value};
 /// `read` of `{field: value}` has `value` in `field` and `defaults`' value in every other
 /// field; `value` differs from the default (else the check could not fail); an unknown field
 /// is refused by name.
-fn check<T: Serialize + std::fmt::Debug>(defaults: &T, field: &str, value: Value, read: &dyn Fn(Value) -> Result<T, String>) {
+fn check<T: Serialize + std::fmt::Debug>(
+    defaults: &T,
+    field: &str,
+    value: Value,
+    read: &dyn Fn(Value) -> Result<T, String>,
+) {
     let defaults = serde_json::to_value(defaults).unwrap();
-    assert_ne!(defaults[field], value, "{field}: pick a value that is not the default");
+    assert_ne!(
+        defaults[field], value,
+        "{field}: pick a value that is not the default"
+    );
     let got = serde_json::to_value(read(json!({ field: value.clone() })).unwrap()).unwrap();
     let (want, got) = (defaults.as_object().unwrap(), got.as_object().unwrap());
-    assert_eq!(want.keys().collect::<Vec<_>>(), got.keys().collect::<Vec<_>>());
+    assert_eq!(
+        want.keys().collect::<Vec<_>>(),
+        got.keys().collect::<Vec<_>>()
+    );
     for (k, v) in want {
         let expected = if k == field { &value } else { v };
         assert_eq!(&got[k], expected, "field {k}");
@@ -35,7 +46,10 @@ fn direct<T: DeserializeOwned>(v: Value) -> Result<T, String> {
     serde_json::from_str(&v.to_string()).map_err(|e| e.to_string())
 }
 
-fn check_default<T: Serialize + DeserializeOwned + Default + std::fmt::Debug>(field: &str, value: Value) {
+fn check_default<T: Serialize + DeserializeOwned + Default + std::fmt::Debug>(
+    field: &str,
+    value: Value,
+) {
     check(&T::default(), field, value, &direct::<T>);
 }
 

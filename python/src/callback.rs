@@ -141,7 +141,12 @@ fn read_input(value: &Bound<'_, PyAny>, u: &mut [f64]) -> Result<(), String> {
         let slice = unsafe { a.as_slice() }.ok()?;
         (slice.len() == u.len()).then(|| u.copy_from_slice(slice))
     };
-    if value.cast::<PyArray1<f64>>().ok().and_then(|a| read(a, u)).is_none() {
+    if value
+        .cast::<PyArray1<f64>>()
+        .ok()
+        .and_then(|a| read(a, u))
+        .is_none()
+    {
         let converted = value
             .py()
             .import("numpy")
@@ -175,10 +180,16 @@ impl Controller for PyController<'_> {
     fn name(&self) -> &str {
         NAME
     }
-    fn reset(&mut self, _t_s: f64, measurement: &[f64]) {
-        write(&mut self.measurement, measurement);
-    }
-    fn step(&mut self, t_s: f64, reference: &[Jet], measurement: &[f64], u: &mut [f64]) -> StepStatus {
+    /// Nothing to clear: the callable keeps its own state (the arrays are sized at the first
+    /// sample).
+    fn reset(&mut self, _t_s: f64, _measurement: &[f64]) {}
+    fn step(
+        &mut self,
+        t_s: f64,
+        reference: &[Jet],
+        measurement: &[f64],
+        u: &mut [f64],
+    ) -> StepStatus {
         write(&mut self.measurement, measurement);
         write(&mut self.reference, reference.as_flattened());
         let result = self

@@ -24,6 +24,7 @@ pub fn compare<'py>(
     let comparison = released(py, move || {
         compare_scenario(&params, &scenario, duration_s, sample_time_s).map(|(c, _, _)| c)
     })?;
-    let value = serde_json::to_value(&comparison).map_err(|e| invalid("comparison", e.to_string()))?;
+    let value =
+        serde_json::to_value(&comparison).map_err(|e| invalid("comparison", e.to_string()))?;
     to_py(py, &value)
 }

@@ -263,7 +263,14 @@ fn run_callable<'py>(
 ) -> PyResult<Bound<'py, PyTuple>> {
     let mut controller = PyController::new(callable.clone(), vectors(rig).input);
     let outcome = call(|| {
-        match run_closed_loop_streamed(params, scenario, &mut controller, options, None, &mut |_, _| {}) {
+        match run_closed_loop_streamed(
+            params,
+            scenario,
+            &mut controller,
+            options,
+            None,
+            &mut |_, _| {},
+        ) {
             Ok((run, None)) => Ok(Ok(run)),
             Ok((run, Some(error))) => Ok(Err((error, run.log))),
             Err(Error::Stopped { error, log }) => Ok(Err((*error, *log))),

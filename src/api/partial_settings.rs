@@ -34,7 +34,10 @@ pub fn overlay<T: Serialize + DeserializeOwned>(
 
 /// The settings file `path` over `defaults` ([`overlay`]): a syntax error names its line, a
 /// wrong or unknown field names the field and the file.
-pub fn overlay_file<T: Serialize + DeserializeOwned>(defaults: &T, path: &Path) -> Result<T, Error> {
+pub fn overlay_file<T: Serialize + DeserializeOwned>(
+    defaults: &T,
+    path: &Path,
+) -> Result<T, Error> {
     let text = std::fs::read_to_string(path).map_err(|e| Error::io(path, e))?;
     let partial: Value = serde_json::from_str(&text).map_err(|e| Error::json(path, &e))?;
     overlay(defaults, partial)
