@@ -2,6 +2,7 @@
 //! scenario's rig on the scenario; a Markdown table on stdout, the comparison JSON of
 //! DESIGN.md and an overlay plot of the tracking errors and inputs.
 
+use pamkit::api::compare::compare_scenario;
 use crate::plot::plot_log;
 use clap::Args;
 use pamkit::cascade::compare::{overlay, run_comparison, DisplayUnits, TRANSIENT_S};
@@ -12,9 +13,6 @@ use pamkit::plant::integrate::FixedMethod;
 use pamkit::plant::simulate::{Integrator, SimOptions};
 use pamkit::plant::{RigName, RigParams};
 use std::path::PathBuf;
-
-/// Sample time of a comparison whose scenario prescribes none, s.
-const DEFAULT_SAMPLE_TIME_S: f64 = 1e-3;
 
 #[derive(Args, Debug)]
 pub(crate) struct CompareArgs {
@@ -50,21 +48,8 @@ pub(crate) fn run(args: CompareArgs) -> Result<(), Error> {
         Some(path) => RigParams::from_file(scenario.rig, path)?,
         None => RigParams::default_for(scenario.rig),
     };
-    let sim = params.simulator()?;
-    let sample_time_s = args
-        .sample_time_s
-        .or(scenario.sample_time_s)
-        .unwrap_or(DEFAULT_SAMPLE_TIME_S);
-    let options = SimOptions {
-        duration_s: args.duration.unwrap_or(scenario.duration_s),
-        sample_time_s,
-        integrator: Integrator::Fixed {
-            method: FixedMethod::Rk4,
-            substeps: sim.default_substeps(sample_time_s),
-        },
-    };
-    options.validate()?;
-    let (comparison, runs) = run_comparison(&params, &scenario, &options)?;
+    let (comparison, runs, options) =
+        compare_scenario(&params, &scenario, args.duration, args.sample_time_s)?;
     let window = match scenario.reference.sine() {
         Some(_) => format!("tracking metrics after {} s", TRANSIENT_S),
         None => "metrics from the start of the move".into(),
