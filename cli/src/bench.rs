@@ -5,8 +5,8 @@
 //! its back ends: dense box or Clarabel on the condensed QP, Riccati or Clarabel on the
 //! stage-wise one.
 
-use pamkit::api::partial_settings::overlay_file;
 use clap::{Args, Subcommand};
+use pamkit::api::partial_settings::overlay_file;
 use pamkit::cascade::outer_loop::{OuterLoop, OuterLoopRun, OuterSolver};
 use pamkit::cascade::setpoints::Schedule;
 use pamkit::control::linear_axis_nmpc::OUTER_SAMPLE_TIME_S;

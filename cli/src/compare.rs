@@ -2,15 +2,13 @@
 //! scenario's rig on the scenario; a Markdown table on stdout, the comparison JSON of
 //! DESIGN.md and an overlay plot of the tracking errors and inputs.
 
-use pamkit::api::compare::compare_scenario;
 use crate::plot::plot_log;
 use clap::Args;
-use pamkit::cascade::compare::{overlay, run_comparison, DisplayUnits, TRANSIENT_S};
+use pamkit::api::compare::compare_scenario;
+use pamkit::cascade::compare::{overlay, DisplayUnits, TRANSIENT_S};
 use pamkit::cascade::phase_compare::{phase_markdown, phase_overlay};
 use pamkit::cascade::scenario::{Scenario, ScenarioName};
 use pamkit::error::Error;
-use pamkit::plant::integrate::FixedMethod;
-use pamkit::plant::simulate::{Integrator, SimOptions};
 use pamkit::plant::{RigName, RigParams};
 use std::path::PathBuf;
 

@@ -249,7 +249,7 @@ fn crate_dir() -> PathBuf {
 /// Runs the binary in the crate's directory; panics with its standard error on failure.
 fn run(args: &[&str]) {
     let o = std::process::Command::new(env!("CARGO_BIN_EXE_pamkit"))
-       .current_dir(concat!(env!("CARGO_MANIFEST_DIR"), "/.."))
+        .current_dir(concat!(env!("CARGO_MANIFEST_DIR"), "/.."))
         .current_dir(crate_dir())
         .args(args)
         .output()

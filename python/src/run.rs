@@ -8,10 +8,10 @@ use pamkit::api::open_loop::{
     generated, integrator_named, run_open_loop, OPEN_LOOP_DURATION_S, STEP_TIME_S,
 };
 use pamkit::api::scenario_run::{prepare_scenario, run_scenario, ScenarioRequest};
-use pamkit::fit::{FitKind, FitOptions, FittedModel};
 use pamkit::cascade::closed_loop::run_closed_loop_streamed;
 use pamkit::cascade::scenario::Scenario;
 use pamkit::cascade::summary::SimSummary;
+use pamkit::fit::{FitKind, FitOptions, FittedModel};
 use pamkit::log::Log;
 use pamkit::plant::signal::{InputSource, InputTable, Waveform};
 use pamkit::plant::simulate::SimOptions;
@@ -19,6 +19,7 @@ use pamkit::plant::{RigName, RigParams};
 use pamkit::Error;
 use pyo3::prelude::*;
 use pyo3::types::{PyDict, PyTuple};
+use serde_json::Value;
 use std::path::Path;
 
 fn rig_name(name: &str) -> PyResult<RigName> {

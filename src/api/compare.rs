@@ -8,7 +8,7 @@ use crate::cascade::scenario::Scenario;
 use crate::error::Error;
 use crate::plant::integrate::FixedMethod;
 use crate::plant::simulate::{Integrator, SimOptions};
-use crate::plant::{RigName, RigParams};
+use crate::plant::RigParams;
 
 /// Sample time of a comparison whose scenario prescribes none, s: the 1 ms of seed 003
 /// (section 6), the fastest of the seeds' rigs.
