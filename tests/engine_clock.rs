@@ -4,8 +4,8 @@
 //! integrated (with and without `advance_after_last`), what `progress` is told, and that an
 //! error the controller reports ends the run after its step, before the row is logged.
 
-use pamkit::cascade::controller::{Controller, StepStatus};
 use pamkit::cascade::engine::{run_engine, Clock, LoopSpec, Rig};
+use pamkit::control::controller::{Controller, StepStatus};
 use pamkit::error::Error;
 use pamkit_flatness::Jet;
 

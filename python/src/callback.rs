@@ -15,7 +15,7 @@
 //! read where it lies. The GIL is held for the whole run.
 
 use numpy::{PyArray1, PyArrayMethods, PyUntypedArrayMethods};
-use pamkit::cascade::controller::{Controller, StepStatus};
+use pamkit::control::controller::{Controller, StepStatus};
 use pamkit::plant::RigName;
 use pamkit::Error;
 use pamkit_flatness::{Jet, JET_LEN};

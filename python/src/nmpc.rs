@@ -9,7 +9,7 @@
 //! experiment, exactly as `pamkit bench nmpc` does.
 
 use crate::convert::array;
-use crate::convert::{call, from_py, invalid, to_py, vector};
+use crate::convert::{call, err, from_py, invalid, to_py, vector};
 use nalgebra::SVector;
 use numpy::{PyArray1, PyArrayMethods};
 use pamkit::api::partial_settings::overlay;
@@ -19,7 +19,6 @@ use pamkit::control::linear_axis_nmpc::{
     linear_axis_nmpc, outer_loop_settings, outer_target, pressure_bounds, LinearAxisMechanics,
     LinearAxisNmpc, OUTER_SAMPLE_TIME_S,
 };
-use pamkit::plant::integrate::{advance_fixed, FixedMethod};
 use pamkit::plant::linear_axis::LinearAxisParams;
 use pamkit::plant::ContinuousModel;
 use pamkit::Error;
@@ -30,10 +29,6 @@ use std::time::Instant;
 
 /// The default horizon, samples of 5 ms (seed 001 section 6: M = 15).
 const HORIZON: usize = 15;
-
-/// RK4 steps per 5 ms sample of the carriage between solves: those of the closed loop that
-/// `pamkit bench nmpc` times (`pamkit::cascade::outer_loop`).
-const CARRIAGE_SUBSTEPS: u32 = 5;
 
 /// Solve times kept for `timing()` (the latest ones; preallocated, so `step` allocates
 /// nothing in Rust).
@@ -212,16 +207,7 @@ impl Nmpc {
     ) -> PyResult<Bound<'py, PyArray1<f64>>> {
         let x = SVector::from(fixed::<2>("state", state)?);
         let u = SVector::from(fixed::<2>("pressures_pa", pressures_pa)?);
-        let plant = &self.plant;
-        let mut f = |_t: f64, s: &SVector<f64, 2>| plant.derivative(s, &u, 0.0);
-        let next = advance_fixed(
-            FixedMethod::Rk4,
-            &mut f,
-            0.0,
-            &x,
-            OUTER_SAMPLE_TIME_S,
-            CARRIAGE_SUBSTEPS,
-        );
+        let next = self.plant.advance_sample(0.0, &x, &u).map_err(err)?;
         Ok(array(py, next.as_slice()))
     }
 

@@ -6,7 +6,6 @@
 //! outputs and the measured state `x(t_k)` (without a sample of delay), and writes the input
 //! held over `[t_k, t_k + t_s)`.
 
-pub use crate::cascade::controller::{Controller, StatelessLaw, StepStatus};
 use crate::cascade::engine::{run_engine, EngineRun, LoopSpec, Rig};
 use crate::cascade::high_speed_loop::HighSpeedRig;
 use crate::cascade::linear_arm_rig::LinearArmRig;
@@ -16,6 +15,7 @@ use crate::cascade::rigs::{arm_rig, pma_rig};
 use crate::cascade::scenario::InitialState;
 use crate::cascade::scenario::Scenario;
 use crate::cascade::summary::{summarise, SimSummary, SummarySpec};
+pub use crate::control::controller::{Controller, StatelessLaw, StepStatus};
 use crate::error::Error;
 use crate::log::Log;
 use crate::plant::carbonell::CarbonellPma;

@@ -13,12 +13,12 @@
 //! (`crate::cascade::linear_axis_cascade`). Every rig
 //! also runs `feedforward` (open loop, `crate::cascade::feedforward`).
 
-use crate::cascade::closed_loop::Controller;
 pub use crate::cascade::controller_id::ControllerId;
 use crate::cascade::linear_axis_cascade::{cascade_settings, CascadeSettings, LinearAxisCascade};
 use crate::cascade::scenario::{Scenario, SEED002_SAMPLE_TIME_S};
 use crate::control::arm_pressure_loops::{PressureLoopGains, PressureLoops};
 use crate::control::backstepping::{Backstepping, BacksteppingGains};
+use crate::control::controller::Controller;
 use crate::control::enhanced_pid::{EnhancedPid, EnhancedPidGains, ENHANCED_PID_FILTER};
 use crate::control::gain_scheduled_lqr::{GainScheduleSettings, GainScheduledLqr};
 use crate::control::linear_controller::{

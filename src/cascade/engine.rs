@@ -26,9 +26,9 @@
 //! number of inner samples) and report their outer solves through
 //! [`Controller::outer_solves`].
 
-use crate::cascade::controller::{Controller, StepStatus};
 use crate::cascade::faults::{FaultKind, FaultSchedule, SPIKE_M};
 use crate::cascade::reference::Reference;
+use crate::control::controller::{Controller, StepStatus};
 use crate::error::Error;
 use crate::log::{Log, LogWriter};
 use crate::plant::sensors::Sensors;

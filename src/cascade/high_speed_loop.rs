@@ -8,12 +8,12 @@
 //! was built from. The measurement passes through the scenario's sensor model, if it has one
 //! (`seed003-mismatch`'s noise and 10 um encoder).
 
-pub use crate::cascade::controller::ControllerStep;
-use crate::cascade::controller::StepFn;
 use crate::cascade::engine::{run_engine, LoopSpec, Rig};
 use crate::cascade::ode::{drive_row, Ode};
 use crate::cascade::scenario::Scenario;
 use crate::cascade::seed003_mismatch::mismatch_plant;
+pub use crate::control::controller::ControllerStep;
+use crate::control::controller::StepFn;
 use crate::error::{keep_log, Error};
 use crate::log::Log;
 use crate::plant::drive::{at_rest, AntagonisticDrive};
@@ -117,7 +117,7 @@ impl Rig for HighSpeedRig {
 /// Closes `step` (time, reference jets, measurement, input with a third slot for the
 /// disturbance estimate) around the high-speed axis `params` along `scenario`: the engine
 /// with [`HighSpeedRig`] (`crate::cascade::closed_loop` runs a
-/// [`Controller`](crate::cascade::controller::Controller) on it).
+/// [`Controller`](crate::control::controller::Controller) on it).
 pub fn run_high_speed_axis(
     params: &HighSpeedAxisParams,
     scenario: &Scenario,

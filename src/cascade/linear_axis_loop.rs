@@ -12,13 +12,13 @@
 //! the errors of both flat outputs, the measured position and velocity, then the controller's
 //! own signals ([`Controller::signal_names`]).
 
-use crate::cascade::controller::Controller;
 use crate::cascade::engine::{run_engine, EngineRun, LoopSpec, Rig};
 use crate::cascade::faults::{FaultKind, FaultSchedule, MASS_FACTOR, SUPPLY_FACTOR};
 use crate::cascade::ode::{drive_row, Ode};
 use crate::cascade::reference::Reference;
 use crate::cascade::scenario::Scenario;
 use crate::cascade::seed001_mismatch::mismatch_plant;
+use crate::control::controller::Controller;
 use crate::control::drive_inverse::DriveInverse;
 use crate::error::Error;
 use crate::plant::drive::at_rest;

@@ -14,7 +14,6 @@
 pub mod cascade_settings;
 pub mod closed_loop;
 pub mod compare;
-pub mod controller;
 pub mod controller_id;
 pub mod controllers;
 pub mod effort;
@@ -32,6 +31,7 @@ pub mod open_loop;
 pub mod open_outer;
 pub mod outer_controller;
 pub mod outer_loop;
+pub mod outer_problem;
 pub mod phase_compare;
 pub mod reference;
 pub mod rig_run;

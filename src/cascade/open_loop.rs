@@ -8,10 +8,10 @@
 //! the controller ([`run_open_loop_rig`]). The arm's linear models are discrete-time transfer
 //! functions stepped in their own loop: their log is their output in degrees.
 
-use crate::cascade::controller::StepFn;
 use crate::cascade::engine::{run_engine, LoopSpec, Rig, PROGRESS_EVERY};
 use crate::cascade::ode::{drive_row, Ode};
 use crate::cascade::rigs::StateRig;
+use crate::control::controller::StepFn;
 use crate::error::{keep_log, Error};
 use crate::log::Log;
 use crate::plant::carbonell::CarbonellPma;

@@ -6,11 +6,11 @@
 //! own counters (kept as sums in the [`OuterLoopRun`] until [`OuterController::into_run`]
 //! divides them by the samples run).
 
-use crate::cascade::controller::{Controller, StepStatus};
 #[cfg(feature = "open-peer")]
 use crate::cascade::open_outer::OpenOuterSolver;
-use crate::cascade::outer_loop::{schedule_target, OuterLoop, OuterLoopRun, OuterSolver};
+use crate::cascade::outer_problem::{schedule_target, OuterLoop, OuterLoopRun, OuterSolver};
 use crate::cascade::setpoints::Schedule;
+use crate::control::controller::{Controller, StepStatus};
 use crate::control::flat_guess::{FlatGuess, MechanicsInverse};
 use crate::control::linear_axis_nmpc::{
     linear_axis_nmpc, linear_axis_qp_nmpc, pressure_bounds, LinearAxisNmpc, LinearAxisQpNmpc,

@@ -1,17 +1,17 @@
 //! Any rig under any controller on the engine: a user's own plant adapter
 //! ([`Rig`](crate::cascade::engine::Rig)) with a built-in or a user's
-//! [`Controller`](crate::cascade::controller::Controller), along a scenario's reference, with the
+//! [`Controller`](crate::control::controller::Controller), along a scenario's reference, with the
 //! scenario's sensors and faults, and the same log and summary (tracking, controller timing,
 //! effort, fault reports) as a built-in rig's run (`examples/custom_rig.rs`).
 //!
 //! The built-in rigs run through `crate::cascade::closed_loop`, which builds their adapter from
 //! `RigParams`; this is the same engine without that step.
 
-use crate::cascade::controller::Controller;
 use crate::cascade::engine::{run_engine, LoopSpec, Rig};
 use crate::cascade::faults::fault_reports_on;
 use crate::cascade::scenario::Scenario;
 use crate::cascade::summary::{summarise_rig, RigColumns, SimSummary, SummarySpec};
+use crate::control::controller::Controller;
 use crate::error::Error;
 use crate::log::Log;
 use crate::plant::simulate::SimOptions;

@@ -133,7 +133,7 @@ pub fn summarise(
     run: &crate::cascade::engine::EngineRun,
     params: &crate::plant::RigParams,
     scenario: &crate::cascade::scenario::Scenario,
-    controller: &dyn crate::cascade::controller::Controller,
+    controller: &dyn crate::control::controller::Controller,
     options: &crate::plant::simulate::SimOptions,
     spec: SummarySpec<'_>,
 ) -> SimSummary {
@@ -160,7 +160,7 @@ pub fn summarise_rig(
     run: &crate::cascade::engine::EngineRun,
     rig: RigColumns<'_>,
     scenario: &crate::cascade::scenario::Scenario,
-    controller: &dyn crate::cascade::controller::Controller,
+    controller: &dyn crate::control::controller::Controller,
     options: &crate::plant::simulate::SimOptions,
     spec: SummarySpec<'_>,
 ) -> SimSummary {

@@ -17,7 +17,7 @@
 //! (conditional integration, an engineering choice: the seed does not say). The derivative is
 //! a backward difference of the error.
 
-use crate::cascade::closed_loop::{Controller, StepStatus};
+use crate::control::controller::{Controller, StepStatus};
 use crate::plant::ikerlan_arm_circuit::ValveCircuit;
 use crate::plant::valve::ValveParams;
 use pamkit_flatness::Jet;

@@ -28,7 +28,7 @@
 //! nominal one. Domination of the whole spring force by `gamma phi z2` in SI units would need
 //! gains far beyond what a 1 ms sampled loop tolerates.
 
-use crate::cascade::closed_loop::StatelessLaw;
+use crate::control::controller::StatelessLaw;
 use crate::control::pma_bounds::PmaBounds;
 use crate::error::{require_positive, Error};
 use pamkit_flatness::Jet;

@@ -33,7 +33,7 @@
 //! MPYE-5's 5 V about neutral), and both integrators stop while it saturates in the direction
 //! they push (conditional integration; the seed does not say).
 
-use crate::cascade::closed_loop::{Controller, StepStatus};
+use crate::control::controller::{Controller, StepStatus};
 use crate::control::derivative_filter::{DerivativeFilter, DerivativeFilterSettings};
 use crate::error::{require_positive, Error};
 use pamkit_flatness::Jet;

@@ -17,7 +17,7 @@
 //! reference as constant (`dx = x - (x1d, 0)`, no `x1d'` or `x1d''`): it is designed for slowly
 //! varying references (Theorem 3), the reason for its lag on the 0.1 Hz sine.
 
-use crate::cascade::closed_loop::{Controller, StepStatus};
+use crate::control::controller::{Controller, StepStatus};
 use crate::control::pma_bounds::PmaBounds;
 use crate::error::{require_positive, Error};
 use nalgebra::DMatrix;

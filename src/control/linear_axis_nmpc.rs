@@ -22,6 +22,7 @@
 
 use crate::control::plant_dynamics::PlantDynamics;
 use crate::error::Error;
+use crate::plant::integrate::{advance_fixed, FixedMethod};
 use crate::plant::linear_axis::LinearAxisParams;
 use crate::plant::muscle::Muscle;
 use crate::plant::ContinuousModel;
@@ -33,6 +34,11 @@ use pamkit_poly::Scalar;
 
 /// Sample time of the outer loop, s (seed 001 section 6).
 pub const OUTER_SAMPLE_TIME_S: f64 = 5e-3;
+
+/// RK4 steps per 5 ms sample of [`LinearAxisMechanics::advance_sample`]: 1 ms steps, the
+/// finest sample time of the seeds' rigs (seed 003's 1 ms); an engineering choice that the
+/// golden outer-loop summaries (`tests/engine_golden.rs`) pin.
+pub const CARRIAGE_SUBSTEPS: u32 = 5;
 
 /// The carriage mechanics with pressures as inputs (eq. 44); the disturbance `d` (N, in +x)
 /// is the model's disturbance argument.
@@ -55,6 +61,35 @@ impl LinearAxisMechanics {
             max_contraction_m: params.max_contraction_m,
             viscous: params.friction.viscous,
         })
+    }
+
+    /// One outer sample of the carriage: the state `x = (x_m, v_mps)` at `t_s` advanced over
+    /// [`OUTER_SAMPLE_TIME_S`] with the pressures `p_pa` applied exactly and no disturbance,
+    /// by RK4 in [`CARRIAGE_SUBSTEPS`] steps. The one carriage step of the NMPC outer loop
+    /// (`crate::cascade::outer_loop`) and of Python's `Nmpc.advance`; a non-finite state is
+    /// [`Error::Diverged`] at the end of the sample.
+    pub fn advance_sample(
+        &self,
+        t_s: f64,
+        x: &SVector<f64, 2>,
+        p_pa: &SVector<f64, 2>,
+    ) -> Result<SVector<f64, 2>, Error> {
+        let mut f = |_t: f64, s: &SVector<f64, 2>| self.derivative(s, p_pa, 0.0);
+        let next = advance_fixed(
+            FixedMethod::Rk4,
+            &mut f,
+            t_s,
+            x,
+            OUTER_SAMPLE_TIME_S,
+            CARRIAGE_SUBSTEPS,
+        );
+        if !next.iter().all(|v| v.is_finite()) {
+            return Err(Error::Diverged {
+                t_s: t_s + OUTER_SAMPLE_TIME_S,
+                detail: format!("carriage state {next:?}"),
+            });
+        }
+        Ok(next)
     }
 
     /// Net muscle force `F_l - F_r` and its partials `(d/dx, d/dp_l, d/dp_r)`.

@@ -17,7 +17,7 @@
 //! so that `Kd(z) = K(s)` exactly at `s = (2 / T) (z - 1) / (z + 1)`: the discrete response at
 //! `omega` is the continuous one at the prewarped `(2 / T) tan(omega T / 2)`.
 
-use crate::cascade::closed_loop::{Controller, StepStatus};
+use crate::control::controller::{Controller, StepStatus};
 use crate::error::Error;
 use crate::plant::linear_system::{DiscreteStateSpace, StateSpace, TransferFunction};
 use nalgebra::{DMatrix, DVector};

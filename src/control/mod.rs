@@ -1,9 +1,12 @@
-//! Controllers that pamkit composes around the rigs. Each implements a solver crate's traits
-//! for one rig; the solver crates know nothing of rigs.
+//! Controllers that pamkit composes around the rigs: the [`controller::Controller`] trait every
+//! closed loop steps (a user's own controller implements it too), and every controller of the
+//! seeds. Each implements a solver crate's traits for one rig; the solver crates know nothing
+//! of rigs, and nothing here knows the closed-loop engine (`crate::cascade`) that runs them.
 
 pub mod adaptive_backstepping;
 pub mod arm_pressure_loops;
 pub mod backstepping;
+pub mod controller;
 pub mod derivative_filter;
 pub mod disturbance_observer;
 pub mod drive_inverse;

@@ -26,8 +26,8 @@
 //! input slot, when the caller provides one, receives the disturbance estimate `F_U^` (N) for
 //! the log (Fig. 5, lower part).
 
-use crate::cascade::closed_loop::{Controller, StepStatus};
 use crate::control::adaptive_backstepping::{OuterGains, OuterLoop, INNER_POLE};
+use crate::control::controller::{Controller, StepStatus};
 use crate::control::drive_inverse::{DriveInverse, SecondFlatOutput};
 use crate::control::pressure_estimator::{PressureEstimator, DEFAULT_ESTIMATOR_BANDWIDTH_RADPS};
 use crate::error::Error;

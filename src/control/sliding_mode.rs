@@ -18,8 +18,8 @@
 //! The boundary-layer variant replaces `sgn(z2)` by `sat(z2 / epsilon)` (section 6): no
 //! chattering, ultimate boundedness with `|z2| <~ epsilon` instead of convergence.
 
-use crate::cascade::closed_loop::StatelessLaw;
 use crate::control::backstepping::tracking_errors;
+use crate::control::controller::StatelessLaw;
 use crate::control::pma_bounds::PmaBounds;
 use crate::error::{require_positive, Error};
 use pamkit_flatness::Jet;

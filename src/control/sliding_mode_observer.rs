@@ -28,7 +28,7 @@
 //! integral of the tracking error is held while the command saturates in the direction the
 //! error pushes it (conditional integration; the seed does not say).
 
-use crate::cascade::closed_loop::{Controller, StepStatus};
+use crate::control::controller::{Controller, StepStatus};
 use crate::error::{require_positive, Error};
 use crate::plant::linear_system::StateSpace;
 use nalgebra::{DMatrix, Matrix3, RowVector3, RowVector4, Vector3};

@@ -6,9 +6,9 @@
 //! Measurement `x_m, v_mps, p_l_pa, p_r_pa` (SI, as the cascade and the plant's state hold
 //! them: converting the pressures to bar and back would not be exact); input `u_l_v, u_r_v`.
 
-use crate::cascade::closed_loop::{Controller, StepStatus};
 use crate::cascade::linear_axis_cascade::LinearAxisCascade;
 use crate::cascade::reference::Reference;
+use crate::control::controller::{Controller, StepStatus};
 use crate::control::inner_pressure_loops::InnerPressureLoops;
 use crate::error::Error;
 use crate::export::controller_file::{Configuration, ControllerFile};

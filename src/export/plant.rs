@@ -1,5 +1,6 @@
 //! The simulated plant of an exported configuration, one sample at a time: the same
-//! integration `crate::cascade::linear_axis_loop` runs between samples (the configuration's
+//! integration `crate::cascade::linear_axis_loop` runs between samples (the one plant step,
+//! `crate::plant::simulate::advance_sample`) (the configuration's
 //! fixed-step method and substeps, the rig's disturbance at every stage, the model's memory
 //! committed at the end of the sample, a non-finite state an error), from the same rest state,
 //! so that a C loop over [`ExportedPlant`] and [`super::ExportedController`] reproduces
@@ -12,10 +13,8 @@ use crate::error::Error;
 use crate::export::controller_file::{Configuration, ControllerFile, PlantKind};
 use crate::plant::disturbance::DisturbanceParams;
 use crate::plant::drive::AntagonisticDrive;
-use crate::plant::integrate::{advance_fixed, all_finite, FixedMethod};
-use crate::plant::model::ContinuousModel;
 use crate::plant::sensors::Sensors;
-use crate::plant::simulate::Integrator;
+use crate::plant::simulate::{advance_sample, Integrator, SimOptions};
 use crate::plant::spool::DriveWithSpools;
 use nalgebra::SVector;
 
@@ -28,30 +27,10 @@ enum Model {
 pub struct ExportedPlant {
     model: Model,
     disturbance: DisturbanceParams,
-    method: FixedMethod,
-    substeps: u32,
-    sample_time_s: f64,
+    /// The configuration's sample time and fixed-step integrator.
+    options: SimOptions,
     k: u64,
     measured: [f64; 4],
-}
-
-/// One fixed-step sample of `model` from `x` at `t` under the held input `u`, committed;
-/// `None` if the state became non-finite.
-fn advance<const N: usize, R: ContinuousModel<N, 2>>(
-    model: &mut R,
-    x: &SVector<f64, N>,
-    u: &SVector<f64, 2>,
-    t: f64,
-    p: (&DisturbanceParams, FixedMethod, u32, f64),
-) -> Option<SVector<f64, N>> {
-    let (d, method, substeps, dt) = p;
-    let mut f = |tau: f64, xs: &SVector<f64, N>| model.derivative(xs, u, d.at(tau));
-    let next = advance_fixed(method, &mut f, t, x, dt, substeps);
-    if !all_finite(&next) {
-        return None;
-    }
-    model.commit(&next);
-    Some(next)
 }
 
 impl ExportedPlant {
@@ -63,7 +42,7 @@ impl ExportedPlant {
     /// Builds the plant at rest at the reference's start.
     pub fn new(c: &Configuration) -> Result<ExportedPlant, Error> {
         let x_rest = rest_state(&c.params, &c.reference)?;
-        let Integrator::Fixed { method, substeps } = c.options.integrator else {
+        let Integrator::Fixed { .. } = c.options.integrator else {
             return Err(Error::invalid("integrator", "must be a fixed-step method"));
         };
         let model = match c.plant {
@@ -77,9 +56,7 @@ impl ExportedPlant {
         let mut plant = ExportedPlant {
             model,
             disturbance: c.params.disturbance,
-            method,
-            substeps,
-            sample_time_s: c.options.sample_time_s,
+            options: c.options.clone(),
             k: 0,
             measured: [0.0; 4],
         };
@@ -111,7 +88,7 @@ impl ExportedPlant {
 
     /// The time of the current sample, s.
     pub fn t_s(&self) -> f64 {
-        self.k as f64 * self.sample_time_s
+        self.k as f64 * self.options.sample_time_s
     }
 
     /// Holds the valve commands `input` (V) over one sample. Allocates nothing.
@@ -121,21 +98,15 @@ impl ExportedPlant {
     pub fn step(&mut self, input: &[f64; 2]) -> Result<(), Error> {
         let t = self.t_s();
         let u = SVector::from(*input);
-        let p = (
-            &self.disturbance,
-            self.method,
-            self.substeps,
-            self.sample_time_s,
-        );
-        let ok = match &mut self.model {
-            Model::Nominal(m, x) => advance(m.as_mut(), x, &u, t, p).map(|n| *x = n),
-            Model::Mismatch(m, x, _) => advance(m.as_mut(), x, &u, t, p).map(|n| *x = n),
-        };
-        if ok.is_none() {
-            return Err(Error::Diverged {
-                t_s: t + self.sample_time_s,
-                detail: "the plant state became non-finite".into(),
-            });
+        let d = &self.disturbance;
+        let disturbance = |tau: f64| d.at(tau);
+        match &mut self.model {
+            Model::Nominal(m, x) => {
+                *x = advance_sample(m.as_mut(), x, &u, t, &self.options, &disturbance)?;
+            }
+            Model::Mismatch(m, x, _) => {
+                *x = advance_sample(m.as_mut(), x, &u, t, &self.options, &disturbance)?;
+            }
         }
         self.k += 1;
         self.measure_state();

@@ -3,7 +3,7 @@
 //! loops) and its reset.
 
 use super::{LinearAxisCascade, Outer, OuterRecord, CASCADE_SIGNALS};
-use crate::cascade::controller::{Controller, StepStatus};
+use crate::control::controller::{Controller, StepStatus};
 use crate::control::disturbance_observer::pressure_compensation;
 use nalgebra::SVector;
 use pamkit_flatness::Jet;
