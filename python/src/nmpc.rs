@@ -20,7 +20,6 @@ use pamkit::control::linear_axis_nmpc::{
     LinearAxisNmpc, OUTER_SAMPLE_TIME_S,
 };
 use pamkit::plant::linear_axis::LinearAxisParams;
-use pamkit::plant::ContinuousModel;
 use pamkit::Error;
 use pamkit_nmpc::{NmpcSettings, SolveInfo, Target, TimingStats};
 use pyo3::prelude::*;
