@@ -1,9 +1,12 @@
 //! # pamkit
 //!
-//! Optimisation-centric control of pneumatic-muscle rigs. This package holds the rigs of the
-//! seeds as simulation models ([`plant`]), logs and plots, and the `pamkit` command line
-//! ([`cli`]). The algebra and the fits live in the member crates `pamkit-poly` and
-//! `pamkit-identification`.
+//! Optimisation-centric control of pneumatic-muscle rigs, as a library: the rigs of the seeds
+//! as simulation models, typed fits of their models to logs, their controllers, and the one
+//! closed-loop engine that runs any controller (pamkit's or yours) on any plant (pamkit's or
+//! yours) with sensors, faults, a log and the summary with its effort figures. The command
+//! line (`pamkit`, crate `pamkit-cli`), the Python package and the C ABI are front ends over
+//! this library; it links none of them (no argument parsing, progress bars, signal handlers
+//! or plots here: [`interrupt`] is only a stop flag a front end may set).
 //!
 //! Conventions: SI units inside the code; absolute pressures in the states; pressures in bar
 //! at the edges (logs, plots, command line), because that is how rigs are read.
@@ -11,12 +14,34 @@
 //! The closed loops ([`cascade`]) compose the solver crates: `pamkit-nmpc` (the NMPC of seed
 //! 001 sections 4-5), `pamkit-hjb` (Lukes' HJB synthesis, seed 001 section 3),
 //! `pamkit-flatness` (references and inverse dynamics, seed 001 eq. 16 and 41-47, seed 003
-//! eq. 13-31) with the controllers of seeds 000, 002 and 003 in [`control`].
+//! eq. 13-31) with the controllers of seeds 000, 002 and 003 in [`control`]. The algebra and
+//! the estimators live in the member crates `pamkit-poly` and `pamkit-identification`.
 //!
 //! Fitting ([`fit`]) is typed: a [`fit::FitKind`], [`fit::FitOptions`] (serde, every field
 //! optional with a documented default), the samples ([`fit::FitData`], from a table or
 //! columns in memory), and the [`fit::FittedModel`] and [`fit::FitReport`] that `pamkit fit`
 //! writes; [`plant::RigParams::apply`] writes a fitted model into a rig's parameters.
+//!
+//! # The public surface
+//!
+//! The types most programs need are re-exported at the root:
+//!
+//! | layer | items |
+//! |---|---|
+//! | rigs and their parameters | [`RigName`], [`RigParams`] (`plant`: models, muscle, valve, sensors, integrators) |
+//! | fitting | [`FitKind`], [`FitOptions`], [`FitData`], [`FittedModel`], [`FitReport`], [`fit::fit`] |
+//! | controllers | the [`Controller`] trait and its [`StepStatus`]; [`ControllerId`], the registry of the built-in ones (`cascade::controllers` builds them) |
+//! | scenarios | [`Scenario`] (reference, plant and mismatch, sensors, initial state, load, sample time as fields), [`ScenarioName`] |
+//! | running | [`SimOptions`]; [`run_closed_loop`] (a built-in rig under any controller), [`Rig`] and [`run_rig`] (your own plant under any controller), [`SimSummary`] |
+//! | errors | [`Error`]: misuse and bad input, naming the field, file or line |
+//!
+//! Below them, by layer (each imports only those above it; `tests/layers.rs` checks it):
+//! [`units`], [`figure`], [`interrupt`], [`error`], [`limits`], [`table`] and [`log`] (the
+//! leaves: units, figure data, the stop flag, errors, size limits, CSV/MAT input and logs);
+//! [`plant`] (the rigs); [`fit`] (fits into rig parameters); [`control`] (the controllers);
+//! [`cascade`] (the engine, scenarios, summaries, comparisons); [`export`] (the
+//! self-contained controller file and the handles of the C ABI), [`robustness`] (Monte
+//! Carlo) and [`api`] (the workflows the front ends share).
 //!
 //! # Examples
 //!
@@ -93,4 +118,14 @@ mod scratch_file;
 pub mod table;
 pub mod units;
 
+pub use cascade::closed_loop::run_closed_loop;
+pub use cascade::controller_id::ControllerId;
+pub use cascade::engine::Rig;
+pub use cascade::rig_run::run_rig;
+pub use cascade::scenario::{Scenario, ScenarioName};
+pub use cascade::summary::SimSummary;
+pub use control::controller::{Controller, StepStatus};
 pub use error::Error;
+pub use fit::{FitData, FitKind, FitOptions, FitReport, FittedModel};
+pub use plant::simulate::SimOptions;
+pub use plant::{RigName, RigParams};

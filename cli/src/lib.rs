@@ -1,4 +1,12 @@
-//! The `pamkit` subcommands.
+//! The `pamkit` command line over the `pamkit` library: what a front end owns and the library
+//! does not: argument parsing (clap), progress bars (indicatif), the SIGINT/SIGTERM handler
+//! that sets the library's stop flag (`signals.rs`), plots (plotters, [`plot`]), Markdown
+//! tables and the files each subcommand writes. The numbers all come from the library; a
+//! subcommand maps its flags onto the library's typed options (`pamkit::fit::FitOptions`,
+//! `pamkit::Scenario`, `pamkit::ControllerId`, the settings structs) and writes the results.
+//!
+//! Public surface: [`main`] (the binary's entry point) and [`plot`] (the figures of the
+//! examples that draw them); every subcommand module is private.
 
 /// `println!` that ends the process quietly when stdout is closed (`pamkit ... | head`)
 /// instead of panicking on the broken pipe.
