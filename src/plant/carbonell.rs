@@ -26,6 +26,11 @@
 //! - `v_b = 1 mm/s`: an engineering choice, well below the tracking velocities, so the blend
 //!   is a smoothed sign;
 //! - initial state: 40 mm contraction at rest, with the input that holds it (`u = K x`).
+//!
+//! The embedded Serres table is split by hand rather than read with the `csv` crate (which
+//! reads the user's files, `crate::table`): it is a constant compiled into the binary, with
+//! no quotes or missing cells, that the tests parse in full, so a reader's error handling
+//! would guard against input that cannot occur.
 
 use crate::error::{require_finite, require_positive, Error};
 use crate::plant::disturbance::DisturbanceParams;

@@ -34,6 +34,11 @@
 //! (0.76 % per bar); the product form of eq. 2 applies the same relative change at every
 //! contraction. The figure is a documented guess to be identified on a rig with
 //! `pamkit fit volume`, which recovers it from data (`tests`).
+//!
+//! The embedded datasheet is split by hand rather than read with the `csv` crate (which reads
+//! the user's files, `crate::table`): it is a constant compiled into the binary, numbers only,
+//! that the tests parse in full, so a reader's error handling would guard against input that
+//! cannot occur.
 
 use crate::error::Error;
 use crate::plant::muscle::MuscleParams;

@@ -1,10 +1,14 @@
 //! Sensor models of the mismatch scenarios: a quantised position encoder and additive white
 //! Gaussian noise on every other measured quantity, from a seeded generator (so runs repeat).
 //!
+//! The generator is `rand_xorshift`'s `XorShiftRng`, seeded by `seed_from_u64`; the standard
+//! normals are `rand_distr`'s `StandardNormal` (its ziggurat sampler) drawn from it.
+//!
 //! The measurement vector's entry 0 is the encoder's position, rounded to its resolution; the
 //! entries after it get noise of the standard deviations given, in order.
 
 use rand::{RngExt, SeedableRng};
+use rand_distr::StandardNormal;
 use rand_xorshift::XorShiftRng;
 
 /// A seeded sensor model (see the module docs).
@@ -27,11 +31,9 @@ impl Sensors {
         }
     }
 
-    /// A standard normal sample (Box-Muller).
+    /// A standard normal sample (`rand_distr::StandardNormal`).
     fn normal(&mut self) -> f64 {
-        let u1: f64 = self.rng.random::<f64>().max(1e-300);
-        let u2: f64 = self.rng.random();
-        (-2.0 * u1.ln()).sqrt() * (std::f64::consts::TAU * u2).cos()
+        self.rng.sample(StandardNormal)
     }
 
     /// Turns the true measurement into the sensed one, in place: entry 0 quantised, the next

@@ -8,6 +8,9 @@
 //!
 //! Statistics over the `n` successful samples: the mean, the quantiles `p50, p90, p99` by
 //! nearest rank (the sorted value at `ceil(q n) - 1`, a value that occurred) and the max.
+//! The quantile is hand-written because it is one line and the definition is the point: the
+//! statistics crates interpolate between ranks (statrs' `quantile`, Hyndman and Fan's type 8), which would
+//! report a value no sample had; `pamkit_nmpc::TimingStats` uses the same nearest rank.
 
 use crate::cascade::summary::SimSummary;
 use serde::{Deserialize, Serialize};

@@ -8,6 +8,11 @@
 //! of the mean's size, not finite, not symmetric or not positive semi-definite is an error
 //! naming where it came from (for the last, with the correlation matrix's smallest
 //! eigenvalue).
+//!
+//! The factorisation is hand-written because the maintained ones do not take a semi-definite
+//! matrix: nalgebra's `Cholesky::new` refuses a zero pivot (a coefficient held fixed has a
+//! zero row and column), and `rand_distr` has no multivariate normal. The standard normals
+//! `z` come from `rand_distr` (`crate::robustness::rng`).
 
 use crate::error::Error;
 

@@ -4,9 +4,15 @@
 //! The two numbers are mixed by SplitMix64 (Steele, Lea and Flood 2014, the finaliser of
 //! `java.util.SplittableRandom`), whose output bits each depend on every input bit, into the
 //! seed of the xorshift generator the sensor models use (`rand_xorshift`, seeded by
-//! `seed_from_u64`); normals by Box-Muller as in `crate::plant::sensors`.
+//! `seed_from_u64`); the standard normals are `rand_distr`'s `StandardNormal` (its ziggurat
+//! sampler) drawn from it, as in `crate::plant::sensors`.
+//!
+//! SplitMix64 is hand-written because it serves here as a mixing function of two numbers,
+//! not as a generator: five lines, checked against the reference outputs in the tests below,
+//! where `rand_xoshiro::SplitMix64` (a generator) would add a dependency for them.
 
 use rand::{RngExt, SeedableRng};
+use rand_distr::StandardNormal;
 use rand_xorshift::XorShiftRng;
 
 /// One SplitMix64 step: the state advanced by the golden-ratio increment, then finalised.
@@ -29,11 +35,9 @@ pub fn sample_rng(seed: u64, index: u64) -> SampleRng {
 pub struct SampleRng(XorShiftRng);
 
 impl SampleRng {
-    /// A standard normal (Box-Muller, the cosine branch).
+    /// A standard normal (`rand_distr::StandardNormal`).
     pub fn normal(&mut self) -> f64 {
-        let u1: f64 = self.0.random::<f64>().max(1e-300);
-        let u2: f64 = self.0.random();
-        (-2.0 * u1.ln()).sqrt() * (std::f64::consts::TAU * u2).cos()
+        self.0.sample(StandardNormal)
     }
 
     /// `n` standard normals.
