@@ -139,7 +139,8 @@ pub fn run(duration_s: f64) -> Result<RigRun, Error> {
         &options,
         report,
         &mut |_, _| {},
-    )
+    )?
+    .completed()
 }
 
 fn main() -> Result<(), Error> {

@@ -66,15 +66,6 @@ pub enum Error {
         /// The valid names, comma separated.
         valid: String,
     },
-    /// A simulation stopped before its end (`error`, e.g. a divergence or a signal); `log`
-    /// holds every sample before the stop, for the caller to write.
-    #[error("{error}")]
-    Stopped {
-        /// What stopped it.
-        error: Box<Error>,
-        /// The samples before the stop.
-        log: Box<crate::log::Log>,
-    },
     /// A SIGTERM or SIGINT stopped the simulation (`crate::interrupt`).
     #[error("interrupted by a signal at t = {t_s} s; the log holds every sample before it")]
     Interrupted {
@@ -206,20 +197,5 @@ pub fn require_within(
             field,
             format!("must lie in [{lo_name} = {lo}, {hi_name} = {hi}], got {value}"),
         ))
-    }
-}
-
-/// The log of a simulation that ended with `outcome`: the log itself, or the error with the
-/// samples before it ([`Error::Stopped`]).
-pub fn keep_log(
-    outcome: Result<(), Error>,
-    log: crate::log::Log,
-) -> Result<crate::log::Log, Error> {
-    match outcome {
-        Ok(()) => Ok(log),
-        Err(error) => Err(Error::Stopped {
-            error: Box::new(error),
-            log: Box::new(log),
-        }),
     }
 }

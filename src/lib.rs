@@ -88,6 +88,7 @@ pub mod limits;
 pub mod log;
 pub mod plant;
 pub mod robustness;
+pub mod run_outcome;
 #[cfg(test)]
 mod scratch_file;
 pub mod table;

@@ -152,7 +152,10 @@ fn closed_loop_case(name: ScenarioName, controller: &'static str, faults: bool) 
                 }
             }
             if controller == "feedforward" {
-                let run = run_feedforward(&params, &scenario, &options, &mut |_, _| {}).unwrap();
+                let run = run_feedforward(&params, &scenario, &options, &mut |_, _| {})
+                    .unwrap()
+                    .completed()
+                    .unwrap();
                 return fingerprint(&run.summary, &run.log);
             }
             let mut c =

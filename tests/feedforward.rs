@@ -33,6 +33,8 @@ fn run(name: ScenarioName) -> pamkit::cascade::feedforward::FeedforwardRun {
         &mut |_, _| {},
     )
     .unwrap()
+    .completed()
+    .unwrap()
 }
 
 #[test]
@@ -98,7 +100,10 @@ fn mean_force_references_track_on_the_high_speed_axis() {
         4.5,
     );
     let params = RigParams::default_for(RigName::HighSpeedAxis);
-    let r = run_feedforward(&params, &scenario, &options(&params, 4.5), &mut |_, _| {}).unwrap();
+    let r = run_feedforward(&params, &scenario, &options(&params, 4.5), &mut |_, _| {})
+        .unwrap()
+        .completed()
+        .unwrap();
     let t = r.summary.tracking;
     assert!(t.position_max_abs_m < 1e-4, "{t:?}");
     assert!(t.mean_force_max_abs_n.unwrap() < 0.5, "{t:?}");

@@ -252,6 +252,8 @@ fn default_integrator_steps_track_the_adaptive_reference_at_full_valve_opening()
             };
             sim.run(&mut |t, u| input.at(t, u), &options, &mut |_, _| {})
                 .unwrap()
+                .completed()
+                .unwrap()
         };
         let substeps = params.simulator().unwrap().default_substeps(1e-3);
         let coarse = run(Integrator::Fixed {

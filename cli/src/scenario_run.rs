@@ -11,6 +11,7 @@ use pamkit::cascade::summary::SimSummary;
 use pamkit::error::Error;
 use pamkit::plant::simulate::SimOptions;
 use pamkit::plant::{RigName, RigParams};
+use pamkit::run_outcome::{RunOutcome, StoppedRun};
 
 /// Controllers a scenario run accepts on `rig`.
 fn controllers(rig: &str) -> String {
@@ -70,10 +71,10 @@ pub(super) fn run(args: &SimArgs) -> Result<SimSummary, Error> {
         &mut progress,
     );
     bar.finish_and_clear();
-    let (log, summary, stopped) = match run.map(|r| (r.log, r.summary, r.stopped)) {
-        Ok(done) => done,
+    let (log, summary, stopped) = match run? {
+        RunOutcome::Completed(r) => (r.log, r.summary, r.stopped),
         // A run that keeps its log in memory stopped early: write what it has, then report.
-        Err(Error::Stopped { error, log }) => {
+        RunOutcome::Stopped(StoppedRun { error, log }) => {
             if let Some(path) = &args.log {
                 log.write_csv(path)?;
                 eprintln!(
@@ -96,9 +97,8 @@ pub(super) fn run(args: &SimArgs) -> Result<SimSummary, Error> {
                 pamkit::table::write_atomically(path, |w| writeln!(w, "{text}"))?;
                 eprintln!("wrote {}", path.display());
             }
-            return Err(*error);
+            return Err(error);
         }
-        Err(e) => return Err(e),
     };
     eprintln!(
         "{} s simulated in {:.3} s{}",

@@ -12,6 +12,7 @@ use pamkit::plant::rig::SimRig;
 use pamkit::plant::signal::{InputSource, InputTable, Waveform};
 use pamkit::plant::simulate::{Integrator, SimOptions};
 use pamkit::plant::{RigName, RigParams};
+use pamkit::run_outcome::{RunOutcome, StoppedRun};
 use std::path::PathBuf;
 
 #[derive(Args, Debug)]
@@ -173,19 +174,18 @@ pub(crate) fn run(args: SimArgs) -> Result<(), Error> {
         bar.set_position(done)
     });
     bar.finish_and_clear();
-    let log = match run {
-        Ok(log) => log,
+    let log = match run? {
+        RunOutcome::Completed(log) => log,
         // Stopped early (a signal, a divergence): the samples before the stop are written.
-        Err(Error::Stopped { error, log }) => {
+        RunOutcome::Stopped(StoppedRun { error, log }) => {
             log.write_csv(&log_path)?;
             eprintln!(
                 "wrote {} ({} samples before the stop)",
                 log_path.display(),
                 log.rows()
             );
-            return Err(*error);
+            return Err(error);
         }
-        Err(e) => return Err(e),
     };
     let elapsed = started.elapsed();
     log.write_csv(&log_path)?;

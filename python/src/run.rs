@@ -16,6 +16,7 @@ use pamkit::log::Log;
 use pamkit::plant::signal::{InputSource, InputTable, Waveform};
 use pamkit::plant::simulate::SimOptions;
 use pamkit::plant::{RigName, RigParams};
+use pamkit::run_outcome::{RunOutcome, StoppedRun};
 use pamkit::Error;
 use pyo3::prelude::*;
 use pyo3::types::{PyDict, PyTuple};
@@ -141,7 +142,7 @@ pub fn simulate<'py>(
             sample_time_s,
             integrator: integrator_named("rk4", None, sim.as_ref(), sample_time_s)?,
         };
-        run_open_loop(sim.as_mut(), source, &options, &mut |_, _| {})
+        run_open_loop(sim.as_mut(), source, &options, &mut |_, _| {})?.completed()
     })?;
     log_dict(py, &log)
 }
@@ -228,10 +229,7 @@ pub fn run<'py>(
             None,
             &mut |_, _| {},
         )
-        .map_err(|e| match e {
-            Error::Stopped { error, .. } => *error,
-            other => other,
-        })?;
+        .and_then(RunOutcome::completed)?;
         match run.stopped {
             Some(e) => Err(e),
             None => Ok(run),
@@ -271,11 +269,10 @@ fn run_callable<'py>(
             options,
             None,
             &mut |_, _| {},
-        ) {
-            Ok((run, None)) => Ok(Ok(run)),
-            Ok((run, Some(error))) => Ok(Err((error, run.log))),
-            Err(Error::Stopped { error, log }) => Ok(Err((*error, *log))),
-            Err(other) => Err(other),
+        )? {
+            RunOutcome::Completed((run, None)) => Ok(Ok(run)),
+            RunOutcome::Completed((run, Some(error))) => Ok(Err((error, run.log))),
+            RunOutcome::Stopped(StoppedRun { error, log }) => Ok(Err((error, log))),
         }
     })?;
     match outcome {

@@ -8,6 +8,7 @@ use crate::plant::integrate::{AdaptiveSettings, FixedMethod};
 use crate::plant::rig::SimRig;
 use crate::plant::signal::{InputSource, OpenLoopInput, Waveform};
 use crate::plant::simulate::{Integrator, SimOptions};
+use crate::run_outcome::RunOutcome;
 
 /// Open-loop runs last 10 s unless told otherwise: a few periods of the default 0.5 Hz sine.
 pub const OPEN_LOOP_DURATION_S: f64 = 10.0;
@@ -54,13 +55,13 @@ pub fn generated(waveform: Waveform, amplitude: f64) -> Result<InputSource, Erro
 }
 
 /// Runs `sim` open loop: `source` on the rig's nominal input along its excitation pattern.
-/// `Error::Stopped` carries the samples before a stop (a signal, a divergence).
+/// [`RunOutcome::Stopped`] carries the samples before a stop (a signal, a divergence).
 pub fn run_open_loop(
     sim: &mut dyn SimRig,
     source: InputSource,
     options: &SimOptions,
     progress: &mut dyn FnMut(u64, u64),
-) -> Result<Log, Error> {
+) -> Result<RunOutcome<Log>, Error> {
     options.validate()?;
     let excitation = sim.excitation();
     let input = OpenLoopInput {

@@ -15,6 +15,7 @@ use crate::error::Error;
 use crate::log::Log;
 use crate::plant::simulate::SimOptions;
 use crate::plant::{RigName, RigParams};
+use crate::run_outcome::RunOutcome;
 use std::path::Path;
 
 /// What a scenario run asks for (the command line's `--scenario`, `--reference`,
@@ -125,7 +126,8 @@ pub struct ScenarioRun {
 
 /// Runs `controller` (a closed loop, or `feedforward` open loop) along `scenario` on the rig
 /// of `params`; `stream` writes the log of a streaming run ([`streams_log`]) as it goes.
-/// `Error::Stopped` carries the log of a run that keeps its log in memory and stopped early.
+/// A run that keeps its log in memory and stopped early is [`RunOutcome::Stopped`] with the
+/// samples before the stop.
 pub fn run_scenario(
     params: &RigParams,
     scenario: &Scenario,
@@ -134,23 +136,23 @@ pub fn run_scenario(
     outer_sample_time_s: Option<f64>,
     stream: Option<&Path>,
     progress: &mut dyn FnMut(u64, u64),
-) -> Result<ScenarioRun, Error> {
+) -> Result<RunOutcome<ScenarioRun>, Error> {
     options.validate()?;
     if controller == "feedforward" {
-        let r = run_feedforward(params, scenario, options, progress)?;
-        return Ok(ScenarioRun {
+        let outcome = run_feedforward(params, scenario, options, progress)?;
+        return Ok(outcome.map(|r| ScenarioRun {
             log: r.log,
             summary: r.summary,
             stopped: None,
-        });
+        }));
     }
     let mut c =
         controller_for_scenario(controller, params, scenario, options, outer_sample_time_s)?;
-    let (r, stopped) =
+    let outcome =
         run_closed_loop_streamed(params, scenario, c.as_mut(), options, stream, progress)?;
-    Ok(ScenarioRun {
+    Ok(outcome.map(|(r, stopped)| ScenarioRun {
         log: r.log,
         summary: r.summary,
         stopped,
-    })
+    }))
 }

@@ -23,6 +23,7 @@ use crate::plant::ikerlan_arm::IkerlanArmParams;
 use crate::plant::ikerlan_arm_circuit::{SingleValveArm, TwoValveArm, ValveCircuit};
 use crate::plant::simulate::SimOptions;
 use crate::plant::RigParams;
+use crate::run_outcome::RunOutcome;
 use nalgebra::SVector;
 
 /// A finished closed-loop run: the log and its summary.
@@ -46,7 +47,8 @@ pub struct ClosedLoopRun {
 /// As [`run_closed_loop`], but on the linear axis the log is also streamed to `stream` as it
 /// is written, and an error in mid-run (divergence, a SIGTERM) is returned beside the run
 /// that stopped, whose log and summary hold every sample before it (the summary records the
-/// error). Other rigs run as [`run_closed_loop`] does (their log is written by the caller).
+/// error). Other rigs run as [`run_closed_loop`] does (their log is written by the caller),
+/// a stop being [`RunOutcome::Stopped`] with the log of the samples before it.
 pub fn run_closed_loop_streamed(
     params: &RigParams,
     scenario: &Scenario,
@@ -54,7 +56,7 @@ pub fn run_closed_loop_streamed(
     options: &SimOptions,
     stream: Option<&std::path::Path>,
     progress: &mut dyn FnMut(u64, u64),
-) -> Result<(ClosedLoopRun, Option<Error>), Error> {
+) -> Result<RunOutcome<(ClosedLoopRun, Option<Error>)>, Error> {
     if let RigParams::LinearAxis(p) = params {
         options.validate()?;
         if let Some(InitialState::State(_)) = scenario.initial_state {
@@ -77,9 +79,9 @@ pub fn run_closed_loop_streamed(
             // Honest about a stopped run: the time its logged samples cover, not the request.
             done.summary.duration_s = simulated_s(done.summary.samples, options);
         }
-        return Ok((done, error));
+        return Ok(RunOutcome::Completed((done, error)));
     }
-    run_closed_loop(params, scenario, controller, options, progress).map(|r| (r, None))
+    Ok(run_in_memory(params, scenario, controller, options, progress)?.map(|r| (r, None)))
 }
 
 /// Simulated time covered by `samples` logged samples (each holds its input for one sample
@@ -276,7 +278,8 @@ fn plant_for(
 }
 
 /// Runs `controller` on the rig `params` along `scenario`, from the scenario's initial state
-/// (or the rig's), calling `progress(done, total)` now and then.
+/// (or the rig's), calling `progress(done, total)` now and then. A run that stops early is
+/// the error that stopped it ([`run_closed_loop_streamed`] keeps the samples before it).
 pub fn run_closed_loop(
     params: &RigParams,
     scenario: &Scenario,
@@ -288,11 +291,26 @@ pub fn run_closed_loop(
     if let RigParams::LinearAxis(_) = params {
         return match run_closed_loop_streamed(
             params, scenario, controller, options, None, progress,
-        )? {
+        )?
+        .completed()?
+        {
             (_, Some(e)) => Err(e),
             (run, None) => Ok(run),
         };
     }
+    run_in_memory(params, scenario, controller, options, progress)?.completed()
+}
+
+/// [`run_closed_loop`] on a rig other than the linear axis, whose log is kept in memory: a
+/// stop is [`RunOutcome::Stopped`] with the samples before it.
+fn run_in_memory(
+    params: &RigParams,
+    scenario: &Scenario,
+    controller: &mut dyn Controller,
+    options: &SimOptions,
+    progress: &mut dyn FnMut(u64, u64),
+) -> Result<RunOutcome<ClosedLoopRun>, Error> {
+    options.validate()?;
     let name = controller.name().to_string();
     let declared = (name.as_str(), controller.valve_circuit());
     let mut plant = plant_for(params, scenario, declared, options)?;
@@ -301,19 +319,21 @@ pub fn run_closed_loop(
         reset_measurement: Some(plant.reset),
         ..LoopSpec::plain(&scenario.reference, options)
     };
-    let run = run_engine(plant.rig.as_mut(), controller, spec, progress)?.finished()?;
+    let outcome = run_engine(plant.rig.as_mut(), controller, spec, progress)?.finished();
     let spec = SummarySpec {
         error_column: plant.columns.1,
         pressure_error_column: None,
         estimate_column: None,
     };
-    Ok(finish(
-        run,
-        params,
-        scenario,
-        &*controller,
-        options,
-        spec,
-        plant.columns,
-    ))
+    Ok(outcome.map(|run| {
+        finish(
+            run,
+            params,
+            scenario,
+            &*controller,
+            options,
+            spec,
+            plant.columns,
+        )
+    }))
 }

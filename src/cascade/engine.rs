@@ -33,6 +33,7 @@ use crate::error::Error;
 use crate::log::{Log, LogWriter};
 use crate::plant::sensors::Sensors;
 use crate::plant::simulate::SimOptions;
+use crate::run_outcome::{RunOutcome, StoppedRun};
 use pamkit_flatness::{Jet, JET_LEN};
 use std::path::Path;
 use std::time::Instant;
@@ -114,15 +115,15 @@ pub struct EngineRun {
 }
 
 impl EngineRun {
-    /// The run if it reached its end; else `Error::Stopped` with what stopped it and the log
-    /// of every sample before.
-    pub fn finished(mut self) -> Result<EngineRun, Error> {
+    /// The run if it reached its end; else what stopped it and the log of every sample
+    /// before.
+    pub fn finished(mut self) -> RunOutcome<EngineRun> {
         match self.error.take() {
-            Some(error) => Err(Error::Stopped {
-                error: Box::new(error),
-                log: Box::new(self.log),
+            Some(error) => RunOutcome::Stopped(StoppedRun {
+                error,
+                log: self.log,
             }),
-            None => Ok(self),
+            None => RunOutcome::Completed(self),
         }
     }
 }

@@ -18,6 +18,7 @@ use crate::log::Log;
 use crate::plant::carbonell::CarbonellPma;
 use crate::plant::simulate::SimOptions;
 use crate::plant::{RigName, RigParams};
+use crate::run_outcome::RunOutcome;
 use pamkit_flatness::{FlatSystem, Infeasible, Jet, JET_LEN};
 use std::time::Instant;
 
@@ -168,13 +169,14 @@ pub fn check_feasible(
 }
 
 /// Runs the feedforward along `scenario` on the rig `params`, from the reference's initial
-/// state, calling `progress(done, total)` now and then.
+/// state, calling `progress(done, total)` now and then. A run stopped early (a signal, a
+/// divergence) is [`RunOutcome::Stopped`] with the plant's log of the samples before it.
 pub fn run_feedforward(
     params: &RigParams,
     scenario: &Scenario,
     options: &SimOptions,
     progress: &mut dyn FnMut(u64, u64),
-) -> Result<FeedforwardRun, Error> {
+) -> Result<RunOutcome<FeedforwardRun>, Error> {
     options.validate()?;
     let reference = &scenario.reference;
     check_feasible(params, reference, options)?;
@@ -191,7 +193,7 @@ pub fn run_feedforward(
     let dt = options.sample_time_s;
     let mut durations_us = Vec::with_capacity(options.steps() as usize + 1);
     let mut failures = 0u64;
-    let mut log = sim.run(
+    let outcome = sim.run(
         &mut |t, u| {
             let started = Instant::now();
             if held_input(inverse.as_mut(), reference, t, dt, &mut y, u).is_err() {
@@ -203,6 +205,10 @@ pub fn run_feedforward(
         options,
         progress,
     )?;
+    let mut log = match outcome {
+        RunOutcome::Completed(log) => log,
+        RunOutcome::Stopped(stopped) => return Ok(RunOutcome::Stopped(stopped)),
+    };
     append_tracking(&mut log, scenario.rig, reference)?;
     let tracked = tracked_columns(scenario.rig, reference.columns());
     let (position_max, position_rms) = error_stats(&log, &format!("e_{}", tracked[0]));
@@ -231,7 +237,7 @@ pub fn run_feedforward(
         faults: Vec::new(),
         error: None,
     };
-    Ok(FeedforwardRun { log, summary })
+    Ok(RunOutcome::Completed(FeedforwardRun { log, summary }))
 }
 
 /// Appends the reference (`*_ref_*`, in the columns' units) and the errors `e_* = reference -

@@ -14,11 +14,12 @@ use crate::cascade::engine::{run_engine, LoopSpec, Rig};
 use crate::cascade::ode::{drive_row, Ode};
 use crate::cascade::scenario::Scenario;
 use crate::cascade::seed003_mismatch::mismatch_plant;
-use crate::error::{keep_log, Error};
+use crate::error::Error;
 use crate::log::Log;
 use crate::plant::drive::{at_rest, AntagonisticDrive};
 use crate::plant::high_speed_axis::HighSpeedAxisParams;
 use crate::plant::simulate::SimOptions;
+use crate::run_outcome::RunOutcome;
 use pamkit_flatness::{Jet, JET_LEN};
 
 /// Entries of the measurement: state and the two muscle forces.
@@ -124,7 +125,7 @@ pub fn run_high_speed_axis(
     options: &SimOptions,
     step: &mut ControllerStep<'_>,
     progress: &mut dyn FnMut(u64, u64),
-) -> Result<Log, Error> {
+) -> Result<RunOutcome<Log>, Error> {
     options.validate()?;
     let (mut rig, sensors) = HighSpeedRig::new(params, scenario, options)?;
     let spec = LoopSpec {
@@ -132,5 +133,5 @@ pub fn run_high_speed_axis(
         ..LoopSpec::plain(&scenario.reference, options)
     };
     let run = run_engine(&mut rig, &mut StepFn(step), spec, progress)?;
-    keep_log(run.error.map_or(Ok(()), Err), run.log)
+    Ok(RunOutcome::ended(run.error, run.log, |log| log))
 }

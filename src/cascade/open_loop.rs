@@ -12,7 +12,7 @@ use crate::cascade::controller::StepFn;
 use crate::cascade::engine::{run_engine, LoopSpec, Rig, PROGRESS_EVERY};
 use crate::cascade::ode::{drive_row, Ode};
 use crate::cascade::rigs::StateRig;
-use crate::error::{keep_log, Error};
+use crate::error::Error;
 use crate::log::Log;
 use crate::plant::carbonell::CarbonellPma;
 use crate::plant::drive::AntagonisticDrive;
@@ -20,6 +20,7 @@ use crate::plant::ikerlan_models::IkerlanLinearModel;
 use crate::plant::rig::{Excitation, SimRig};
 use crate::plant::simulate::SimOptions;
 use crate::plant::RigParams;
+use crate::run_outcome::RunOutcome;
 use nalgebra::{DVector, SVector};
 use pamkit_flatness::Jet;
 
@@ -162,7 +163,7 @@ impl SimRig for OpenLoopSim {
         input: &mut dyn FnMut(f64, &mut [f64]),
         options: &SimOptions,
         progress: &mut dyn FnMut(u64, u64),
-    ) -> Result<Log, Error> {
+    ) -> Result<RunOutcome<Log>, Error> {
         match &mut self.plant {
             Plant::Drive(rig) => {
                 restart(rig.ode_mut(), &self.x0, options);
@@ -232,20 +233,18 @@ fn muscle_rig(ode: Ode<CarbonellPma, 2, 1>) -> StateRig<CarbonellPma, 2, 1> {
 /// Runs `rig` open loop on the engine, from its current state with the integrator of
 /// `options`: `input(t, u)` writes the input held over the sample that starts at `t`,
 /// `progress(done, total)` is called every [`crate::cascade::engine::PROGRESS_EVERY`]
-/// samples. A divergence or a signal is [`Error::Stopped`] with the samples before it.
+/// samples. A divergence or a signal is [`RunOutcome::Stopped`] with the samples before it.
 pub fn run_open_loop_rig(
     rig: &mut dyn Rig,
     input: &mut dyn FnMut(f64, &mut [f64]),
     options: &SimOptions,
     progress: &mut dyn FnMut(u64, u64),
-) -> Result<Log, Error> {
-    if let Err(e) = options.validate() {
-        return keep_log(Err(e), Log::new(rig.columns()));
-    }
+) -> Result<RunOutcome<Log>, Error> {
+    options.validate()?;
     let mut step = |t_s: f64, _: &[Jet], _: &[f64], u: &mut [f64]| input(t_s, u);
     let spec = LoopSpec::open_loop(options);
     let run = run_engine(rig, &mut StepFn(&mut step), spec, progress)?;
-    keep_log(run.error.map_or(Ok(()), Err), run.log)
+    Ok(RunOutcome::ended(run.error, run.log, |log| log))
 }
 
 /// Copies a finite state of the right length into `x0`.
@@ -303,7 +302,7 @@ fn run_linear_arm(
     input: &mut dyn FnMut(f64, &mut [f64]),
     options: &SimOptions,
     progress: &mut dyn FnMut(u64, u64),
-) -> Result<Log, Error> {
+) -> Result<RunOutcome<Log>, Error> {
     options.validate()?;
     let ss =
         crate::plant::linear_system::StateSpace::from_transfer_function(&model.transfer_function());
@@ -318,18 +317,23 @@ fn run_linear_arm(
     for k in 0..=total {
         let t = k as f64 * options.sample_time_s;
         if crate::interrupt::requested() {
-            return keep_log(Err(Error::Interrupted { t_s: t }), log);
+            return Ok(RunOutcome::ended(
+                Some(Error::Interrupted { t_s: t }),
+                log,
+                |l| l,
+            ));
         }
         input(t, &mut u);
         let y = dss.step(&mut x, u[0], &mut scratch);
         if !y.is_finite() {
             let detail = format!("{} output = {y}", model.name());
-            return keep_log(Err(Error::Diverged { t_s: t, detail }), log);
+            let error = Some(Error::Diverged { t_s: t, detail });
+            return Ok(RunOutcome::ended(error, log, |l| l));
         }
         log.push_row(&[t, u[0], y]);
         if k % PROGRESS_EVERY == 0 {
             progress(k, total);
         }
     }
-    Ok(log)
+    Ok(RunOutcome::Completed(log))
 }

@@ -15,6 +15,7 @@ use crate::cascade::summary::{summarise_rig, RigColumns, SimSummary, SummarySpec
 use crate::error::Error;
 use crate::log::Log;
 use crate::plant::simulate::SimOptions;
+use crate::run_outcome::RunOutcome;
 
 /// What the summary of a user's rig reads from its log.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -39,7 +40,7 @@ pub struct RigRun {
 /// reset with the rig's measurement at `t = 0`, the measurement passes through the scenario's
 /// sensors and its measurement faults, plant-side faults go to [`Rig::prepare`]. A run that
 /// stops early (a divergence, a SIGTERM, an error the controller reports) is
-/// `Error::Stopped` with the log of every sample before it.
+/// [`RunOutcome::Stopped`] with the log of every sample before it.
 pub fn run_rig(
     rig: &mut dyn Rig,
     controller: &mut dyn Controller,
@@ -47,7 +48,7 @@ pub fn run_rig(
     options: &SimOptions,
     report: RigReport<'_>,
     progress: &mut dyn FnMut(u64, u64),
-) -> Result<RigRun, Error> {
+) -> Result<RunOutcome<RigRun>, Error> {
     options.validate()?;
     let faults = !scenario.faults.faults.is_empty();
     let spec = LoopSpec {
@@ -56,7 +57,10 @@ pub fn run_rig(
         signals: true,
         ..LoopSpec::plain(&scenario.reference, options)
     };
-    let run = run_engine(rig, controller, spec, progress)?.finished()?;
+    let run = match run_engine(rig, controller, spec, progress)?.finished() {
+        RunOutcome::Completed(run) => run,
+        RunOutcome::Stopped(stopped) => return Ok(RunOutcome::Stopped(stopped)),
+    };
     let spec = SummarySpec {
         error_column: report.error_column,
         pressure_error_column: None,
@@ -67,8 +71,8 @@ pub fn run_rig(
         summary.failed_steps = Some(run.failed_steps);
         summary.faults = fault_reports_on(&run.log, &scenario.faults, report.error_column);
     }
-    Ok(RigRun {
+    Ok(RunOutcome::Completed(RigRun {
         log: run.log,
         summary,
-    })
+    }))
 }

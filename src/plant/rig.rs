@@ -9,6 +9,7 @@ use crate::plant::high_speed_axis::HighSpeedAxisParams;
 use crate::plant::ikerlan_arm::IkerlanArmParams;
 use crate::plant::linear_axis::LinearAxisParams;
 use crate::plant::simulate::SimOptions;
+use crate::run_outcome::RunOutcome;
 use serde::Serialize;
 use std::path::Path;
 use std::str::FromStr;
@@ -176,11 +177,11 @@ pub trait SimRig {
     fn set_initial_state(&mut self, x0: &[f64]) -> Result<(), Error>;
     /// Runs the simulation with `input(t, u)` writing the input held over the sample that
     /// starts at `t` (an open-loop signal or a feedforward), calling `progress(done, total)`
-    /// now and then.
+    /// now and then: the log, or the samples before a stop (a signal, a divergence).
     fn run(
         &mut self,
         input: &mut dyn FnMut(f64, &mut [f64]),
         options: &SimOptions,
         progress: &mut dyn FnMut(u64, u64),
-    ) -> Result<Log, Error>;
+    ) -> Result<RunOutcome<Log>, Error>;
 }

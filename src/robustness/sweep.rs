@@ -84,7 +84,8 @@ impl SweepLoop<'_> {
             self.options,
             None,
             &mut |_, _| {},
-        )?;
+        )?
+        .completed()?;
         match stopped {
             Some(e) => Err(e),
             None => Ok(run),
