@@ -56,7 +56,7 @@ impl ExportedPlant {
         let mut plant = ExportedPlant {
             model,
             disturbance: c.params.disturbance,
-            options: c.options.clone(),
+            options: c.options,
             k: 0,
             measured: [0.0; 4],
         };
