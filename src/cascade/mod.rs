@@ -1,7 +1,7 @@
 //! Closed loops: references, controllers and plants composed.
 //!
 //! Every closed loop runs through one engine ([`engine`]): a clock, the reference, sensors and
-//! faults, the timed [`controller::Controller`] step, the plant's integration, the streamed log
+//! faults, the timed [`crate::control::controller::Controller`] step, the plant's integration, the streamed log
 //! and interruption, over a small rig-adapter trait ([`engine::Rig`]) that each plant
 //! implements once ([`rigs`]: single muscle and nonlinear arm, [`linear_arm_rig`],
 //! [`high_speed_loop`], [`linear_axis_loop`], the NMPC outer loop's carriage in

@@ -1,6 +1,6 @@
 //! Any rig under any controller on the engine: a user's own plant adapter
-//! ([`Rig`](crate::cascade::engine::Rig)) with a built-in or a user's
-//! [`Controller`](crate::control::controller::Controller), along a scenario's reference, with the
+//! ([`Rig`]) with a built-in or a user's
+//! [`Controller`], along a scenario's reference, with the
 //! scenario's sensors and faults, and the same log and summary (tracking, controller timing,
 //! effort, fault reports) as a built-in rig's run (`examples/custom_rig.rs`).
 //!
