@@ -1,9 +1,9 @@
 #!/usr/bin/env python3
-"""Independent baseline for issue 24: SysIdentPy polynomial NARX (FROLS) on pamkit's run-to-run
-protocol (docs/identification-mat.md).
+"""Independent baseline for issues 24 and 33: SysIdentPy polynomial NARX (FROLS).
 
-Protocol, as docs/identification-mat.sh runs pamkit: each of the ten runs TestkData of the 30 cm
-and 10 cm MAT logs is fitted alone (input pressure_kpa = column 2, output force_n = column 1,
+Default (issue 24): pamkit's run-to-run protocol (docs/identification-mat.md), as
+docs/identification-mat.sh runs pamkit: each of the ten runs TestkData of the 30 cm and 10 cm MAT
+logs is fitted alone (input pressure_kpa = column 2, output force_n = column 1,
 time_s = column 3; raw units, every sample); the model is simulated in free run on each of the
 other nine runs and scored with DESIGN.md's fit% = 100 (1 - ||y - yhat|| / ||y - mean y||) on
 all 29,000 samples of that run. The NARX free run starts from the first max_lag measured outputs
@@ -22,6 +22,31 @@ Usage (from the repository root; 72 min for the default grid (32 configurations 
 this shared 2-core machine; a finished configuration in --out is kept, not recomputed):
   python3 -m venv /tmp/venv24 && /tmp/venv24/bin/pip install sysidentpy scipy numpy matplotlib
   /tmp/venv24/bin/python docs/identification-narx-baseline.py [--grid default|quick] [--out FILE]
+  /tmp/venv24/bin/python docs/identification-narx-baseline.py --table
+
+--isometric (issue 33): the NARX row of issue 33 on the 23 cm and 40 cm isometric Test10 logs
+(data/festo-dmsp20-static/dmsp20_{23,40}cm_isometric_test10.csv; columns force_n, pressure_kpa,
+time_s, phase; input pressure_kpa, output force_n, raw units, 29,000 samples): SysIdentPy polynomial
+NARX, FROLS, AIC order selection over the first 40 candidate terms (n_info_values = 40),
+ylag = xlag = 3, degree 3, every sample, LeastSquares; free run (predict) of the whole run from its
+first 3 measured outputs; fit% as above. Per length, two fits:
+  - on the whole run: fit% on all samples (in sample) and on the last 30 % of the samples;
+  - on the first 70 % of the samples only: the free run of the whole run, fit% on the last 30 %
+    (the formula restricted to those samples, their own mean): points lost on a part of the run
+    not used for fitting = (whole-run model on the last 30 %) - (70 % model on the last 30 %).
+  FROLS.fit takes one contiguous record and has no row mask or weights in its API, so the
+  ten-block protocol (blocks 3, 6, 9 held out) cannot be fitted without concatenating blocks,
+  which is wrong for a dynamic model (lagged regressors across the joins); the contiguous
+  70 / 30 split replaces it.
+  On these runs the last 30 % is the final hold at the lowest pressure (force std 2.6 N at 23 cm,
+  11.5 N at 40 cm, against 272 / 261 N over the run), so a fit% restricted to it is normalised by
+  a small spread and is far below the whole-run figures; the table also gives the whole-run fit%
+  of the 70 % model and the RMS error (N) on the last 30 %, which do not have that scale problem.
+Writes docs/identification-narx-isometric.json (4 fits of 17-25 s each, about 2 min in all on
+this machine); --isometric --table prints its Markdown table and the terms selected.
+  python3 -m venv /tmp/venv33 && /tmp/venv33/bin/pip install sysidentpy==0.9.0 scipy numpy matplotlib pandas
+  /tmp/venv33/bin/python docs/identification-narx-baseline.py --isometric [--out FILE]
+  /tmp/venv33/bin/python docs/identification-narx-baseline.py --isometric --table
 """
 
 import argparse
@@ -185,14 +210,21 @@ def job(cfg, length, k, data, limit_s, out_q):
 
 def run_job(cfg, length, k, data, limit_s):
     """One fit in its own process (fork), at most one at a time; hard kill after the limit."""
+    return in_worker(job, (cfg, length, k, data, limit_s), limit_s,
+                     {"length": length, "fit_run": k})
+
+
+def in_worker(target, args, limit_s, rec_if_killed):
+    """target(*args, out_queue) in its own process (fork); its record, or rec_if_killed with
+    status "killed (no result)" if none came within the fit limit + 600 s (the simulations)."""
     ctx = mp.get_context("fork")
     q = ctx.Queue()
-    p = ctx.Process(target=job, args=(cfg, length, k, data, limit_s, q))
+    p = ctx.Process(target=target, args=(*args, q))
     p.start()
     try:
-        rec = q.get(timeout=limit_s + 600)  # fit limit + nine simulations
+        rec = q.get(timeout=limit_s + 600)
     except queue.Empty:
-        rec = {"length": length, "fit_run": k, "status": "killed (no result)"}
+        rec = dict(rec_if_killed, status="killed (no result)")
     p.join(timeout=10)
     if p.is_alive():
         p.kill()
@@ -348,17 +380,183 @@ def paired(rep, pairs_path):
         print(f"| {label(c['config'])} | {cells[0]} | {cells[1]} |")
 
 
+# --- issue 33: the isometric Test10 logs, in sample and on the last 30 % ---------------------
+
+ISO_DATA = "data/festo-dmsp20-static"
+ISO_FILES = {
+    "23cm": "dmsp20_23cm_isometric_test10.csv",
+    "40cm": "dmsp20_40cm_isometric_test10.csv",
+}
+# Issue 33's NARX row: FROLS, AIC over the first 40 candidates, lags 3, degree 3, every sample.
+ISO_CFG = dict(q=1, ylag=3, xlag=3, degree=3, terms="aic", n_info=40, estimator="ls")
+ISO_TRAIN = 0.7  # fraction of the samples (from the start) the hold-out model is fitted on
+
+
+def load_isometric(data_dir):
+    """{length: (pressure_kpa, force_n, dt_s)} from the CSVs, columns taken by name."""
+    out = {}
+    for length, name in ISO_FILES.items():
+        a = np.genfromtxt(os.path.join(data_dir, name), delimiter=",", names=True)
+        t = a["time_s"]
+        out[length] = (np.asarray(a["pressure_kpa"], float), np.asarray(a["force_n"], float),
+                       float((t[-1] - t[0]) / (len(t) - 1)))
+    return out
+
+
+def iso_job(length, part, u, y, n_fit, limit_s, out_q):
+    """Worker: fit ISO_CFG on samples [0, n_fit) of the run; free run of the whole run from its
+    first max_lag measured outputs; fit% on all samples, on [0, n_train) and on [n_train, N)."""
+    cfg = ISO_CFG
+    rec = {"length": length, "fit_on": part, "fit_samples": int(n_fit)}
+    signal.signal(signal.SIGALRM, _alarm)
+    signal.alarm(int(limit_s))
+    t0, c0 = time.perf_counter(), time.process_time()
+    try:
+        model = FROLS(ylag=cfg["ylag"], xlag=cfg["xlag"], basis_function=Polynomial(degree=cfg["degree"]),
+                      estimator=LeastSquares(), order_selection=True, info_criteria="aic",
+                      n_info_values=cfg["n_info"], model_type="NARMAX")  # no noise terms: a NARX
+        with np.errstate(all="ignore"):
+            model.fit(X=u[:n_fit].reshape(-1, 1), y=y[:n_fit].reshape(-1, 1))
+        signal.alarm(0)
+    except FitTimeout:
+        rec.update(status="timeout", fit_time_s=time.perf_counter() - t0)
+        out_q.put(rec)
+        return
+    except Exception as e:  # noqa: BLE001 - a failed fit is a result, recorded as such
+        signal.alarm(0)
+        rec.update(status=f"error: {type(e).__name__}: {e}", fit_time_s=time.perf_counter() - t0)
+        out_q.put(rec)
+        return
+    rec.update(status="ok", fit_time_s=time.perf_counter() - t0, fit_cpu_s=time.process_time() - c0,
+               n_terms=int(len(model.final_model)), n_candidates=int(len(model.regressor_code)),
+               aic=[float(v) for v in np.asarray(model.info_values).ravel()])
+    table_ = results(model.final_model, model.theta, model.err, model.n_terms,
+                     err_precision=6, dtype="sci")
+    rec["terms"] = [[str(r[0]), float(r[1]), float(r[2])] for r in table_]
+    t1 = time.perf_counter()
+    yhat = free_run(model, u, y, 1)
+    rec["sim_time_s"] = time.perf_counter() - t1
+    n, n_train = len(y), int(round(ISO_TRAIN * len(y)))
+    rec["sim_samples"] = int(len(yhat))
+    if len(yhat) != n:
+        rec["status"] = f"error: free run of {len(yhat)} samples, run of {n}"
+        out_q.put(rec)
+        return
+    _fp, div = score(y, yhat)  # divergence judged on the whole free run
+    rec["diverged"] = div
+    rec["max_abs_yhat"] = float(np.nanmax(np.abs(yhat))) if np.any(np.isfinite(yhat)) else None
+    segs = {"all": (0, n), "first_70": (0, n_train), "last_30": (n_train, n)}
+    rec["fit_percent"] = {seg: (None if div else fit_percent(y[a:b], yhat[a:b]))
+                          for seg, (a, b) in segs.items()}
+    rec["rms_error_n"] = {seg: (None if div else float(np.sqrt(np.mean((y[a:b] - yhat[a:b]) ** 2))))
+                          for seg, (a, b) in segs.items()}
+    out_q.put(rec)
+
+
+def run_isometric(args):
+    """Per length: fit on the whole run, then on its first 70 %; the JSON of issue 33's row."""
+    data = load_isometric(args.data or ISO_DATA)
+    limit_s = args.limit_s if args.limit_s is not None else 1800.0
+    report = {
+        "sysidentpy": sysidentpy.__version__, "numpy": np.__version__,
+        "python": platform.python_version(),
+        "config": ISO_CFG,
+        "protocol": "issue 33: fit on the whole Test10 run (in sample) and on its first 70 % "
+                    f"(samples [0, round({ISO_TRAIN} N))); free run (predict) of the whole run from "
+                    "the first 3 measured outputs; DESIGN.md fit% on all samples and on the last 30 % "
+                    "(formula restricted to those samples). Ten-block hold-out (blocks 3, 6, 9) not "
+                    "used: FROLS.fit cannot skip rows, and concatenating blocks is wrong for a dynamic "
+                    "model. Divergence: non-finite or max|yhat| > 10 (max y - min y). Fit time: wall "
+                    "clock on a shared 2-core machine (fit_cpu_s: the worker's CPU time).",
+        "fit_time_limit_s": limit_s,
+        "noise_floor": {L: v["10"] for L, v in
+                        noise_floor({L: {10: d} for L, d in data.items()}).items()},
+        "lengths": {},
+    }
+    print(f"sysidentpy {sysidentpy.__version__}, numpy {np.__version__}, "
+          f"python {platform.python_version()}", flush=True)
+    for length, (u, y, _dt) in data.items():
+        n = len(y)
+        n_train = int(round(ISO_TRAIN * n))
+        fits = {}
+        for part, n_fit in (("all", n), ("first_70", n_train)):
+            rec = in_worker(iso_job, (length, part, u, y, n_fit, limit_s), limit_s,
+                            {"length": length, "fit_on": part})
+            fits[part] = rec
+            fp = rec.get("fit_percent") or {}
+            print(f"{length} fitted on {part} ({n_fit} samples): {rec['status']}, "
+                  f"{rec.get('n_terms')} terms, fit {rec.get('fit_time_s', float('nan')):.1f} s, "
+                  f"diverged {rec.get('diverged')}, fit% all {fp.get('all')} "
+                  f"last 30 % {fp.get('last_30')}", flush=True)
+            # The spread of the force the fit% of a segment is normalised by.
+            report["lengths"][length] = {"samples": n, "train_samples": n_train,
+                                         "y_std_n": {"all": float(y.std()),
+                                                     "last_30": float(y[n_train:].std())},
+                                         "fits": fits}
+            with open(args.out, "w") as f:
+                json.dump(_round(report), f, indent=1)
+                f.write("\n")
+    return 0
+
+
+def iso_table(path):
+    """Issue 33's Markdown table from the --isometric JSON, then the terms selected."""
+    with open(path) as f:
+        rep = json.load(f)
+    f2 = lambda v: "-" if v is None else f"{v:.2f}"  # noqa: E731
+    fs = lambda r, seg: (r.get("fit_percent") or {}).get(seg) if r else None  # noqa: E731
+    print("| length | in-sample fit % | held-out fit % (fitted on 70 %) "
+          "| in-sample on the same held-out samples | points lost | terms (all / 70 %) "
+          "| fit time s (all / 70 %) | divergence | whole-run fit % of the 70 % model "
+          "| held-out RMS error N (70 % / all) | held-out force std N |")
+    print("| --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- |")
+    for length, entry in rep["lengths"].items():
+        full, part = entry["fits"].get("all"), entry["fits"].get("first_70")
+        ins, held, same = fs(full, "all"), fs(part, "last_30"), fs(full, "last_30")
+        lost = None if held is None or same is None else same - held
+        div = [r.get("diverged") for r in (full, part) if r]
+        divs = "yes" if any(div) else ("no" if all(d is False for d in div) and len(div) == 2 else "-")
+        g = lambda r, k, fmt: "-" if not r or r.get(k) is None else fmt.format(r[k])  # noqa: E731
+        # "(cap)": AIC still falling at the last of the n_info candidates, all of them kept.
+        nt = lambda r: g(r, "n_terms", "{}") + (  # noqa: E731
+            " (cap)" if r and r.get("n_terms") == rep["config"]["n_info"] else "")
+        rms = lambda r: (r.get("rms_error_n") or {}).get("last_30") if r else None  # noqa: E731
+        print(f"| {length.replace('cm', ' cm')} | {f2(ins)} | {f2(held)} | {f2(same)} | {f2(lost)} "
+              f"| {nt(full)} / {nt(part)} "
+              f"| {g(full, 'fit_time_s', '{:.0f}')} / {g(part, 'fit_time_s', '{:.0f}')} | {divs} "
+              f"| {f2(fs(part, 'all'))} | {f2(rms(part))} / {f2(rms(full))} "
+              f"| {f2(entry.get('y_std_n', {}).get('last_30'))} |")
+    print()
+    for length, entry in rep["lengths"].items():
+        for part, r in entry["fits"].items():
+            if isinstance(r.get("terms"), list):
+                print(f"{length}, fitted on {part}: " + ", ".join(t[0] for t in r["terms"]))
+
+
 def main():
     ap = argparse.ArgumentParser(description=__doc__.split("\n")[0])
     ap.add_argument("--grid", default="default", choices=["default", "quick"])
-    ap.add_argument("--data", default=DATA)
-    ap.add_argument("--out", default="docs/identification-narx-baseline.json")
-    ap.add_argument("--limit-s", type=float, default=180.0, help="time limit per fit, s")
+    ap.add_argument("--data", default=None, help=f"log folder ({DATA}; --isometric: {ISO_DATA})")
+    ap.add_argument("--out", default=None, help="results JSON (docs/identification-narx-baseline.json; "
+                    "--isometric: docs/identification-narx-isometric.json)")
+    ap.add_argument("--limit-s", type=float, default=None,
+                    help="time limit per fit, s (180; --isometric: 1800)")
+    ap.add_argument("--isometric", action="store_true",
+                    help="issue 33: the 23/40 cm isometric Test10 logs, in sample and last 30 %%")
     ap.add_argument("--configs", default=None, help="comma list of config indices to run")
     ap.add_argument("--table", action="store_true", help="print the markdown table of --out and stop")
     ap.add_argument("--pairs", default="docs/identification-mat-pairs.txt",
                     help="with --table: pamkit's run-to-run scores per pair, for a paired table")
     args = ap.parse_args()
+    if args.isometric:
+        args.out = args.out or "docs/identification-narx-isometric.json"
+        if args.table:
+            iso_table(args.out)
+            return 0
+        return run_isometric(args)
+    args.out = args.out or "docs/identification-narx-baseline.json"
+    args.data = args.data or DATA
+    args.limit_s = 180.0 if args.limit_s is None else args.limit_s
     if args.table:
         table(args.out)
         if os.path.exists(args.pairs):
