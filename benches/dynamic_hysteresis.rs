@@ -24,10 +24,7 @@ fn bench(c: &mut Criterion) {
     let t = Table::read(&source, &["pressure_kpa", "force_n", "time_s"]).expect("the MAT log");
     let time = &t.columns[2];
     let dt = (time[time.len() - 1] - time[0]) / (time.len() - 1) as f64;
-    let run = Run {
-        input: &t.columns[0],
-        output: &t.columns[1],
-    };
+    let run = Run::new(&t.columns[0], &t.columns[1]);
     let settings = DynamicSettings::default();
     let mut group = c.benchmark_group("dynamic_hysteresis");
     group.sample_size(10);

@@ -10,7 +10,7 @@ DATA=${DATA:-data/festo-dmsp20-static-mat}
 OUT=$(mktemp -d)
 # shellcheck source=docs/identification-mat-common.sh
 source "$(dirname "$0")/identification-mat-common.sh"
-MODELS="cubic aspi dynamic"
+MODELS=${MODELS:-"cubic aspi dynamic"}
 echo "| length | model | mean fit % | worst fit % | best fit % |"
 echo "| --- | --- | --- | --- | --- |"
 for len in 30 10; do

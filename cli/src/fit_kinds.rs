@@ -61,6 +61,13 @@ pub(crate) struct KindArgs {
     /// aspi, dynamic-hysteresis: degree of g(z) (default 3).
     #[arg(long)]
     pub(crate) g_degree: Option<usize>,
+    /// dynamic-hysteresis: knots of the static curve's hinges (default 8; 0: the plain cubic).
+    #[arg(long)]
+    pub(crate) knots: Option<usize>,
+    /// dynamic-hysteresis: time windows left out of the fit and scored in free run, s from
+    /// the start of each log, comma separated (`14.3:19.1,28.6:33.4`).
+    #[arg(long, value_delimiter = ',', value_name = "T0:T1")]
+    pub(crate) hold_out_s: Option<Vec<String>>,
     /// pma: known driven mass, kg (default: estimated).
     #[arg(long)]
     pub(crate) mass_kg: Option<f64>,
@@ -106,6 +113,12 @@ impl KindArgs {
             shift_factors: self.shift_factors.clone(),
             no_shifts: self.no_shifts,
             g_degree: self.g_degree,
+            knots: self.knots,
+            hold_out_s: self
+                .hold_out_s
+                .as_ref()
+                .map(|w| w.iter().map(|t| window(t)).collect::<Result<_, _>>())
+                .transpose()?,
             mass_kg: self.mass_kg,
             min_speed_mps: self.min_speed_mps,
             half_window: self.half_window,
@@ -113,4 +126,13 @@ impl KindArgs {
             rig_file: self.rig_file.clone(),
         })
     }
+}
+
+/// `T0:T1` of `--hold-out-s` as `[t0, t1]`.
+fn window(text: &str) -> Result<[f64; 2], Error> {
+    let bad = || Error::invalid("--hold-out-s", format!("`{text}` is not T0:T1 (seconds)"));
+    let (a, b) = text.split_once(':').ok_or_else(bad)?;
+    let t0: f64 = a.trim().parse().map_err(|_| bad())?;
+    let t1: f64 = b.trim().parse().map_err(|_| bad())?;
+    Ok([t0, t1])
 }

@@ -4,7 +4,7 @@
 //!
 //! ```text
 //!   F(k)   = g(z(k)) + sum_j w_j y_j(k) + sum_i b_i x_i(k),      z = input / s
-//!   g(z)   = sum_(m<=d) g_m z^m                                  static curve
+//!   g(z)   = sum_(m<=d) g_m z^m + sum_l h_l max(z - c_l, 0)      static curve with knots
 //!   y_j(k) = play(z(k), r_j, y_j(k-1))                           seed 003 eq. 6
 //!   x_i(k) = a_i x_i(k-1) + z(k) - z(k-1),  a_i = exp(-dt/tau_i)  relaxation (Prony) state
 //! ```
@@ -20,9 +20,17 @@
 //! (generalised Maxwell model) adds it: each state is the pressure step response of a first-
 //! order high-pass, and its weight `b_i` the relaxing part of the force.
 //!
+//! **Why knots** (issue 33, `docs/identification-mat.md`): the DMSP-20 force stays near its
+//! zero-pressure value below about 100 kPa and then rises almost linearly; the hinges
+//! `max(z - c_l, 0)` at knots in the lower half of the range let `g` bend there, which a cubic
+//! cannot (in-sample free-run fit of the 23 / 40 cm Test10 logs 98.71 / 99.03 % without, 99.39
+//! / 99.41 % with the default 8 knots). They are columns of the linear part, so the fit and the
+//! bound below are unchanged in kind. [`DynamicHysteresisModel::inverse`] gives the input for a
+//! desired output at the next sample (`inverse.rs`).
+//!
 //! **Stable by construction**: `tau_i > 0` is parametrised as `tau_i = exp(theta_i)`, so every
 //! pole `a_i = exp(-dt exp(theta_i))` lies in `(0, 1)` for every real `theta_i`: each state is
-//! bounded by `2 max|z| / (1 - a_i)`, the plays by `max|z| + r_j`, and the output is a finite
+//! bounded by `2 max|z| / (1 - a_i)`, the plays by `max|z| + r_j`, the hinges by `max|z|`, and the output is a finite
 //! sum of bounded terms (BIBO) whatever the weights. The free-run simulation has no output
 //! feedback, so no fitted value can make it diverge.
 //!
@@ -45,9 +53,11 @@ use projection::Projected;
 use serde::{Deserialize, Serialize};
 
 mod columns;
+mod inverse;
 mod model;
 mod projection;
 
+pub use inverse::{DynamicState, InverseStep, INVERSE_GRID};
 pub use model::DynamicHysteresisModel;
 
 /// Settings of [`fit_dynamic_hysteresis`].
@@ -56,6 +66,14 @@ pub use model::DynamicHysteresisModel;
 pub struct DynamicSettings {
     /// Degree `d` of `g` (3: the static cubic of the data README's baselines).
     pub g_degree: usize,
+    /// Number of hinges `max(z - c_l, 0)` added to `g` (8), at knots `c_l = l / (2 (L + 1))`,
+    /// `l = 1..L`: within the lower half of the range, where the DMSP-20 muscles go slack.
+    /// Below about 100 kPa their force stays near its zero-pressure value (12-18 N on the 23
+    /// cm log) and then rises almost linearly; a cubic cannot bend that sharply and leaves a
+    /// 20-40 N error at every low-pressure sample. With the knots, the in-sample free-run fit
+    /// of Test10 rises from 98.71 to 99.4 % (23 cm) and from 99.03 to 99.4 % (40 cm)
+    /// (`docs/identification-mat.md`). 0 gives the cubic of before.
+    pub knots: usize,
     /// Number of plays (4, seed 003's count), at `r_j = j / (2 (N + 1))`, `j = 1..N`: within
     /// the lower half of the range, where the loops of the DMSP-20 logs open.
     pub plays: usize,
@@ -79,6 +97,7 @@ impl Default for DynamicSettings {
     fn default() -> Self {
         DynamicSettings {
             g_degree: 3,
+            knots: 8,
             plays: 4,
             initial_time_constants_s: vec![0.3, 5.0],
             max_iterations: 150,
@@ -95,6 +114,20 @@ pub struct Run<'a> {
     pub input: &'a [f64],
     /// Output (force).
     pub output: &'a [f64],
+    /// Sample ranges left out of the fit (a validation inside the run): the states run
+    /// through them, their residuals do not enter the cost. Empty: every sample is fitted.
+    pub hold_out: &'a [std::ops::Range<usize>],
+}
+
+impl<'a> Run<'a> {
+    /// A run fitted on every sample.
+    pub fn new(input: &'a [f64], output: &'a [f64]) -> Run<'a> {
+        Run {
+            input,
+            output,
+            hold_out: &[],
+        }
+    }
 }
 
 /// A fit with its diagnostics.
@@ -156,7 +189,7 @@ pub fn fit_dynamic_hysteresis(
             ),
         });
     }
-    let unknowns = s.g_degree + 1 + s.plays + taus0.len() * 2;
+    let unknowns = s.g_degree + 1 + s.knots + s.plays + taus0.len() * 2;
     let mut offset = 0;
     for r in runs {
         check_series(r.input, r.output, 1)?;
@@ -180,11 +213,22 @@ pub fn fit_dynamic_hysteresis(
         return Err(FitError::ZeroColumn { column: 1 });
     }
     let thresholds = spread_thresholds(&[1.0], s.plays, 1, 2 * (s.plays + 1));
+    let knots = spread_thresholds(&[1.0], s.knots, 1, 2 * (s.knots + 1));
     let cols: Vec<Columns> = runs
         .iter()
-        .map(|r| Columns::new(r.input, scale, s.g_degree, &thresholds))
+        .map(|r| Columns::new(r.input, scale, s.g_degree, &knots, &thresholds).hold_out(r.hold_out))
         .collect();
-    let y: Vec<f64> = runs.iter().flat_map(|r| r.output.iter().copied()).collect();
+    let y: Vec<f64> = runs
+        .iter()
+        .zip(&cols)
+        .flat_map(|(r, c)| c.fitted(r.output))
+        .collect();
+    if y.len() < unknowns {
+        return Err(FitError::TooFewSamples {
+            samples: y.len(),
+            unknowns,
+        });
+    }
     let start = s.start_samples > 0 && !taus0.is_empty();
     let log_bounds = ((2.0 * dt_s).ln(), s.max_time_constant_s.ln());
     let problem = Projected::new(&cols, &y, dt_s, start, log_bounds);
@@ -199,7 +243,7 @@ pub fn fit_dynamic_hysteresis(
         &y,
         dt_s,
         scale,
-        &thresholds,
+        (&knots, &thresholds),
         &theta,
         start,
         (iterations, evaluations),
@@ -259,7 +303,7 @@ fn finish(
     y: &[f64],
     dt: f64,
     scale: f64,
-    thresholds: &[f64],
+    (knots, thresholds): (&[f64], &[f64]),
     theta: &[f64],
     start: bool,
     (iterations, evaluations): (u64, u64),
@@ -267,7 +311,8 @@ fn finish(
     let phi = design(cols, dt, theta, start);
     let ls = least_squares(phi.as_ref(), y, None, &LsSettings::default())?;
     let nfixed = cols[0].fixed.len();
-    let degree = nfixed - thresholds.len() - 1;
+    let degree = nfixed - knots.len() - thresholds.len() - 1;
+    let plays_from = degree + 1 + knots.len();
     // Jacobian columns of the time constants: b_i dx_i/dtheta_i (central differences).
     let h = 1e-4;
     let mut jac = Mat::<f64>::zeros(y.len(), phi.ncols() + theta.len());
@@ -295,14 +340,17 @@ fn finish(
     let model = DynamicHysteresisModel {
         input_scale: scale,
         g: c[..=degree].to_vec(),
+        knots: knots.to_vec(),
+        knot_weights: c[degree + 1..plays_from].to_vec(),
         play_thresholds: thresholds.to_vec(),
-        play_weights: c[degree + 1..nfixed].to_vec(),
+        play_weights: c[plays_from..nfixed].to_vec(),
         time_constants_s: taus.clone(),
         relaxation_weights: c[nfixed..nfixed + theta.len()].to_vec(),
         dt_s: dt,
         start_samples: 0,
     };
     let mut names: Vec<String> = (0..=degree).map(|m| format!("g_{m}")).collect();
+    names.extend((0..knots.len()).map(|l| format!("h_{}", l + 1)));
     names.extend((0..thresholds.len()).map(|j| format!("w_{}", j + 1)));
     names.extend((0..taus.len()).map(|i| format!("b_{}", i + 1)));
     names.extend(

@@ -21,9 +21,9 @@
 //! - the PMA spring and damper `K(x)`, `B(x')` per inflation/deflation mode of seed 000 eq. 1-3
 //!   from motion logs with Savitzky-Golay derivatives ([`pma`], [`savgol`]);
 //! - the polytropic exponent of seed 001 eq. 3 from pressure logs ([`pressure`]);
-//! - a dynamic hysteresis model: static cubic, plays and relaxation (Prony) states with poles
+//! - a dynamic hysteresis model: static cubic with knot hinges, plays and relaxation (Prony) states with poles
 //!   `exp(-dt/tau_i)` in `(0, 1)` by construction, time constants by Nelder-Mead (argmin) on
-//!   the variable-projection cost ([`dynamic`]);
+//!   the variable-projection cost, and its per-sample inverse ([`dynamic`]);
 //! - separable fits `y = G(beta) c` with one nonlinear parameter by variable projection, a
 //!   grid then argmin's golden-section search ([`separable`]): the valve flow characteristic (ISO 6358 conductance `C`, critical ratio
 //!   `b`) is fitted through it in the pamkit package, which owns the valve model.

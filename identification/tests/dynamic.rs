@@ -1,7 +1,8 @@
-//! The dynamic hysteresis model: a synthetic Hammerstein log with known static curve, play
-//! weights, relaxation weights and time constants is recovered within three standard errors
-//! at the noise floor (one run and two runs jointly), and the free-run output is bounded with
-//! its poles inside the unit circle for any parameters.
+//! The dynamic hysteresis model: a synthetic Hammerstein log with known static curve (cubic
+//! and knot hinges), play weights, relaxation weights and time constants is recovered within
+//! three standard errors at the noise floor (one run, two runs jointly, and with samples held
+//! out), and the free-run output is bounded with its poles inside the unit circle for any
+//! parameters.
 
 use pamkit_identification::dynamic::{
     fit_dynamic_hysteresis, DynamicHysteresisModel, DynamicSettings, Run,
@@ -40,6 +41,9 @@ fn truth() -> DynamicHysteresisModel {
     DynamicHysteresisModel {
         input_scale: 800.0,
         g: vec![5.0, 600.0, 150.0, -80.0],
+        // The default knots l / 18, l = 1..8, with a slack-like bend at the lowest ones.
+        knots: (1..=8).map(|l| l as f64 / 18.0).collect(),
+        knot_weights: vec![120.0, -60.0, -30.0, 20.0, 0.0, -15.0, 10.0, 5.0],
         play_thresholds: vec![0.1, 0.2, 0.3, 0.4],
         play_weights: vec![20.0, -10.0, 15.0, 8.0],
         time_constants_s: vec![0.4, 6.0],
@@ -62,7 +66,7 @@ fn measured(z: &[f64], sigma: f64, seed: u64) -> Vec<f64> {
         .collect()
 }
 
-fn check_recovered(runs: &[Run<'_>], sigma: f64) {
+fn check_recovered(runs: &[Run<'_>], sigma: f64) -> DynamicHysteresisModel {
     let settings = DynamicSettings {
         initial_time_constants_s: vec![0.2, 3.0],
         ..DynamicSettings::default()
@@ -71,6 +75,7 @@ fn check_recovered(runs: &[Run<'_>], sigma: f64) {
     let t = truth();
     let expected: Vec<f64> =
         t.g.iter()
+            .chain(&t.knot_weights)
             .chain(&t.play_weights)
             .chain(&t.relaxation_weights)
             .chain(&t.time_constants_s)
@@ -93,38 +98,48 @@ fn check_recovered(runs: &[Run<'_>], sigma: f64) {
         (rms / sigma - 1.0).abs() < 0.02,
         "rms {rms} vs noise {sigma}"
     );
+    let fitted: usize = runs
+        .iter()
+        .map(|r| r.input.len() - r.hold_out.iter().map(|h| h.len()).sum::<usize>())
+        .sum();
+    assert_eq!(fit.residuals.len(), fitted);
+    fit.model
 }
 
 #[test]
 fn a_synthetic_hammerstein_log_is_recovered_within_three_standard_errors() {
     let z = input(1, 30_000);
     let y = measured(&z, 2.0, 2);
-    check_recovered(
-        &[Run {
-            input: &z,
-            output: &y,
-        }],
-        2.0,
-    );
+    check_recovered(&[Run::new(&z, &y)], 2.0);
+}
+
+#[test]
+fn samples_held_out_are_not_fitted_and_are_predicted_at_the_noise_floor() {
+    let z = input(9, 30_000);
+    let y = measured(&z, 2.0, 10);
+    let hold_out = [6_000..9_000, 15_000..18_000, 24_000..27_000];
+    let run = Run {
+        input: &z,
+        output: &y,
+        hold_out: &hold_out,
+    };
+    let model = check_recovered(&[run], 2.0);
+    // The held-out samples, predicted in free run, miss by the noise alone.
+    let sim = model.simulate(&z);
+    let (mut sq, mut n) = (0.0, 0);
+    for k in hold_out.iter().flat_map(|r| r.clone()) {
+        sq += (y[k] - sim[k]).powi(2);
+        n += 1;
+    }
+    let rms = (sq / n as f64).sqrt();
+    assert!((rms / 2.0 - 1.0).abs() < 0.05, "held-out rms {rms}");
 }
 
 #[test]
 fn two_runs_fitted_jointly_recover_the_same_model() {
     let (z1, z2) = (input(3, 15_000), input(4, 15_000));
     let (y1, y2) = (measured(&z1, 2.0, 5), measured(&z2, 2.0, 6));
-    check_recovered(
-        &[
-            Run {
-                input: &z1,
-                output: &y1,
-            },
-            Run {
-                input: &z2,
-                output: &y2,
-            },
-        ],
-        2.0,
-    );
+    check_recovered(&[Run::new(&z1, &y1), Run::new(&z2, &y2)], 2.0);
 }
 
 #[test]
@@ -140,6 +155,7 @@ fn free_run_is_bounded_with_poles_inside_the_unit_circle_for_any_parameters() {
                 .collect::<Vec<f64>>()
         };
         m.g = w(4);
+        m.knot_weights = w(8);
         m.play_weights = w(4);
         m.relaxation_weights = w(2);
         m.input_scale = rng.random_range(1.0..2000.0);
@@ -154,13 +170,15 @@ fn free_run_is_bounded_with_poles_inside_the_unit_circle_for_any_parameters() {
                 m.time_constants_s
             );
         }
-        // Bound: |g(z)| + sum |w| (|z| + r) + sum |b| 2 max|z| / (1 - a), z = input / scale.
+        // Bound: |g(z)| + sum |h| max|z| + sum |w| (|z| + r) + sum |b| 2 max|z| / (1 - a),
+        // z = input / scale (every knot is >= 0, so |max(z - c, 0)| <= |z|).
         let s = zmax / m.input_scale;
         let bound =
             m.g.iter()
                 .enumerate()
                 .map(|(i, g)| g.abs() * s.powi(i as i32))
                 .sum::<f64>()
+                + m.knot_weights.iter().map(|h| h.abs() * s).sum::<f64>()
                 + m.play_weights
                     .iter()
                     .zip(&m.play_thresholds)
@@ -176,4 +194,47 @@ fn free_run_is_bounded_with_poles_inside_the_unit_circle_for_any_parameters() {
             .iter()
             .all(|v| v.is_finite() && v.abs() <= bound * (1.0 + 1e-9)));
     }
+}
+
+#[test]
+fn sample_by_sample_advance_is_the_free_run_simulation() {
+    let m = truth();
+    let z = input(11, 5_000);
+    let sim = m.simulate(&z);
+    let mut state = m.initial_state(z[0]);
+    for (k, &u) in z.iter().enumerate() {
+        let f = m.advance(&mut state, u);
+        assert!(
+            (f - sim[k]).abs() <= 1e-9 * sim[k].abs().max(1.0),
+            "k {k}: {f} vs {}",
+            sim[k]
+        );
+    }
+}
+
+#[test]
+fn the_inverse_recovers_the_input_that_produced_each_force() {
+    let m = truth();
+    let z = input(12, 8_000);
+    let forces = m.simulate(&z);
+    let mut state = m.initial_state(z[0]);
+    for (k, (&u, &f)) in z.iter().zip(&forces).enumerate() {
+        let step = m.inverse(&state, f, (0.0, 800.0));
+        assert!(step.exact, "k {k}");
+        assert!(
+            (step.input - u).abs() <= 1e-9 * 800.0,
+            "k {k}: {} vs {u}",
+            step.input
+        );
+        let applied = m.advance(&mut state, step.input);
+        assert!((applied - f).abs() <= 1e-8 * f.abs().max(1.0), "k {k}");
+        assert_eq!(applied, step.output);
+    }
+    // Out of reach: the end of the interval nearest to it, flagged.
+    let high = m.inverse(&state, 1e6, (0.0, 800.0));
+    assert!(!high.exact);
+    assert_eq!(high.input, 800.0);
+    assert_eq!(high.output, m.output_at(&state, 800.0));
+    let low = m.inverse(&state, -1e6, (0.0, 800.0));
+    assert!(!low.exact && low.input == 0.0);
 }

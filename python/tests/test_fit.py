@@ -63,6 +63,28 @@ def test_aspi_with_validation_is_fit_aspi(cli, tmp_path):
     assert report["validation"]["samples"] == len(check["force_n"])
 
 
+def test_dynamic_hysteresis_with_knots_and_hold_out_is_the_cli_fit(cli, tmp_path):
+    # Every fourth sample of the 30 cm log (7.6 ms), so that the fit stays quick.
+    full = {k: v[::4] for k, v in read_csv(BENCH).items()}
+    path = tmp_path / "bench.csv"
+    with open(path, "w") as f:
+        f.write(",".join(full) + "\n")
+        for k in range(len(full["force_n"])):
+            f.write(",".join(repr(float(full[c][k])) for c in full) + "\n")
+    model, report = pamkit.fit(
+        "dynamic-hysteresis", full, knots=4, hold_out_s=[[10.0, 12.0], [30.0, 31.0]],
+        column={"input": "pressure_kpa", "output": "force_n", "t": "time_s"})
+    flags = ["--column", "input=pressure_kpa", "--column", "output=force_n", "--column", "t=time_s",
+             "--knots", "4", "--hold-out-s", "10:12,30:31"]
+    cli_model, cli_report = fit_cli(cli, tmp_path, "dynamic-hysteresis", path, flags)
+    assert model == cli_model
+    same_report(report, cli_report)
+    assert len(model["dynamic"]["knots"]) == 4
+    held = report["solver"]["hold_out"]
+    assert held["samples"] + report["samples"] == len(full["force_n"])
+    assert 90.0 < held["fit_percent"] <= held["fit_percent_fitted_on_every_sample"] + 1.0
+
+
 def test_pandas_like_mapping_extra_columns_ignored():
     data = read_csv(DATASHEET)
     data["comment"] = np.array(["x"] * len(data["force_n"]))  # not numeric, not read

@@ -6,9 +6,12 @@ use crate::error::Error;
 use crate::figure::{XySeries, XyStyle};
 use crate::fit::outcome::{pairs, FitPlot, Outcome};
 use crate::fit::{FitData, FitOptions, FittedModel};
-use pamkit_identification::dynamic::{fit_dynamic_hysteresis, DynamicSettings, Run};
-use pamkit_identification::FitMetrics;
+use pamkit_identification::dynamic::{
+    fit_dynamic_hysteresis, DynamicHysteresisModel, DynamicSettings, Run,
+};
+use pamkit_identification::{FitError, FitMetrics};
 use serde_json::json;
+use std::ops::Range;
 
 /// The sample time of a run: its time column's mean step (role 2), else `--sample-time-s`.
 fn sample_time(log: &FitData, args: &FitOptions) -> Result<f64, Error> {
@@ -24,6 +27,78 @@ fn sample_time(log: &FitData, args: &FitOptions) -> Result<f64, Error> {
             "no time column: name it with --column t=NAME or give --sample-time-s".into(),
         )),
     }
+}
+
+/// The sample ranges of `windows` (s from the run's start) in `run`.
+fn hold_out_ranges(
+    run: &FitData,
+    windows: &[[f64; 2]],
+    dt: f64,
+) -> Result<Vec<Range<usize>>, Error> {
+    windows
+        .iter()
+        .map(|&[t0, t1]| {
+            if !(t0.is_finite() && t1.is_finite() && 0.0 <= t0 && t0 < t1) {
+                return Err(Error::invalid(
+                    "hold_out_s",
+                    format!("window {t0}:{t1} s must have 0 <= t0 < t1"),
+                ));
+            }
+            let n = run.len();
+            let (a, b) = (
+                ((t0 / dt).ceil() as usize).min(n),
+                ((t1 / dt).floor() as usize + 1).min(n),
+            );
+            if a >= b {
+                return Err(run.error_at(
+                    None,
+                    format!(
+                        "hold-out window {t0}:{t1} s holds no sample of this log ({} s long)",
+                        (n - 1) as f64 * dt
+                    ),
+                ));
+            }
+            Ok(a..b)
+        })
+        .collect()
+}
+
+/// The hold-out's figures: fit % on the held-out samples of the model fitted without them, of
+/// the model fitted on every sample (the same settings), and the held-out model's fit % on
+/// every sample of the fitted runs.
+fn hold_out_scores(
+    model: &DynamicHysteresisModel,
+    series: &[Run],
+    settings: &DynamicSettings,
+    dt: f64,
+    windows: &[[f64; 2]],
+) -> Result<serde_json::Value, FitError> {
+    let all: Vec<Run> = series.iter().map(|r| Run::new(r.input, r.output)).collect();
+    let full = fit_dynamic_hysteresis(&all, dt, settings)?;
+    let held = |m: &DynamicHysteresisModel| -> (Vec<f64>, Vec<f64>) {
+        let mut out = (Vec::new(), Vec::new());
+        for r in series {
+            let sim = m.simulate(r.input);
+            for k in r.hold_out.iter().flat_map(|h| h.clone()) {
+                out.0.push(r.output[k]);
+                out.1.push(sim[k]);
+            }
+        }
+        out
+    };
+    let (y, held_model) = held(model);
+    let (_, full_model) = held(&full.model);
+    let (every_y, every_sim): (Vec<f64>, Vec<f64>) = series
+        .iter()
+        .flat_map(|r| r.output.iter().copied().zip(model.simulate(r.input)))
+        .unzip();
+    Ok(json!({
+        "windows_s": windows,
+        "samples": y.len(),
+        "fit_percent": FitMetrics::compute(&y, &held_model)?.fit_percent,
+        "fit_percent_fitted_on_every_sample": FitMetrics::compute(&y, &full_model)?.fit_percent,
+        "whole_run_fit_percent": FitMetrics::compute(&every_y, &every_sim)?.fit_percent,
+    }))
 }
 
 /// Fits the model on `runs` (jointly), scores `validation` in free run.
@@ -57,17 +132,34 @@ pub(crate) fn fit(
     if let Some(t) = &args.time_constants_s {
         settings.initial_time_constants_s.clone_from(t);
     }
+    if let Some(n) = args.knots {
+        settings.knots = n;
+    }
+    let windows = args.hold_out_s.as_deref().unwrap_or(&[]);
+    let held: Vec<Vec<Range<usize>>> = runs
+        .iter()
+        .map(|r| hold_out_ranges(r, windows, dt))
+        .collect::<Result<_, _>>()?;
     let series: Vec<Run> = runs
         .iter()
-        .map(|r| Run {
+        .zip(&held)
+        .map(|(r, h)| Run {
             input: r.col(0),
             output: r.col(1),
+            hold_out: h,
         })
         .collect();
     let fit = fit_dynamic_hysteresis(&series, dt, &settings).map_err(|e| train.fit_error(e))?;
-    // The static cubic alone (no plays, no states), for the plot's comparison.
+    let hold_out = if windows.is_empty() {
+        serde_json::Value::Null
+    } else {
+        hold_out_scores(&fit.model, &series, &settings, dt, windows)
+            .map_err(|e| train.fit_error(e))?
+    };
+    // The static cubic alone (no knots, plays or states), for the plot's comparison.
     let cubic = DynamicSettings {
         plays: 0,
+        knots: 0,
         initial_time_constants_s: Vec::new(),
         ..settings.clone()
     };
@@ -121,6 +213,13 @@ pub(crate) fn fit(
             style: XyStyle::Line,
         });
     }
+    let mut solver = json!({"method": "variable projection: Nelder-Mead (argmin) on ln tau, QR least squares on the rest",
+                       "iterations": fit.iterations, "cost_evaluations": fit.evaluations, "termination": fit.termination,
+                       "runs": runs.len(), "sample_time_s": dt, "poles": poles,
+                       "free_run": "no output feedback: the fitted values are the free-run simulation"});
+    if !hold_out.is_null() {
+        solver["hold_out"] = hold_out;
+    }
     Ok(Outcome {
         model,
         metrics: fit.metrics,
@@ -131,10 +230,7 @@ pub(crate) fn fit(
         covariance: Vec::new(),
         condition: fit.condition,
         residuals: fit.residuals,
-        solver: json!({"method": "variable projection: Nelder-Mead (argmin) on ln tau, QR least squares on the rest",
-                       "iterations": fit.iterations, "cost_evaluations": fit.evaluations, "termination": fit.termination,
-                       "runs": runs.len(), "sample_time_s": dt, "poles": poles,
-                       "free_run": "no output feedback: the fitted values are the free-run simulation"}),
+        solver,
         warnings: Vec::new(),
         plot: FitPlot {
             series: plot,

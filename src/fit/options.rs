@@ -108,6 +108,13 @@ pub struct FitOptions {
     pub no_shifts: bool,
     /// aspi, dynamic-hysteresis: degree of `g(z)`; default 3.
     pub g_degree: Option<usize>,
+    /// dynamic-hysteresis: number of knots of the static curve's hinges; default that of
+    /// `DynamicSettings` (8; 0 is the plain cubic).
+    pub knots: Option<usize>,
+    /// dynamic-hysteresis: time windows `[t0, t1]`, s from the start of each fitted log, left
+    /// out of the fit and scored in the free run (the report's `solver.hold_out`); default
+    /// none.
+    pub hold_out_s: Option<Vec<[f64; 2]>>,
     /// pma: known driven mass, kg; default none (estimated).
     pub mass_kg: Option<f64>,
     /// pma: leave out samples slower than this, m/s; default 0.005.
@@ -142,6 +149,8 @@ impl Default for FitOptions {
             shift_factors: None,
             no_shifts: false,
             g_degree: None,
+            knots: None,
+            hold_out_s: None,
             mass_kg: None,
             min_speed_mps: None,
             half_window: None,
@@ -190,6 +199,7 @@ impl FitOptions {
         }
         let counts = [
             ("operators", self.operators),
+            ("knots", self.knots),
             ("thresholds", self.thresholds.as_ref().map(Vec::len)),
             ("shift_factors", self.shift_factors.as_ref().map(Vec::len)),
         ];

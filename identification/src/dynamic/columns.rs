@@ -1,22 +1,37 @@
 //! The design of the dynamic hysteresis fit: the columns that do not depend on the time
-//! constants (`z^m`, plays), the relaxation states `x_i(k) = a_i x_i(k-1) + z(k) - z(k-1)` and
-//! the stacked design of all runs.
+//! constants (`z^m`, the knot hinges `max(z - c_l, 0)`, plays), the relaxation states
+//! `x_i(k) = a_i x_i(k-1) + z(k) - z(k-1)` and the stacked design of all runs.
 
 use crate::operators::play;
 use faer::Mat;
 
-/// The columns that do not depend on the time constants: `z^m` and the plays.
+/// The columns that do not depend on the time constants: `z^m`, the hinges at the knots and
+/// the plays, in this order.
 pub(super) struct Columns {
     pub(super) z: Vec<f64>,
     pub(super) fixed: Vec<Vec<f64>>,
+    /// The samples that enter the fit (all but the held-out ones); the states run through
+    /// every sample.
+    pub(super) rows: Vec<usize>,
 }
 
 impl Columns {
-    pub(super) fn new(input: &[f64], scale: f64, degree: usize, thresholds: &[f64]) -> Columns {
+    pub(super) fn new(
+        input: &[f64],
+        scale: f64,
+        degree: usize,
+        knots: &[f64],
+        thresholds: &[f64],
+    ) -> Columns {
         let z: Vec<f64> = input.iter().map(|v| v / scale).collect();
         let mut fixed: Vec<Vec<f64>> = (0..=degree)
             .map(|m| z.iter().map(|v| v.powi(m as i32)).collect())
             .collect();
+        fixed.extend(
+            knots
+                .iter()
+                .map(|&c| z.iter().map(|&v| (v - c).max(0.0)).collect()),
+        );
         for &r in thresholds {
             let mut y = z.first().copied().unwrap_or(0.0);
             fixed.push(
@@ -28,7 +43,20 @@ impl Columns {
                     .collect(),
             );
         }
-        Columns { z, fixed }
+        let rows = (0..z.len()).collect();
+        Columns { z, fixed, rows }
+    }
+
+    /// Leaves the samples in `hold_out` (index ranges) out of the fit.
+    pub(super) fn hold_out(mut self, hold_out: &[std::ops::Range<usize>]) -> Columns {
+        self.rows
+            .retain(|k| !hold_out.iter().any(|r| r.contains(k)));
+        self
+    }
+
+    /// `column` at the fitted samples.
+    pub(super) fn fitted<'a>(&'a self, column: &'a [f64]) -> impl Iterator<Item = f64> + 'a {
+        self.rows.iter().map(move |&k| column[k])
     }
 }
 
@@ -53,7 +81,7 @@ pub(super) fn relaxation(z: &[f64], dt: f64, theta: &[f64]) -> Vec<Vec<f64>> {
 /// The stacked design of all runs for `theta`; with `start`, one column per run more: the
 /// free decay `a^k` of the slowest state from that run's unknown initial value.
 pub(super) fn design(runs: &[Columns], dt: f64, theta: &[f64], start: bool) -> Mat<f64> {
-    let n: usize = runs.iter().map(|r| r.z.len()).sum();
+    let n: usize = runs.iter().map(|r| r.rows.len()).sum();
     let shared = runs[0].fixed.len() + theta.len();
     let p = shared + if start { runs.len() } else { 0 };
     let mut phi = Mat::<f64>::zeros(n, p);
@@ -62,18 +90,24 @@ pub(super) fn design(runs: &[Columns], dt: f64, theta: &[f64], start: bool) -> M
     for (ri, r) in runs.iter().enumerate() {
         let relax = relaxation(&r.z, dt, theta);
         for (j, c) in r.fixed.iter().chain(&relax).enumerate() {
-            for (k, v) in c.iter().enumerate() {
-                phi[(row + k, j)] = *v;
+            for (i, v) in r.fitted(c).enumerate() {
+                phi[(row + i, j)] = v;
             }
         }
         if start {
             let mut g = 1.0;
-            for k in 0..r.z.len() {
-                phi[(row + k, shared + ri)] = g;
-                g *= a;
+            let decay: Vec<f64> = (0..r.z.len())
+                .map(|_| {
+                    let v = g;
+                    g *= a;
+                    v
+                })
+                .collect();
+            for (i, v) in r.fitted(&decay).enumerate() {
+                phi[(row + i, shared + ri)] = v;
             }
         }
-        row += r.z.len();
+        row += r.rows.len();
     }
     phi
 }

@@ -13,6 +13,13 @@ pub struct DynamicHysteresisModel {
     pub input_scale: f64,
     /// `g_0 .. g_d` of the static curve in `z = input / s`.
     pub g: Vec<f64>,
+    /// Knots `c_l` of the static curve's hinges `max(z - c_l, 0)`, in `z` (empty in a model
+    /// file written before the knots existed: a plain polynomial curve).
+    #[serde(default, skip_serializing_if = "Vec::is_empty")]
+    pub knots: Vec<f64>,
+    /// Hinge weights `h_l`, one per knot.
+    #[serde(default, skip_serializing_if = "Vec::is_empty")]
+    pub knot_weights: Vec<f64>,
     /// Play thresholds `r_j` in `z`.
     pub play_thresholds: Vec<f64>,
     /// Play weights `w_j`.
@@ -48,7 +55,11 @@ impl DynamicHysteresisModel {
         {
             return Err(bad("time_constants_s", "must be finite and > 0".into()));
         }
+        if self.g.is_empty() {
+            return Err(bad("g", "needs at least the constant g_0".into()));
+        }
         for (what, a, b) in [
+            ("knot_weights", &self.knot_weights, &self.knots),
             ("play_weights", &self.play_weights, &self.play_thresholds),
             (
                 "relaxation_weights",
@@ -105,12 +116,14 @@ impl DynamicHysteresisModel {
             input,
             self.input_scale,
             self.g.len() - 1,
+            &self.knots,
             &self.play_thresholds,
         );
         let relax = relaxation(&cols.z, self.dt_s, &theta);
         let coef: Vec<f64> = self
             .g
             .iter()
+            .chain(&self.knot_weights)
             .chain(&self.play_weights)
             .chain(&self.relaxation_weights)
             .copied()

@@ -67,11 +67,7 @@ impl<'a> Projected<'a> {
         log_bounds: (f64, f64),
     ) -> Self {
         let fixed: Vec<Vec<f64>> = (0..runs[0].fixed.len())
-            .map(|j| {
-                runs.iter()
-                    .flat_map(|r| r.fixed[j].iter().copied())
-                    .collect()
-            })
+            .map(|j| runs.iter().flat_map(|r| r.fitted(&r.fixed[j])).collect())
             .collect();
         let mut basis = Vec::new();
         extend_basis(&mut basis, fixed);
