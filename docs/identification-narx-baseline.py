@@ -18,8 +18,9 @@ divergences are counted and left out of mean/worst/best.
 Each fit runs in its own worker process (one at a time: the machine is shared) with a time
 limit; a fit that exceeds it is recorded as a timeout.
 
-Usage (from the repository root; 72 min for the default grid (32 configurations x 20 fits) on
-this shared 2-core machine; a finished configuration in --out is kept, not recomputed):
+Usage (from the repository root; 72 min for the first 32 configurations of the default grid
+(x 20 fits) on this shared 2-core machine; a finished configuration in --out is kept, not
+recomputed; --configs 32 runs only the last one, issue 33's row, added later):
   python3 -m venv /tmp/venv24 && /tmp/venv24/bin/pip install sysidentpy scipy numpy matplotlib
   /tmp/venv24/bin/python docs/identification-narx-baseline.py [--grid default|quick] [--out FILE]
   /tmp/venv24/bin/python docs/identification-narx-baseline.py --table
@@ -296,6 +297,9 @@ def grid(name):
     for lag, degree in ((1, 3), (3, 3), (5, 2)):
         cfgs.append(dict(base, q=1, ylag=lag, xlag=lag, degree=degree, terms="aic"))
     cfgs.append(dict(base, q=1, ylag=2, xlag=2, degree=3, terms="aic", n_info=40))
+    # Issue 33's NARX row (--isometric, ISO_CFG: 99.31 / 99.18 % in sample on the 23 / 40 cm
+    # Test10 logs) on the run-to-run protocol: lags 3, degree 3, AIC over 40 candidates.
+    cfgs.append(dict(base, q=1, ylag=3, xlag=3, degree=3, terms="aic", n_info=40))
     return cfgs
 
 
