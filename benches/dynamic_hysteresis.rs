@@ -1,6 +1,7 @@
 //! `cargo bench --bench dynamic_hysteresis`: one `pamkit fit dynamic-hysteresis` fit (Nelder-
-//! Mead on two time constants, QR least squares per cost evaluation) on one 29,000-sample real
-//! run, `Test1Data` of the 30 cm DMSP-20 MAT log (issue 24's target: at most 1 s).
+//! Mead on two time constants, projected least squares per cost evaluation; the default model
+//! with its 6 knots) on one 29,000-sample real run, `Test1Data` of the 30 cm DMSP-20 MAT log
+//! (issues 24 and 33: at most 1 s).
 
 use criterion::{criterion_group, criterion_main, Criterion};
 use pamkit::table::{LogSource, Table};

@@ -7,6 +7,10 @@ declare -A ARGS=(
   [cubic]="aspi --operators 0 --no-shifts --g-degree 3"
   [aspi]="aspi --free-weights"
   [dynamic]="dynamic-hysteresis"
+  [dynamic-knots0]="dynamic-hysteresis --knots 0"
+  [dynamic-knots6]="dynamic-hysteresis --knots 6"
+  [dynamic-knots8]="dynamic-hysteresis --knots 8"
+  [dynamic-lag]="dynamic-hysteresis --force-time-constant-s 0.002"
 )
 
 # fit_pair LEN MODEL K J REPORT: MODEL fitted on run K of the LEN cm log, scored in free run on

@@ -61,9 +61,13 @@ pub(crate) struct KindArgs {
     /// aspi, dynamic-hysteresis: degree of g(z) (default 3).
     #[arg(long)]
     pub(crate) g_degree: Option<usize>,
-    /// dynamic-hysteresis: knots of the static curve's hinges (default 8; 0: the plain cubic).
+    /// dynamic-hysteresis: knots of the static curve's hinges (default 6; 0: the plain cubic).
     #[arg(long)]
     pub(crate) knots: Option<usize>,
+    /// dynamic-hysteresis: a force lag F(k) = a F(k-1) + (1 - a) H(k) with this initial time
+    /// constant, s (default: none).
+    #[arg(long, value_name = "S")]
+    pub(crate) force_time_constant_s: Option<f64>,
     /// dynamic-hysteresis: time windows left out of the fit and scored in free run, s from
     /// the start of each log, comma separated (`14.3:19.1,28.6:33.4`).
     #[arg(long, value_delimiter = ',', value_name = "T0:T1")]
@@ -114,6 +118,7 @@ impl KindArgs {
             no_shifts: self.no_shifts,
             g_degree: self.g_degree,
             knots: self.knots,
+            force_time_constant_s: self.force_time_constant_s,
             hold_out_s: self
                 .hold_out_s
                 .as_ref()

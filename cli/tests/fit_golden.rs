@@ -17,6 +17,9 @@ use std::path::{Path, PathBuf};
 /// logs by the path given, so the binary runs in the crate's directory with relative paths).
 const DIR: &str = "tests/data/fit_golden";
 
+/// The small dynamic hysteresis model of the golden cases: two plays, one time constant.
+const DYNAMIC_SMALL: &[&str] = &["--operators", "2", "--time-constants-s", "0.5"];
+
 /// One fit: its name (the recorded `NAME.model.json`, `NAME.report.json`), kind and flags
 /// besides `--out` and `--report` (pieces, joined).
 struct FitCase {
@@ -165,14 +168,8 @@ const FITS: &[FitCase] = &[
                 "tests/data/fit_golden/bench23.csv",
             ],
             BENCH_COLUMNS,
-            &[
-                "--operators",
-                "2",
-                "--time-constants-s",
-                "0.5",
-                "--knots",
-                "0",
-            ],
+            DYNAMIC_SMALL,
+            &["--knots", "0"],
         ],
     },
     FitCase {
@@ -181,16 +178,18 @@ const FITS: &[FitCase] = &[
         args: &[
             &["--log", "tests/data/fit_golden/bench30.csv"],
             BENCH_COLUMNS,
-            &[
-                "--operators",
-                "2",
-                "--time-constants-s",
-                "0.5",
-                "--knots",
-                "3",
-                "--hold-out-s",
-                "10:14,26:30",
-            ],
+            DYNAMIC_SMALL,
+            &["--knots", "3", "--hold-out-s", "10:14,26:30"],
+        ],
+    },
+    FitCase {
+        name: "dynamic-hysteresis-force-lag",
+        kind: "dynamic-hysteresis",
+        args: &[
+            &["--log", "tests/data/fit_golden/bench30.csv"],
+            BENCH_COLUMNS,
+            DYNAMIC_SMALL,
+            &["--knots", "3", "--force-time-constant-s", "0.05"],
         ],
     },
     FitCase {

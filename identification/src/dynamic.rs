@@ -23,8 +23,8 @@
 //! **Why knots** (issue 33, `docs/identification-mat.md`): the DMSP-20 force stays near its
 //! zero-pressure value below about 100 kPa and then rises almost linearly; the hinges
 //! `max(z - c_l, 0)` at knots in the lower half of the range let `g` bend there, which a cubic
-//! cannot (in-sample free-run fit of the 23 / 40 cm Test10 logs 98.71 / 99.03 % without, 99.39
-//! / 99.41 % with the default 8 knots). They are columns of the linear part, so the fit and the
+//! cannot (in-sample free-run fit of the 23 / 40 cm Test10 logs 98.71 / 99.03 % without, 99.41
+//! / 99.41 % with the default 6 knots). They are columns of the linear part, so the fit and the
 //! bound below are unchanged in kind. [`DynamicHysteresisModel::inverse`] gives the input for a
 //! desired output at the next sample (`inverse.rs`).
 //!
@@ -47,7 +47,7 @@ use crate::least_squares::{least_squares, LsSettings};
 use crate::metrics::FitMetrics;
 use argmin::core::{Executor, State};
 use argmin::solver::neldermead::NelderMead;
-use columns::{design, Columns};
+use columns::{design, Columns, Structure};
 use faer::Mat;
 use projection::Projected;
 use serde::{Deserialize, Serialize};
@@ -66,13 +66,15 @@ pub use model::DynamicHysteresisModel;
 pub struct DynamicSettings {
     /// Degree `d` of `g` (3: the static cubic of the data README's baselines).
     pub g_degree: usize,
-    /// Number of hinges `max(z - c_l, 0)` added to `g` (8), at knots `c_l = l / (2 (L + 1))`,
+    /// Number of hinges `max(z - c_l, 0)` added to `g` (6), at knots `c_l = l / (2 (L + 1))`,
     /// `l = 1..L`: within the lower half of the range, where the DMSP-20 muscles go slack.
     /// Below about 100 kPa their force stays near its zero-pressure value (12-18 N on the 23
     /// cm log) and then rises almost linearly; a cubic cannot bend that sharply and leaves a
-    /// 20-40 N error at every low-pressure sample. With the knots, the in-sample free-run fit
-    /// of Test10 rises from 98.71 to 99.4 % (23 cm) and from 99.03 to 99.4 % (40 cm)
-    /// (`docs/identification-mat.md`). 0 gives the cubic of before.
+    /// 20-40 N error at every low-pressure sample. With 6 knots the in-sample free-run fit of
+    /// Test10 rises from 98.71 to 99.41 % (23 cm) and from 99.03 to 99.41 % (40 cm); 6 rather
+    /// than 4, 8, 10 or 12 because it loses the least on samples held out of the fit (0.03
+    /// and 0.01 points with 1 s of every 5 s held out, `docs/identification-mat.md`). 0 gives
+    /// the cubic of before.
     pub knots: usize,
     /// Number of plays (4, seed 003's count), at `r_j = j / (2 (N + 1))`, `j = 1..N`: within
     /// the lower half of the range, where the loops of the DMSP-20 logs open.
@@ -91,18 +93,25 @@ pub struct DynamicSettings {
     /// their run-to-run validation 200 samples (about 0.4 s) lowered the mean fit (30 cm 98.15 % to
     /// 97.72 %, 10 cm 97.10 % to 96.95 %): the start of a run does not tell its relaxation.
     pub start_samples: usize,
+    /// Initial time constant `tau_F` of the force lag `F(k) = a F(k-1) + (1 - a) H(k)`,
+    /// `a = exp(-dt / tau_F)`, s: a force state fed by the model `H` above; `None` (default):
+    /// no force lag. On the DMSP-20 logs it adds at most a few thousandths of a point
+    /// (`docs/identification-mat.md`), so it is not in the default. Fitted within
+    /// `[dt / 100, max_time_constant_s]` (at `dt / 100` the lag is gone: `a = e^-100`).
+    pub force_time_constant_s: Option<f64>,
 }
 
 impl Default for DynamicSettings {
     fn default() -> Self {
         DynamicSettings {
             g_degree: 3,
-            knots: 8,
+            knots: 6,
             plays: 4,
             initial_time_constants_s: vec![0.3, 5.0],
             max_iterations: 150,
             max_time_constant_s: 100.0,
             start_samples: 0,
+            force_time_constant_s: None,
         }
     }
 }
@@ -189,7 +198,23 @@ pub fn fit_dynamic_hysteresis(
             ),
         });
     }
-    let unknowns = s.g_degree + 1 + s.knots + s.plays + taus0.len() * 2;
+    if let Some(t) = s.force_time_constant_s {
+        if !(t >= 0.01 * dt_s && t <= s.max_time_constant_s) {
+            return Err(FitError::InvalidSetting {
+                field: "force_time_constant_s",
+                reason: format!(
+                    "must lie in [dt / 100, {}] s, got {t}",
+                    s.max_time_constant_s
+                ),
+            });
+        }
+    }
+    let unknowns = s.g_degree
+        + 1
+        + s.knots
+        + s.plays
+        + taus0.len() * 2
+        + usize::from(s.force_time_constant_s.is_some());
     let mut offset = 0;
     for r in runs {
         check_series(r.input, r.output, 1)?;
@@ -229,10 +254,17 @@ pub fn fit_dynamic_hysteresis(
             unknowns,
         });
     }
-    let start = s.start_samples > 0 && !taus0.is_empty();
-    let log_bounds = ((2.0 * dt_s).ln(), s.max_time_constant_s.ln());
-    let problem = Projected::new(&cols, &y, dt_s, start, log_bounds);
-    let theta0: Vec<f64> = taus0.iter().map(|t| t.ln()).collect();
+    let structure = Structure {
+        start: s.start_samples > 0 && !taus0.is_empty(),
+        force_lag: s.force_time_constant_s.is_some(),
+    };
+    let mut log_bounds = vec![((2.0 * dt_s).ln(), s.max_time_constant_s.ln()); taus0.len()];
+    let mut theta0: Vec<f64> = taus0.iter().map(|t| t.ln()).collect();
+    if let Some(t) = s.force_time_constant_s {
+        log_bounds.push(((0.01 * dt_s).ln(), s.max_time_constant_s.ln()));
+        theta0.push(t.ln());
+    }
+    let problem = Projected::new(&cols, &y, dt_s, structure, log_bounds);
     let (theta, iterations, evaluations, termination) = if theta0.is_empty() {
         (theta0, 0, 0, "not run".to_string())
     } else {
@@ -245,11 +277,11 @@ pub fn fit_dynamic_hysteresis(
         scale,
         (&knots, &thresholds),
         &theta,
-        start,
+        structure,
         (iterations, evaluations),
     )?;
     fit.termination = termination;
-    fit.model.start_samples = if start { s.start_samples } else { 0 };
+    fit.model.start_samples = if structure.start { s.start_samples } else { 0 };
     Ok(fit)
 }
 
@@ -305,15 +337,15 @@ fn finish(
     scale: f64,
     (knots, thresholds): (&[f64], &[f64]),
     theta: &[f64],
-    start: bool,
+    structure: Structure,
     (iterations, evaluations): (u64, u64),
 ) -> Result<DynamicFit, FitError> {
-    let phi = design(cols, dt, theta, start);
+    let phi = design(cols, dt, theta, structure);
     let ls = least_squares(phi.as_ref(), y, None, &LsSettings::default())?;
     let nfixed = cols[0].fixed.len();
     let degree = nfixed - knots.len() - thresholds.len() - 1;
     let plays_from = degree + 1 + knots.len();
-    // Jacobian columns of the time constants: b_i dx_i/dtheta_i (central differences).
+    // Jacobian columns of the time constants: d(Phi c)/dtheta_i (central differences).
     let h = 1e-4;
     let mut jac = Mat::<f64>::zeros(y.len(), phi.ncols() + theta.len());
     for j in 0..phi.ncols() {
@@ -325,7 +357,10 @@ fn finish(
         let (mut up, mut down) = (theta.to_vec(), theta.to_vec());
         up[i] += h;
         down[i] -= h;
-        let (pu, pd) = (design(cols, dt, &up, start), design(cols, dt, &down, start));
+        let (pu, pd) = (
+            design(cols, dt, &up, structure),
+            design(cols, dt, &down, structure),
+        );
         for k in 0..y.len() {
             jac[(k, phi.ncols() + i)] = (0..phi.ncols())
                 .map(|j| ls.theta[j] * (pu[(k, j)] - pd[(k, j)]) / (2.0 * h))
@@ -336,6 +371,8 @@ fn finish(
         .map(|r| r.std_errors)
         .unwrap_or_else(|_| vec![f64::NAN; jac.ncols()]);
     let taus: Vec<f64> = theta.iter().map(|t| t.exp()).collect();
+    let relaxations = structure.relaxation(theta).len();
+    let relaxation_taus = taus[..relaxations].to_vec();
     let c = &ls.theta;
     let model = DynamicHysteresisModel {
         input_scale: scale,
@@ -344,20 +381,24 @@ fn finish(
         knot_weights: c[degree + 1..plays_from].to_vec(),
         play_thresholds: thresholds.to_vec(),
         play_weights: c[plays_from..nfixed].to_vec(),
-        time_constants_s: taus.clone(),
-        relaxation_weights: c[nfixed..nfixed + theta.len()].to_vec(),
+        time_constants_s: relaxation_taus,
+        relaxation_weights: c[nfixed..nfixed + relaxations].to_vec(),
         dt_s: dt,
         start_samples: 0,
+        force_time_constant_s: structure.force_lag.then(|| taus[relaxations]),
     };
     let mut names: Vec<String> = (0..=degree).map(|m| format!("g_{m}")).collect();
     names.extend((0..knots.len()).map(|l| format!("h_{}", l + 1)));
     names.extend((0..thresholds.len()).map(|j| format!("w_{}", j + 1)));
-    names.extend((0..taus.len()).map(|i| format!("b_{}", i + 1)));
+    names.extend((0..relaxations).map(|i| format!("b_{}", i + 1)));
     names.extend(
-        (nfixed + taus.len()..c.len())
-            .map(|r| format!("start_run_{}", r - nfixed - taus.len() + 1)),
+        (nfixed + relaxations..c.len())
+            .map(|r| format!("start_run_{}", r - nfixed - relaxations + 1)),
     );
-    names.extend((0..taus.len()).map(|i| format!("tau_{}_s", i + 1)));
+    names.extend((0..relaxations).map(|i| format!("tau_{}_s", i + 1)));
+    if structure.force_lag {
+        names.push("tau_force_s".into());
+    }
     let mut coefficients = c.clone();
     coefficients.extend(&taus);
     let mut std_errors = se[..c.len()].to_vec();

@@ -41,22 +41,36 @@ fn truth() -> DynamicHysteresisModel {
     DynamicHysteresisModel {
         input_scale: 800.0,
         g: vec![5.0, 600.0, 150.0, -80.0],
-        // The default knots l / 18, l = 1..8, with a slack-like bend at the lowest ones.
-        knots: (1..=8).map(|l| l as f64 / 18.0).collect(),
-        knot_weights: vec![120.0, -60.0, -30.0, 20.0, 0.0, -15.0, 10.0, 5.0],
+        // The default knots l / 14, l = 1..6, with a slack-like bend at the lowest ones.
+        knots: (1..=6).map(|l| l as f64 / 14.0).collect(),
+        knot_weights: vec![120.0, -60.0, -30.0, 20.0, -15.0, 10.0],
         play_thresholds: vec![0.1, 0.2, 0.3, 0.4],
         play_weights: vec![20.0, -10.0, 15.0, 8.0],
         time_constants_s: vec![0.4, 6.0],
         relaxation_weights: vec![30.0, 25.0],
         dt_s: DT,
         start_samples: 0,
+        force_time_constant_s: None,
+    }
+}
+
+/// `truth` with a force lag of 5 ms (five samples).
+fn truth_with_lag() -> DynamicHysteresisModel {
+    DynamicHysteresisModel {
+        force_time_constant_s: Some(0.005),
+        ..truth()
     }
 }
 
 /// `truth` simulated on `z` plus seeded Gaussian noise of `sigma` N (Box-Muller).
 fn measured(z: &[f64], sigma: f64, seed: u64) -> Vec<f64> {
+    measured_by(&truth(), z, sigma, seed)
+}
+
+/// `model` simulated on `z` plus seeded Gaussian noise of `sigma` N (Box-Muller).
+fn measured_by(model: &DynamicHysteresisModel, z: &[f64], sigma: f64, seed: u64) -> Vec<f64> {
     let mut rng = XorShiftRng::seed_from_u64(seed);
-    truth()
+    model
         .simulate(z)
         .into_iter()
         .map(|v| {
@@ -67,18 +81,27 @@ fn measured(z: &[f64], sigma: f64, seed: u64) -> Vec<f64> {
 }
 
 fn check_recovered(runs: &[Run<'_>], sigma: f64) -> DynamicHysteresisModel {
+    check_recovered_model(runs, sigma, &truth())
+}
+
+fn check_recovered_model(
+    runs: &[Run<'_>],
+    sigma: f64,
+    t: &DynamicHysteresisModel,
+) -> DynamicHysteresisModel {
     let settings = DynamicSettings {
         initial_time_constants_s: vec![0.2, 3.0],
+        force_time_constant_s: t.force_time_constant_s.map(|_| 0.002),
         ..DynamicSettings::default()
     };
     let fit = fit_dynamic_hysteresis(runs, DT, &settings).unwrap();
-    let t = truth();
     let expected: Vec<f64> =
         t.g.iter()
             .chain(&t.knot_weights)
             .chain(&t.play_weights)
             .chain(&t.relaxation_weights)
             .chain(&t.time_constants_s)
+            .chain(&t.force_time_constant_s)
             .copied()
             .collect();
     assert_eq!(fit.coefficients.len(), expected.len());
@@ -111,6 +134,15 @@ fn a_synthetic_hammerstein_log_is_recovered_within_three_standard_errors() {
     let z = input(1, 30_000);
     let y = measured(&z, 2.0, 2);
     check_recovered(&[Run::new(&z, &y)], 2.0);
+}
+
+#[test]
+fn a_synthetic_log_with_a_force_lag_is_recovered_within_three_standard_errors() {
+    let z = input(13, 30_000);
+    let y = measured_by(&truth_with_lag(), &z, 2.0, 14);
+    let model = check_recovered_model(&[Run::new(&z, &y)], 2.0, &truth_with_lag());
+    let a = model.force_pole().unwrap();
+    assert!((0.0..1.0).contains(&a));
 }
 
 #[test]
@@ -155,7 +187,7 @@ fn free_run_is_bounded_with_poles_inside_the_unit_circle_for_any_parameters() {
                 .collect::<Vec<f64>>()
         };
         m.g = w(4);
-        m.knot_weights = w(8);
+        m.knot_weights = w(6);
         m.play_weights = w(4);
         m.relaxation_weights = w(2);
         m.input_scale = rng.random_range(1.0..2000.0);
@@ -163,6 +195,14 @@ fn free_run_is_bounded_with_poles_inside_the_unit_circle_for_any_parameters() {
         m.time_constants_s = (0..2)
             .map(|_| rng.random_range(-20.0f64..20.0).exp())
             .collect();
+        // A force lag, any time constant: F is a convex combination of its past and H, so
+        // the bound on H holds for F.
+        m.force_time_constant_s = rng
+            .random_bool(0.5)
+            .then(|| rng.random_range(-20.0f64..20.0).exp());
+        if let Some(a) = m.force_pole() {
+            assert!((0.0..=1.0).contains(&a), "force pole {a}");
+        }
         for a in m.poles() {
             assert!(
                 (0.0..1.0).contains(&a),
@@ -198,7 +238,12 @@ fn free_run_is_bounded_with_poles_inside_the_unit_circle_for_any_parameters() {
 
 #[test]
 fn sample_by_sample_advance_is_the_free_run_simulation() {
-    let m = truth();
+    for m in [truth(), truth_with_lag()] {
+        check_advance(&m);
+    }
+}
+
+fn check_advance(m: &DynamicHysteresisModel) {
     let z = input(11, 5_000);
     let sim = m.simulate(&z);
     let mut state = m.initial_state(z[0]);
@@ -214,7 +259,12 @@ fn sample_by_sample_advance_is_the_free_run_simulation() {
 
 #[test]
 fn the_inverse_recovers_the_input_that_produced_each_force() {
-    let m = truth();
+    for m in [truth(), truth_with_lag()] {
+        check_inverse(&m);
+    }
+}
+
+fn check_inverse(m: &DynamicHysteresisModel) {
     let z = input(12, 8_000);
     let forces = m.simulate(&z);
     let mut state = m.initial_state(z[0]);

@@ -8,9 +8,10 @@ types are in ``__init__.pyi``.
 """
 
 from . import _native
-from ._native import Law, Nmpc, PamkitError, compare, merge, rig, rigs, run, simulate, synth_hjb
+from ._native import DynamicHysteresis, Law, Nmpc, PamkitError, compare, merge, rig, rigs, run, simulate, synth_hjb
 
 __all__ = [
+    "DynamicHysteresis",
     "Law",
     "Nmpc",
     "PamkitError",

@@ -76,6 +76,21 @@ class Law:
     def from_json(law: Mapping[str, Any]) -> Law:
         """A law from its JSON object."""
 
+class DynamicHysteresis:
+    """A fitted dynamic-hysteresis model stepped sample by sample (the fit's units)."""
+
+    def __init__(self, model: Mapping[str, Any], input0: float) -> None: ...
+    def reset(self, input0: float) -> None:
+        """Back at rest at the input input0."""
+    def output_at(self, input: float) -> float:
+        """The output if input is applied at the next sample (state kept)."""
+    def advance(self, input: float) -> float:
+        """Applies input for one sample; returns the output."""
+    def inverse(self, desired: float, input_min: float, input_max: float) -> Tuple[float, float, bool]:
+        """(input, output, exact): the input for the desired output at the next sample."""
+    def simulate(self, input: ArrayLike) -> npt.NDArray[np.float64]:
+        """The free-run output of an input series, from rest."""
+
 class Nmpc:
     """The seed 001 outer-loop NMPC of the linear axis (SI units: m, m/s, Pa)."""
 

@@ -1,7 +1,8 @@
 //! `pamkit._native`: the Python module over the pamkit Rust core (PyO3, built by maturin;
 //! the package `pamkit` re-exports it). Every function calls the library: the scenario runs
 //! and fits of `pamkit::api`, the rigs of `pamkit::plant`, the HJB synthesis of `pamkit-hjb`
-//! and the seed 001 outer-loop NMPC of `pamkit::control::linear_axis_nmpc`.
+//! the seed 001 outer-loop NMPC of `pamkit::control::linear_axis_nmpc`, and a fitted dynamic
+//! hysteresis model stepped and inverted (`pamkit_identification::dynamic`).
 //!
 //! Errors: a `pamkit::Error` becomes `pamkit.PamkitError` (a `ValueError`) with the message
 //! the command line prints after `error: `; a panic is caught at the boundary and raised as
@@ -11,6 +12,7 @@ mod callback;
 mod compare;
 mod convert;
 mod hjb;
+mod hysteresis;
 mod nmpc;
 mod run;
 
@@ -36,6 +38,7 @@ fn _native(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_function(wrap_pyfunction!(hjb::synth_hjb, m)?)?;
     m.add_class::<hjb::Law>()?;
     m.add_class::<nmpc::Nmpc>()?;
+    m.add_class::<hysteresis::DynamicHysteresis>()?;
     m.add_function(wrap_pyfunction!(panic_for_test, m)?)?;
     Ok(())
 }

@@ -134,3 +134,29 @@ def test_merge_is_fit_merge(cli, tmp_path):
     assert merged["muscle"]["force_n"] == model["force_n"]
     with pytest.raises(pamkit.PamkitError, match="model kind"):
         pamkit.merge("linear-axis", {"kind": "gearbox"})
+
+
+def test_dynamic_hysteresis_steps_inverts_and_simulates_as_the_fit(tmp_path):
+    full = {k: v[::4] for k, v in read_csv(BENCH).items()}
+    model, report = pamkit.fit("dynamic-hysteresis", full, knots=4,
+                               column={"input": "pressure_kpa", "output": "force_n", "t": "time_s"})
+    p = np.asarray(full["pressure_kpa"])
+    h = pamkit.DynamicHysteresis(model, p[0])
+    free = h.simulate(p)
+    # The free run scores what the report says (fit % of DESIGN.md).
+    f = np.asarray(full["force_n"])
+    fit = 100 * (1 - np.linalg.norm(f - free) / np.linalg.norm(f - f.mean()))
+    assert fit == pytest.approx(report["fit_percent"], abs=1e-9)
+    # Stepping is the free run; the inverse gives back each pressure.
+    for k in range(0, 2000):
+        pk, out, exact = h.inverse(free[k], 0.0, 1.2 * p.max())
+        assert exact and pk == pytest.approx(p[k], abs=1e-6)
+        assert h.advance(pk) == pytest.approx(free[k], abs=1e-6)
+    pk, out, exact = h.inverse(1e6, 0.0, p.max())
+    assert not exact and pk == p.max() and out == h.output_at(p.max())
+    h.reset(p[0])
+    assert h.advance(p[0]) == pytest.approx(free[0], abs=1e-9)
+    with pytest.raises(pamkit.PamkitError, match="input_min"):
+        h.inverse(10.0, 5.0, 1.0)
+    with pytest.raises(pamkit.PamkitError, match="model"):
+        pamkit.DynamicHysteresis({"dynamic": {"g": []}}, 0.0)

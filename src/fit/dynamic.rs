@@ -135,6 +135,7 @@ pub(crate) fn fit(
     if let Some(n) = args.knots {
         settings.knots = n;
     }
+    settings.force_time_constant_s = args.force_time_constant_s;
     let windows = args.hold_out_s.as_deref().unwrap_or(&[]);
     let held: Vec<Vec<Range<usize>>> = runs
         .iter()
@@ -161,6 +162,7 @@ pub(crate) fn fit(
         plays: 0,
         knots: 0,
         initial_time_constants_s: Vec::new(),
+        force_time_constant_s: None,
         ..settings.clone()
     };
     let cubic = fit_dynamic_hysteresis(&series, dt, &cubic).map_err(|e| train.fit_error(e))?;
@@ -219,6 +221,9 @@ pub(crate) fn fit(
                        "free_run": "no output feedback: the fitted values are the free-run simulation"});
     if !hold_out.is_null() {
         solver["hold_out"] = hold_out;
+    }
+    if let Some(a) = fit.model.force_pole() {
+        solver["force_pole"] = json!(a);
     }
     Ok(Outcome {
         model,

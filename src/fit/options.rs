@@ -109,8 +109,11 @@ pub struct FitOptions {
     /// aspi, dynamic-hysteresis: degree of `g(z)`; default 3.
     pub g_degree: Option<usize>,
     /// dynamic-hysteresis: number of knots of the static curve's hinges; default that of
-    /// `DynamicSettings` (8; 0 is the plain cubic).
+    /// `DynamicSettings` (6; 0 is the plain cubic).
     pub knots: Option<usize>,
+    /// dynamic-hysteresis: initial time constant of the force lag, s; default none (no force
+    /// lag, `DynamicSettings::force_time_constant_s`).
+    pub force_time_constant_s: Option<f64>,
     /// dynamic-hysteresis: time windows `[t0, t1]`, s from the start of each fitted log, left
     /// out of the fit and scored in the free run (the report's `solver.hold_out`); default
     /// none.
@@ -150,6 +153,7 @@ impl Default for FitOptions {
             no_shifts: false,
             g_degree: None,
             knots: None,
+            force_time_constant_s: None,
             hold_out_s: None,
             mass_kg: None,
             min_speed_mps: None,

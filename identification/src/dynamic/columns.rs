@@ -78,23 +78,67 @@ pub(super) fn relaxation(z: &[f64], dt: f64, theta: &[f64]) -> Vec<Vec<f64>> {
         .collect()
 }
 
-/// The stacked design of all runs for `theta`; with `start`, one column per run more: the
-/// free decay `a^k` of the slowest state from that run's unknown initial value.
-pub(super) fn design(runs: &[Columns], dt: f64, theta: &[f64], start: bool) -> Mat<f64> {
+/// What the design holds beyond the fixed and relaxation columns.
+#[derive(Clone, Copy, Debug)]
+pub(super) struct Structure {
+    /// One column per run more: the free decay `a^k` of the slowest state from that run's
+    /// unknown initial value.
+    pub(super) start: bool,
+    /// The last `theta` is `ln tau_F` of the force lag `F(k) = a F(k-1) + (1 - a) H(k)`: every
+    /// column is filtered by it (from its first value, at rest).
+    pub(super) force_lag: bool,
+}
+
+impl Structure {
+    /// The relaxation part of `theta` (all but the force lag's).
+    pub(super) fn relaxation<'a>(&self, theta: &'a [f64]) -> &'a [f64] {
+        &theta[..theta.len() - usize::from(self.force_lag)]
+    }
+
+    /// The force lag's pole `exp(-dt / tau_F)`, if any.
+    pub(super) fn force_pole(&self, dt: f64, theta: &[f64]) -> Option<f64> {
+        self.force_lag
+            .then(|| (-dt / theta[theta.len() - 1].exp()).exp())
+    }
+}
+
+/// The force lag `F(k) = a F(k-1) + (1 - a) h(k)` of `h`, at rest at `h(0)`: the output stays
+/// between the extremes of `h`.
+pub(super) fn force_lag(h: &[f64], a: f64) -> Vec<f64> {
+    let mut f = h.first().copied().unwrap_or(0.0);
+    h.iter()
+        .map(|&v| {
+            f = a * f + (1.0 - a) * v;
+            f
+        })
+        .collect()
+}
+
+/// The stacked design of all runs for `theta` (the columns of [`Structure`] included).
+pub(super) fn design(runs: &[Columns], dt: f64, theta: &[f64], structure: Structure) -> Mat<f64> {
+    let relaxation_theta = structure.relaxation(theta);
+    let lag = structure.force_pole(dt, theta);
     let n: usize = runs.iter().map(|r| r.rows.len()).sum();
-    let shared = runs[0].fixed.len() + theta.len();
-    let p = shared + if start { runs.len() } else { 0 };
+    let shared = runs[0].fixed.len() + relaxation_theta.len();
+    let p = shared + if structure.start { runs.len() } else { 0 };
     let mut phi = Mat::<f64>::zeros(n, p);
     let mut row = 0;
-    let a = slowest_pole(dt, theta);
+    let a = slowest_pole(dt, relaxation_theta);
+    let filtered = |c: &[f64]| -> Vec<f64> {
+        match lag {
+            Some(a) => force_lag(c, a),
+            None => c.to_vec(),
+        }
+    };
     for (ri, r) in runs.iter().enumerate() {
-        let relax = relaxation(&r.z, dt, theta);
+        let relax = relaxation(&r.z, dt, relaxation_theta);
         for (j, c) in r.fixed.iter().chain(&relax).enumerate() {
-            for (i, v) in r.fitted(c).enumerate() {
+            let c = filtered(c);
+            for (i, v) in r.fitted(&c).enumerate() {
                 phi[(row + i, j)] = v;
             }
         }
-        if start {
+        if structure.start {
             let mut g = 1.0;
             let decay: Vec<f64> = (0..r.z.len())
                 .map(|_| {
@@ -103,7 +147,7 @@ pub(super) fn design(runs: &[Columns], dt: f64, theta: &[f64], start: bool) -> M
                     v
                 })
                 .collect();
-            for (i, v) in r.fitted(&decay).enumerate() {
+            for (i, v) in r.fitted(&filtered(&decay)).enumerate() {
                 phi[(row + i, shared + ri)] = v;
             }
         }

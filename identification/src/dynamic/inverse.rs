@@ -9,7 +9,8 @@
 //!          + sum_i b_i (a_i x_i(k-1) + z - z(k-1))
 //! ```
 //!
-//! (the plays are continuous in `z`, piecewise linear). [`DynamicHysteresisModel::inverse`]
+//! (the plays are continuous in `z`, piecewise linear), and with the force lag the output is
+//! `a F(k-1) + (1 - a) F_k(z)`, as continuous. [`DynamicHysteresisModel::inverse`]
 //! solves `F_k(z) = F_d` on the admissible input interval: a scan of
 //! [`INVERSE_GRID`] points brackets every sign change of `F_k(z) - F_d`, the bracket nearest the
 //! previous input is refined by bisection to the float resolution of `z` (a fitted model need
@@ -39,6 +40,8 @@ pub struct DynamicState {
     pub plays: Vec<f64>,
     /// `x_i(k-1)`, one per relaxation state.
     pub relaxation: Vec<f64>,
+    /// `F(k-1)`, the force lag's state (the previous output; unused without the lag).
+    pub output: f64,
 }
 
 /// What [`DynamicHysteresisModel::inverse`] found.
@@ -58,15 +61,27 @@ impl DynamicHysteresisModel {
     /// starts: plays at the input, relaxation states 0).
     pub fn initial_state(&self, input0: f64) -> DynamicState {
         let z = input0 / self.input_scale;
-        DynamicState {
+        let mut state = DynamicState {
             z_prev: z,
             plays: vec![z; self.play_thresholds.len()],
             relaxation: vec![0.0; self.time_constants_s.len()],
-        }
+            output: 0.0,
+        };
+        state.output = self.without_lag(&state, input0);
+        state
     }
 
     /// The output if `input` is applied at the next sample (the state is not changed).
     pub fn output_at(&self, state: &DynamicState, input: f64) -> f64 {
+        let h = self.without_lag(state, input);
+        match self.force_pole() {
+            Some(a) => a * state.output + (1.0 - a) * h,
+            None => h,
+        }
+    }
+
+    /// `H(k)`: the output before the force lag.
+    fn without_lag(&self, state: &DynamicState, input: f64) -> f64 {
         let z = input / self.input_scale;
         let g: f64 = self.g.iter().rev().fold(0.0, |acc, c| acc * z + c);
         let hinges: f64 = self
@@ -103,6 +118,7 @@ impl DynamicHysteresisModel {
             *x = (-self.dt_s / tau).exp() * *x + z - state.z_prev;
         }
         state.z_prev = z;
+        state.output = out;
         out
     }
 

@@ -1,7 +1,7 @@
 //! The fitted dynamic hysteresis model (module docs of [`super`]): its check, its poles
 //! `a_i = exp(-dt / tau_i)` and its free-run simulation.
 
-use super::columns::{relaxation, slowest_pole, Columns};
+use super::columns::{force_lag, relaxation, slowest_pole, Columns};
 use crate::error::FitError;
 use serde::{Deserialize, Serialize};
 
@@ -33,6 +33,10 @@ pub struct DynamicHysteresisModel {
     /// Samples at the start of a run whose measured output sets the slowest state's initial
     /// value in [`DynamicHysteresisModel::simulate_from`] (0: states start at rest).
     pub start_samples: usize,
+    /// Time constant `tau_F` of the force lag `F(k) = a F(k-1) + (1 - a) H(k)`, s, `H` the
+    /// rest of the model (none: `F = H`).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub force_time_constant_s: Option<f64>,
 }
 
 impl DynamicHysteresisModel {
@@ -51,6 +55,7 @@ impl DynamicHysteresisModel {
         if self
             .time_constants_s
             .iter()
+            .chain(&self.force_time_constant_s)
             .any(|t| !(*t > 0.0 && t.is_finite()))
         {
             return Err(bad("time_constants_s", "must be finite and > 0".into()));
@@ -83,6 +88,11 @@ impl DynamicHysteresisModel {
         poles(self.dt_s, &self.time_constants_s)
     }
 
+    /// The force lag's pole `exp(-dt / tau_F)` in `(0, 1)`, if the model has one.
+    pub fn force_pole(&self) -> Option<f64> {
+        self.force_time_constant_s.map(|t| (-self.dt_s / t).exp())
+    }
+
     /// Free-run output for one run's input, the slowest state's initial value estimated from
     /// the first `start_samples` of `measured` (least squares on the decay `a^k`); the rest of
     /// the run is simulated from the input alone.
@@ -94,18 +104,24 @@ impl DynamicHysteresisModel {
         if m == 0 || a == 0.0 {
             return y;
         }
-        let (mut num, mut den, mut g) = (0.0, 0.0, 1.0);
-        for k in 0..m {
-            num += (measured[k] - y[k]) * g;
-            den += g * g;
-            g *= a;
-        }
-        let d = num / den;
+        // The unit decay a^k (through the force lag, if any), its amplitude by least squares
+        // on the first m samples.
         let mut g = 1.0;
-        for v in y.iter_mut() {
-            *v += d * g;
-            g *= a;
-        }
+        let decay: Vec<f64> = (0..y.len())
+            .map(|_| {
+                let v = g;
+                g *= a;
+                v
+            })
+            .collect();
+        let decay = match self.force_pole() {
+            Some(lag) => force_lag(&decay, lag),
+            None => decay,
+        };
+        let num: f64 = (0..m).map(|k| (measured[k] - y[k]) * decay[k]).sum();
+        let den: f64 = decay[..m].iter().map(|e| e * e).sum();
+        let d = num / den;
+        y.iter_mut().zip(decay).for_each(|(v, e)| *v += d * e);
         y
     }
 
@@ -128,7 +144,7 @@ impl DynamicHysteresisModel {
             .chain(&self.relaxation_weights)
             .copied()
             .collect();
-        (0..input.len())
+        let h: Vec<f64> = (0..input.len())
             .map(|k| {
                 cols.fixed
                     .iter()
@@ -137,7 +153,11 @@ impl DynamicHysteresisModel {
                     .map(|(c, w)| c[k] * w)
                     .sum()
             })
-            .collect()
+            .collect();
+        match self.force_pole() {
+            Some(a) => force_lag(&h, a),
+            None => h,
+        }
     }
 }
 

@@ -1,20 +1,21 @@
 //! The variable-projection cost of the time constants (Golub-Pereyra), by orthogonal
 //! projection.
 
-use super::columns::{design, Columns};
+use super::columns::{design, Columns, Structure};
 use argmin::core::CostFunction;
 
 /// The variable-projection cost `||y - Phi(theta) c(theta)||^2`, evaluated by projection: the
 /// columns that do not depend on `theta` (`g`, plays) are orthonormalised once; per `theta`
 /// only the relaxation (and start) columns are orthogonalised against them and each other
+/// (with the force lag, every column is filtered by it and all are orthogonalised per `theta`)
 /// (modified Gram-Schmidt, twice: "twice is enough", Giraud et al., Numer. Math. 101, 2005),
 /// and the cost is `||y_perp||^2 - sum_i (q_i^T y_perp)^2`. The same minimum as the QR of the
 /// whole design at a fraction of its cost; the final solution uses the QR ([`finish`]).
 pub(super) struct Projected<'a> {
     runs: &'a [Columns],
-    start: bool,
+    structure: Structure,
     dt: f64,
-    log_bounds: (f64, f64),
+    log_bounds: Vec<(f64, f64)>,
     basis: Vec<Vec<f64>>,
     y_perp: Vec<f64>,
     pub(super) evaluations: std::cell::Cell<u64>,
@@ -44,15 +45,19 @@ pub(super) fn extend_basis(basis: &mut Vec<Vec<f64>>, cols: Vec<Vec<f64>>) {
 }
 
 /// The stacked columns of all runs that depend on `theta`: relaxation states, then (with
-/// `start`) one decay column per run.
+/// `start`) one decay column per run; with the force lag every column (all are filtered).
 pub(super) fn varying_columns(
     runs: &[Columns],
     dt: f64,
     theta: &[f64],
-    start: bool,
+    structure: Structure,
 ) -> Vec<Vec<f64>> {
-    let phi = design(runs, dt, theta, start);
-    let nfixed = runs[0].fixed.len();
+    let phi = design(runs, dt, theta, structure);
+    let nfixed = if structure.force_lag {
+        0
+    } else {
+        runs[0].fixed.len()
+    };
     (nfixed..phi.ncols())
         .map(|j| (0..phi.nrows()).map(|k| phi[(k, j)]).collect())
         .collect()
@@ -63,10 +68,16 @@ impl<'a> Projected<'a> {
         runs: &'a [Columns],
         y: &[f64],
         dt: f64,
-        start: bool,
-        log_bounds: (f64, f64),
+        structure: Structure,
+        log_bounds: Vec<(f64, f64)>,
     ) -> Self {
-        let fixed: Vec<Vec<f64>> = (0..runs[0].fixed.len())
+        // With the force lag no column is independent of `theta`: nothing to project once.
+        let fixed_count = if structure.force_lag {
+            0
+        } else {
+            runs[0].fixed.len()
+        };
+        let fixed: Vec<Vec<f64>> = (0..fixed_count)
             .map(|j| runs.iter().flat_map(|r| r.fitted(&r.fixed[j])).collect())
             .collect();
         let mut basis = Vec::new();
@@ -75,7 +86,7 @@ impl<'a> Projected<'a> {
         project_out(&mut y_perp, &basis);
         Projected {
             runs,
-            start,
+            structure,
             dt,
             log_bounds,
             basis,
@@ -93,14 +104,17 @@ impl CostFunction for Projected<'_> {
         // Outside the bounds: the cost at the nearest bound, raised with the distance, so the
         // simplex turns back.
         self.evaluations.set(self.evaluations.get() + 1);
-        let (lo, hi) = self.log_bounds;
-        let clamped: Vec<f64> = theta.iter().map(|t| t.clamp(lo, hi)).collect();
+        let clamped: Vec<f64> = theta
+            .iter()
+            .zip(&self.log_bounds)
+            .map(|(t, (lo, hi))| t.clamp(*lo, *hi))
+            .collect();
         let excess: f64 = theta.iter().zip(&clamped).map(|(t, c)| (t - c).abs()).sum();
         let mut basis = self.basis.clone();
         let n0 = basis.len();
         extend_basis(
             &mut basis,
-            varying_columns(self.runs, self.dt, &clamped, self.start),
+            varying_columns(self.runs, self.dt, &clamped, self.structure),
         );
         let mut cost: f64 = self.y_perp.iter().map(|v| v * v).sum();
         for q in &basis[n0..] {
