@@ -11,13 +11,14 @@
 //!
 //! The default design ([`SlidingModeObserverDesign::derive`] with [`SlidingModeSpec::SEED`])
 //! has the integral action of section IV.C: `S = (0.0830, -1, -14.84, -52.98)`,
-//! `S_r = -0.014315`, `L_r = -0.203`, sliding poles `-4.64 +- 3.48j` (the appendix's) and
-//! `-5.8` (the integral), reaching pole `phi = -20`, observer poles at G3N's zeros and eq. 11's
-//! `-20`.
+//! `S_r = -0.014315`, `L_r = phi S_r + k_r = 0.369` (`k_r = 0.0830`, the first entry of `S`),
+//! sliding poles `-4.64 +- 3.48j` (the appendix's) and `-5.8` (the integral), reaching pole
+//! `phi = -20`, observer poles at G3N's zeros and eq. 11's `-20`.
 //!
 //! The printed appendix ([`SlidingModeObserverDesign::PRINTED`]) is not consistent as printed;
 //! read with `phi = -20` (not `-0.2`: eq. 7 then reproduces the printed `L` to all its digits
-//! except the sign of its third entry, and `L_r = -phi S_r = 0.2863` to all four digits;
+//! except the sign of its third entry, and `L_r = phi S_r = 0.2863` to all four digits with the
+//! unrounded `S_r = -33.64 / c_3` (0.2860 with the printed `-0.0143`);
 //! `phi = -0.2` gives `L = (0, -3.7624, 90.1944, -6.7236)` and `L_r = 0.0029`) and
 //! `F = B^T P = 0.025` (eq. 11 with `P = 0.025`; the printed `F = 14.3243` chatters at 2 ms),
 //! it weighs the integral state by 0 in `S` and `L`, so it has no integral action, and its `G`
