@@ -22,8 +22,9 @@
 //! `phi = -0.2` gives `L = (0, -3.7624, 90.1944, -6.7236)` and `L_r = 0.0029`) and
 //! `F = B^T P = 0.025` (eq. 11 with `P = 0.025`; the printed `F = 14.3243` chatters at 2 ms),
 //! it weighs the integral state by 0 in `S` and `L`, so it has no integral action, and its `G`
-//! puts the observer poles at G3N's zeros and at -0.10, not at eq. 11's -20. It tracks on the
-//! nominal linear model and leaves large errors off it (`seed002-ramp-40deg-0kg-linear`).
+//! puts the observer poles at G3N's zeros and at -0.10, not at eq. 11's -20. No scenario runs
+//! it: every `sliding-mode-observer` run is built from the derived design
+//! (`cascade::controllers`).
 //!
 //! Saturation: the command is limited to the valve's full scale (5 V about neutral); the
 //! integral of the tracking error is held while the command saturates in the direction the
