@@ -75,10 +75,13 @@ fn hold_out_scores(
 ) -> Result<serde_json::Value, FitError> {
     let all: Vec<Run> = series.iter().map(|r| Run::new(r.input, r.output)).collect();
     let full = fit_dynamic_hysteresis(&all, dt, settings)?;
-    let held = |m: &DynamicHysteresisModel| -> (Vec<f64>, Vec<f64>) {
+    // Each run simulated once by each model; the held-out samples (measured, simulated).
+    let simulate = |m: &DynamicHysteresisModel| -> Vec<Vec<f64>> {
+        series.iter().map(|r| m.simulate(r.input)).collect()
+    };
+    let held = |sims: &[Vec<f64>]| -> (Vec<f64>, Vec<f64>) {
         let mut out = (Vec::new(), Vec::new());
-        for r in series {
-            let sim = m.simulate(r.input);
+        for (r, sim) in series.iter().zip(sims) {
             for k in r.hold_out.iter().flat_map(|h| h.clone()) {
                 out.0.push(r.output[k]);
                 out.1.push(sim[k]);
@@ -86,12 +89,14 @@ fn hold_out_scores(
         }
         out
     };
-    let (y, held_model) = held(model);
-    let (_, full_model) = held(&full.model);
-    let (every_y, every_sim): (Vec<f64>, Vec<f64>) = series
+    let held_runs = simulate(model);
+    let (y, held_model) = held(&held_runs);
+    let (_, full_model) = held(&simulate(&full.model));
+    let every_y: Vec<f64> = series
         .iter()
-        .flat_map(|r| r.output.iter().copied().zip(model.simulate(r.input)))
-        .unzip();
+        .flat_map(|r| r.output.iter().copied())
+        .collect();
+    let every_sim = held_runs.concat();
     Ok(json!({
         "windows_s": windows,
         "samples": y.len(),

@@ -4,6 +4,7 @@
 
 use crate::operators::play;
 use faer::Mat;
+use std::borrow::Cow;
 
 /// The columns that do not depend on the time constants: `z^m`, the hinges at the knots and
 /// the plays, in this order.
@@ -65,7 +66,7 @@ pub(super) fn relaxation(z: &[f64], dt: f64, theta: &[f64]) -> Vec<Vec<f64>> {
     theta
         .iter()
         .map(|th| {
-            let a = (-dt / th.exp()).exp();
+            let a = pole(dt, th.exp());
             let (mut x, mut prev) = (0.0, z.first().copied().unwrap_or(0.0));
             z.iter()
                 .map(|&v| {
@@ -98,18 +99,46 @@ impl Structure {
     /// The force lag's pole `exp(-dt / tau_F)`, if any.
     pub(super) fn force_pole(&self, dt: f64, theta: &[f64]) -> Option<f64> {
         self.force_lag
-            .then(|| (-dt / theta[theta.len() - 1].exp()).exp())
+            .then(|| pole(dt, theta[theta.len() - 1].exp()))
     }
 }
 
-/// The force lag `F(k) = a F(k-1) + (1 - a) h(k)` of `h`, at rest at `h(0)`: the output stays
-/// between the extremes of `h`.
-pub(super) fn force_lag(h: &[f64], a: f64) -> Vec<f64> {
+/// The pole `exp(-dt / tau)` of a first-order state with time constant `tau`: in `(0, 1)` for
+/// every `tau > 0`.
+pub(super) fn pole(dt: f64, tau: f64) -> f64 {
+    (-dt / tau).exp()
+}
+
+/// The force lag `F(k) = a F(k-1) + (1 - a) h(k)` applied to `h` in place, at rest at `h(0)`:
+/// the output stays between the extremes of `h`.
+pub(super) fn force_lag(h: &mut [f64], a: f64) {
     let mut f = h.first().copied().unwrap_or(0.0);
-    h.iter()
-        .map(|&v| {
-            f = a * f + (1.0 - a) * v;
-            f
+    for v in h.iter_mut() {
+        f = a * f + (1.0 - a) * *v;
+        *v = f;
+    }
+}
+
+/// `h` through the force lag of pole `lag`, or `h` itself without one (no copy).
+fn lagged(h: &[f64], lag: Option<f64>) -> Cow<'_, [f64]> {
+    match lag {
+        Some(a) => {
+            let mut f = h.to_vec();
+            force_lag(&mut f, a);
+            Cow::Owned(f)
+        }
+        None => Cow::Borrowed(h),
+    }
+}
+
+/// The unit decay `a^k`, `k = 0..n` (by repeated multiplication).
+pub(super) fn unit_decay(a: f64, n: usize) -> Vec<f64> {
+    let mut g = 1.0;
+    (0..n)
+        .map(|_| {
+            let v = g;
+            g *= a;
+            v
         })
         .collect()
 }
@@ -124,30 +153,17 @@ pub(super) fn design(runs: &[Columns], dt: f64, theta: &[f64], structure: Struct
     let mut phi = Mat::<f64>::zeros(n, p);
     let mut row = 0;
     let a = slowest_pole(dt, relaxation_theta);
-    let filtered = |c: &[f64]| -> Vec<f64> {
-        match lag {
-            Some(a) => force_lag(c, a),
-            None => c.to_vec(),
-        }
-    };
     for (ri, r) in runs.iter().enumerate() {
         let relax = relaxation(&r.z, dt, relaxation_theta);
         for (j, c) in r.fixed.iter().chain(&relax).enumerate() {
-            let c = filtered(c);
+            let c = lagged(c, lag);
             for (i, v) in r.fitted(&c).enumerate() {
                 phi[(row + i, j)] = v;
             }
         }
         if structure.start {
-            let mut g = 1.0;
-            let decay: Vec<f64> = (0..r.z.len())
-                .map(|_| {
-                    let v = g;
-                    g *= a;
-                    v
-                })
-                .collect();
-            for (i, v) in r.fitted(&filtered(&decay)).enumerate() {
+            let decay = unit_decay(a, r.z.len());
+            for (i, v) in r.fitted(&lagged(&decay, lag)).enumerate() {
                 phi[(row + i, shared + ri)] = v;
             }
         }
@@ -158,8 +174,5 @@ pub(super) fn design(runs: &[Columns], dt: f64, theta: &[f64], structure: Struct
 
 /// The pole of the slowest relaxation state (0 without states).
 pub(super) fn slowest_pole(dt: f64, theta: &[f64]) -> f64 {
-    theta
-        .iter()
-        .map(|t| (-dt / t.exp()).exp())
-        .fold(0.0, f64::max)
+    theta.iter().map(|t| pole(dt, t.exp())).fold(0.0, f64::max)
 }

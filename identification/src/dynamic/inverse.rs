@@ -18,6 +18,7 @@
 //! bracket exists the desired force is out of reach and the input of the scan's closest force is
 //! returned, flagged. Nothing here allocates: a controller calls it every sample.
 
+use super::columns::pole;
 use super::model::DynamicHysteresisModel;
 use crate::operators::play;
 
@@ -102,7 +103,7 @@ impl DynamicHysteresisModel {
             .iter()
             .zip(&self.relaxation_weights)
             .zip(&state.relaxation)
-            .map(|((tau, b), x)| b * ((-self.dt_s / tau).exp() * x + z - state.z_prev))
+            .map(|((tau, b), x)| b * (pole(self.dt_s, *tau) * x + z - state.z_prev))
             .sum();
         g + hinges + plays + relax
     }
@@ -115,7 +116,7 @@ impl DynamicHysteresisModel {
             *y = play(z, *r, *y);
         }
         for (x, tau) in state.relaxation.iter_mut().zip(&self.time_constants_s) {
-            *x = (-self.dt_s / tau).exp() * *x + z - state.z_prev;
+            *x = pole(self.dt_s, *tau) * *x + z - state.z_prev;
         }
         state.z_prev = z;
         state.output = out;

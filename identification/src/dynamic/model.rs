@@ -1,7 +1,7 @@
 //! The fitted dynamic hysteresis model (module docs of [`super`]): its check, its poles
 //! `a_i = exp(-dt / tau_i)` and its free-run simulation.
 
-use super::columns::{force_lag, relaxation, slowest_pole, Columns};
+use super::columns::{force_lag, pole, relaxation, slowest_pole, unit_decay, Columns};
 use crate::error::FitError;
 use serde::{Deserialize, Serialize};
 
@@ -90,7 +90,7 @@ impl DynamicHysteresisModel {
 
     /// The force lag's pole `exp(-dt / tau_F)` in `(0, 1)`, if the model has one.
     pub fn force_pole(&self) -> Option<f64> {
-        self.force_time_constant_s.map(|t| (-self.dt_s / t).exp())
+        self.force_time_constant_s.map(|t| pole(self.dt_s, t))
     }
 
     /// Free-run output for one run's input, the slowest state's initial value estimated from
@@ -106,18 +106,10 @@ impl DynamicHysteresisModel {
         }
         // The unit decay a^k (through the force lag, if any), its amplitude by least squares
         // on the first m samples.
-        let mut g = 1.0;
-        let decay: Vec<f64> = (0..y.len())
-            .map(|_| {
-                let v = g;
-                g *= a;
-                v
-            })
-            .collect();
-        let decay = match self.force_pole() {
-            Some(lag) => force_lag(&decay, lag),
-            None => decay,
-        };
+        let mut decay = unit_decay(a, y.len());
+        if let Some(lag) = self.force_pole() {
+            force_lag(&mut decay, lag);
+        }
         let num: f64 = (0..m).map(|k| (measured[k] - y[k]) * decay[k]).sum();
         let den: f64 = decay[..m].iter().map(|e| e * e).sum();
         let d = num / den;
@@ -144,7 +136,7 @@ impl DynamicHysteresisModel {
             .chain(&self.relaxation_weights)
             .copied()
             .collect();
-        let h: Vec<f64> = (0..input.len())
+        let mut h: Vec<f64> = (0..input.len())
             .map(|k| {
                 cols.fixed
                     .iter()
@@ -154,13 +146,13 @@ impl DynamicHysteresisModel {
                     .sum()
             })
             .collect();
-        match self.force_pole() {
-            Some(a) => force_lag(&h, a),
-            None => h,
+        if let Some(a) = self.force_pole() {
+            force_lag(&mut h, a);
         }
+        h
     }
 }
 
 pub(super) fn poles(dt: f64, taus: &[f64]) -> Vec<f64> {
-    taus.iter().map(|t| (-dt / t).exp()).collect()
+    taus.iter().map(|t| pole(dt, *t)).collect()
 }
