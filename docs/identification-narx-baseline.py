@@ -154,6 +154,28 @@ def _alarm(_sig, _frame):
     raise FitTimeout()
 
 
+def fit_within(make, u, y, limit_s, rec):
+    """Builds a model with `make()` and fits it to input `u` and output `y` within `limit_s`
+    (SIGALRM); returns (model, wall s, CPU s), the model None when the fit failed: a timeout or
+    an exception is a result, its status and wall time go into `rec`."""
+    signal.signal(signal.SIGALRM, _alarm)
+    signal.alarm(int(limit_s))
+    t0, c0 = time.perf_counter(), time.process_time()
+    try:
+        model = make()
+        with np.errstate(all="ignore"):
+            model.fit(X=u.reshape(-1, 1), y=y.reshape(-1, 1))
+        signal.alarm(0)
+    except FitTimeout:
+        rec.update(status="timeout", fit_time_s=time.perf_counter() - t0)
+        return None, None, None
+    except Exception as e:  # noqa: BLE001 - a failed fit is a result, recorded as such
+        signal.alarm(0)
+        rec.update(status=f"error: {type(e).__name__}: {e}", fit_time_s=time.perf_counter() - t0)
+        return None, None, None
+    return model, time.perf_counter() - t0, time.process_time() - c0
+
+
 def job(cfg, length, k, data, limit_s, out_q):
     """Worker: fit cfg on run k of length, score every run (k itself = in-sample)."""
     runs = data[length]
@@ -172,24 +194,11 @@ def job(cfg, length, k, data, limit_s, out_q):
     else:
         kwargs.update(order_selection=False, n_terms=int(cfg["terms"]))
     rec = {"length": length, "fit_run": k}
-    signal.signal(signal.SIGALRM, _alarm)
-    signal.alarm(int(limit_s))
-    t0 = time.perf_counter()
-    try:
-        model = FROLS(**kwargs)
-        with np.errstate(all="ignore"):
-            model.fit(X=u[::q].reshape(-1, 1), y=y[::q].reshape(-1, 1))
-        signal.alarm(0)
-    except FitTimeout:
-        rec.update(status="timeout", fit_time_s=time.perf_counter() - t0)
+    model, wall_s, _cpu_s = fit_within(lambda: FROLS(**kwargs), u[::q], y[::q], limit_s, rec)
+    if model is None:
         out_q.put(rec)
         return
-    except Exception as e:  # noqa: BLE001 - a failed fit is a result, recorded as such
-        signal.alarm(0)
-        rec.update(status=f"error: {type(e).__name__}: {e}", fit_time_s=time.perf_counter() - t0)
-        out_q.put(rec)
-        return
-    rec["fit_time_s"] = time.perf_counter() - t0
+    rec["fit_time_s"] = wall_s
     rec["status"] = "ok"
     rec["n_terms"] = int(len(model.final_model))
     try:
@@ -412,26 +421,15 @@ def iso_job(length, part, u, y, n_fit, limit_s, out_q):
     first max_lag measured outputs; fit% on all samples, on [0, n_train) and on [n_train, N)."""
     cfg = ISO_CFG
     rec = {"length": length, "fit_on": part, "fit_samples": int(n_fit)}
-    signal.signal(signal.SIGALRM, _alarm)
-    signal.alarm(int(limit_s))
-    t0, c0 = time.perf_counter(), time.process_time()
-    try:
-        model = FROLS(ylag=cfg["ylag"], xlag=cfg["xlag"], basis_function=Polynomial(degree=cfg["degree"]),
-                      estimator=LeastSquares(), order_selection=True, info_criteria="aic",
-                      n_info_values=cfg["n_info"], model_type="NARMAX")  # no noise terms: a NARX
-        with np.errstate(all="ignore"):
-            model.fit(X=u[:n_fit].reshape(-1, 1), y=y[:n_fit].reshape(-1, 1))
-        signal.alarm(0)
-    except FitTimeout:
-        rec.update(status="timeout", fit_time_s=time.perf_counter() - t0)
+    def make():  # no noise terms: a NARX
+        return FROLS(ylag=cfg["ylag"], xlag=cfg["xlag"], basis_function=Polynomial(degree=cfg["degree"]),
+                     estimator=LeastSquares(), order_selection=True, info_criteria="aic",
+                     n_info_values=cfg["n_info"], model_type="NARMAX")
+    model, wall_s, cpu_s = fit_within(make, u[:n_fit], y[:n_fit], limit_s, rec)
+    if model is None:
         out_q.put(rec)
         return
-    except Exception as e:  # noqa: BLE001 - a failed fit is a result, recorded as such
-        signal.alarm(0)
-        rec.update(status=f"error: {type(e).__name__}: {e}", fit_time_s=time.perf_counter() - t0)
-        out_q.put(rec)
-        return
-    rec.update(status="ok", fit_time_s=time.perf_counter() - t0, fit_cpu_s=time.process_time() - c0,
+    rec.update(status="ok", fit_time_s=wall_s, fit_cpu_s=cpu_s,
                n_terms=int(len(model.final_model)), n_candidates=int(len(model.regressor_code)),
                aic=[float(v) for v in np.asarray(model.info_values).ravel()])
     table_ = results(model.final_model, model.theta, model.err, model.n_terms,
