@@ -117,6 +117,7 @@ pub mod run_outcome;
 #[cfg(test)]
 mod scratch_file;
 pub mod table;
+pub mod tune;
 pub mod units;
 
 pub use cascade::closed_loop::run_closed_loop;

@@ -93,6 +93,15 @@ pub const FAULTS: Limit = Limit {
              fault scenarios use one to three",
 };
 
+/// Candidates of one tune (`pamkit tune --budget`), and plants per candidate (`--samples`).
+pub const TUNE_BUDGET: Limit = Limit {
+    field: "budget (tune --budget)",
+    max: 1_000_000,
+    unit: "candidates",
+    reason: "memory and time: every candidate's figures are kept for the front plot; a \
+             seed 003 run takes about 20 ms, so a million candidates is hours on 2 cores",
+};
+
 /// Moves of a reference (rows of a reference CSV, waypoints of a waypoint file).
 pub const MOVES: Limit = Limit {
     field: "moves (--reference rows, waypoints)",

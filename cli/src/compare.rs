@@ -3,13 +3,22 @@
 //! DESIGN.md and an overlay plot of the tracking errors and inputs.
 
 use crate::plot::plot_log;
+use crate::tune::{figure_cells, figure_header, plot_front, tune_with_bar};
 use clap::Args;
 use pamkit::api::compare::compare_scenario;
+use pamkit::api::tune::TuneRequest;
 use pamkit::cascade::compare::{overlay, DisplayUnits, TRANSIENT_S};
+use pamkit::cascade::controller_id::ControllerId;
+use pamkit::cascade::controllers::controllers_for;
 use pamkit::cascade::phase_compare::{phase_markdown, phase_overlay};
 use pamkit::cascade::scenario::{Scenario, ScenarioName};
+use pamkit::cascade::tunables::tunables;
+use pamkit::control::tunable::Tuning;
 use pamkit::error::Error;
 use pamkit::plant::{RigName, RigParams};
+use pamkit::tune::objective::Objective;
+use pamkit::tune::outcome::{read_tuned, TunedFile};
+use pamkit::tune::search::TuneSettings;
 use std::path::PathBuf;
 
 #[derive(Args, Debug)]
@@ -38,6 +47,28 @@ pub(crate) struct CompareArgs {
     /// Overlay plot of the tracking errors and inputs, .png or .svg.
     #[arg(long, value_name = "FILE")]
     plot: Option<PathBuf>,
+    /// A tuned file (`pamkit tune --out`): its controller runs with the tuned values.
+    /// Repeatable, one per controller.
+    #[arg(long, value_name = "FILE")]
+    tuned: Vec<PathBuf>,
+    /// Tune every controller of the scenario with this budget, seed and --objective first
+    /// (`pamkit tune`), then compare: the table at the seed's gains and tuned.
+    #[arg(long, value_name = "CANDIDATES")]
+    tune_budget: Option<usize>,
+    /// Seed of the tunes.
+    #[arg(long, default_value_t = 1)]
+    tune_seed: u64,
+    /// Changes to the tunes' default cost, as `pamkit tune --objective`.
+    #[arg(long, value_name = "KEY=VALUE,...", default_value = "")]
+    objective: String,
+    /// With --tune-budget: tune each controller at effort weights 0.25, 1 and 4 times the
+    /// objective's and plot every controller's front (tracking against input HF RMS) of all
+    /// their feasible candidates, .png or .svg.
+    #[arg(long, value_name = "FILE", requires = "tune_budget")]
+    pareto: Option<PathBuf>,
+    /// Worker threads of the tunes (default: one per core).
+    #[arg(long)]
+    threads: Option<usize>,
 }
 
 pub(crate) fn run(args: CompareArgs) -> Result<(), Error> {
@@ -46,8 +77,36 @@ pub(crate) fn run(args: CompareArgs) -> Result<(), Error> {
         Some(path) => RigParams::from_file(scenario.rig, path)?,
         None => RigParams::default_for(scenario.rig),
     };
-    let (comparison, runs, options) =
-        compare_scenario(&params, &scenario, args.duration, args.sample_time_s)?;
+    let mut tunings = Vec::new();
+    for path in &args.tuned {
+        let (controller, tuning) = read_tuned(path)?;
+        tunings.push((ControllerId::parse_on(&controller, scenario.rig)?, tuning));
+    }
+    if let Some(budget) = args.tune_budget {
+        crate::signals::install()?;
+        let tuned = tune_all(&args, &params, &scenario, budget)?;
+        say!("{}", tuned_table(&tuned));
+        tunings.extend(tuned.iter().map(|t| (t.id, t.file.tuning())));
+        if let Some(path) = &args.pareto {
+            let files: Vec<TunedFile> = tuned.into_iter().map(|t| t.front).collect();
+            plot_front(&files, path)?;
+            eprintln!("wrote {}", path.display());
+        }
+    }
+    if !tunings.is_empty() {
+        let (comparison, _, _) =
+            compare_scenario(&params, &scenario, args.duration, args.sample_time_s, &[])?;
+        say!("At the seed's gains (the defaults):\n");
+        say!("{}", comparison.markdown(DisplayUnits::of(scenario.rig)));
+        say!("Tuned ({}):\n", tuned_names(&tunings));
+    }
+    let (comparison, runs, options) = compare_scenario(
+        &params,
+        &scenario,
+        args.duration,
+        args.sample_time_s,
+        &tunings,
+    )?;
     let window = match scenario.reference.sine() {
         Some(_) => format!("tracking metrics after {} s", TRANSIENT_S),
         None => "metrics from the start of the move".into(),
@@ -83,4 +142,120 @@ pub(crate) fn run(args: CompareArgs) -> Result<(), Error> {
         eprintln!("wrote {}", path.display());
     }
     Ok(())
+}
+
+/// The names of the tuned controllers.
+fn tuned_names(tunings: &[(ControllerId, Tuning)]) -> String {
+    tunings
+        .iter()
+        .map(|(id, _)| id.as_str())
+        .collect::<Vec<_>>()
+        .join(", ")
+}
+
+/// One controller's tune at the objective's weight, and with `--pareto` the candidates of
+/// all its weights (for the front).
+struct ControllerTune {
+    id: ControllerId,
+    file: TunedFile,
+    front: TunedFile,
+}
+
+/// Effort weights of `--pareto`, times the objective's.
+const PARETO_WEIGHTS: [f64; 3] = [0.25, 1.0, 4.0];
+
+/// Tunes every controller of `scenario` that declares tunables with `budget` (`pamkit tune`).
+fn tune_all(
+    args: &CompareArgs,
+    params: &RigParams,
+    scenario: &Scenario,
+    budget: usize,
+) -> Result<Vec<ControllerTune>, Error> {
+    let objective = Objective::default_for(scenario.rig).with(&args.objective)?;
+    let mut out = Vec::new();
+    for id in controllers_for(scenario) {
+        if tunables(id, scenario.rig).is_err() {
+            eprintln!("{id}: nothing to tune, compared at the seed's values");
+            continue;
+        }
+        let weights: &[f64] = if args.pareto.is_some() {
+            &PARETO_WEIGHTS
+        } else {
+            &[1.0]
+        };
+        let mut files = Vec::new();
+        for factor in weights {
+            let text = format!(
+                "{},weight={}",
+                args.objective,
+                factor * objective.effort_weight
+            );
+            let request = TuneRequest {
+                params,
+                scenario,
+                controller: id.as_str(),
+                duration_s: args.duration,
+                sample_time_s: args.sample_time_s,
+                outer_sample_time_s: None,
+                samples: 1,
+                spreads: &[],
+                objective: &text,
+                bounds: &[],
+                settings: TuneSettings {
+                    budget,
+                    seed: args.tune_seed,
+                    threads: args.threads,
+                },
+            };
+            files.push(tune_with_bar(&request, &format!("tune {id}"))?);
+        }
+        let at_weight = PARETO_WEIGHTS
+            .iter()
+            .position(|w| *w == 1.0)
+            .filter(|_| files.len() > 1);
+        let file = files.remove(at_weight.unwrap_or(0));
+        let mut front = file.clone();
+        for f in files {
+            front.evaluations.extend(f.evaluations);
+        }
+        out.push(ControllerTune { id, file, front });
+    }
+    Ok(out)
+}
+
+/// Each tune's figures at the defaults and tuned, and its values.
+fn tuned_table(tunes: &[ControllerTune]) -> String {
+    let Some(first) = tunes.first() else {
+        return "no controller of this scenario declares tunables\n".into();
+    };
+    let mut s = format!(
+        "Tuned with {} candidates each, seed {}, cost J = tracking + {} x input HF RMS\n\n| controller | at | {} |\n|---|---|---|---|---|---|---|---|\n",
+        first.file.budget.candidates_requested,
+        first.file.seed,
+        first.file.objective.effort_weight,
+        figure_header(&first.file)
+    );
+    for t in tunes {
+        s += &format!(
+            "| {} | defaults | {} |\n",
+            t.id,
+            figure_cells(&t.file.at_default)
+        );
+        s += &format!(
+            "| {} | tuned | {} |\n",
+            t.id,
+            figure_cells(&t.file.at_optimum)
+        );
+    }
+    s += "\n";
+    for t in tunes {
+        let values: Vec<String> = t
+            .file
+            .parameters
+            .iter()
+            .map(|(k, v)| format!("{k} = {v:.4e}"))
+            .collect();
+        s += &format!("- {}: {}\n", t.id, values.join(", "));
+    }
+    s
 }

@@ -39,6 +39,7 @@ mod scenario_run;
 mod signals;
 mod sim;
 mod synth;
+mod tune;
 
 use clap::{Parser, Subcommand};
 use std::process::ExitCode;
@@ -89,6 +90,9 @@ enum Command {
     /// Closed-loop Monte Carlo: N runs of a scenario on plants drawn from a fit's
     /// uncertainty and parameter spreads; report, per-sample CSV, plots (`docs/robustness.md`).
     Robustness(robustness::RobustnessArgs),
+    /// Tune a controller's declared tunables in closed loop on one cost (tracking + weight x
+    /// input HF RMS, within limits); `--list` prints them (`docs/tuning.md`).
+    Tune(tune::TuneArgs),
     /// Evaluate a law file (from `pamkit synth hjb`) at a state: prints u and V.
     Eval(synth::EvalArgs),
     /// Export a controller configuration (JSON for the C ABI of ffi/), or a law or table as
@@ -113,6 +117,7 @@ pub fn main() -> ExitCode {
         Command::Compare(args) => compare::run(args),
         Command::Inspect(args) => inspect::run(args),
         Command::Robustness(args) => robustness::run(args),
+        Command::Tune(args) => tune::run(args),
     };
     match result {
         Ok(()) => ExitCode::SUCCESS,

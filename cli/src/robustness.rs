@@ -6,6 +6,7 @@ use clap::{Args, Subcommand};
 use indicatif::{ProgressBar, ProgressStyle};
 use pamkit::cascade::controllers::{controller_names, controller_names_of, controllers_for};
 use pamkit::cascade::scenario::Scenario;
+use pamkit::control::tunable::Tuning;
 use pamkit::error::Error;
 use pamkit::plant::integrate::FixedMethod;
 use pamkit::plant::simulate::{Integrator, SimOptions};
@@ -15,6 +16,7 @@ use pamkit::robustness::plan::SweepPlan;
 use pamkit::robustness::report::{merge, Report, Shard, SweepSpec};
 use pamkit::robustness::spread::parse_spreads;
 use pamkit::robustness::sweep::SweepLoop;
+use pamkit::tune::outcome::read_tuning;
 use std::path::PathBuf;
 
 /// Most samples of one sweep: 10^6 runs of 0.3 s are about four core-days, beyond which a
@@ -96,6 +98,9 @@ struct RunArgs {
     /// Worker threads (default: rayon's, one per core); the results do not depend on it.
     #[arg(long)]
     threads: Option<usize>,
+    /// Tuned values of the controller (the --out of `pamkit tune`); default: as declared.
+    #[arg(long, value_name = "FILE")]
+    tuned: Option<PathBuf>,
     /// Output folder: robustness.json, samples.csv, moving-error.png, effort.png,
     /// worst-fig4.png.
     #[arg(long, value_name = "DIR", default_value = "pamkit-robustness")]
@@ -219,11 +224,16 @@ fn run_sweep(args: RunArgs) -> Result<(), Error> {
         Some(s) => s.indices(args.samples).collect(),
         None => (0..args.samples).collect(),
     };
+    let tuning = match &args.tuned {
+        Some(path) => read_tuning(path, controller)?,
+        None => Tuning::none(),
+    };
     let sweep = SweepLoop {
         scenario: &scenario,
         controller,
         options: &options,
         outer_sample_time_s: args.outer_sample_time_s,
+        tuning: &tuning,
     };
     let bar = ProgressBar::new(indices.len() as u64);
     bar.set_style(

@@ -8,10 +8,12 @@ use pamkit::cascade::closed_loop::simulated_s;
 use pamkit::cascade::controllers::controller_names;
 use pamkit::cascade::seed001_figures::{fig4_log, outer_solve_times};
 use pamkit::cascade::summary::SimSummary;
+use pamkit::control::tunable::Tuning;
 use pamkit::error::Error;
 use pamkit::plant::simulate::SimOptions;
 use pamkit::plant::{RigName, RigParams};
 use pamkit::run_outcome::{RunOutcome, StoppedRun};
+use pamkit::tune::outcome::read_tuning;
 
 /// Controllers a scenario run accepts on `rig`.
 fn controllers(rig: &str) -> String {
@@ -61,10 +63,14 @@ pub(super) fn run(args: &SimArgs) -> Result<SimSummary, Error> {
     let mut progress = |done, _| bar.set_position(done);
     let streamed = streams_log(rig, controller);
     crate::signals::install()?;
+    let tuning = match &args.tuned {
+        Some(path) => read_tuning(path, controller)?,
+        None => Tuning::none(),
+    };
     let run = run_scenario(
         &params,
         &scenario,
-        controller,
+        (controller, &tuning),
         &options,
         args.outer_sample_time_s,
         args.log.as_deref().filter(|_| streamed),

@@ -102,6 +102,10 @@ pub(crate) struct SimArgs {
     /// reports each fault's failures, fallbacks and recovery.
     #[arg(long, value_name = "KIND@START[:DURATION]")]
     pub(super) fault: Vec<String>,
+    /// Tuned values of the controller's declared tunables: the --out of `pamkit tune` (or any
+    /// JSON with `controller` and `parameters`); default: the controller as declared.
+    #[arg(long, value_name = "FILE")]
+    pub(super) tuned: Option<PathBuf>,
 }
 
 pub(crate) fn run(args: SimArgs) -> Result<(), Error> {

@@ -11,12 +11,14 @@ use pamkit::api::scenario_run::{prepare_scenario, run_scenario, ScenarioRequest}
 use pamkit::cascade::closed_loop::run_closed_loop_streamed;
 use pamkit::cascade::scenario::Scenario;
 use pamkit::cascade::summary::SimSummary;
+use pamkit::control::tunable::Tuning;
 use pamkit::fit::{FitKind, FitOptions, FittedModel};
 use pamkit::log::Log;
 use pamkit::plant::signal::{InputSource, InputTable, Waveform};
 use pamkit::plant::simulate::SimOptions;
 use pamkit::plant::{RigName, RigParams};
 use pamkit::run_outcome::{RunOutcome, StoppedRun};
+use pamkit::tune::outcome::tuning_from_json;
 use pamkit::Error;
 use pyo3::prelude::*;
 use pyo3::types::{PyDict, PyTuple};
@@ -169,7 +171,7 @@ fn scenario_setup(
 /// --log L` writes them. `controller` is a built-in controller's name or a Python callable
 /// `(t_s, measurement, reference) -> input` (`crate::callback`).
 #[pyfunction]
-#[pyo3(signature = (rig, scenario, controller, duration_s = None, faults = None, rig_params = None, sample_time_s = 1e-3))]
+#[pyo3(signature = (rig, scenario, controller, duration_s = None, faults = None, rig_params = None, sample_time_s = 1e-3, tuned = None))]
 #[allow(clippy::too_many_arguments)]
 pub fn run<'py>(
     py: Python<'py>,
@@ -180,8 +182,10 @@ pub fn run<'py>(
     faults: Option<Vec<String>>,
     rig_params: Option<&Bound<'py, PyAny>>,
     sample_time_s: f64,
+    tuned: Option<&Bound<'py, PyAny>>,
 ) -> PyResult<Bound<'py, PyTuple>> {
     let name = rig_name(rig)?;
+    let tuned = tuned.map(|t| from_py("tuned", t)).transpose()?;
     let params = params(name, rig_params)?;
     let faults = faults.unwrap_or_default();
     let controller_name = match controller.extract::<String>() {
@@ -210,6 +214,10 @@ pub fn run<'py>(
         }
     };
     let scenario = scenario.to_string();
+    let tuning = match &tuned {
+        Some(value) => call(|| tuning_from_json(&value.to_string(), &controller_name, "tuned"))?,
+        None => Tuning::none(),
+    };
     let run = released(py, move || {
         let request = ScenarioRequest {
             rig: name,
@@ -223,7 +231,7 @@ pub fn run<'py>(
         let run = run_scenario(
             &params,
             &scenario,
-            &controller_name,
+            (&controller_name, &tuning),
             &options,
             None,
             None,

@@ -4,13 +4,13 @@
 //! summary.
 
 use crate::cascade::closed_loop::run_closed_loop_streamed;
-use crate::cascade::controllers::{
-    controller_for_scenario, controller_names, controller_names_of, controllers_for,
-};
+use crate::cascade::controller_id::ControllerId;
+use crate::cascade::controllers::{controller_names, controller_names_of, controllers_for};
 use crate::cascade::faults::Fault;
 use crate::cascade::feedforward::run_feedforward;
 use crate::cascade::scenario::{Scenario, ScenarioName};
 use crate::cascade::summary::SimSummary;
+use crate::control::tunable::Tuning;
 use crate::error::Error;
 use crate::log::Log;
 use crate::plant::simulate::SimOptions;
@@ -124,14 +124,15 @@ pub struct ScenarioRun {
     pub stopped: Option<Error>,
 }
 
-/// Runs `controller` (a closed loop, or `feedforward` open loop) along `scenario` on the rig
-/// of `params`; `stream` writes the log of a streaming run ([`streams_log`]) as it goes.
+/// Runs `controller` (a closed loop, or `feedforward` open loop) with the tuned values
+/// `tuning` (`pamkit tune`; empty: the defaults) along `scenario` on the rig of `params`;
+/// `stream` writes the log of a streaming run ([`streams_log`]) as it goes.
 /// A run that keeps its log in memory and stopped early is [`RunOutcome::Stopped`] with the
 /// samples before the stop.
 pub fn run_scenario(
     params: &RigParams,
     scenario: &Scenario,
-    controller: &str,
+    (controller, tuning): (&str, &Tuning),
     options: &SimOptions,
     outer_sample_time_s: Option<f64>,
     stream: Option<&Path>,
@@ -139,6 +140,7 @@ pub fn run_scenario(
 ) -> Result<RunOutcome<ScenarioRun>, Error> {
     options.validate()?;
     if controller == "feedforward" {
+        tuning.check_names(controller, &[])?;
         let outcome = run_feedforward(params, scenario, options, progress)?;
         return Ok(outcome.map(|r| ScenarioRun {
             log: r.log,
@@ -146,8 +148,13 @@ pub fn run_scenario(
             stopped: None,
         }));
     }
-    let mut c =
-        controller_for_scenario(controller, params, scenario, options, outer_sample_time_s)?;
+    let mut c = ControllerId::parse_on(controller, params.name())?.build_tuned_for_scenario(
+        params,
+        scenario,
+        options,
+        outer_sample_time_s,
+        tuning,
+    )?;
     let outcome =
         run_closed_loop_streamed(params, scenario, c.as_mut(), options, stream, progress)?;
     Ok(outcome.map(|(r, stopped)| ScenarioRun {

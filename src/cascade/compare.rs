@@ -7,8 +7,10 @@
 //! steady tracking the seeds compare, not the recovery from the initial offset.
 
 use crate::cascade::closed_loop::{run_closed_loop, ClosedLoopRun};
+use crate::cascade::controller_id::ControllerId;
 use crate::cascade::controllers::controllers_for;
 use crate::cascade::scenario::Scenario;
+use crate::control::tunable::Tuning;
 use crate::error::Error;
 use crate::log::Log;
 use crate::plant::simulate::SimOptions;
@@ -168,6 +170,17 @@ pub fn run_comparison(
     scenario: &Scenario,
     options: &SimOptions,
 ) -> Result<(Comparison, Vec<ClosedLoopRun>), Error> {
+    run_comparison_tuned(params, scenario, options, &[])
+}
+
+/// As [`run_comparison`], each controller of `tunings` built with its tuned values
+/// (`pamkit tune`), the others with their defaults.
+pub fn run_comparison_tuned(
+    params: &RigParams,
+    scenario: &Scenario,
+    options: &SimOptions,
+    tunings: &[(ControllerId, Tuning)],
+) -> Result<(Comparison, Vec<ClosedLoopRun>), Error> {
     let ids = controllers_for(scenario);
     if ids.is_empty() {
         return Err(Error::invalid(
@@ -181,7 +194,13 @@ pub fn run_comparison(
     let mut rows = Vec::new();
     let mut runs = Vec::new();
     for id in ids {
-        let mut controller = id.build_for_scenario(params, scenario, options, None)?;
+        let none = Tuning::none();
+        let tuning = tunings
+            .iter()
+            .find(|(c, _)| *c == id)
+            .map_or(&none, |(_, t)| t);
+        let mut controller =
+            id.build_tuned_for_scenario(params, scenario, options, None, tuning)?;
         let run = run_closed_loop(
             params,
             scenario,

@@ -16,6 +16,10 @@
 pub use crate::cascade::controller_id::ControllerId;
 use crate::cascade::linear_axis_cascade::{cascade_settings, CascadeSettings, LinearAxisCascade};
 use crate::cascade::scenario::{Scenario, SEED002_SAMPLE_TIME_S};
+use crate::cascade::tunables::{
+    backstepping_base, cascade_knobs, seed003_knobs, sliding_mode_base, sliding_mode_knobs,
+    BACKSTEPPING, ENHANCED_PID, GAIN_SCHEDULING, PI, PRESSURE_LOOPS, SLIDING_MODE_OBSERVER,
+};
 use crate::control::arm_pressure_loops::{PressureLoopGains, PressureLoops};
 use crate::control::backstepping::{Backstepping, BacksteppingGains};
 use crate::control::controller::Controller;
@@ -25,11 +29,12 @@ use crate::control::linear_controller::{
     hinf_transfer_function, pi_transfer_function, LinearController, PI_GAINS,
 };
 use crate::control::pma_bounds::PmaBounds;
-use crate::control::seed003_cascade::{InnerLoop, Seed003Cascade};
-use crate::control::sliding_mode::{SlidingMode, SlidingModeGains};
+use crate::control::seed003_cascade::{InnerLoop, Seed003Cascade, Seed003Design};
+use crate::control::sliding_mode::SlidingMode;
 use crate::control::sliding_mode_observer::{
     SlidingModeObserver, SlidingModeObserverDesign, SlidingModeSpec,
 };
+use crate::control::tunable::Tuning;
 use crate::error::Error;
 use crate::plant::ikerlan_arm_circuit::ValveCircuit;
 use crate::plant::ikerlan_models::IkerlanLinearModel;
@@ -131,13 +136,33 @@ impl ControllerId {
         options: &SimOptions,
         outer_sample_time_s: Option<f64>,
     ) -> Result<Box<dyn Controller>, Error> {
+        self.build_tuned_for_scenario(
+            params,
+            scenario,
+            options,
+            outer_sample_time_s,
+            &Tuning::none(),
+        )
+    }
+
+    /// As [`ControllerId::build_for_scenario`], with the tuned values `tuning` in place of
+    /// their defaults (`crate::cascade::tunables`).
+    pub fn build_tuned_for_scenario(
+        self,
+        params: &RigParams,
+        scenario: &Scenario,
+        options: &SimOptions,
+        outer_sample_time_s: Option<f64>,
+        tuning: &Tuning,
+    ) -> Result<Box<dyn Controller>, Error> {
         let RigParams::LinearAxis(p) = params else {
-            return self.build(params, options.sample_time_s);
+            return self.build_tuned(params, options.sample_time_s, tuning);
         };
         let name = self.as_str();
         let settings = cascade_settings(name)
             .filter(|_| self.runs_on(RigName::LinearAxis))
             .ok_or_else(|| self.unknown_on(RigName::LinearAxis))?;
+        let settings = tuning.apply(name, &cascade_knobs(&settings), settings)?;
         let settings = CascadeSettings {
             outer_sample_time_s: outer_sample_time_s.unwrap_or(settings.outer_sample_time_s),
             ..settings
@@ -161,31 +186,38 @@ impl ControllerId {
         params: &RigParams,
         sample_time_s: f64,
     ) -> Result<Box<dyn Controller>, Error> {
+        self.build_tuned(params, sample_time_s, &Tuning::none())
+    }
+
+    /// As [`ControllerId::build`], with the tuned values `tuning` in place of their defaults
+    /// (`crate::cascade::tunables`); a name this controller does not declare is an error.
+    pub fn build_tuned(
+        self,
+        params: &RigParams,
+        sample_time_s: f64,
+        tuning: &Tuning,
+    ) -> Result<Box<dyn Controller>, Error> {
         use ControllerId as C;
         let name = self.as_str();
         let unknown = || self.unknown_on(params.name());
         match params {
             RigParams::CarbonellPma(p) => {
                 let model = PmaBounds::of(p);
-                Ok(match self {
-                    C::Backstepping => Box::new(Backstepping::new(
-                        name,
-                        BacksteppingGains::default(),
-                        model,
-                    )?),
-                    C::BacksteppingHighGain => {
-                        Box::new(Backstepping::new(name, high_gains(), model)?)
+                Ok::<Box<dyn Controller>, Error>(match self {
+                    C::Backstepping | C::BacksteppingHighGain => {
+                        let gains = tuning.apply(name, BACKSTEPPING, backstepping_base(self))?;
+                        Box::new(Backstepping::new(name, gains, model)?)
                     }
-                    C::SlidingMode => {
-                        Box::new(SlidingMode::new(name, SlidingModeGains::SIGN, model)?)
+                    C::SlidingMode | C::SlidingModeSat => {
+                        let base = sliding_mode_base(self);
+                        let gains = tuning.apply(name, &sliding_mode_knobs(&base), base)?;
+                        Box::new(SlidingMode::new(name, gains, model)?)
                     }
-                    C::SlidingModeSat => {
-                        Box::new(SlidingMode::new(name, SlidingModeGains::SATURATED, model)?)
+                    C::GainScheduling => {
+                        let base = GainScheduleSettings::default();
+                        let settings = tuning.apply(name, GAIN_SCHEDULING, base)?;
+                        Box::new(GainScheduledLqr::new(&settings, &model)?)
                     }
-                    C::GainScheduling => Box::new(GainScheduledLqr::new(
-                        &GainScheduleSettings::default(),
-                        &model,
-                    )?),
                     _ => return Err(unknown()),
                 })
             }
@@ -200,27 +232,32 @@ impl ControllerId {
                     C::AdaptiveBacksteppingForce => (InnerLoop::Force, true, true),
                     _ => return Err(unknown()),
                 };
-                Ok(Box::new(Seed003Cascade::new(
+                let design =
+                    tuning.apply(name, &seed003_knobs(adaptive), Seed003Design::default())?;
+                Ok(Box::new(Seed003Cascade::designed(
                     name,
                     p,
-                    inner,
-                    adaptive,
-                    aspi,
+                    (inner, adaptive, aspi),
                     sample_time_s,
+                    &design,
                 )?))
             }
-            RigParams::IkerlanArm(p) => Ok(match self {
-                C::PressureLoops => Box::new(PressureLoops::new(PressureLoopGains::SEED, p.valve)),
+            RigParams::IkerlanArm(p) => Ok::<Box<dyn Controller>, Error>(match self {
+                C::PressureLoops => {
+                    let gains = tuning.apply(name, PRESSURE_LOOPS, PressureLoopGains::SEED)?;
+                    Box::new(PressureLoops::new(gains, p.valve))
+                }
                 C::EnhancedPid => Box::new(EnhancedPid::new(
-                    EnhancedPidGains::SEED,
+                    tuning.apply(name, ENHANCED_PID, EnhancedPidGains::SEED)?,
                     ENHANCED_PID_FILTER,
                     sample_time_s,
                     p.valve.full_scale_v,
                 )?),
                 C::SlidingModeObserver => {
+                    let spec = tuning.apply(name, SLIDING_MODE_OBSERVER, SlidingModeSpec::SEED)?;
                     let design = SlidingModeObserverDesign::derive(
                         &IkerlanLinearModel::G3N.transfer_function(),
-                        &SlidingModeSpec::SEED,
+                        &spec,
                     )?;
                     Box::new(SlidingModeObserver::new(
                         design,
@@ -229,14 +266,19 @@ impl ControllerId {
                     )?)
                 }
                 C::Pi => {
-                    let tf = pi_transfer_function(PI_GAINS.0, PI_GAINS.1)?;
+                    let (kp, ki) = tuning.apply(name, PI, PI_GAINS)?;
+                    let tf = pi_transfer_function(kp, ki)?;
                     Box::new(LinearController::new(name, &tf, sample_time_s)?)
                 }
-                C::Hinf => Box::new(LinearController::new(
-                    name,
-                    &hinf_transfer_function(),
-                    sample_time_s,
-                )?),
+                C::Hinf => {
+                    // Nothing of the printed transfer function is free: any value is refused.
+                    tuning.check_names(name, &[])?;
+                    Box::new(LinearController::new(
+                        name,
+                        &hinf_transfer_function(),
+                        sample_time_s,
+                    )?)
+                }
                 _ => return Err(unknown()),
             }),
         }

@@ -44,4 +44,5 @@ pub mod seed001_mismatch;
 pub mod seed003_mismatch;
 pub mod setpoints;
 pub mod summary;
+pub mod tunables;
 pub mod waypoint_file;

@@ -70,14 +70,20 @@ impl OuterGains {
     /// creeps at the stiffness over that slope (about 2 1/s) and the integrating estimate must
     /// build the remaining force; its steady-state error was 0.29 mm, with this `gamma` 0.13 mm.
     pub fn adaptive(mass_kg: f64) -> OuterGains {
-        let c = OUTER_POLE;
-        let cubic = c / (CUBIC_ERROR_M * CUBIC_ERROR_M);
+        OuterGains::designed(mass_kg, OUTER_POLE, CUBIC_ERROR_M, 1.0)
+    }
+
+    /// The gains of [`OuterGains::adaptive`] with the outer poles `c_1 = c_3 = pole` (1/s),
+    /// the cubic error scale `e_c = cubic_error_m` and the estimate's natural frequency
+    /// `ratio c_3` (`gamma = (m ratio c_3)^2`): what `pamkit tune` searches.
+    pub fn designed(mass_kg: f64, pole: f64, cubic_error_m: f64, ratio: f64) -> OuterGains {
+        let cubic = pole / (cubic_error_m * cubic_error_m);
         OuterGains {
-            c1: c,
+            c1: pole,
             c2: cubic,
-            c3: c,
-            c4: cubic / (c * c),
-            gamma: (mass_kg * c).powi(2),
+            c3: pole,
+            c4: cubic / (pole * pole),
+            gamma: (mass_kg * ratio * pole).powi(2),
         }
     }
 

@@ -27,4 +27,5 @@ pub mod seed003_cascade;
 pub mod sliding_mode;
 pub mod sliding_mode_observer;
 pub mod sliding_mode_observer_design;
+pub mod tunable;
 pub mod velocity_filter;

@@ -26,11 +26,13 @@
 //! input slot, when the caller provides one, receives the disturbance estimate `F_U^` (N) for
 //! the log (Fig. 5, lower part).
 
-use crate::control::adaptive_backstepping::{OuterGains, OuterLoop, INNER_POLE};
+use crate::control::adaptive_backstepping::{
+    OuterGains, OuterLoop, CUBIC_ERROR_M, INNER_POLE, OUTER_POLE,
+};
 use crate::control::controller::{Controller, StepStatus};
 use crate::control::drive_inverse::{DriveInverse, SecondFlatOutput};
 use crate::control::pressure_estimator::{PressureEstimator, DEFAULT_ESTIMATOR_BANDWIDTH_RADPS};
-use crate::error::Error;
+use crate::error::{require_non_negative, require_positive, Error};
 use crate::plant::drive::AntagonisticDrive;
 use crate::plant::high_speed_axis::HighSpeedAxisParams;
 use crate::plant::pressure::{pressure_rate, pressure_rate_partials};
@@ -76,9 +78,39 @@ pub fn without_hysteresis(params: &HighSpeedAxisParams) -> HighSpeedAxisParams {
     p
 }
 
+/// The free design values of a seed 003 cascade; the defaults are the module constants the
+/// cascades are built with untuned.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Seed003Design {
+    /// Outer error poles `c_1 = c_3`, 1/s ([`OUTER_POLE`]).
+    pub outer_pole_per_s: f64,
+    /// Error at which the outer law's cubic terms equal its linear ones, m ([`CUBIC_ERROR_M`]).
+    pub cubic_error_m: f64,
+    /// Natural frequency of the disturbance estimate over `c_3` (`gamma = (m ratio c_3)^2`,
+    /// [`OuterGains::designed`]): 1, damping 0.5.
+    pub adaptation_ratio: f64,
+    /// Pole of the underlying pressure or force loops, 1/s ([`INNER_POLE`]).
+    pub inner_pole_per_s: f64,
+    /// Bandwidth of the model-based pressure estimate, rad/s
+    /// ([`DEFAULT_ESTIMATOR_BANDWIDTH_RADPS`]).
+    pub estimator_bandwidth_radps: f64,
+}
+
+impl Default for Seed003Design {
+    fn default() -> Self {
+        Seed003Design {
+            outer_pole_per_s: OUTER_POLE,
+            cubic_error_m: CUBIC_ERROR_M,
+            adaptation_ratio: 1.0,
+            inner_pole_per_s: INNER_POLE,
+            estimator_bandwidth_radps: DEFAULT_ESTIMATOR_BANDWIDTH_RADPS,
+        }
+    }
+}
+
 impl Seed003Cascade {
     /// The cascade `name` on the model `params`: `adaptive` selects the estimate of eq. 17,
-    /// `aspi` the hysteresis compensation, `inner` the underlying loops.
+    /// `aspi` the hysteresis compensation, `inner` the underlying loops; the default design.
     pub fn new(
         name: &'static str,
         params: &HighSpeedAxisParams,
@@ -87,17 +119,46 @@ impl Seed003Cascade {
         aspi: bool,
         sample_time_s: f64,
     ) -> Result<Seed003Cascade, Error> {
+        let design = Seed003Design::default();
+        Seed003Cascade::designed(
+            name,
+            params,
+            (inner, adaptive, aspi),
+            sample_time_s,
+            &design,
+        )
+    }
+
+    /// As [`Seed003Cascade::new`] with the design values `design`; `(inner, adaptive, aspi)`
+    /// as there.
+    pub fn designed(
+        name: &'static str,
+        params: &HighSpeedAxisParams,
+        (inner, adaptive, aspi): (InnerLoop, bool, bool),
+        sample_time_s: f64,
+        design: &Seed003Design,
+    ) -> Result<Seed003Cascade, Error> {
+        require_positive("outer_pole_per_s", design.outer_pole_per_s)?;
+        require_positive("cubic_error_m", design.cubic_error_m)?;
+        require_non_negative("adaptation_ratio", design.adaptation_ratio)?;
+        require_positive("inner_pole_per_s", design.inner_pole_per_s)?;
+        require_positive(
+            "estimator_bandwidth_radps",
+            design.estimator_bandwidth_radps,
+        )?;
         let model = if aspi {
             params.clone()
         } else {
             without_hysteresis(params)
         };
         let mass = params.reduced_mass_kg();
-        let gains = if adaptive {
-            OuterGains::adaptive(mass)
+        let ratio = if adaptive {
+            design.adaptation_ratio
         } else {
-            OuterGains::fixed(mass)
+            0.0
         };
+        let gains =
+            OuterGains::designed(mass, design.outer_pole_per_s, design.cubic_error_m, ratio);
         // Both cascades evaluate the inverse with the mean pressure as second flat output: the
         // force cascade for its mean-force reference (see `mean_force_reference`).
         let second = SecondFlatOutput::MeanPressure;
@@ -113,7 +174,7 @@ impl Seed003Cascade {
         let pressures = PressureEstimator::for_drive(
             drive.clone(),
             params.initial_pressure_pa,
-            DEFAULT_ESTIMATOR_BANDWIDTH_RADPS,
+            design.estimator_bandwidth_radps,
             sample_time_s,
         )?;
         Ok(Seed003Cascade {
@@ -123,7 +184,7 @@ impl Seed003Cascade {
             inverse,
             model,
             second,
-            inner_pole: INNER_POLE,
+            inner_pole: design.inner_pole_per_s,
             mean_force,
             last_u: [neutral; 2],
             pressures: Some(pressures),

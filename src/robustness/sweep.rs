@@ -1,12 +1,13 @@
 //! Running the samples: each a complete closed loop through the entry point of
-//! `pamkit sim --scenario S --controller C` ([`controller_for_scenario`] on the nominal
-//! parameters, [`run_closed_loop_streamed`] on the sample's plant), in parallel on rayon's
-//! pool. A sample whose parameters are invalid, whose run errs, stops early (a divergence) or
+//! `pamkit sim --scenario S --controller C` ([`ControllerId::build_tuned_for_scenario`] on the
+//! nominal parameters, with the sweep's tuned values, [`run_closed_loop_streamed`] on the
+//! sample's plant), in parallel on the current rayon pool. A sample whose parameters are invalid, whose run errs, stops early (a divergence) or
 //! panics is a failure with its reason; the sweep goes on.
 
 use crate::cascade::closed_loop::{run_closed_loop_streamed, ClosedLoopRun};
-use crate::cascade::controllers::controller_for_scenario;
+use crate::cascade::controller_id::ControllerId;
 use crate::cascade::scenario::Scenario;
+use crate::control::tunable::Tuning;
 use crate::error::Error;
 use crate::plant::simulate::SimOptions;
 use crate::robustness::figures::figures;
@@ -25,6 +26,8 @@ pub struct SweepLoop<'a> {
     pub options: &'a SimOptions,
     /// The cascade's outer sample time, if not its default.
     pub outer_sample_time_s: Option<f64>,
+    /// Tuned values of the controller's declared tunables (`pamkit tune`); empty: defaults.
+    pub tuning: &'a Tuning,
 }
 
 impl SweepLoop<'_> {
@@ -70,13 +73,14 @@ impl SweepLoop<'_> {
         plant: &crate::plant::RigParams,
     ) -> Result<ClosedLoopRun, Error> {
         // The controller is built from the nominal model; the plant is the sample's.
-        let mut c = controller_for_scenario(
-            self.controller,
-            &plan.nominal,
-            self.scenario,
-            self.options,
-            self.outer_sample_time_s,
-        )?;
+        let mut c = ControllerId::parse_on(self.controller, plan.nominal.name())?
+            .build_tuned_for_scenario(
+                &plan.nominal,
+                self.scenario,
+                self.options,
+                self.outer_sample_time_s,
+                self.tuning,
+            )?;
         let (run, stopped) = run_closed_loop_streamed(
             plant,
             self.scenario,
