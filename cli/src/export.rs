@@ -4,6 +4,7 @@
 
 use clap::{Args, Subcommand};
 use pamkit::cascade::scenario::{Scenario, ScenarioName};
+use pamkit::control::tunable::Tuning;
 use pamkit::error::Error;
 use pamkit::export::c_source::{law_source, table_source, CSource};
 use pamkit::export::ControllerFile;
@@ -11,6 +12,7 @@ use pamkit::plant::integrate::FixedMethod;
 use pamkit::plant::simulate::{Integrator, SimOptions};
 use pamkit::plant::{RigName, RigParams};
 use pamkit::table::write_atomically;
+use pamkit::tune::outcome::read_tuning;
 use pamkit_hjb::{Law, ScheduledTable};
 use std::path::{Path, PathBuf};
 
@@ -40,6 +42,9 @@ pub(crate) struct ExportArgs {
     /// Output configuration JSON.
     #[arg(long, value_name = "FILE")]
     out: Option<PathBuf>,
+    /// Tuned values of the cascade (the --out of `pamkit tune`); default: as declared.
+    #[arg(long, value_name = "FILE")]
+    tuned: Option<PathBuf>,
 }
 
 #[derive(Subcommand, Debug)]
@@ -116,7 +121,11 @@ fn run_controller(args: &ExportArgs) -> Result<(), Error> {
             substeps,
         },
     };
-    let file = ControllerFile::export(p, &scenario, &args.controller, &options)?;
+    let tuning = match &args.tuned {
+        Some(path) => read_tuning(path, &args.controller)?,
+        None => Tuning::none(),
+    };
+    let file = ControllerFile::export_tuned(p, &scenario, (&args.controller, &tuning), &options)?;
     let json = file.to_json()?;
     write_atomically(out, |w| writeln!(w, "{json}"))?;
     say!(

@@ -4,6 +4,8 @@
 use crate::robustness_output::write_outputs;
 use clap::{Args, Subcommand};
 use indicatif::{ProgressBar, ProgressStyle};
+use pamkit::cascade::controller_design::ControllerDesign;
+use pamkit::cascade::controller_id::ControllerId;
 use pamkit::cascade::controllers::{controller_names, controller_names_of, controllers_for};
 use pamkit::cascade::scenario::Scenario;
 use pamkit::control::tunable::Tuning;
@@ -228,12 +230,13 @@ fn run_sweep(args: RunArgs) -> Result<(), Error> {
         Some(path) => read_tuning(path, controller)?,
         None => Tuning::none(),
     };
+    let id = ControllerId::parse_on(controller, rig)?;
+    let design = ControllerDesign::new(id, &plan.nominal, &tuning)?;
     let sweep = SweepLoop {
         scenario: &scenario,
-        controller,
+        design: &design,
         options: &options,
         outer_sample_time_s: args.outer_sample_time_s,
-        tuning: &tuning,
     };
     let bar = ProgressBar::new(indices.len() as u64);
     bar.set_style(

@@ -8,7 +8,21 @@ types are in ``__init__.pyi``.
 """
 
 from . import _native
-from ._native import DynamicHysteresis, Law, Nmpc, PamkitError, compare, merge, rig, rigs, run, simulate, synth_hjb
+from ._native import (
+    DynamicHysteresis,
+    Law,
+    Nmpc,
+    PamkitError,
+    compare,
+    merge,
+    rig,
+    rigs,
+    run,
+    simulate,
+    synth_hjb,
+    tunables,
+    tune,
+)
 
 __all__ = [
     "DynamicHysteresis",
@@ -23,6 +37,8 @@ __all__ = [
     "run",
     "simulate",
     "synth_hjb",
+    "tunables",
+    "tune",
 ]
 
 

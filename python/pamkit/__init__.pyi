@@ -37,10 +37,33 @@ def run(
     faults: Optional[Sequence[str]] = ...,
     rig_params: Optional[Mapping[str, Any]] = ...,
     sample_time_s: float = ...,
+    tuned: Optional[Mapping[str, Any]] = ...,
 ) -> Tuple[Dict[str, Any], Dict[str, npt.NDArray[np.float64]]]:
     """A scenario run: (summary as summary.json, log columns), as `pamkit sim --scenario`.
     `controller` is a built-in name or a callable (t_s, measurement, reference) -> input
-    called once per sample; an exception in it is re-raised with the log so far as `.log`."""
+    called once per sample; an exception in it is re-raised with the log so far as `.log`.
+    `tuned` is a tuned file (`tune(...)`'s dict, or {"controller", "parameters"}), as
+    `pamkit sim --tuned F`."""
+
+def tune(
+    scenario: str,
+    controller: str,
+    budget: int = ...,
+    seed: int = ...,
+    samples: int = ...,
+    spreads: Optional[Sequence[str]] = ...,
+    objective: str = ...,
+    bounds: Optional[Mapping[str, Tuple[float, float]]] = ...,
+    threads: Optional[int] = ...,
+    duration_s: Optional[float] = ...,
+    sample_time_s: Optional[float] = ...,
+    rig_params: Optional[Mapping[str, Any]] = ...,
+) -> Dict[str, Any]:
+    """Tunes a controller's declared tunables on a scenario: the tuned file of
+    `pamkit tune --scenario S --controller C --out F` as a dict."""
+
+def tunables(rig: str, controller: str) -> List[Dict[str, Any]]:
+    """The declared tunables of a controller, as `pamkit tune --list` prints them."""
 
 def compare(
     scenario: str,

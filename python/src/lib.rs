@@ -1,8 +1,9 @@
 //! `pamkit._native`: the Python module over the pamkit Rust core (PyO3, built by maturin;
 //! the package `pamkit` re-exports it). Every function calls the library: the scenario runs
 //! and fits of `pamkit::api`, the rigs of `pamkit::plant`, the HJB synthesis of `pamkit-hjb`
-//! the seed 001 outer-loop NMPC of `pamkit::control::linear_axis_nmpc`, and a fitted dynamic
-//! hysteresis model stepped and inverted (`pamkit_identification::dynamic`).
+//! the seed 001 outer-loop NMPC of `pamkit::control::linear_axis_nmpc`, a fitted dynamic
+//! hysteresis model stepped and inverted (`pamkit_identification::dynamic`), and the tunes of
+//! `pamkit::api::tune`.
 //!
 //! Errors: a `pamkit::Error` becomes `pamkit.PamkitError` (a `ValueError`) with the message
 //! the command line prints after `error: `; a panic is caught at the boundary and raised as
@@ -15,6 +16,7 @@ mod hjb;
 mod hysteresis;
 mod nmpc;
 mod run;
+mod tune;
 
 use pyo3::prelude::*;
 
@@ -33,6 +35,8 @@ fn _native(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_function(wrap_pyfunction!(run::simulate, m)?)?;
     m.add_function(wrap_pyfunction!(run::run, m)?)?;
     m.add_function(wrap_pyfunction!(compare::compare, m)?)?;
+    m.add_function(wrap_pyfunction!(tune::tune, m)?)?;
+    m.add_function(wrap_pyfunction!(tune::tunables, m)?)?;
     m.add_function(wrap_pyfunction!(run::fit, m)?)?;
     m.add_function(wrap_pyfunction!(run::merge, m)?)?;
     m.add_function(wrap_pyfunction!(hjb::synth_hjb, m)?)?;

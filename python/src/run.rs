@@ -25,7 +25,7 @@ use pyo3::types::{PyDict, PyTuple};
 use serde_json::Value;
 use std::path::Path;
 
-fn rig_name(name: &str) -> PyResult<RigName> {
+pub fn rig_name(name: &str) -> PyResult<RigName> {
     name.parse::<RigName>().map_err(err)
 }
 

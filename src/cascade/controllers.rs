@@ -13,12 +13,12 @@
 //! (`crate::cascade::linear_axis_cascade`). Every rig
 //! also runs `feedforward` (open loop, `crate::cascade::feedforward`).
 
+use crate::cascade::controller_design::ControllerDesign;
 pub use crate::cascade::controller_id::ControllerId;
-use crate::cascade::linear_axis_cascade::{cascade_settings, CascadeSettings, LinearAxisCascade};
 use crate::cascade::scenario::{Scenario, SEED002_SAMPLE_TIME_S};
 use crate::cascade::tunables::{
-    backstepping_base, cascade_knobs, seed003_knobs, sliding_mode_base, sliding_mode_knobs,
-    BACKSTEPPING, ENHANCED_PID, GAIN_SCHEDULING, PI, PRESSURE_LOOPS, SLIDING_MODE_OBSERVER,
+    backstepping_base, seed003_knobs, sliding_mode_base, sliding_mode_knobs, BACKSTEPPING,
+    ENHANCED_PID, GAIN_SCHEDULING, PI, PRESSURE_LOOPS, SLIDING_MODE_OBSERVER,
 };
 use crate::control::arm_pressure_loops::{PressureLoopGains, PressureLoops};
 use crate::control::backstepping::{Backstepping, BacksteppingGains};
@@ -155,27 +155,11 @@ impl ControllerId {
         outer_sample_time_s: Option<f64>,
         tuning: &Tuning,
     ) -> Result<Box<dyn Controller>, Error> {
-        let RigParams::LinearAxis(p) = params else {
-            return self.build_tuned(params, options.sample_time_s, tuning);
-        };
-        let name = self.as_str();
-        let settings = cascade_settings(name)
-            .filter(|_| self.runs_on(RigName::LinearAxis))
-            .ok_or_else(|| self.unknown_on(RigName::LinearAxis))?;
-        let settings = tuning.apply(name, &cascade_knobs(&settings), settings)?;
-        let settings = CascadeSettings {
-            outer_sample_time_s: outer_sample_time_s.unwrap_or(settings.outer_sample_time_s),
-            ..settings
-        };
-        let mut cascade = LinearAxisCascade::new(
-            name,
-            p,
-            settings,
-            &scenario.reference,
-            options.sample_time_s,
-        )?;
-        cascade.reserve(options.steps());
-        Ok(Box::new(cascade))
+        ControllerDesign::new(self, params, tuning)?.build_for_scenario(
+            scenario,
+            options,
+            outer_sample_time_s,
+        )
     }
 
     /// Builds this controller for the rig `params`, sampled every `sample_time_s` (the

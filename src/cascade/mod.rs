@@ -14,6 +14,7 @@
 pub mod cascade_settings;
 pub mod closed_loop;
 pub mod compare;
+pub mod controller_design;
 pub mod controller_id;
 pub mod controllers;
 pub mod effort;

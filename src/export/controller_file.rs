@@ -16,9 +16,11 @@ use crate::cascade::linear_axis_cascade::{
 };
 use crate::cascade::scenario::Scenario;
 use crate::cascade::seed001_mismatch::seed001_sensors;
+use crate::cascade::tunables::cascade_knobs;
 use crate::control::inner_pressure_loops::{InnerPressureLoops, DEFAULT_TABLE_GRID};
 use crate::control::linear_axis_nmpc::outer_loop_settings;
 use crate::control::pressure_loop::{MuscleSide, PressureLoop, PressureLoopTable};
+use crate::control::tunable::Tuning;
 use crate::control::velocity_filter::DEFAULT_VELOCITY_GAIN;
 use crate::error::Error;
 use crate::export::reference_file::ReferenceFile;
@@ -133,6 +135,17 @@ impl ControllerFile {
         controller: &str,
         options: &SimOptions,
     ) -> Result<ControllerFile, Error> {
+        ControllerFile::export_tuned(params, scenario, (controller, &Tuning::none()), options)
+    }
+
+    /// As [`ControllerFile::export`], the cascade's settings with the tuned values `tuning`
+    /// (`pamkit tune`, `crate::cascade::tunables::CASCADE`).
+    pub fn export_tuned(
+        params: &LinearAxisParams,
+        scenario: &Scenario,
+        (controller, tuning): (&str, &Tuning),
+        options: &SimOptions,
+    ) -> Result<ControllerFile, Error> {
         options.validate()?;
         if scenario.rig != RigName::LinearAxis {
             return Err(Error::invalid(
@@ -148,6 +161,7 @@ impl ControllerFile {
             name: controller.into(),
             valid: CASCADE_NAMES.join(", "),
         })?;
+        let settings = tuning.apply(controller, &cascade_knobs(&settings), settings)?;
         if !scenario.faults.faults.is_empty() {
             return Err(Error::invalid("fault", "faults are not part of an export"));
         }

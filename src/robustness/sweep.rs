@@ -1,13 +1,12 @@
-//! Running the samples: each a complete closed loop through the entry point of
-//! `pamkit sim --scenario S --controller C` ([`ControllerId::build_tuned_for_scenario`] on the
-//! nominal parameters, with the sweep's tuned values, [`run_closed_loop_streamed`] on the
-//! sample's plant), in parallel on the current rayon pool. A sample whose parameters are invalid, whose run errs, stops early (a divergence) or
+//! Running the samples: each a complete closed loop, the controller a copy of one design on
+//! the nominal parameters ([`ControllerDesign`], made once per sweep: on the linear axis the
+//! inner tables are not synthesised again per sample) and [`run_closed_loop_streamed`] on the
+//! sample's plant, in parallel on the current rayon pool. A sample whose parameters are invalid, whose run errs, stops early (a divergence) or
 //! panics is a failure with its reason; the sweep goes on.
 
 use crate::cascade::closed_loop::{run_closed_loop_streamed, ClosedLoopRun};
-use crate::cascade::controller_id::ControllerId;
+use crate::cascade::controller_design::ControllerDesign;
 use crate::cascade::scenario::Scenario;
-use crate::control::tunable::Tuning;
 use crate::error::Error;
 use crate::plant::simulate::SimOptions;
 use crate::robustness::figures::figures;
@@ -20,14 +19,13 @@ use rayon::prelude::*;
 pub struct SweepLoop<'a> {
     /// The scenario.
     pub scenario: &'a Scenario,
-    /// The controller's name (as on the command line).
-    pub controller: &'a str,
+    /// The controller, designed once on the plan's nominal model (`SweepPlan::nominal`) with
+    /// its tuned values (`crate::cascade::controller_design`): every sample runs a copy of it.
+    pub design: &'a ControllerDesign,
     /// The simulation options.
     pub options: &'a SimOptions,
     /// The cascade's outer sample time, if not its default.
     pub outer_sample_time_s: Option<f64>,
-    /// Tuned values of the controller's declared tunables (`pamkit tune`); empty: defaults.
-    pub tuning: &'a Tuning,
 }
 
 impl SweepLoop<'_> {
@@ -41,9 +39,8 @@ impl SweepLoop<'_> {
             failure: None,
         };
         let outcome = draw.plant.and_then(|plant| {
-            let caught = std::panic::catch_unwind(std::panic::AssertUnwindSafe(|| {
-                self.closed_loop(plan, &plant)
-            }));
+            let caught =
+                std::panic::catch_unwind(std::panic::AssertUnwindSafe(|| self.closed_loop(&plant)));
             caught.unwrap_or_else(|panic| {
                 let what = panic
                     .downcast_ref::<String>()
@@ -67,20 +64,13 @@ impl SweepLoop<'_> {
         (row, None)
     }
 
-    fn closed_loop(
-        &self,
-        plan: &SweepPlan,
-        plant: &crate::plant::RigParams,
-    ) -> Result<ClosedLoopRun, Error> {
-        // The controller is built from the nominal model; the plant is the sample's.
-        let mut c = ControllerId::parse_on(self.controller, plan.nominal.name())?
-            .build_tuned_for_scenario(
-                &plan.nominal,
-                self.scenario,
-                self.options,
-                self.outer_sample_time_s,
-                self.tuning,
-            )?;
+    fn closed_loop(&self, plant: &crate::plant::RigParams) -> Result<ClosedLoopRun, Error> {
+        // The controller is the design's on the nominal model; the plant is the sample's.
+        let mut c = self.design.build_for_scenario(
+            self.scenario,
+            self.options,
+            self.outer_sample_time_s,
+        )?;
         let (run, stopped) = run_closed_loop_streamed(
             plant,
             self.scenario,

@@ -17,6 +17,7 @@
 //! - Failure: a candidate whose design is refused, whose run errs, diverges or panics is a
 //!   rejected candidate ([`crate::tune::objective::FAILED`]), never an error of the search.
 
+use crate::cascade::controller_design::ControllerDesign;
 use crate::cascade::controller_id::ControllerId;
 use crate::cascade::scenario::Scenario;
 use crate::control::tunable::{Parameter, Tuning};
@@ -154,12 +155,27 @@ impl Evaluate for TuneProblem<'_> {
         let tuning = Tuning {
             parameters: parameters.clone(),
         };
+        // One design per candidate, shared by its plants.
+        let design = std::panic::catch_unwind(|| {
+            ControllerDesign::new(self.controller, &self.plan.nominal, &tuning)
+        })
+        .unwrap_or_else(|_| Err(Error::invalid("design", "panicked")));
+        let design = match design {
+            Ok(d) => d,
+            Err(e) => {
+                return Candidate {
+                    parameters,
+                    cost: FAILED,
+                    rejected: Some(format!("design: {e}")),
+                    figures: None,
+                }
+            }
+        };
         let sweep = SweepLoop {
             scenario: self.scenario,
-            controller: self.controller.as_str(),
+            design: &design,
             options: self.options,
             outer_sample_time_s: self.outer_sample_time_s,
-            tuning: &tuning,
         };
         let mut all = Vec::new();
         for i in 0..self.samples {
