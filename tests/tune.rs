@@ -160,7 +160,7 @@ fn request<'a>(
 ) -> TuneRequest<'a> {
     TuneRequest {
         params,
-        scenario,
+        scenarios: std::slice::from_ref(scenario),
         controller,
         duration_s: None,
         sample_time_s: None,
@@ -274,4 +274,39 @@ fn bad_requests_are_errors_naming_what_is_wrong() {
     )
     .unwrap_err();
     assert!(e.to_string().contains("unknown key wieght"), "{e}");
+}
+
+#[test]
+fn a_tune_on_several_plants_judges_each_candidate_by_its_worst_plant() {
+    let scenario = Scenario::builtin(ScenarioName::Seed000);
+    let params = RigParams::default_for(RigName::CarbonellPma);
+    let spreads = vec!["mass_kg=20".to_string()];
+    let settings = TuneSettings {
+        budget: 8,
+        seed: 4,
+        threads: Some(2),
+    };
+    let several = TuneRequest {
+        samples: 3,
+        spreads: &spreads,
+        ..request(&params, &scenario, "gain-scheduling", &[], settings)
+    };
+    let tuned = tune_scenario(&several, &|_, _| {}).unwrap();
+    assert_eq!(
+        tuned.budget.closed_loop_runs,
+        3 * tuned.evaluations.len() as u64
+    );
+    // The defaults' worst error over the three plants is at least each plant's own, and the
+    // plants differ (the spread is drawn), so it exceeds the nominal plant's.
+    let worst = tuned.at_default.figures.as_ref().unwrap().tracking;
+    let nominal = tune_scenario(
+        &request(&params, &scenario, "gain-scheduling", &[], settings),
+        &|_, _| {},
+    )
+    .unwrap();
+    let alone = nominal.at_default.figures.as_ref().unwrap().tracking;
+    assert!(
+        worst > alone,
+        "worst {worst} mm against the nominal plant's {alone} mm"
+    );
 }

@@ -192,7 +192,7 @@ fn tune_all(
             );
             let request = TuneRequest {
                 params,
-                scenario,
+                scenarios: std::slice::from_ref(scenario),
                 controller: id.as_str(),
                 duration_s: args.duration,
                 sample_time_s: args.sample_time_s,

@@ -3,7 +3,7 @@
 //! defaults and tuned, and the plot of every candidate (tracking against input HF RMS, the
 //! non-dominated front drawn through them).
 
-use crate::plot::plot_xy;
+use crate::plot::plot_xy_scaled;
 use clap::Args;
 use indicatif::{ProgressBar, ProgressStyle};
 use pamkit::api::tune::{search_space, tune_scenario, TuneRequest};
@@ -29,9 +29,10 @@ pub(crate) struct TuneArgs {
     /// `pamkit rig show NAME`); default: embedded.
     #[arg(long, value_name = "FILE")]
     rig_file: Option<PathBuf>,
-    /// Built-in scenario to tune on (as `pamkit compare --scenario`).
+    /// Built-in scenario to tune on (as `pamkit compare --scenario`). Repeatable: the
+    /// controller is then judged over all of them (for example the arm's 0, 3 and 6 kg).
     #[arg(long)]
-    scenario: Option<String>,
+    scenario: Vec<String>,
     /// Controller to tune (see `pamkit sim --help`).
     #[arg(long)]
     controller: String,
@@ -108,12 +109,12 @@ fn rig_of(
 }
 
 pub(crate) fn run(args: TuneArgs) -> Result<(), Error> {
-    let scenario = args
+    let scenarios = args
         .scenario
-        .as_deref()
+        .iter()
         .map(|s| s.parse().map(Scenario::builtin))
-        .transpose()?;
-    let rig = rig_of(args.rig.as_deref(), scenario.as_ref(), &args.controller)?;
+        .collect::<Result<Vec<Scenario>, Error>>()?;
+    let rig = rig_of(args.rig.as_deref(), scenarios.first(), &args.controller)?;
     let params = match &args.rig_file {
         Some(path) => RigParams::from_file(rig, path)?,
         None => RigParams::default_for(rig),
@@ -126,16 +127,8 @@ pub(crate) fn run(args: TuneArgs) -> Result<(), Error> {
         );
         return Ok(());
     }
-    let scenario = scenario.ok_or_else(|| Error::invalid("scenario", "a tune needs --scenario"))?;
-    if scenario.rig != rig {
-        return Err(Error::invalid(
-            "rig",
-            format!(
-                "scenario {} runs on {}",
-                scenario.name,
-                scenario.rig.as_str()
-            ),
-        ));
+    if scenarios.is_empty() {
+        return Err(Error::invalid("scenario", "a tune needs --scenario"));
     }
     let out = args
         .out
@@ -143,7 +136,7 @@ pub(crate) fn run(args: TuneArgs) -> Result<(), Error> {
         .ok_or_else(|| Error::invalid("out", "a tune needs --out FILE"))?;
     let request = TuneRequest {
         params: &params,
-        scenario: &scenario,
+        scenarios: &scenarios,
         controller: &args.controller,
         duration_s: args.duration,
         sample_time_s: args.sample_time_s,
@@ -308,8 +301,9 @@ pub(crate) fn front(evaluations: &[Candidate]) -> (Vec<(f64, f64)>, Vec<(f64, f6
     (points, front)
 }
 
-/// The candidates and fronts of `tunes` (one per controller, or several weights of one) into
-/// `path`.
+/// The fronts of `tunes` (one per controller) into `path`; of one tune, its feasible
+/// candidates too. The tracking axis is logarithmic: a front spans decades, from the stiff end
+/// to the soft one.
 pub(crate) fn plot_front(tunes: &[TunedFile], path: &Path) -> Result<(), Error> {
     let mut series = Vec::new();
     for t in tunes {
@@ -319,24 +313,26 @@ pub(crate) fn plot_front(tunes: &[TunedFile], path: &Path) -> Result<(), Error> 
             points: front,
             style: XyStyle::Line,
         });
-        series.push(XySeries {
-            label: format!("{} candidates", t.controller),
-            points,
-            style: XyStyle::Points,
-        });
+        if tunes.len() == 1 {
+            series.push(XySeries {
+                label: format!("{} candidates", t.controller),
+                points,
+                style: XyStyle::Points,
+            });
+        }
     }
     let first = &tunes[0];
     let (t, i) = first.at_default.figures.as_ref().map_or(("", ""), |f| {
         (f.tracking_unit.as_str(), f.input_unit.as_str())
     });
-    plot_xy(
+    plot_xy_scaled(
         &series,
         path,
         &format!(
-            "{}: tracking against effort, feasible candidates",
+            "{}: tracking against effort of the feasible candidates",
             first.scenario
         ),
-        &format!("input HF RMS ({i})"),
-        &format!("tracking ({t})"),
+        (&format!("input HF RMS ({i})"), &format!("tracking ({t})")),
+        true,
     )
 }

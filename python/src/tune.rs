@@ -20,15 +20,15 @@ fn bound_texts(bounds: Option<BTreeMap<String, (f64, f64)>>) -> Vec<String> {
         .collect()
 }
 
-/// Tunes `controller` on `scenario` (`pamkit tune --scenario S --controller C --out F`): the
-/// tuned file as a dict. `objective` is `--objective`'s `KEY=VALUE,...`, `spreads` the
+/// Tunes `controller` on `scenario`, a name or a list of names (`pamkit tune --scenario S
+/// [--scenario S2 ...] --controller C --out F`): the tuned file as a dict. `objective` is `--objective`'s `KEY=VALUE,...`, `spreads` the
 /// `FIELD=PERCENT` of `--spread`, `bounds` `{name: (lower, upper)}`.
 #[pyfunction]
 #[pyo3(signature = (scenario, controller, budget = 200, seed = 1, samples = 1, spreads = None, objective = "", bounds = None, threads = None, duration_s = None, sample_time_s = None, rig_params = None))]
 #[allow(clippy::too_many_arguments)]
 pub fn tune<'py>(
     py: Python<'py>,
-    scenario: &str,
+    scenario: &Bound<'py, PyAny>,
     controller: &str,
     budget: usize,
     seed: u64,
@@ -41,14 +41,25 @@ pub fn tune<'py>(
     sample_time_s: Option<f64>,
     rig_params: Option<&Bound<'py, PyAny>>,
 ) -> PyResult<Bound<'py, PyAny>> {
-    let scenario = Scenario::builtin(scenario.parse::<ScenarioName>().map_err(err)?);
-    let params = params(scenario.rig, rig_params)?;
+    let names: Vec<String> = match scenario.extract::<String>() {
+        Ok(one) => vec![one],
+        Err(_) => scenario.extract()?,
+    };
+    let scenarios = names
+        .iter()
+        .map(|n| n.parse::<ScenarioName>().map(Scenario::builtin))
+        .collect::<Result<Vec<_>, _>>()
+        .map_err(err)?;
+    let first = scenarios
+        .first()
+        .ok_or_else(|| invalid("scenario", "a tune needs a scenario"))?;
+    let params = params(first.rig, rig_params)?;
     let (controller, objective) = (controller.to_string(), objective.to_string());
     let (spreads, bounds) = (spreads.unwrap_or_default(), bound_texts(bounds));
     let tuned = released(py, move || {
         let request = TuneRequest {
             params: &params,
-            scenario: &scenario,
+            scenarios: &scenarios,
             controller: &controller,
             duration_s,
             sample_time_s,

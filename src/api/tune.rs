@@ -20,8 +20,9 @@ use crate::tune::search::{tune, TuneProblem, TuneSettings};
 pub struct TuneRequest<'a> {
     /// The controller's design model (the rig file, or the embedded rig).
     pub params: &'a RigParams,
-    /// The scenario (its rig is `params`'s).
-    pub scenario: &'a Scenario,
+    /// The scenarios, at least one, all on `params`'s rig (several: the candidate is judged
+    /// over all of them, e.g. the arm's three loads).
+    pub scenarios: &'a [Scenario],
     /// The controller.
     pub controller: &'a str,
     /// Simulated time, s (default the scenario's).
@@ -85,17 +86,34 @@ pub fn tune_scenario(
     progress: &(dyn Fn(u64, u64) + Sync),
 ) -> Result<TunedFile, Error> {
     let params = request.params;
-    let scenario = request.scenario;
     let id = ControllerId::parse_on(request.controller, params.name())?;
-    if !crate::cascade::controllers::controllers_for(scenario).contains(&id) {
-        return Err(Error::invalid(
-            "controller",
-            format!("{id} does not run on scenario {}", scenario.name),
-        ));
+    if request.scenarios.is_empty() {
+        return Err(Error::invalid("scenario", "a tune needs a scenario"));
+    }
+    let mut runs = Vec::new();
+    for scenario in request.scenarios {
+        if scenario.rig != params.name() {
+            return Err(Error::invalid(
+                "scenario",
+                format!(
+                    "{} runs on {}, not {}",
+                    scenario.name,
+                    scenario.rig.as_str(),
+                    params.name().as_str()
+                ),
+            ));
+        }
+        if !crate::cascade::controllers::controllers_for(scenario).contains(&id) {
+            return Err(Error::invalid(
+                "controller",
+                format!("{id} does not run on scenario {}", scenario.name),
+            ));
+        }
+        let options = compare_options(params, scenario, request.duration_s, request.sample_time_s)?;
+        runs.push((scenario.clone(), options));
     }
     let space = search_space(id, params, request.bounds)?;
     let objective = Objective::default_for(params.name()).with(request.objective)?;
-    let options = compare_options(params, scenario, request.duration_s, request.sample_time_s)?;
     crate::limits::check(&crate::limits::TUNE_BUDGET, "samples", request.samples)?;
     let json: serde_json::Value =
         serde_json::from_str(&params.to_json()).expect("rig parameters are JSON");
@@ -116,17 +134,18 @@ pub fn tune_scenario(
     let problem = TuneProblem {
         plan: &plan,
         samples: request.samples.max(1),
-        scenario,
+        runs: &runs,
         controller: id,
-        options: &options,
         outer_sample_time_s: request.outer_sample_time_s,
         objective: &objective,
         space: &space,
     };
     let outcome = tune(&problem, &request.settings, progress)?;
+    let names: Vec<&str> = request.scenarios.iter().map(|s| s.name.as_str()).collect();
+    let scenario = names.join(",");
     let on = TunedOn {
         rig: params.name().as_str(),
-        scenario: &scenario.name,
+        scenario: &scenario,
         controller: id.as_str(),
     };
     let run = (

@@ -35,7 +35,7 @@ pub struct Budget {
 pub struct TunedFile {
     /// Rig name.
     pub rig: String,
-    /// Scenario tuned on.
+    /// Scenario tuned on (several: comma-separated).
     pub scenario: String,
     /// Controller name.
     pub controller: String,

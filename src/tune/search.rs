@@ -1,7 +1,8 @@
 //! The search: argmin's particle swarm over the unit cube of the declared tunables
-//! (`crate::control::tunable::Parameter::value_at`), each candidate one closed loop per plant
-//! (the design model's controller run on each of `samples` plants drawn as
-//! `pamkit robustness` draws them, `crate::robustness::sweep`), judged by the objective.
+//! (`crate::control::tunable::Parameter::value_at`), each candidate one closed loop per
+//! scenario and plant (the controller designed once on the design model, run along each
+//! scenario on each of `samples` plants drawn as `pamkit robustness` draws them,
+//! `crate::robustness::sweep`), judged by the objective over all of them.
 //!
 //! - Swarm: `P = min(budget, 10 + 2 n)` particles for `n` tunables (the usual 10-40), the first
 //!   at the defaults so that the tuned point is never worse than the untuned one, the others
@@ -51,12 +52,11 @@ pub struct TuneProblem<'a> {
     /// Plants per candidate, at least 1: samples `0..samples` of `plan` (with no spread, the
     /// nominal).
     pub samples: u64,
-    /// The scenario.
-    pub scenario: &'a Scenario,
+    /// The scenarios with their simulation options (at least one; several: the same
+    /// controller judged on all of them, as on several plants).
+    pub runs: &'a [(Scenario, SimOptions)],
     /// The controller.
     pub controller: ControllerId,
-    /// The simulation options.
-    pub options: &'a SimOptions,
     /// The cascades' outer sample time, if not the default.
     pub outer_sample_time_s: Option<f64>,
     /// The cost.
@@ -171,24 +171,26 @@ impl Evaluate for TuneProblem<'_> {
                 }
             }
         };
-        let sweep = SweepLoop {
-            scenario: self.scenario,
-            design: &design,
-            options: self.options,
-            outer_sample_time_s: self.outer_sample_time_s,
-        };
         let mut all = Vec::new();
-        for i in 0..self.samples {
-            match sweep.run(self.plan, i) {
-                (_, Some(run)) => all.push(figures_of(&run, self.scenario)),
-                (row, None) => {
-                    let why = row.failure.unwrap_or_else(|| "the run failed".into());
-                    return Candidate {
-                        parameters,
-                        cost: FAILED,
-                        rejected: Some(format!("plant {i}: {why}")),
-                        figures: None,
-                    };
+        for (scenario, options) in self.runs {
+            let sweep = SweepLoop {
+                scenario,
+                design: &design,
+                options,
+                outer_sample_time_s: self.outer_sample_time_s,
+            };
+            for i in 0..self.samples {
+                match sweep.run(self.plan, i) {
+                    (_, Some(run)) => all.push(figures_of(&run, scenario)),
+                    (row, None) => {
+                        let why = row.failure.unwrap_or_else(|| "the run failed".into());
+                        return Candidate {
+                            parameters,
+                            cost: FAILED,
+                            rejected: Some(format!("{}, plant {i}: {why}", scenario.name)),
+                            figures: None,
+                        };
+                    }
                 }
             }
         }
