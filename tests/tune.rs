@@ -3,6 +3,9 @@
 //! the thread count, keeps the defaults as its first candidate, and turns diverging and
 //! refused candidates into rejected ones instead of errors.
 
+mod common;
+
+use common::tune_request::request;
 use pamkit::api::tune::{search_space, tune_scenario, TuneRequest};
 use pamkit::cascade::controller_id::ControllerId;
 use pamkit::cascade::scenario::{Scenario, ScenarioName};
@@ -149,28 +152,6 @@ fn the_swarm_finds_the_lqr_gain_of_a_plant_whose_optimum_is_known() {
     // The first candidate is the defaults, and the budget is whole swarms of it.
     assert_eq!(outcome.at_default.parameters["k1"], 5.0);
     assert_eq!(outcome.evaluations.len(), 600 - 600 % outcome.particles);
-}
-
-fn request<'a>(
-    params: &'a RigParams,
-    scenario: &'a Scenario,
-    controller: &'a str,
-    bounds: &'a [String],
-    settings: TuneSettings,
-) -> TuneRequest<'a> {
-    TuneRequest {
-        params,
-        scenarios: std::slice::from_ref(scenario),
-        controller,
-        duration_s: None,
-        sample_time_s: None,
-        outer_sample_time_s: None,
-        samples: 1,
-        spreads: &[],
-        objective: "",
-        bounds,
-        settings,
-    }
 }
 
 #[test]

@@ -2,7 +2,10 @@
 //! candidate evaluated so far with the status `Stopped`, not an error. Its own test binary:
 //! the stop flag is process-wide.
 
-use pamkit::api::tune::{tune_scenario, TuneRequest};
+mod common;
+
+use common::tune_request::request;
+use pamkit::api::tune::tune_scenario;
 use pamkit::cascade::scenario::{Scenario, ScenarioName};
 use pamkit::plant::{RigName, RigParams};
 use pamkit::tune::search::{TuneSettings, TuneStatus};
@@ -11,23 +14,12 @@ use pamkit::tune::search::{TuneSettings, TuneStatus};
 fn a_stop_keeps_the_best_candidate_so_far() {
     let scenario = Scenario::builtin(ScenarioName::Seed000);
     let params = RigParams::default_for(RigName::CarbonellPma);
-    let request = TuneRequest {
-        params: &params,
-        scenarios: std::slice::from_ref(&scenario),
-        controller: "backstepping",
-        duration_s: None,
-        sample_time_s: None,
-        outer_sample_time_s: None,
-        samples: 1,
-        spreads: &[],
-        objective: "",
-        bounds: &[],
-        settings: TuneSettings {
-            budget: 160,
-            seed: 2,
-            threads: Some(1),
-        },
+    let settings = TuneSettings {
+        budget: 160,
+        seed: 2,
+        threads: Some(1),
     };
+    let request = request(&params, &scenario, "backstepping", &[], settings);
     // Raise the flag after the 20th candidate (one thread: in order).
     let stop_after = |done: u64, _| {
         if done == 20 {

@@ -278,9 +278,12 @@ fn result_table(tuned: &TunedFile) -> String {
     s
 }
 
+/// Points `(input HF RMS, tracking)`.
+type Points = Vec<(f64, f64)>;
+
 /// The feasible candidates' (HF RMS, tracking) and their non-dominated front, sorted by
 /// effort.
-pub(crate) fn front(evaluations: &[Candidate]) -> (Vec<(f64, f64)>, Vec<(f64, f64)>) {
+pub(crate) fn front(evaluations: &[Candidate]) -> (Points, Points) {
     let mut points: Vec<(f64, f64)> = evaluations
         .iter()
         .filter(|c| c.rejected.is_none())
