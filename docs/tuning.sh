@@ -2,7 +2,7 @@
 # Regenerates the tables and plots of docs/tuning.md into docs/tuning/: every controller of the
 # seeds' scenarios tuned by `pamkit tune` / `pamkit compare --tune-budget` on one cost, with the
 # commands' stdout kept verbatim (the tuned files of the tables beside them).
-# Usage: bash docs/tuning.sh [path/to/pamkit]   (run from the repository root; about 6 min on
+# Usage: bash docs/tuning.sh [path/to/pamkit]   (run from the repository root; about 3 min on
 # 2 cores with the release binary). The figures do not depend on the thread count.
 set -euo pipefail
 PAMKIT=${1:-target/release/pamkit}
@@ -42,7 +42,9 @@ for load in 0kg 3kg 6kg; do
   done
 done
 run seed002-ramp-40deg-0kg-all compare --scenario seed002-ramp-40deg-0kg --tune-budget 200 \
-  --objective max-hf-rms=0.1,max-saturated=0.01,settled=true
+  --objective $SEED002_LIMITS
+run seed002-ramp-40deg-0kg-front compare --scenario seed002-ramp-40deg-0kg --tune-budget 200 \
+  --objective max-saturated=0.01,settled=true --pareto "$OUT/seed002-ramp-40deg-0kg-front.png"
 
 # Seed 000 (single muscle): the laws at the same input total variation and peak (the
 # default backstepping's, rounded up), error only; then the fronts at the default weight.

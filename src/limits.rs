@@ -93,13 +93,22 @@ pub const FAULTS: Limit = Limit {
              fault scenarios use one to three",
 };
 
-/// Candidates of one tune (`pamkit tune --budget`), and plants per candidate (`--samples`).
+/// Candidates of one tune (`pamkit tune --budget`).
 pub const TUNE_BUDGET: Limit = Limit {
     field: "budget (tune --budget)",
     max: 1_000_000,
     unit: "candidates",
     reason: "memory and time: every candidate's figures are kept for the front plot; a \
              seed 003 run takes about 20 ms, so a million candidates is hours on 2 cores",
+};
+
+/// Plants per tune candidate (`pamkit tune --samples`).
+pub const TUNE_SAMPLES: Limit = Limit {
+    field: "samples (tune --samples)",
+    max: 10_000,
+    unit: "plants",
+    reason: "time: every candidate runs on every plant; robustness sweeps, not tunes, are for \
+             thousands of plants",
 };
 
 /// Moves of a reference (rows of a reference CSV, waypoints of a waypoint file).

@@ -92,6 +92,10 @@ pub(crate) fn run(args: CompareArgs) -> Result<(), Error> {
             plot_front(&files, path)?;
             eprintln!("wrote {}", path.display());
         }
+        if pamkit::interrupt::requested() {
+            // A stop ends the command here: the tunes' table above holds what was found.
+            return Ok(());
+        }
     }
     if !tunings.is_empty() {
         let (comparison, _, _) =
@@ -197,6 +201,7 @@ fn tune_all(
                 duration_s: args.duration,
                 sample_time_s: args.sample_time_s,
                 outer_sample_time_s: None,
+                faults: &[],
                 samples: 1,
                 spreads: &[],
                 objective: &text,
@@ -208,6 +213,9 @@ fn tune_all(
                 },
             };
             files.push(tune_with_bar(&request, &format!("tune {id}"))?);
+            if pamkit::interrupt::requested() {
+                break;
+            }
         }
         let at_weight = PARETO_WEIGHTS
             .iter()
@@ -219,6 +227,10 @@ fn tune_all(
             front.evaluations.extend(f.evaluations);
         }
         out.push(ControllerTune { id, file, front });
+        if pamkit::interrupt::requested() {
+            eprintln!("stopped: the controllers tuned so far (the last one's best so far)");
+            break;
+        }
     }
     Ok(out)
 }

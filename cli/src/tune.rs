@@ -71,6 +71,10 @@ pub(crate) struct TuneArgs {
     /// Linear-axis cascades: outer (NMPC) sample time, seconds.
     #[arg(long, value_name = "SECONDS")]
     outer_sample_time_s: Option<f64>,
+    /// Linear-axis scenarios: a fault injected into every run, KIND@START[:DURATION] (as
+    /// `pamkit sim --fault`). Repeatable.
+    #[arg(long, value_name = "KIND@START[:DURATION]")]
+    fault: Vec<String>,
     /// The tuned file: parameters at the optimum, figures at the defaults and tuned, the
     /// budget used, every candidate (read back by --tuned of sim, compare, robustness, export).
     #[arg(long, value_name = "FILE")]
@@ -141,6 +145,7 @@ pub(crate) fn run(args: TuneArgs) -> Result<(), Error> {
         duration_s: args.duration,
         sample_time_s: args.sample_time_s,
         outer_sample_time_s: args.outer_sample_time_s,
+        faults: &args.fault,
         samples: args.samples,
         spreads: &args.spread,
         objective: &args.objective,

@@ -124,7 +124,7 @@ fn bad_tunes_fail_cleanly_and_write_nothing() {
         "--controller",
         "backstepping",
     ];
-    let cases: [(&[&str], &[&str]); 6] = [
+    let cases: [(&[&str], &[&str]); 7] = [
         (&["--budget", "0"], &["budget"]),
         (
             &["--bound", "k9=1:2"],
@@ -134,6 +134,7 @@ fn bad_tunes_fail_cleanly_and_write_nothing() {
         (&["--objective", "weight=x"], &["objective weight=x"]),
         (&["--samples", "3"], &["--spread"]),
         (&["--objective", "max-saturated=2"], &["a fraction"]),
+        (&["--fault", "dropout@1"], &["linear-axis"]),
     ];
     for (extra, needles) in cases {
         let mut args = base.to_vec();

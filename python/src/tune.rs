@@ -64,6 +64,7 @@ pub fn tune<'py>(
             duration_s,
             sample_time_s,
             outer_sample_time_s: None,
+            faults: &[],
             samples,
             spreads: &spreads,
             objective: &objective,

@@ -74,17 +74,7 @@ pub fn prepare_scenario(request: &ScenarioRequest<'_>) -> Result<Scenario, Error
             ))
         }
     };
-    crate::limits::check(&crate::limits::FAULTS, "fault", request.faults.len())?;
-    for text in request.faults {
-        if rig != RigName::LinearAxis {
-            return Err(Error::invalid(
-                "fault",
-                "faults are injected into linear-axis scenario runs",
-            ));
-        }
-        let fault = Fault::parse(text, request.sample_time_s)?;
-        scenario.faults.faults.push(fault);
-    }
+    add_faults(&mut scenario, request.faults, request.sample_time_s)?;
     let controller = request.controller;
     let fitting = controller_names_of(&controllers_for(&scenario));
     if controller_names(rig).contains(&controller) && !fitting.contains(&controller) {
@@ -105,6 +95,27 @@ pub fn prepare_scenario(request: &ScenarioRequest<'_>) -> Result<Scenario, Error
         ));
     }
     Ok(scenario)
+}
+
+/// Adds the faults `faults` (`KIND@START[:DURATION]`, whole samples of `sample_time_s`) to
+/// `scenario`: bounded in number, linear axis only.
+pub fn add_faults(
+    scenario: &mut Scenario,
+    faults: &[String],
+    sample_time_s: f64,
+) -> Result<(), Error> {
+    crate::limits::check(&crate::limits::FAULTS, "fault", faults.len())?;
+    for text in faults {
+        if scenario.rig != RigName::LinearAxis {
+            return Err(Error::invalid(
+                "fault",
+                "faults are injected into linear-axis scenario runs",
+            ));
+        }
+        let fault = Fault::parse(text, sample_time_s)?;
+        scenario.faults.faults.push(fault);
+    }
+    Ok(())
 }
 
 /// Whether a run of `controller` on `rig` streams its log to the file while it runs (the

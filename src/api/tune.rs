@@ -3,6 +3,7 @@
 //! the scenario with the simulation options of `pamkit compare`, and the tuned file.
 
 use crate::api::compare::compare_options;
+use crate::api::scenario_run::add_faults;
 use crate::cascade::controller_id::ControllerId;
 use crate::cascade::scenario::Scenario;
 use crate::cascade::tunables::tunables;
@@ -31,6 +32,9 @@ pub struct TuneRequest<'a> {
     pub sample_time_s: Option<f64>,
     /// Linear-axis cascades: outer sample time, s.
     pub outer_sample_time_s: Option<f64>,
+    /// Faults injected into every run, `KIND@START[:DURATION]` (linear axis, as `pamkit sim
+    /// --fault`).
+    pub faults: &'a [String],
     /// Plants per candidate: samples `0..samples` drawn with `spreads` (1 without: the
     /// scenario's plant).
     pub samples: u64,
@@ -110,11 +114,13 @@ pub fn tune_scenario(
             ));
         }
         let options = compare_options(params, scenario, request.duration_s, request.sample_time_s)?;
-        runs.push((scenario.clone(), options));
+        let mut scenario = scenario.clone();
+        add_faults(&mut scenario, request.faults, options.sample_time_s)?;
+        runs.push((scenario, options));
     }
     let space = search_space(id, params, request.bounds)?;
     let objective = Objective::default_for(params.name()).with(request.objective)?;
-    crate::limits::check(&crate::limits::TUNE_BUDGET, "samples", request.samples)?;
+    crate::limits::check(&crate::limits::TUNE_SAMPLES, "samples", request.samples)?;
     let json: serde_json::Value =
         serde_json::from_str(&params.to_json()).expect("rig parameters are JSON");
     let spreads = parse_spreads(request.spreads, &json)?;
@@ -150,6 +156,7 @@ pub fn tune_scenario(
     };
     let run = (
         problem.samples,
+        problem.samples * runs.len() as u64,
         request.settings.seed,
         request.settings.budget,
     );

@@ -174,7 +174,8 @@ pub fn run_comparison(
 }
 
 /// As [`run_comparison`], each controller of `tunings` built with its tuned values
-/// (`pamkit tune`), the others with their defaults.
+/// (`pamkit tune`; the last one given for a controller), the others with their defaults; a
+/// tuning of a controller the scenario does not run is an error naming it.
 pub fn run_comparison_tuned(
     params: &RigParams,
     scenario: &Scenario,
@@ -191,12 +192,20 @@ pub fn run_comparison_tuned(
             ),
         ));
     }
+    if let Some((id, _)) = tunings.iter().find(|(c, _)| !ids.contains(c)) {
+        return Err(Error::invalid(
+            "tuned",
+            format!("{id} does not run on scenario {}", scenario.name),
+        ));
+    }
     let mut rows = Vec::new();
     let mut runs = Vec::new();
     for id in ids {
         let none = Tuning::none();
+        // The last tuning given for a controller is the one it runs with.
         let tuning = tunings
             .iter()
+            .rev()
             .find(|(c, _)| *c == id)
             .map_or(&none, |(_, t)| t);
         let mut controller =

@@ -22,6 +22,9 @@ use crate::error::Error;
 use crate::plant::simulate::SimOptions;
 use crate::plant::{RigName, RigParams};
 
+/// Sample time of the check build of a closed-form design, s: 1 ms, valid for every rig.
+const CHECK_SAMPLE_TIME_S: f64 = 1e-3;
+
 /// The linear axis's part of a design: the settings with the tuned values, and the tables.
 #[derive(Clone, Debug)]
 struct CascadeDesign {
@@ -64,7 +67,13 @@ impl ControllerDesign {
                 )?;
                 Some(CascadeDesign { settings, inner })
             }
-            _ => None,
+            _ => {
+                // The closed-form designs are made per run; build one now so that a tuning it
+                // refuses (an undeclared name, a value out of range) is an error here, once,
+                // not a failure of every run. The sample time only has to be valid.
+                id.build_tuned(params, CHECK_SAMPLE_TIME_S, tuning)?;
+                None
+            }
         };
         Ok(ControllerDesign {
             id,

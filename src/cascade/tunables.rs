@@ -3,9 +3,12 @@
 //! untuned, so that [`tunables`] and the builder of `crate::cascade::controllers` read one
 //! declaration. Bounds: a factor of 10 either side of the default for gains, poles and
 //! Bryson scales (a decade covers every design the seeds argue for, from half to several
-//! times their values, without reaching a law that is degenerate at zero); a horizon from 5 to
-//! 40 outer samples (seed 001 section 6 studies 15; the solve time grows past 40); pressures
-//! inside the arm's 1-5 bar working range.
+//! times their values, without reaching a law that is degenerate at zero), 5 for seed 001's
+//! inner pressure tolerance (below 0.1 bar the inner loop outruns its 1 ms sample,
+//! `crate::cascade::cascade_settings::DEFAULT_INNER_TOLERANCE_BAR`); a horizon from 5 to 40
+//! outer samples (seed 001 section 6 studies 15; the solve time grows past 40); pressures
+//! inside the arm's 1-5 bar working range; a damping ratio from 0.3 to 1.5 (from a lightly
+//! damped to an overdamped surface).
 //!
 //! Fixed by the seeds and not declared: seed 002's H-infinity controller (a printed transfer
 //! function with nothing free) and the feedforward (open loop).

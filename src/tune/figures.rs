@@ -69,24 +69,35 @@ pub fn figures_of(run: &ClosedLoopRun, scenario: &Scenario) -> Figures {
 }
 
 impl Figures {
-    /// Each figure's worst over `all` (largest error and effort, settled only if every run
-    /// settled, the failures summed); `None` for none.
+    /// Each figure's worst over `all` (largest error, effort and failures, settled only if no
+    /// run failed to settle); `None` for none.
     pub fn worst(all: &[Figures]) -> Option<Figures> {
         let first = all.first()?.clone();
+        // A NaN stays NaN (`f64::max` would drop it) so that the cost rejects it.
+        let worse = |x: f64, y: f64| {
+            if x.is_nan() || y.is_nan() {
+                f64::NAN
+            } else {
+                x.max(y)
+            }
+        };
         Some(all[1..].iter().fold(first, |a, b| Figures {
-            tracking: a.tracking.max(b.tracking),
-            input_hf_rms: a.input_hf_rms.max(b.input_hf_rms),
-            input_total_variation: a.input_total_variation.max(b.input_total_variation),
-            input_peak: a.input_peak.max(b.input_peak),
-            saturated_fraction: a.saturated_fraction.max(b.saturated_fraction),
-            settled: a.settled.zip(b.settled).map(|(x, y)| x && y),
-            failures: a.failures + b.failures,
+            tracking: worse(a.tracking, b.tracking),
+            input_hf_rms: worse(a.input_hf_rms, b.input_hf_rms),
+            input_total_variation: worse(a.input_total_variation, b.input_total_variation),
+            input_peak: worse(a.input_peak, b.input_peak),
+            saturated_fraction: worse(a.saturated_fraction, b.saturated_fraction),
+            settled: match (a.settled, b.settled) {
+                (Some(false), _) | (_, Some(false)) => Some(false),
+                (None, None) => None,
+                _ => Some(true),
+            },
+            failures: a.failures.max(b.failures),
             ..a
         }))
     }
 
-    /// Each figure's mean over `all` (settled only if every run settled, the failures
-    /// summed); `None` for none.
+    /// Each figure's mean over `all` (settled and failures as the worst); `None` for none.
     pub fn mean(all: &[Figures]) -> Option<Figures> {
         let n = all.len() as f64;
         let worst = Figures::worst(all)?;
@@ -126,8 +137,15 @@ mod tests {
         let w = Figures::worst(&all).unwrap();
         assert_eq!(
             (w.tracking, w.input_hf_rms, w.settled, w.failures),
-            (2.0, 0.3, Some(false), 2)
+            (2.0, 0.3, Some(false), 1)
         );
+        // A run that did not settle is not hidden by one without a settling figure, and a NaN
+        // is kept.
+        let mut none = f(f64::NAN, 0.1, true);
+        none.settled = None;
+        let w = Figures::worst(&[f(1.0, 0.3, false), none]).unwrap();
+        assert_eq!(w.settled, Some(false));
+        assert!(w.tracking.is_nan());
         let m = Figures::mean(&all).unwrap();
         assert!((m.tracking - 1.5).abs() < 1e-15 && (m.input_hf_rms - 0.2).abs() < 1e-15);
         assert_eq!(m.settled, Some(false));

@@ -4,11 +4,13 @@
 //!
 //! with the rig's tracking figure and the worst input's high-frequency RMS
 //! (`crate::tune::figures`), and hard limits that reject a candidate: the fraction of samples
-//! at a valve (input) limit, solver failures, and where given the input HF RMS, the input's
-//! total variation, its peak, and settling before the end of a move scenario. A rejected candidate costs
-//! [`REJECTED`] times `1 + v`, `v` the summed relative excess over its limits (so that the
-//! swarm is still led towards the feasible set), and a candidate whose run errs, diverges or
-//! panics costs [`FAILED`].
+//! at a valve (input) limit, solver failures, and where given the input HF RMS, the first
+//! input's total variation and peak, and settling before the end of a single-move scenario
+//! (the arm's ramps; a multi-move scenario has no settling figure and the limit does not
+//! apply). A rejected candidate costs [`REJECTED`] times `1 + v`, `v` the summed relative
+//! excess over its limits (capped, so that it stays below [`FAILED`]; the swarm is still led
+//! towards the feasible set), and a candidate whose run errs, diverges or panics costs
+//! [`FAILED`].
 //!
 //! Default weight `w` (the rig's tracking unit per input unit), chosen so that the effort
 //! limit the issues of this project hold valves to (0.1 V of HF RMS) is worth about the error
@@ -220,7 +222,8 @@ impl Objective {
             .map(|(r, _)| r)
             .collect::<Vec<_>>()
             .join("; ");
-        (REJECTED * (1.0 + excess.min(1e3)), Some(reason))
+        // Capped below FAILED: a rejected candidate is always better than a failed one.
+        (REJECTED * (1.0 + excess.min(998.0)), Some(reason))
     }
 }
 

@@ -22,7 +22,7 @@ pub struct Budget {
     /// Candidates evaluated (fewer when the budget is not a whole number of swarms, or on a
     /// stop).
     pub candidates_evaluated: usize,
-    /// Closed-loop runs: candidates evaluated times plants.
+    /// Closed-loop runs: candidates evaluated times plants times scenarios.
     pub closed_loop_runs: u64,
     /// Swarm size.
     pub particles: usize,
@@ -85,7 +85,7 @@ impl TunedFile {
         on: TunedOn<'_>,
         objective: &Objective,
         declared: &[Parameter],
-        (samples, seed, budget): (u64, u64, usize),
+        (samples, runs_per_candidate, seed, budget): (u64, u64, u64, usize),
         outcome: TuneOutcome,
     ) -> TunedFile {
         let evaluated = outcome.evaluations.len();
@@ -102,7 +102,7 @@ impl TunedFile {
             budget: Budget {
                 candidates_requested: budget,
                 candidates_evaluated: evaluated,
-                closed_loop_runs: evaluated as u64 * samples,
+                closed_loop_runs: evaluated as u64 * runs_per_candidate,
                 particles: outcome.particles,
                 iterations: outcome.iterations,
             },

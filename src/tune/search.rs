@@ -5,8 +5,9 @@
 //! `crate::robustness::sweep`), judged by the objective over all of them.
 //!
 //! - Swarm: `P = min(budget, 10 + 2 n)` particles for `n` tunables (the usual 10-40), the first
-//!   at the defaults so that the tuned point is never worse than the untuned one, the others
-//!   uniform from the generator of the seed; `budget / P - 1` iterations of argmin's update
+//!   at the defaults (evaluated first, alone and at their exact values, so that the tuned
+//!   point is never worse than the untuned one), the others uniform from the generator of the
+//!   seed; `budget / P - 1` iterations of argmin's update
 //!   (inertia `1 / (2 ln 2)`, cognitive and social `1/2 + ln 2`, its defaults). The budget is
 //!   counted in candidates; each costs `samples` closed-loop runs.
 //! - Parallel: a swarm's candidates are evaluated on a rayon pool of `threads`; their costs
@@ -217,18 +218,20 @@ struct Record<'a> {
 const STOPPED: &str = "stopped by request";
 
 impl Record<'_> {
-    /// Evaluates `points` in parallel, records them in order and returns their costs.
-    fn bulk(&self, points: &[Vec<f64>]) -> Result<Vec<f64>, argmin::core::Error> {
+    /// Evaluates the candidates `values` in parallel, records them in order and returns their
+    /// costs.
+    fn bulk(&self, values: Vec<BTreeMap<String, f64>>) -> Result<Vec<f64>, argmin::core::Error> {
         if crate::interrupt::requested() {
             return Err(argmin::core::Error::msg(STOPPED));
         }
-        let candidates: Vec<Option<Candidate>> = points
-            .par_iter()
-            .map(|u| {
+        let wanted = values.len();
+        let candidates: Vec<Option<Candidate>> = values
+            .into_par_iter()
+            .map(|v| {
                 if crate::interrupt::requested() {
                     return None;
                 }
-                let c = self.problem.evaluate(values_at(self.problem.space(), u));
+                let c = self.problem.evaluate(v);
                 let done = self.done.fetch_add(1, Ordering::Relaxed) + 1;
                 (self.progress)(done, self.total);
                 // A run cut short by the stop is not a measurement of the candidate.
@@ -236,7 +239,7 @@ impl Record<'_> {
             })
             .collect();
         let costs: Vec<f64> = candidates.iter().flatten().map(|c| c.cost).collect();
-        let complete = costs.len() == points.len();
+        let complete = costs.len() == wanted;
         self.evaluations
             .lock()
             .expect("no evaluation panics while holding the record")
@@ -246,6 +249,12 @@ impl Record<'_> {
         } else {
             Err(argmin::core::Error::msg(STOPPED))
         }
+    }
+
+    /// [`Record::bulk`] of the points `points` of the unit cube.
+    fn bulk_at(&self, points: &[Vec<f64>]) -> Result<Vec<f64>, argmin::core::Error> {
+        let space = self.problem.space();
+        self.bulk(points.iter().map(|u| values_at(space, u)).collect())
     }
 }
 
@@ -257,7 +266,7 @@ impl CostFunction for SwarmCost<'_> {
     type Output = f64;
 
     fn cost(&self, u: &Vec<f64>) -> Result<f64, argmin::core::Error> {
-        Ok(self.0.bulk(std::slice::from_ref(u))?[0])
+        Ok(self.0.bulk_at(std::slice::from_ref(u))?[0])
     }
 
     fn bulk_cost<P>(&self, params: &[P]) -> Result<Vec<f64>, argmin::core::Error>
@@ -267,7 +276,7 @@ impl CostFunction for SwarmCost<'_> {
         Self: SyncAlias,
     {
         let points: Vec<Vec<f64>> = params.iter().map(|p| p.borrow().clone()).collect();
-        self.0.bulk(&points)
+        self.0.bulk_at(&points)
     }
 }
 
@@ -346,7 +355,13 @@ fn search(
                 .collect()
         })
         .collect();
-    let costs = match record.bulk(&positions) {
+    // The defaults first and alone, at their exact values (the cube's point may round them,
+    // or lie on a bound that excludes them), so that `at_default` is the untuned controller.
+    let defaults = space.iter().map(|p| (p.name.clone(), p.default)).collect();
+    let first = record
+        .bulk(vec![defaults])
+        .and_then(|c0| Ok([c0, record.bulk_at(&positions[1..])?].concat()));
+    let costs = match first {
         Ok(c) => c,
         Err(_) => return Ok(TuneStatus::Stopped),
     };

@@ -20,6 +20,7 @@ pub fn request<'a>(
         duration_s: None,
         sample_time_s: None,
         outer_sample_time_s: None,
+        faults: &[],
         samples: 1,
         spreads: &[],
         objective: "",
