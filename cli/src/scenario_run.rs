@@ -176,10 +176,15 @@ fn print_summary(s: &SimSummary) {
         s.samples
     );
     let t = &s.tracking;
+    // The arm's position is an angle: its `_m` figures are radians, shown in degrees.
+    let position = |v: f64| match s.rig.parse::<RigName>() {
+        Ok(RigName::IkerlanArm) => format!("{:.4} deg", v.to_degrees()),
+        _ => length(v),
+    };
     say!(
         "  position error       max {}   rms {}",
-        length(t.position_max_abs_m),
-        length(t.position_rms_m)
+        position(t.position_max_abs_m),
+        position(t.position_rms_m)
     );
     if let Some(p) = t.mean_pressure_max_abs_bar {
         say!("  mean-pressure error  max {p:.3e} bar");

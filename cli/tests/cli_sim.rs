@@ -239,3 +239,36 @@ fn a_closed_stdout_is_not_a_panic() {
     assert!(!err.contains("panicked"), "{err}");
     assert_eq!(out.status.code(), Some(0), "{err}");
 }
+
+/// Regression: the arm's summary line printed its angle error in "mm" (the radians of the
+/// `_m` figures times 1000). It is in degrees, the summary's radians converted.
+#[test]
+fn the_arm_summary_prints_its_angle_error_in_degrees() {
+    let dir = tempfile::tempdir().unwrap();
+    let summary = dir.path().join("s.json");
+    let o = pamkit(&[
+        "sim",
+        "--rig",
+        "ikerlan-arm",
+        "--scenario",
+        "seed002-ramp-40deg-3kg",
+        "--controller",
+        "pressure-loops",
+        "--sample-time-s",
+        "0.002",
+        "--summary",
+        summary.to_str().unwrap(),
+    ]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    let out = String::from_utf8_lossy(&o.stdout);
+    let line = out
+        .lines()
+        .find(|l| l.contains("position error"))
+        .unwrap_or_else(|| panic!("no position error line in\n{out}"));
+    let s: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(&summary).unwrap()).unwrap();
+    let rad = s["tracking"]["position_max_abs_m"].as_f64().unwrap();
+    let shown = format!("max {:.4} deg", rad.to_degrees());
+    assert!(line.contains(&shown), "`{line}` lacks `{shown}`");
+    assert!(!line.contains("mm"), "{line}");
+}
