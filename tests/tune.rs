@@ -177,7 +177,8 @@ fn a_tune_is_the_same_on_one_and_two_threads_and_never_worse_than_the_defaults()
     // The defaults' candidate is the untuned controller: the comparison's figures.
     let f = one.at_default.figures.as_ref().unwrap();
     let (comparison, _, _) =
-        pamkit::api::compare::compare_scenario(&params, &scenario, None, None, &[]).unwrap();
+        pamkit::api::compare::compare_scenario(&params, &scenario, None, None, &Default::default())
+            .unwrap();
     let row = comparison
         .rows
         .iter()

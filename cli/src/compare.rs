@@ -7,7 +7,7 @@ use crate::tune::{figure_cells, figure_header, plot_front, tune_with_bar};
 use clap::Args;
 use pamkit::api::compare::compare_scenario;
 use pamkit::api::tune::TuneRequest;
-use pamkit::cascade::compare::{overlay, DisplayUnits, TRANSIENT_S};
+use pamkit::cascade::compare::{overlay, CompareWith, DisplayUnits, TRANSIENT_S};
 use pamkit::cascade::controller_id::ControllerId;
 use pamkit::cascade::controllers::controllers_for;
 use pamkit::cascade::phase_compare::{phase_markdown, phase_overlay};
@@ -32,8 +32,13 @@ pub(crate) struct CompareArgs {
     #[arg(long)]
     scenario: String,
     /// Rig parameter file (JSON, as printed by `pamkit rig show NAME`); default: embedded.
+    /// The model every controller is designed on.
     #[arg(long, value_name = "FILE")]
     rig_file: Option<PathBuf>,
+    /// The plant simulated, when it is not the --rig-file (the true rig beside an identified
+    /// model); same format. The tunes of --tune-budget run on the --rig-file.
+    #[arg(long, value_name = "FILE")]
+    plant_file: Option<PathBuf>,
     /// Simulated time, seconds; default: the scenario's.
     #[arg(long, value_name = "SECONDS")]
     duration: Option<f64>,
@@ -97,9 +102,23 @@ pub(crate) fn run(args: CompareArgs) -> Result<(), Error> {
             return Ok(());
         }
     }
+    let plant = args
+        .plant_file
+        .as_ref()
+        .map(|path| RigParams::from_file(scenario.rig, path))
+        .transpose()?;
+    let untuned = CompareWith {
+        tunings: &[],
+        plant: plant.as_ref(),
+    };
     if !tunings.is_empty() {
-        let (comparison, _, _) =
-            compare_scenario(&params, &scenario, args.duration, args.sample_time_s, &[])?;
+        let (comparison, _, _) = compare_scenario(
+            &params,
+            &scenario,
+            args.duration,
+            args.sample_time_s,
+            &untuned,
+        )?;
         say!("At the seed's gains (the defaults):\n");
         say!("{}", comparison.markdown(DisplayUnits::of(scenario.rig)));
         say!("Tuned ({}):\n", tuned_names(&tunings));
@@ -109,7 +128,10 @@ pub(crate) fn run(args: CompareArgs) -> Result<(), Error> {
         &scenario,
         args.duration,
         args.sample_time_s,
-        &tunings,
+        &CompareWith {
+            tunings: &tunings,
+            ..untuned
+        },
     )?;
     let window = match scenario.reference.sine() {
         Some(_) => format!("tracking metrics after {} s", TRANSIENT_S),

@@ -67,8 +67,13 @@ pub(super) fn run(args: &SimArgs) -> Result<SimSummary, Error> {
         Some(path) => read_tuning(path, controller)?,
         None => Tuning::none(),
     };
+    let plant = args
+        .plant_file
+        .as_ref()
+        .map(|path| RigParams::from_file(rig, path))
+        .transpose()?;
     let run = run_scenario(
-        &params,
+        (&params, plant.as_ref()),
         &scenario,
         (controller, &tuning),
         &options,

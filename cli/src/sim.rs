@@ -21,8 +21,13 @@ pub(crate) struct SimArgs {
     #[arg(long, default_value = "linear-axis")]
     pub(super) rig: String,
     /// Rig parameter file (JSON, as printed by `pamkit rig show NAME`); default: embedded.
+    /// Scenario runs: the model the controller is designed on.
     #[arg(long, value_name = "FILE")]
     pub(super) rig_file: Option<PathBuf>,
+    /// Scenario runs: the plant simulated, when it is not the --rig-file (for example the
+    /// true rig, with the controller designed on an identified one); same format.
+    #[arg(long, value_name = "FILE")]
+    pub(super) plant_file: Option<PathBuf>,
     /// Input: `step`, `sine`, `chirp`, or a CSV file with `t_s` and the rig's input columns
     /// (e.g. `u_l_v,u_r_v` for the linear axis), interpolated linearly.
     #[arg(long, default_value = "sine")]

@@ -272,3 +272,63 @@ fn the_arm_summary_prints_its_angle_error_in_degrees() {
     assert!(line.contains(&shown), "`{line}` lacks `{shown}`");
     assert!(!line.contains("mm"), "{line}");
 }
+
+/// `--plant-file`: the controller is designed on `--rig-file` and the plant simulated from
+/// `--plant-file`. The same file for both is the run without it; a heavier plant changes the
+/// tracking; and the design follows `--rig-file`, not the plant (issue 29).
+#[test]
+fn plant_file_runs_the_controller_of_the_rig_file_on_another_plant() {
+    let dir = tempfile::tempdir().unwrap();
+    let shown = pamkit(&["rig", "show", "high-speed-axis"]);
+    let nominal = dir.path().join("nominal.json");
+    std::fs::write(&nominal, &shown.stdout).unwrap();
+    let mut heavy: serde_json::Value = serde_json::from_slice(&shown.stdout).unwrap();
+    heavy["carriage_mass_kg"] = serde_json::json!(6.5);
+    let heavy_path = dir.path().join("heavy.json");
+    std::fs::write(&heavy_path, heavy.to_string()).unwrap();
+    let run = |rig_file: &Path, plant_file: Option<&Path>| {
+        let summary = dir.path().join("s.json");
+        let mut args = vec![
+            "sim".to_string(),
+            "--rig".into(),
+            "high-speed-axis".into(),
+            "--scenario".into(),
+            "seed003".into(),
+            "--controller".into(),
+            "adaptive-backstepping-aspi".into(),
+            "--rig-file".into(),
+            rig_file.display().to_string(),
+            "--summary".into(),
+            summary.display().to_string(),
+        ];
+        if let Some(p) = plant_file {
+            args.extend(["--plant-file".into(), p.display().to_string()]);
+        }
+        let args: Vec<&str> = args.iter().map(String::as_str).collect();
+        let o = pamkit(&args);
+        assert!(o.status.success(), "{}", stderr(&o));
+        let s: serde_json::Value =
+            serde_json::from_str(&std::fs::read_to_string(&summary).unwrap()).unwrap();
+        (s["tracking"].clone(), s["effort"].clone())
+    };
+    let alone = run(&nominal, None);
+    assert_eq!(run(&nominal, Some(&nominal)), alone);
+    let on_heavy = run(&nominal, Some(&heavy_path));
+    assert_ne!(on_heavy, alone);
+    // Designed on the heavy rig and run on it is another controller on the same plant.
+    assert_ne!(run(&heavy_path, Some(&heavy_path)), on_heavy);
+    assert_eq!(run(&heavy_path, None), run(&heavy_path, Some(&heavy_path)));
+    // The feedforward has no model apart from its plant.
+    let o = pamkit(&[
+        "sim",
+        "--rig",
+        "high-speed-axis",
+        "--scenario",
+        "seed003",
+        "--controller",
+        "feedforward",
+        "--plant-file",
+        heavy_path.to_str().unwrap(),
+    ]);
+    assert_clean_failure(&o, &["closed-loop controller"]);
+}

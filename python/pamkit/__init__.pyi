@@ -38,12 +38,14 @@ def run(
     rig_params: Optional[Mapping[str, Any]] = ...,
     sample_time_s: float = ...,
     tuned: Optional[Mapping[str, Any]] = ...,
+    plant_params: Optional[Mapping[str, Any]] = ...,
 ) -> Tuple[Dict[str, Any], Dict[str, npt.NDArray[np.float64]]]:
     """A scenario run: (summary as summary.json, log columns), as `pamkit sim --scenario`.
     `controller` is a built-in name or a callable (t_s, measurement, reference) -> input
     called once per sample; an exception in it is re-raised with the log so far as `.log`.
     `tuned` is a tuned file (`tune(...)`'s dict, or {"controller", "parameters"}), as
-    `pamkit sim --tuned F`."""
+    `pamkit sim --tuned F`; `plant_params` a plant apart from `rig_params` (the controller's
+    model), as `pamkit sim --plant-file F`."""
 
 def tune(
     scenario: str,

@@ -22,7 +22,14 @@ pub fn compare<'py>(
     let scenario = Scenario::builtin(scenario.parse::<ScenarioName>().map_err(err)?);
     let params = params(scenario.rig, rig_params)?;
     let comparison = released(py, move || {
-        compare_scenario(&params, &scenario, duration_s, sample_time_s, &[]).map(|(c, _, _)| c)
+        compare_scenario(
+            &params,
+            &scenario,
+            duration_s,
+            sample_time_s,
+            &Default::default(),
+        )
+        .map(|(c, _, _)| c)
     })?;
     let value =
         serde_json::to_value(&comparison).map_err(|e| invalid("comparison", e.to_string()))?;

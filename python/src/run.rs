@@ -171,7 +171,7 @@ fn scenario_setup(
 /// --log L` writes them. `controller` is a built-in controller's name or a Python callable
 /// `(t_s, measurement, reference) -> input` (`crate::callback`).
 #[pyfunction]
-#[pyo3(signature = (rig, scenario, controller, duration_s = None, faults = None, rig_params = None, sample_time_s = 1e-3, tuned = None))]
+#[pyo3(signature = (rig, scenario, controller, duration_s = None, faults = None, rig_params = None, sample_time_s = 1e-3, tuned = None, plant_params = None))]
 #[allow(clippy::too_many_arguments)]
 pub fn run<'py>(
     py: Python<'py>,
@@ -183,8 +183,10 @@ pub fn run<'py>(
     rig_params: Option<&Bound<'py, PyAny>>,
     sample_time_s: f64,
     tuned: Option<&Bound<'py, PyAny>>,
+    plant_params: Option<&Bound<'py, PyAny>>,
 ) -> PyResult<Bound<'py, PyTuple>> {
     let name = rig_name(rig)?;
+    let plant = plant_params.map(|p| params(name, Some(p))).transpose()?;
     let tuned = tuned.map(|t| from_py("tuned", t)).transpose()?;
     let params = params(name, rig_params)?;
     let faults = faults.unwrap_or_default();
@@ -200,7 +202,8 @@ pub fn run<'py>(
                 sample_time_s,
             };
             let (scenario, options) = call(|| scenario_setup(&params, &request, duration_s))?;
-            return run_callable(py, controller, name, &params, &scenario, &options);
+            let on = plant.as_ref().unwrap_or(&params);
+            return run_callable(py, controller, name, on, &scenario, &options);
         }
         Err(_) => {
             return Err(invalid(
@@ -229,7 +232,7 @@ pub fn run<'py>(
         };
         let (scenario, options) = scenario_setup(&params, &request, duration_s)?;
         let run = run_scenario(
-            &params,
+            (&params, plant.as_ref()),
             &scenario,
             (&controller_name, &tuning),
             &options,

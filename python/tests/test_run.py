@@ -97,3 +97,23 @@ def test_run_is_sim_scenario(cli, tmp_path, rig, scenario, controller, duration,
     assert list(log) == list(cli_log)
     # The outer solver's wall time per sample (`outer_solve_us`) differs between any two runs.
     assert_same_log(log, cli_log, columns=[c for c in cli_log if not c.endswith("_us")])
+
+
+def test_plant_params_run_the_controller_of_rig_params_on_another_plant(cli, tmp_path):
+    rig = pamkit.rig("high-speed-axis")
+    heavy = {k: v for k, v in rig.items() if k not in ("measurement", "reference", "input")}
+    heavy["carriage_mass_kg"] = 6.5
+    alone, _ = pamkit.run("high-speed-axis", "seed003", "adaptive-backstepping-aspi")
+    on_heavy, _ = pamkit.run(
+        "high-speed-axis", "seed003", "adaptive-backstepping-aspi", plant_params=heavy
+    )
+    assert on_heavy["tracking"] != alone["tracking"]
+    # The same as `pamkit sim --plant-file`.
+    path = tmp_path / "heavy.json"
+    path.write_text(json.dumps(heavy))
+    summary = tmp_path / "s.json"
+    cli(
+        "sim", "--rig", "high-speed-axis", "--scenario", "seed003", "--controller",
+        "adaptive-backstepping-aspi", "--plant-file", path, "--summary", summary,
+    )
+    assert read_json(summary)["tracking"] == on_heavy["tracking"]

@@ -3,10 +3,8 @@
 //! rig run on it (`crate::cascade::compare`).
 
 use crate::cascade::closed_loop::ClosedLoopRun;
-use crate::cascade::compare::{run_comparison_tuned, Comparison};
-use crate::cascade::controller_id::ControllerId;
+use crate::cascade::compare::{run_comparison_tuned, CompareWith, Comparison};
 use crate::cascade::scenario::Scenario;
-use crate::control::tunable::Tuning;
 use crate::error::Error;
 use crate::plant::integrate::FixedMethod;
 use crate::plant::simulate::{Integrator, SimOptions};
@@ -41,17 +39,17 @@ pub fn compare_options(
     Ok(options)
 }
 
-/// Every controller of `scenario`'s rig on it with the options of [`compare_options`], those
-/// of `tunings` with their tuned values: the comparison (its JSON is `pamkit compare
+/// Every controller of `scenario`'s rig on it with the options of [`compare_options`] and the
+/// changes of `with` (tuned values, a separate plant): the comparison (its JSON is `pamkit compare
 /// --json`'s), the runs and the options.
 pub fn compare_scenario(
     params: &RigParams,
     scenario: &Scenario,
     duration_s: Option<f64>,
     sample_time_s: Option<f64>,
-    tunings: &[(ControllerId, Tuning)],
+    with: &CompareWith<'_>,
 ) -> Result<(Comparison, Vec<ClosedLoopRun>, SimOptions), Error> {
     let options = compare_options(params, scenario, duration_s, sample_time_s)?;
-    let (comparison, runs) = run_comparison_tuned(params, scenario, &options, tunings)?;
+    let (comparison, runs) = run_comparison_tuned(params, scenario, &options, with)?;
     Ok((comparison, runs, options))
 }

@@ -136,12 +136,14 @@ pub struct ScenarioRun {
 }
 
 /// Runs `controller` (a closed loop, or `feedforward` open loop) with the tuned values
-/// `tuning` (`pamkit tune`; empty: the defaults) along `scenario` on the rig of `params`;
+/// `tuning` (`pamkit tune`; empty: the defaults) along `scenario`, designed on the rig model
+/// `params` and run on the plant `plant` (`--plant-file`; `None`: `params` itself, the
+/// scenario's mismatch applied either way);
 /// `stream` writes the log of a streaming run ([`streams_log`]) as it goes.
 /// A run that keeps its log in memory and stopped early is [`RunOutcome::Stopped`] with the
 /// samples before the stop.
 pub fn run_scenario(
-    params: &RigParams,
+    (params, plant): (&RigParams, Option<&RigParams>),
     scenario: &Scenario,
     (controller, tuning): (&str, &Tuning),
     options: &SimOptions,
@@ -150,8 +152,27 @@ pub fn run_scenario(
     progress: &mut dyn FnMut(u64, u64),
 ) -> Result<RunOutcome<ScenarioRun>, Error> {
     options.validate()?;
+    if let Some(p) = plant {
+        if p.name() != params.name() {
+            return Err(Error::invalid(
+                "plant",
+                format!(
+                    "the plant is a {} rig, the controller's model a {}",
+                    p.name().as_str(),
+                    params.name().as_str()
+                ),
+            ));
+        }
+    }
     if controller == "feedforward" {
         tuning.check_names(controller, &[])?;
+        if plant.is_some() {
+            return Err(Error::invalid(
+                "plant",
+                "the feedforward runs on its own model's plant; a separate plant needs a \
+                 closed-loop controller",
+            ));
+        }
         let outcome = run_feedforward(params, scenario, options, progress)?;
         return Ok(outcome.map(|r| ScenarioRun {
             log: r.log,
@@ -166,8 +187,9 @@ pub fn run_scenario(
         outer_sample_time_s,
         tuning,
     )?;
-    let outcome =
-        run_closed_loop_streamed(params, scenario, c.as_mut(), options, stream, progress)?;
+    // The controller is designed on `params`; the plant simulated is `plant` where given.
+    let plant = plant.unwrap_or(params);
+    let outcome = run_closed_loop_streamed(plant, scenario, c.as_mut(), options, stream, progress)?;
     Ok(outcome.map(|(r, stopped)| ScenarioRun {
         log: r.log,
         summary: r.summary,

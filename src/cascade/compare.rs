@@ -170,18 +170,41 @@ pub fn run_comparison(
     scenario: &Scenario,
     options: &SimOptions,
 ) -> Result<(Comparison, Vec<ClosedLoopRun>), Error> {
-    run_comparison_tuned(params, scenario, options, &[])
+    run_comparison_tuned(params, scenario, options, &CompareWith::default())
 }
 
-/// As [`run_comparison`], each controller of `tunings` built with its tuned values
-/// (`pamkit tune`; the last one given for a controller), the others with their defaults; a
-/// tuning of a controller the scenario does not run is an error naming it.
+/// What a comparison changes from the defaults: tuned values, and a plant apart from the
+/// controllers' model.
+#[derive(Clone, Copy, Debug, Default)]
+pub struct CompareWith<'a> {
+    /// Tuned values by controller (`pamkit tune`; the last one given for a controller wins).
+    pub tunings: &'a [(ControllerId, Tuning)],
+    /// The plant simulated (`--plant-file`); `None`: the controllers' model itself.
+    pub plant: Option<&'a RigParams>,
+}
+
+/// As [`run_comparison`], with the changes of `with`: each controller of `with.tunings`
+/// built with its tuned values, the others with their defaults (a tuning of a controller the
+/// scenario does not run is an error naming it); every controller designed on `params` and
+/// run on `with.plant` where given.
 pub fn run_comparison_tuned(
     params: &RigParams,
     scenario: &Scenario,
     options: &SimOptions,
-    tunings: &[(ControllerId, Tuning)],
+    with: &CompareWith<'_>,
 ) -> Result<(Comparison, Vec<ClosedLoopRun>), Error> {
+    let tunings = with.tunings;
+    let plant = with.plant.unwrap_or(params);
+    if plant.name() != params.name() {
+        return Err(Error::invalid(
+            "plant",
+            format!(
+                "the plant is a {} rig, the controllers' model a {}",
+                plant.name().as_str(),
+                params.name().as_str()
+            ),
+        ));
+    }
     let ids = controllers_for(scenario);
     if ids.is_empty() {
         return Err(Error::invalid(
@@ -211,7 +234,7 @@ pub fn run_comparison_tuned(
         let mut controller =
             id.build_tuned_for_scenario(params, scenario, options, None, tuning)?;
         let run = run_closed_loop(
-            params,
+            plant,
             scenario,
             controller.as_mut(),
             options,
