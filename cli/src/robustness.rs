@@ -103,6 +103,10 @@ struct RunArgs {
     /// Tuned values of the controller (the --out of `pamkit tune`); default: as declared.
     #[arg(long, value_name = "FILE")]
     tuned: Option<PathBuf>,
+    /// The plant the samples are drawn about, when it is not the --rig-file (which stays the
+    /// controller's model); same format.
+    #[arg(long, value_name = "FILE")]
+    plant_file: Option<PathBuf>,
     /// Output folder: robustness.json, samples.csv, moving-error.png, effort.png,
     /// worst-fig4.png.
     #[arg(long, value_name = "DIR", default_value = "pamkit-robustness")]
@@ -184,8 +188,21 @@ fn run_sweep(args: RunArgs) -> Result<(), Error> {
     };
     let base_json: serde_json::Value =
         serde_json::from_str(&base.to_json()).expect("rig parameters are JSON");
-    let spreads = parse_spreads(&args.spread, &base_json)?;
-    let plan = SweepPlan::new(rig, base, force, spreads, args.seed)?;
+    let plant = args
+        .plant_file
+        .as_ref()
+        .map(|path| RigParams::from_file(rig, path))
+        .transpose()?;
+    // The spreads are drawn about the plant's values where there is a plant file.
+    let spread_base = match &plant {
+        Some(p) => serde_json::from_str(&p.to_json()).expect("rig parameters are JSON"),
+        None => base_json,
+    };
+    let spreads = parse_spreads(&args.spread, &spread_base)?;
+    let mut plan = SweepPlan::new(rig, base, force, spreads, args.seed)?;
+    if let Some(p) = &plant {
+        plan = plan.about_plant(p)?;
+    }
     // The integrator of `pamkit sim`'s defaults: RK4 with the rig's own substeps.
     let substeps = plan
         .nominal
@@ -221,6 +238,8 @@ fn run_sweep(args: RunArgs) -> Result<(), Error> {
             .map(|(s, _)| format!("{}={}", s.field, s.percent))
             .collect(),
         parameter_names: plan.parameter_names(),
+        plant_file: args.plant_file.as_ref().map(|p| p.display().to_string()),
+        tuned: args.tuned.as_ref().map(|p| p.display().to_string()),
     };
     let indices: Vec<u64> = match shard {
         Some(s) => s.indices(args.samples).collect(),

@@ -377,3 +377,39 @@ fn bad_spreads_and_covariances_are_errors_naming_the_field_and_file() {
         &["different fits"],
     );
 }
+
+/// `--plant-file`: the samples are drawn about the plant file while the controller keeps the
+/// rig file's model; the rig file itself as the plant is the sweep without it, a heavier
+/// plant moves every figure, and the report records the file (issue 29).
+#[test]
+fn plant_file_draws_the_samples_about_another_plant() {
+    let dir = tempfile::tempdir().unwrap();
+    let shown = pamkit(&["rig", "show", "carbonell-pma"]);
+    let nominal = dir.path().join("nominal.json");
+    std::fs::write(&nominal, &shown.stdout).unwrap();
+    let mut heavy: Value = serde_json::from_slice(&shown.stdout).unwrap();
+    heavy["mass_kg"] = serde_json::json!(6.0);
+    let heavy_path = dir.path().join("heavy.json");
+    std::fs::write(&heavy_path, heavy.to_string()).unwrap();
+    let sweep = |name: &str, plant: Option<&Path>| {
+        let out = dir.path().join(name);
+        let mut extra = vec!["--samples", "2", "--spread", "mass_kg=5"];
+        if let Some(p) = plant {
+            extra.extend(["--plant-file", s(p)]);
+        }
+        let o = pma_sweep(&out, &extra);
+        assert!(o.status.success(), "{}", stderr(&o));
+        read(&out.join("robustness.json"))
+    };
+    let alone = sweep("alone", None);
+    let same = sweep("same", Some(&nominal));
+    assert_eq!(same["figures"], alone["figures"]);
+    assert_eq!(same["spec"]["plant_file"], s(&nominal));
+    let on_heavy = sweep("heavy", Some(&heavy_path));
+    assert_ne!(on_heavy["figures"], alone["figures"]);
+    // The drawn masses are about 6 kg, not the model's 4.54 kg.
+    for r in on_heavy["rows"].as_array().unwrap() {
+        let m = r["parameters"][0].as_f64().unwrap();
+        assert!((m - 6.0).abs() < 1.5, "drawn mass {m}");
+    }
+}

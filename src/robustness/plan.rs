@@ -15,7 +15,8 @@ use serde_json::Value;
 pub struct SweepPlan {
     /// The rig.
     pub rig: RigName,
-    /// The nominal parameters (with the fitted force, if any): the controller's model.
+    /// The nominal parameters (with the fitted force, if any): the controller's model, and
+    /// the plant the samples are drawn about unless [`SweepPlan::about_plant`] set another.
     pub nominal: RigParams,
     nominal_json: Value,
     /// The force fit whose coefficients are drawn.
@@ -71,7 +72,31 @@ impl SweepPlan {
         })
     }
 
-    /// The rig's parameter JSON of the nominal plan.
+    /// This plan with the samples drawn about the plant `plant` (`--plant-file`) instead of
+    /// the nominal model, which the controller keeps; a force fit's draws replace the plant's
+    /// force as they replace the model's.
+    pub fn about_plant(mut self, plant: &RigParams) -> Result<SweepPlan, Error> {
+        if plant.name() != self.rig {
+            return Err(Error::invalid(
+                "plant",
+                format!(
+                    "the plant is a {} rig, the sweep's a {}",
+                    plant.name().as_str(),
+                    self.rig.as_str()
+                ),
+            ));
+        }
+        let mut json: Value =
+            serde_json::from_str(&plant.to_json()).expect("rig parameters are JSON");
+        if let Some(f) = &self.force {
+            json["muscle"]["force_n"] = serde_json::to_value(&f.nominal).expect("serialises");
+        }
+        self.nominal_json = json;
+        Ok(self)
+    }
+
+    /// The rig's parameter JSON the samples are drawn about (the nominal model's, or the
+    /// plant's of [`SweepPlan::about_plant`]).
     pub fn nominal_json(&self) -> &Value {
         &self.nominal_json
     }

@@ -35,6 +35,12 @@ pub struct SweepSpec {
     pub spreads: Vec<String>,
     /// Names of the drawn parameters (the rows' `parameters`).
     pub parameter_names: Vec<String>,
+    /// The plant file the samples are drawn about (`--plant-file`), if not the rig file.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub plant_file: Option<String>,
+    /// The tuned file of the controller (`--tuned`), if any.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub tuned: Option<String>,
 }
 
 /// One sample.
