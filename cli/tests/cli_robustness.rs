@@ -410,6 +410,9 @@ fn plant_file_draws_the_samples_about_another_plant() {
     // The drawn masses are about 6 kg, not the model's 4.54 kg.
     for r in on_heavy["rows"].as_array().unwrap() {
         let m = r["parameters"][0].as_f64().unwrap();
-        assert!((m - 6.0).abs() < 0.9, "drawn mass {m} (5 % of 6 kg: within 0.9 kg at 3 sigma)");
+        assert!(
+            (m - 6.0).abs() < 0.9,
+            "drawn mass {m} (5 % of 6 kg: within 0.9 kg at 3 sigma)"
+        );
     }
 }
