@@ -45,6 +45,10 @@ pub(crate) struct ExportArgs {
     /// Tuned values of the cascade (the --out of `pamkit tune`); default: as declared.
     #[arg(long, value_name = "FILE")]
     tuned: Option<PathBuf>,
+    /// The plant the file's simulated plant is built from, when it is not the --rig-file
+    /// (which stays the controller's model): `plant_params` in the file.
+    #[arg(long, value_name = "FILE")]
+    plant_file: Option<PathBuf>,
 }
 
 #[derive(Subcommand, Debug)]
@@ -125,7 +129,24 @@ fn run_controller(args: &ExportArgs) -> Result<(), Error> {
         Some(path) => read_tuning(path, &args.controller)?,
         None => Tuning::none(),
     };
-    let file = ControllerFile::export_tuned(p, &scenario, (&args.controller, &tuning), &options)?;
+    let mut file =
+        ControllerFile::export_tuned(p, &scenario, (&args.controller, &tuning), &options)?;
+    if let Some(path) = &args.plant_file {
+        match RigParams::from_file(RigName::LinearAxis, path)? {
+            RigParams::LinearAxis(plant) => file.plant_params = Some(plant),
+            other => {
+                return Err(Error::invalid(
+                    "plant-file",
+                    format!(
+                        "{} holds {} parameters",
+                        path.display(),
+                        other.name().as_str()
+                    ),
+                ))
+            }
+        }
+        file.validate()?;
+    }
     let json = file.to_json()?;
     write_atomically(out, |w| writeln!(w, "{json}"))?;
     say!(

@@ -165,3 +165,29 @@ fn a_damaged_file_is_an_error_naming_the_field() {
         assert!(e.contains(field), "expected {field} in: {e}");
     }
 }
+
+/// A file with `plant_params` (`pamkit export --plant-file`) simulates that plant under the
+/// controller of `rig_params`: sample by sample the loop of `pamkit sim --plant-file`
+/// (issue 29); without it the file is unchanged.
+#[test]
+fn an_exported_plant_apart_from_the_model_is_pamkit_sims_plant_file_loop() {
+    let RigParams::LinearAxis(p) = RigParams::default_for(pamkit::plant::RigName::LinearAxis)
+    else {
+        unreachable!()
+    };
+    let mut heavy = p.clone();
+    heavy.carriage_mass_kg *= 1.2;
+    let scenario = Scenario::builtin(ScenarioName::Seed001);
+    let options = options(3.0);
+    let mut file = ControllerFile::export(&p, &scenario, "nmpc-hjb", &options).unwrap();
+    assert!(!file.to_json().unwrap().contains("plant_params"));
+    file.plant_params = Some(heavy.clone());
+    let text = file.to_json().unwrap();
+    let model = RigParams::LinearAxis(p);
+    let plant = RigParams::LinearAxis(heavy);
+    let mut c = controller_for_scenario("nmpc-hjb", &model, &scenario, &options, None).unwrap();
+    let run = run_closed_loop(&plant, &scenario, c.as_mut(), &options, &mut |_, _| {}).unwrap();
+    let sim = run.log.column("e_x_m").unwrap();
+    assert_eq!(exported_errors(&text), sim);
+    assert_ne!(sim, sim_errors(ScenarioName::Seed001));
+}

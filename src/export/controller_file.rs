@@ -90,8 +90,13 @@ pub struct ControllerFile {
     pub duration_s: f64,
     /// The plant integrator between samples.
     pub integrator: IntegratorFile,
-    /// The nominal rig parameters (as `pamkit rig show linear-axis` prints them).
+    /// The nominal rig parameters (as `pamkit rig show linear-axis` prints them): the
+    /// controller's model, and the plant's unless `plant_params` is given.
     pub rig_params: LinearAxisParams,
+    /// The simulated plant's parameters when they are not `rig_params` (`pamkit export
+    /// --plant-file`; left out: `rig_params`).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub plant_params: Option<LinearAxisParams>,
     /// The cascade's settings.
     pub cascade: CascadeSettings,
     /// The outer NMPC's settings (derived; checked on load).
@@ -114,8 +119,10 @@ pub struct Configuration {
     pub scenario: String,
     /// The simulated plant.
     pub plant: PlantKind,
-    /// The nominal rig.
+    /// The nominal rig: the controller's model.
     pub params: LinearAxisParams,
+    /// The simulated plant's parameters (`plant_params`, else `params`).
+    pub plant_params: LinearAxisParams,
     /// The cascade's settings.
     pub settings: CascadeSettings,
     /// The tables `[left, right]`.
@@ -203,6 +210,7 @@ impl ControllerFile {
             duration_s: options.duration_s,
             integrator: IntegratorFile { method, substeps },
             rig_params: params.clone(),
+            plant_params: None,
             nmpc: outer_loop_settings(params, settings.horizon),
             cascade: settings,
             velocity_filter_gain: DEFAULT_VELOCITY_GAIN,
@@ -262,6 +270,9 @@ impl ControllerFile {
         options.validate().map_err(|e| e.within("integrator"))?;
         let params = &self.rig_params;
         params.build().map_err(|e| e.within("rig_params"))?;
+        if let Some(p) = &self.plant_params {
+            p.build().map_err(|e| e.within("plant_params"))?;
+        }
         let settings = self.cascade.clone();
         if self.nmpc != outer_loop_settings(params, settings.horizon) {
             return Err(Error::invalid(
@@ -282,6 +293,7 @@ impl ControllerFile {
             scenario: self.scenario.clone(),
             plant: self.plant,
             params: params.clone(),
+            plant_params: self.plant_params.clone().unwrap_or_else(|| params.clone()),
             settings,
             tables: [left?, right?],
             reference: self.reference.to_reference()?,

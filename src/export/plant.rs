@@ -41,21 +41,22 @@ impl ExportedPlant {
 
     /// Builds the plant at rest at the reference's start.
     pub fn new(c: &Configuration) -> Result<ExportedPlant, Error> {
-        let x_rest = rest_state(&c.params, &c.reference)?;
+        let params = &c.plant_params;
+        let x_rest = rest_state(params, &c.reference)?;
         let Integrator::Fixed { .. } = c.options.integrator else {
             return Err(Error::invalid("integrator", "must be a fixed-step method"));
         };
         let model = match c.plant {
-            PlantKind::Nominal => Model::Nominal(Box::new(c.params.build()?), x_rest),
+            PlantKind::Nominal => Model::Nominal(Box::new(params.build()?), x_rest),
             PlantKind::Seed001Mismatch => {
-                let plant = mismatch_plant(&c.params, x_rest[0])?;
+                let plant = mismatch_plant(params, x_rest[0])?;
                 let x = plant.state(&x_rest);
                 Model::Mismatch(Box::new(plant), x, Box::new(seed001_sensors()))
             }
         };
         let mut plant = ExportedPlant {
             model,
-            disturbance: c.params.disturbance,
+            disturbance: params.disturbance,
             options: c.options,
             k: 0,
             measured: [0.0; 4],
