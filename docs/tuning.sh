@@ -2,7 +2,7 @@
 # Regenerates the tables and plots of docs/tuning.md into docs/tuning/: every controller of the
 # seeds' scenarios tuned by `pamkit tune` / `pamkit compare --tune-budget` on one cost, with the
 # commands' stdout kept verbatim (the tuned files of the tables beside them).
-# Usage: bash docs/tuning.sh [path/to/pamkit]   (run from the repository root; about 3 min on
+# Usage: bash docs/tuning.sh [path/to/pamkit]   (run from the repository root; about 5 min on
 # 2 cores with the release binary). The figures do not depend on the thread count.
 set -euo pipefail
 PAMKIT=${1:-target/release/pamkit}
@@ -22,6 +22,8 @@ run tunables-seed001 tune --list --controller nmpc-hjb
 # Seed 003 (high-speed axis, mismatch plant): every controller at <= 0.1 V of valve HF RMS,
 # the same budget; then the fronts at three effort weights.
 run seed003-mismatch-0.1V compare --scenario seed003-mismatch --tune-budget 200 \
+  --objective max-hf-rms=0.1
+run seed003-mismatch-0.1V-1000 compare --scenario seed003-mismatch --tune-budget 1000 \
   --objective max-hf-rms=0.1
 run seed003-mismatch-front compare --scenario seed003-mismatch --tune-budget 200 \
   --pareto "$OUT/seed003-mismatch-front.png"
