@@ -184,6 +184,8 @@ pub const LIMITS: &[Limit] = &[
     FIT_OPERATORS,
     SMOOTHNESS,
     HALF_WINDOW,
+    TUNE_BUDGET,
+    TUNE_SAMPLES,
 ];
 
 /// Every bound of pamkit, by crate: `(crate, bounds)`.

@@ -241,6 +241,33 @@ fn bad_requests_are_errors_naming_what_is_wrong() {
     )
     .unwrap_err();
     assert!(e.to_string().contains("budget"), "{e}");
+    let past = TuneSettings {
+        budget: pamkit::limits::TUNE_BUDGET.max as usize + 1,
+        ..TuneSettings::default()
+    };
+    let e = tune_scenario(
+        &request(&params, &scenario, id.as_str(), &[], past),
+        &|_, _| {},
+    )
+    .unwrap_err();
+    assert!(e.to_string().contains("at most"), "{e}");
+    let spreads = ["carriage_mass_kg=5".to_string()];
+    let e = tune_scenario(
+        &TuneRequest {
+            samples: pamkit::limits::TUNE_SAMPLES.max + 1,
+            spreads: &spreads,
+            ..request(
+                &params,
+                &scenario,
+                id.as_str(),
+                &[],
+                TuneSettings::default(),
+            )
+        },
+        &|_, _| {},
+    )
+    .unwrap_err();
+    assert!(e.to_string().contains("samples"), "{e}");
     let e = tune_scenario(
         &TuneRequest {
             objective: "wieght=3",
