@@ -43,6 +43,13 @@ fn accepted(o: &std::process::Output, field: &str) {
 
 /// Starts `pamkit args`, stops it with SIGTERM after `after`; exit code and stderr.
 fn run_then_terminate(args: &[&str], after: Duration) -> (Option<i32>, String) {
+    let started = std::time::Instant::now();
+    run_then_terminate_when(args, || started.elapsed() >= after)
+}
+
+/// Starts `pamkit args` and stops it with SIGTERM as soon as `ready()` holds (polled every
+/// 10 ms), failing if the run ends first; exit code and stderr.
+fn run_then_terminate_when(args: &[&str], ready: impl Fn() -> bool) -> (Option<i32>, String) {
     let mut child = Command::new(env!("CARGO_BIN_EXE_pamkit"))
         .current_dir(concat!(env!("CARGO_MANIFEST_DIR"), "/.."))
         .args(args)
@@ -50,7 +57,12 @@ fn run_then_terminate(args: &[&str], after: Duration) -> (Option<i32>, String) {
         .stderr(Stdio::piped())
         .spawn()
         .unwrap();
-    std::thread::sleep(after);
+    while !ready() {
+        if let Some(status) = child.try_wait().unwrap() {
+            panic!("pamkit {args:?} ended ({status}) before the signal was due");
+        }
+        std::thread::sleep(Duration::from_millis(10));
+    }
     let killed = Command::new("kill")
         .args(["-TERM", &child.id().to_string()])
         .status()
@@ -190,7 +202,8 @@ fn substeps_at_and_past_the_bound() {
 fn an_interrupted_run_reports_the_time_it_reached_not_the_time_asked_for() {
     let d = tempfile::tempdir().unwrap();
     let (log, summary) = (d.path().join("run.csv"), d.path().join("s.json"));
-    let (code, err) = run_then_terminate(
+    let partial = d.path().join("run.csv.partial");
+    let (code, err) = run_then_terminate_when(
         &[
             "sim",
             "--rig",
@@ -206,7 +219,10 @@ fn an_interrupted_run_reports_the_time_it_reached_not_the_time_asked_for() {
             "--summary",
             s(&summary),
         ],
-        Duration::from_secs(12),
+        // Regression: a fixed 12 s wait let an unloaded machine finish the 600 s before the
+        // signal. The run streams its log into `run.csv.partial` (renamed at the end): stop
+        // it once 400 kB are written (a few seconds of the 600), long before its end.
+        || std::fs::metadata(&partial).is_ok_and(|m| m.len() > 400_000),
     );
     assert_eq!(code, Some(1), "{err}");
     let s: serde_json::Value =
