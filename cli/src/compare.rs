@@ -239,11 +239,13 @@ fn tune_all(
                 break;
             }
         }
-        let at_weight = PARETO_WEIGHTS
-            .iter()
-            .position(|w| *w == 1.0)
-            .filter(|_| files.len() > 1);
-        let file = files.remove(at_weight.unwrap_or(0));
+        // The tune at the objective's own weight (the first one, if a stop cut the sweep).
+        let at_weight = weights.iter().position(|w| *w == 1.0).unwrap_or(0);
+        let file = files.remove(if at_weight < files.len() {
+            at_weight
+        } else {
+            0
+        });
         let mut front = file.clone();
         for f in files {
             front.evaluations.extend(f.evaluations);

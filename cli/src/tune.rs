@@ -252,11 +252,16 @@ pub(crate) fn figure_cells(c: &Candidate) -> String {
     }
 }
 
+/// The tracking and input units of `tuned` (its defaults' figures; empty if they failed).
+fn units(tuned: &TunedFile) -> (&str, &str) {
+    tuned.at_default.figures.as_ref().map_or(("", ""), |f| {
+        (f.tracking_unit.as_str(), f.input_unit.as_str())
+    })
+}
+
 /// The header of [`figure_cells`] in the units of `tuned`.
 pub(crate) fn figure_header(tuned: &TunedFile) -> String {
-    let (t, i) = tuned.at_default.figures.as_ref().map_or(("", ""), |f| {
-        (f.tracking_unit.as_str(), f.input_unit.as_str())
-    });
+    let (t, i) = units(tuned);
     format!("tracking ({t}) | input HF RMS ({i}) | saturated (%) | input TV ({i}) | cost | verdict")
 }
 
@@ -330,9 +335,7 @@ pub(crate) fn plot_front(tunes: &[TunedFile], path: &Path) -> Result<(), Error> 
         }
     }
     let first = &tunes[0];
-    let (t, i) = first.at_default.figures.as_ref().map_or(("", ""), |f| {
-        (f.tracking_unit.as_str(), f.input_unit.as_str())
-    });
+    let (t, i) = units(first);
     plot_xy_scaled(
         &series,
         path,

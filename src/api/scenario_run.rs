@@ -153,16 +153,7 @@ pub fn run_scenario(
 ) -> Result<RunOutcome<ScenarioRun>, Error> {
     options.validate()?;
     if let Some(p) = plant {
-        if p.name() != params.name() {
-            return Err(Error::invalid(
-                "plant",
-                format!(
-                    "the plant is a {} rig, the controller's model a {}",
-                    p.name().as_str(),
-                    params.name().as_str()
-                ),
-            ));
-        }
+        p.require_rig(params.name(), "plant")?;
     }
     if controller == "feedforward" {
         tuning.check_names(controller, &[])?;

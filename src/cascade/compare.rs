@@ -195,16 +195,7 @@ pub fn run_comparison_tuned(
 ) -> Result<(Comparison, Vec<ClosedLoopRun>), Error> {
     let tunings = with.tunings;
     let plant = with.plant.unwrap_or(params);
-    if plant.name() != params.name() {
-        return Err(Error::invalid(
-            "plant",
-            format!(
-                "the plant is a {} rig, the controllers' model a {}",
-                plant.name().as_str(),
-                params.name().as_str()
-            ),
-        ));
-    }
+    plant.require_rig(params.name(), "plant")?;
     let ids = controllers_for(scenario);
     if ids.is_empty() {
         return Err(Error::invalid(

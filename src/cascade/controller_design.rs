@@ -83,16 +83,6 @@ impl ControllerDesign {
         })
     }
 
-    /// The controller.
-    pub fn id(&self) -> ControllerId {
-        self.id
-    }
-
-    /// The rig model it is designed on.
-    pub fn params(&self) -> &RigParams {
-        &self.params
-    }
-
     /// A controller of this design for a run along `scenario` with `options`
     /// (`outer_sample_time_s` overrides a cascade's 5 ms outer sample).
     pub fn build_for_scenario(

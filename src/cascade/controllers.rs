@@ -155,11 +155,12 @@ impl ControllerId {
         outer_sample_time_s: Option<f64>,
         tuning: &Tuning,
     ) -> Result<Box<dyn Controller>, Error> {
-        ControllerDesign::new(self, params, tuning)?.build_for_scenario(
-            scenario,
-            options,
-            outer_sample_time_s,
-        )
+        match params {
+            // Only the cascade has a design worth making apart (its inner tables).
+            RigParams::LinearAxis(_) => ControllerDesign::new(self, params, tuning)?
+                .build_for_scenario(scenario, options, outer_sample_time_s),
+            _ => self.build_tuned(params, options.sample_time_s, tuning),
+        }
     }
 
     /// Builds this controller for the rig `params`, sampled every `sample_time_s` (the

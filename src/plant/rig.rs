@@ -94,6 +94,22 @@ pub enum RigParams {
 }
 
 impl RigParams {
+    /// Checks that these parameters, `what` (`plant`), are of the rig `rig` (the model's),
+    /// else an error naming both.
+    pub fn require_rig(&self, rig: RigName, what: &str) -> Result<(), Error> {
+        if self.name() == rig {
+            return Ok(());
+        }
+        Err(Error::invalid(
+            what,
+            format!(
+                "the {what} is a {} rig, the model a {}",
+                self.name().as_str(),
+                rig.as_str()
+            ),
+        ))
+    }
+
     /// The embedded default of `name`.
     pub fn default_for(name: RigName) -> RigParams {
         match name {

@@ -47,20 +47,7 @@ impl SweepPlan {
         spreads: Vec<(Spread, f64)>,
         seed: u64,
     ) -> Result<SweepPlan, Error> {
-        let mut json: Value =
-            serde_json::from_str(&base.to_json()).expect("rig parameters are JSON");
-        if let Some(f) = &force {
-            let slot = json
-                .get_mut("muscle")
-                .and_then(|m| m.get_mut("force_n"))
-                .ok_or_else(|| {
-                    Error::invalid(
-                        "model",
-                        format!("{} has no muscle.force_n for a force fit", rig.as_str()),
-                    )
-                })?;
-            *slot = serde_json::to_value(&f.nominal).expect("polynomials serialise");
-        }
+        let json = json_with_force(rig, &base, force.as_ref())?;
         let nominal = params_from(rig, &json, "the nominal rig with the fitted force")?;
         Ok(SweepPlan {
             rig,
@@ -76,22 +63,8 @@ impl SweepPlan {
     /// the nominal model, which the controller keeps; a force fit's draws replace the plant's
     /// force as they replace the model's.
     pub fn about_plant(mut self, plant: &RigParams) -> Result<SweepPlan, Error> {
-        if plant.name() != self.rig {
-            return Err(Error::invalid(
-                "plant",
-                format!(
-                    "the plant is a {} rig, the sweep's a {}",
-                    plant.name().as_str(),
-                    self.rig.as_str()
-                ),
-            ));
-        }
-        let mut json: Value =
-            serde_json::from_str(&plant.to_json()).expect("rig parameters are JSON");
-        if let Some(f) = &self.force {
-            json["muscle"]["force_n"] = serde_json::to_value(&f.nominal).expect("serialises");
-        }
-        self.nominal_json = json;
+        plant.require_rig(self.rig, "plant")?;
+        self.nominal_json = json_with_force(self.rig, plant, self.force.as_ref())?;
         Ok(self)
     }
 
@@ -139,6 +112,29 @@ impl SweepPlan {
         };
         Draw { values, plant }
     }
+}
+
+/// The JSON of `params` with the nominal characteristic of `force`, if any, as its muscle
+/// force (a rig without `muscle.force_n` is an error).
+fn json_with_force(
+    rig: RigName,
+    params: &RigParams,
+    force: Option<&ForceFit>,
+) -> Result<Value, Error> {
+    let mut json: Value = serde_json::from_str(&params.to_json()).expect("rig parameters are JSON");
+    if let Some(f) = force {
+        let slot = json
+            .get_mut("muscle")
+            .and_then(|m| m.get_mut("force_n"))
+            .ok_or_else(|| {
+                Error::invalid(
+                    "model",
+                    format!("{} has no muscle.force_n for a force fit", rig.as_str()),
+                )
+            })?;
+        *slot = serde_json::to_value(&f.nominal).expect("polynomials serialise");
+    }
+    Ok(json)
 }
 
 /// Validated rig parameters from JSON; `what` names them in errors.

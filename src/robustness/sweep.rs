@@ -1,8 +1,9 @@
 //! Running the samples: each a complete closed loop, the controller a copy of one design on
 //! the nominal parameters ([`ControllerDesign`], made once per sweep: on the linear axis the
 //! inner tables are not synthesised again per sample) and [`run_closed_loop_streamed`] on the
-//! sample's plant, in parallel on the current rayon pool. A sample whose parameters are invalid, whose run errs, stops early (a divergence) or
-//! panics is a failure with its reason; the sweep goes on.
+//! sample's plant, in parallel on the current rayon pool. A sample whose parameters are
+//! invalid, whose run errs, stops early (a divergence) or panics is a failure with its reason;
+//! the sweep goes on.
 
 use crate::cascade::closed_loop::{run_closed_loop_streamed, ClosedLoopRun};
 use crate::cascade::controller_design::ControllerDesign;

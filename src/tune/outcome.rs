@@ -126,34 +126,45 @@ impl TunedFile {
     }
 }
 
+/// The controller and the tuning of `text` (a tuned file, or any JSON with `controller` and
+/// `parameters`); `what` names the source in errors.
+fn parse(text: &str, what: &str) -> Result<(String, Tuning), Error> {
+    let part: TunedPart = serde_json::from_str(text).map_err(|e| Error::json(what, &e))?;
+    let tuning = Tuning {
+        parameters: part.parameters,
+    };
+    Ok((part.controller, tuning))
+}
+
+/// `tuning` of `tuned_for` when that is `controller`, else an error naming both.
+fn for_controller(
+    (tuned_for, tuning): (String, Tuning),
+    controller: &str,
+    what: &str,
+) -> Result<Tuning, Error> {
+    if tuned_for != controller {
+        return Err(Error::invalid(
+            "tuned",
+            format!("{what} was tuned for {tuned_for}, not {controller}"),
+        ));
+    }
+    Ok(tuning)
+}
+
 /// The tuning in `text` (a tuned file, or any JSON with `controller` and `parameters`) for
 /// `controller`; `what` names the source in errors. A file tuned for another controller is
 /// an error naming both.
 pub fn tuning_from_json(text: &str, controller: &str, what: &str) -> Result<Tuning, Error> {
-    let part: TunedPart = serde_json::from_str(text).map_err(|e| Error::json(what, &e))?;
-    if part.controller != controller {
-        return Err(Error::invalid(
-            "tuned",
-            format!("{what} was tuned for {}, not {controller}", part.controller),
-        ));
-    }
-    Ok(Tuning {
-        parameters: part.parameters,
-    })
+    for_controller(parse(text, what)?, controller, what)
 }
 
 /// The tuning in the file `path` for `controller` ([`tuning_from_json`]).
 pub fn read_tuning(path: &Path, controller: &str) -> Result<Tuning, Error> {
-    let text = std::fs::read_to_string(path).map_err(|e| Error::io(path, e))?;
-    tuning_from_json(&text, controller, &path.display().to_string())
+    for_controller(read_tuned(path)?, controller, &path.display().to_string())
 }
 
 /// The controller the tuned file `path` names, and its tuning.
 pub fn read_tuned(path: &Path) -> Result<(String, Tuning), Error> {
     let text = std::fs::read_to_string(path).map_err(|e| Error::io(path, e))?;
-    let part: TunedPart = serde_json::from_str(&text).map_err(|e| Error::json(path, &e))?;
-    let tuning = Tuning {
-        parameters: part.parameters,
-    };
-    Ok((part.controller, tuning))
+    parse(&text, &path.display().to_string())
 }

@@ -101,6 +101,18 @@ pub struct Candidate {
     pub figures: Option<Figures>,
 }
 
+impl Candidate {
+    /// A candidate whose design or run failed, `why`.
+    fn failed(parameters: BTreeMap<String, f64>, why: String) -> Candidate {
+        Candidate {
+            parameters,
+            cost: FAILED,
+            rejected: Some(why),
+            figures: None,
+        }
+    }
+}
+
 /// Whether the search used its budget.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
 #[serde(rename_all = "kebab-case")]
@@ -163,14 +175,7 @@ impl Evaluate for TuneProblem<'_> {
         .unwrap_or_else(|_| Err(Error::invalid("design", "panicked")));
         let design = match design {
             Ok(d) => d,
-            Err(e) => {
-                return Candidate {
-                    parameters,
-                    cost: FAILED,
-                    rejected: Some(format!("design: {e}")),
-                    figures: None,
-                }
-            }
+            Err(e) => return Candidate::failed(parameters, format!("design: {e}")),
         };
         let mut all = Vec::new();
         for (scenario, options) in self.runs {
@@ -185,12 +190,8 @@ impl Evaluate for TuneProblem<'_> {
                     (_, Some(run)) => all.push(figures_of(&run, scenario)),
                     (row, None) => {
                         let why = row.failure.unwrap_or_else(|| "the run failed".into());
-                        return Candidate {
-                            parameters,
-                            cost: FAILED,
-                            rejected: Some(format!("{}, plant {i}: {why}", scenario.name)),
-                            figures: None,
-                        };
+                        let why = format!("{}, plant {i}: {why}", scenario.name);
+                        return Candidate::failed(parameters, why);
                     }
                 }
             }
