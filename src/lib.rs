@@ -108,6 +108,7 @@ pub mod error;
 pub mod export;
 pub mod figure;
 pub mod fit;
+pub mod identify;
 pub mod interrupt;
 pub mod limits;
 pub mod log;

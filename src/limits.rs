@@ -111,6 +111,16 @@ pub const TUNE_SAMPLES: Limit = Limit {
              thousands of plants",
 };
 
+/// Clamped positions or pressure levels of the static identification experiment
+/// (`crate::identify::StaticExperiment`).
+pub const STATIC_STEPS: Limit = Limit {
+    field: "positions, pressure_levels (static experiment)",
+    max: 1000,
+    unit: "steps",
+    reason: "a clamped sweep is set by hand or by a slow fixture; a million points is a typing \
+             error, not an experiment (1000 x 1000 x 2 muscles is already 2 million rows)",
+};
+
 /// Moves of a reference (rows of a reference CSV, waypoints of a waypoint file).
 pub const MOVES: Limit = Limit {
     field: "moves (--reference rows, waypoints)",
@@ -186,6 +196,7 @@ pub const LIMITS: &[Limit] = &[
     HALF_WINDOW,
     TUNE_BUDGET,
     TUNE_SAMPLES,
+    STATIC_STEPS,
 ];
 
 /// Every bound of pamkit, by crate: `(crate, bounds)`.

@@ -30,6 +30,8 @@ pub(crate) enum BenchAction {
     /// Time every NMPC solver of the outer loop at several horizons (median against M, the
     /// slope in log M, a log-log plot).
     NmpcScaling(super::bench_scaling::ScalingArgs),
+    /// Time the whole-rig fit (`pamkit fit rig`) on the default experiments' logs.
+    FitRig(super::bench_fit_rig::FitRigBenchArgs),
 }
 
 #[derive(Args, Debug)]
@@ -89,6 +91,7 @@ pub(crate) fn run(action: BenchAction) -> Result<(), Error> {
         BenchAction::Nmpc(args) => nmpc(args),
         BenchAction::Cascade(args) => super::bench_cascade::cascade(args),
         BenchAction::NmpcScaling(args) => super::bench_scaling::scaling(args),
+        BenchAction::FitRig(args) => super::bench_fit_rig::fit_rig(args),
     }
 }
 

@@ -38,6 +38,10 @@ pub(crate) enum FitAction {
     /// dl_m, mdot_kgps; with a valve-command column (role u, default u_v, optional) also the
     /// valve's ISO 6358 conductance C and critical pressure ratio b (seed 001 section 5.2).
     Pressure(Box<FitArgs>),
+    /// The whole linear axis from a dynamic and a static log (pamkit experiment): muscle
+    /// force and volume, polytropic exponent, valve flow, carriage mass and friction, with
+    /// standard errors and a free-run validation; writes a complete rig file.
+    Rig(Box<crate::fit_rig::FitRigArgs>),
     /// Write a fitted model into a rig's parameters (for `pamkit sim --rig-file`).
     Merge(Box<crate::fit_merge::MergeArgs>),
 }
@@ -91,6 +95,7 @@ pub(crate) fn run(action: FitAction) -> Result<(), Error> {
         FitAction::Pma(a) => (FitKind::Pma, a),
         FitAction::Pressure(a) => (FitKind::Pressure, a),
         FitAction::Merge(m) => return crate::fit_merge::run(*m),
+        FitAction::Rig(r) => return crate::fit_rig::run(*r),
     };
     let options = args.kind.options(&args.columns)?;
     options.validate()?;

@@ -21,14 +21,17 @@ macro_rules! say {
 
 mod bench;
 mod bench_cascade;
+mod bench_fit_rig;
 mod bench_scaling;
 mod compare;
 mod demo;
+mod experiment;
 mod export;
 pub(crate) mod fit;
 mod fit_kinds;
 mod fit_log;
 mod fit_merge;
+mod fit_rig;
 mod inspect;
 pub mod plot;
 mod reference;
@@ -73,6 +76,9 @@ enum Command {
         #[command(subcommand)]
         action: fit::FitAction,
     },
+    /// Run an identification experiment on a simulated rig (--rig-file: the true plant):
+    /// the logs `pamkit fit rig` reads (docs/identify-then-control.md).
+    Experiment(experiment::ExperimentArgs),
     /// List the variables of a MAT-file log: names, shapes, classes, which are readable logs.
     Inspect(inspect::InspectArgs),
     /// Run every controller of a scenario: Markdown table, comparison JSON, overlay plot.
@@ -114,6 +120,7 @@ pub fn main() -> ExitCode {
         Command::Eval(args) => synth::run_eval(args),
         Command::Export(args) => export::run(args),
         Command::Fit { action } => fit::run(action),
+        Command::Experiment(args) => experiment::run(args),
         Command::Compare(args) => compare::run(args),
         Command::Inspect(args) => inspect::run(args),
         Command::Robustness(args) => robustness::run(args),

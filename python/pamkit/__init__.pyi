@@ -144,6 +144,30 @@ class Nmpc:
     def settings(self) -> Dict[str, Any]:
         """The settings (as `pamkit bench nmpc --print-settings`)."""
 
+def experiment(
+    kind: str,
+    rig_params: Optional[Mapping[str, Any]] = ...,
+    duration_s: float = ...,
+    sample_time_s: float = ...,
+    differential_bar: float = ...,
+    dither_v: float = ...,
+    seed: int = ...,
+    plan: bool = ...,
+) -> Any:
+    """An identification experiment (`static` or `dynamic`) on the linear axis `rig_params`
+    (the true plant): the log's columns as `pamkit experiment --kind --log` writes them; with
+    `plan=True` (dynamic) the tuple (log, plan)."""
+
+def fit_rig(
+    dynamic: Union[Mapping[str, Any], Sequence[Mapping[str, Any]]],
+    static_log: Optional[Mapping[str, Any]] = ...,
+    mass_kg: Optional[float] = ...,
+    rig_params: Optional[Mapping[str, Any]] = ...,
+    validation_fraction: float = ...,
+    allow_uncertain: bool = ...,
+) -> Tuple[Dict[str, Any], Dict[str, Any]]:
+    """The whole-rig fit of `pamkit fit rig`: (identified rig parameters, report)."""
+
 def merge(
     rig: str, model: Mapping[str, Any], rig_params: Optional[Mapping[str, Any]] = ...
 ) -> Dict[str, Any]:

@@ -2,8 +2,9 @@
 //! the package `pamkit` re-exports it). Every function calls the library: the scenario runs
 //! and fits of `pamkit::api`, the rigs of `pamkit::plant`, the HJB synthesis of `pamkit-hjb`
 //! the seed 001 outer-loop NMPC of `pamkit::control::linear_axis_nmpc`, a fitted dynamic
-//! hysteresis model stepped and inverted (`pamkit_identification::dynamic`), and the tunes of
-//! `pamkit::api::tune`.
+//! hysteresis model stepped and inverted (`pamkit_identification::dynamic`), the tunes of
+//! `pamkit::api::tune`, and the identification experiments and whole-rig fit of
+//! `pamkit::identify`.
 //!
 //! Errors: a `pamkit::Error` becomes `pamkit.PamkitError` (a `ValueError`) with the message
 //! the command line prints after `error: `; a panic is caught at the boundary and raised as
@@ -14,6 +15,7 @@ mod compare;
 mod convert;
 mod hjb;
 mod hysteresis;
+mod identify;
 mod nmpc;
 mod run;
 mod tune;
@@ -39,6 +41,8 @@ fn _native(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_function(wrap_pyfunction!(tune::tunables, m)?)?;
     m.add_function(wrap_pyfunction!(run::fit, m)?)?;
     m.add_function(wrap_pyfunction!(run::merge, m)?)?;
+    m.add_function(wrap_pyfunction!(identify::experiment, m)?)?;
+    m.add_function(wrap_pyfunction!(identify::fit_rig, m)?)?;
     m.add_function(wrap_pyfunction!(hjb::synth_hjb, m)?)?;
     m.add_class::<hjb::Law>()?;
     m.add_class::<nmpc::Nmpc>()?;

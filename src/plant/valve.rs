@@ -122,6 +122,53 @@ impl ValveParams {
         }
     }
 
+    /// `psi(r)` and its derivative in the critical ratio, `dpsi/db`, for `0 <= r <= 1`.
+    pub fn psi_db(&self, r: f64) -> (f64, f64) {
+        let b = self.critical_pressure_ratio;
+        let rl = self.laminar_pressure_ratio;
+        // On the elliptic stretch: s = (r - b)/(1 - b), ds/db = (r - 1)/(1 - b)^2.
+        let elliptic = |r: f64| {
+            let s = (r - b) / (1.0 - b);
+            let root = (1.0 - s * s).sqrt();
+            (root, -s * (r - 1.0) / ((1.0 - b) * (1.0 - b) * root))
+        };
+        if r <= b {
+            (1.0, 0.0)
+        } else if r < rl {
+            elliptic(r)
+        } else {
+            let (psi_l, dpsi_l) = elliptic(rl);
+            let w = (1.0 - r) / (1.0 - rl);
+            (psi_l * w, dpsi_l * w)
+        }
+    }
+
+    /// The mass flow into a chamber at absolute pressure `p_pa` for command `u_v` per unit
+    /// conductance, `G = mdot / C` (Pa), and `dG/db`: for a fixed critical ratio the flow is
+    /// linear in `C`, which is how a log determines both (`crate::identify::pressure_fit`).
+    pub fn unit_flow_db(&self, u_v: f64, p_pa: f64) -> (f64, f64) {
+        let (scale, r) = self.flow_geometry(u_v, p_pa);
+        let (psi, dpsi) = self.psi_db(r);
+        (scale * psi, scale * dpsi)
+    }
+
+    /// What of the flow does not depend on the critical ratio: `G = scale psi(r)`, with the
+    /// signed opening times the upstream pressure as `scale` (Pa) and the pressure ratio `r`
+    /// across the orifice.
+    pub fn flow_geometry(&self, u_v: f64, p_pa: f64) -> (f64, f64) {
+        let s = ((u_v - self.neutral_v) / self.full_scale_v).clamp(-1.0, 1.0);
+        let (p1, p2) = if s >= 0.0 {
+            (self.supply_pa, p_pa)
+        } else {
+            (p_pa, self.exhaust_pa)
+        };
+        if p1 >= p2 {
+            (s * p1, p2 / p1)
+        } else {
+            (-s * p2, p1 / p2)
+        }
+    }
+
     fn psi_generic<T: Scalar>(&self, r: T) -> T {
         let b = self.critical_pressure_ratio;
         let rl = self.laminar_pressure_ratio;
@@ -334,6 +381,38 @@ mod tests {
             assert_relative_eq!(fp.mdot, du.re, max_relative = 1e-14);
             assert_relative_eq!(fp.d_u, du.eps, max_relative = 1e-12);
             assert_relative_eq!(fp.d_p, dp.eps, max_relative = 1e-10, epsilon = 1e-16);
+        }
+    }
+
+    #[test]
+    fn unit_flow_is_the_flow_per_conductance_and_its_b_derivative_matches_differences() {
+        let params = ValveParams::default();
+        let v = valve();
+        for &(u, p) in &[
+            (7.3, 3.2e5),
+            (6.0, 6.999e5),
+            (3.1, 4.4e5),
+            (1.0, 1.5e5),
+            (9.0, 1.2e5),
+        ] {
+            let (g, dg) = params.unit_flow_db(u, p);
+            assert_relative_eq!(
+                g * params.conductance(),
+                v.mass_flow(u, p),
+                max_relative = 1e-12
+            );
+            let h = 1e-6;
+            let at = |b: f64| {
+                ValveParams {
+                    critical_pressure_ratio: b,
+                    ..params
+                }
+                .unit_flow_db(u, p)
+                .0
+            };
+            let b = params.critical_pressure_ratio;
+            let fd = (at(b + h) - at(b - h)) / (2.0 * h);
+            assert_relative_eq!(dg, fd, max_relative = 1e-6, epsilon = 1e-3);
         }
     }
 
