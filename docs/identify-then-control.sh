@@ -4,7 +4,7 @@
 # from the embedded rig), each identified from `pamkit experiment` logs with `pamkit fit rig`,
 # then the seed001-mismatch cascade run on it designed three ways.
 # Usage: bash docs/identify-then-control.sh [path/to/pamkit]   (from the repository root;
-# about 1 min on 2 cores with the release binary; needs python3 for the tables).
+# 25 s on 2 cores with the release binary; needs python3 for the tables).
 set -euo pipefail
 PAMKIT=${1:-target/release/pamkit}
 OUT=docs/identify-then-control

@@ -312,3 +312,59 @@ fn a_log_that_does_not_excite_a_parameter_is_refused_naming_it() {
     let e = fit_error(default_log(6.0, |_| {}));
     assert!(e.contains("at least 5 s"), "{e}");
 }
+
+#[test]
+fn a_friction_near_zero_is_written_as_zero_not_refused() {
+    // Regression: a Coulomb level fitted slightly negative was clamped to zero with a warning,
+    // and then refused because its standard error exceeds 20 % of a value near zero.
+    let mut truth = hidden_rig();
+    truth.friction.coulomb = 0.0;
+    let fit = identify(&truth);
+    assert!(
+        fit.params.friction.coulomb < 0.3,
+        "{}",
+        fit.params.friction.coulomb
+    );
+    assert!(relative(fit.params.carriage_mass_kg, truth.carriage_mass_kg) < 0.05);
+}
+
+#[test]
+fn logs_that_do_not_fit_the_rig_are_refused_naming_the_line() {
+    let (dynamic, stat) = experiments(&LinearAxisParams::default(), 3);
+    let fit = |d: DynamicLog, settings: RigFitSettings| {
+        fit_linear_axis(&LinearAxisParams::default(), &[d], Some(&stat), &settings)
+            .unwrap_err()
+            .to_string()
+    };
+    // A gauge log read where the muscle vents to the atmosphere.
+    let mut gauge = dynamic.clone();
+    gauge.p_pa[0][100] = 0.02e5;
+    let e = fit(gauge, RigFitSettings::default());
+    assert!(
+        e.contains("gauge pressure") && e.contains("line 102"),
+        "{e}"
+    );
+    let mut outside = dynamic.clone();
+    outside.x_m[500] = 0.5;
+    let e = fit(outside, RigFitSettings::default());
+    assert!(
+        e.contains("line 502") && e.contains("max_contraction_m"),
+        "{e}"
+    );
+    let mut command = dynamic.clone();
+    command.u_v[1][7] = 12.0;
+    let e = fit(command, RigFitSettings::default());
+    assert!(e.contains("u_r_v = 12 V") && e.contains("line 9"), "{e}");
+    // A held-out part too short for the free run's filter.
+    let e = fit(
+        dynamic,
+        RigFitSettings {
+            validation_fraction: 1e-5,
+            ..RigFitSettings::default()
+        },
+    );
+    assert!(
+        e.contains("validation_fraction") && e.contains("fewer than its 21"),
+        "{e}"
+    );
+}

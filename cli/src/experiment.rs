@@ -2,6 +2,7 @@
 //! rig (the "true" plant of `--rig-file`), written as the logs `pamkit fit rig` reads, and the
 //! dynamic experiment's references as a plan to play on a real rig.
 
+use crate::plot::check_distinct_outputs;
 use crate::sim::progress_bar;
 use clap::{Args, ValueEnum};
 use pamkit::error::Error;
@@ -47,9 +48,15 @@ pub(crate) struct ExperimentArgs {
     /// Static: clamped carriage positions, evenly over the stroke 0.02-0.29 m.
     #[arg(long, default_value_t = 12)]
     positions: usize,
-    /// Static: pressure levels, evenly over 0-6 bar gauge.
+    /// Static: pressure levels, evenly over 0 to --max-gauge-bar.
     #[arg(long, default_value_t = 13)]
     pressure_levels: usize,
+    /// Static: first and last clamped position, m (inside the rig's [0, max_contraction_m]).
+    #[arg(long, value_name = "LO:HI", default_value = "0.02:0.29", value_parser = parse_range)]
+    stroke_m: (f64, f64),
+    /// Static: highest gauge pressure of the steps, bar (at most the rig's maximum).
+    #[arg(long, value_name = "BAR", default_value_t = 6.0)]
+    max_gauge_bar: f64,
     /// Seed of the excitation and of the instruments' noise.
     #[arg(long, default_value_t = 1)]
     seed: u64,
@@ -63,6 +70,9 @@ pub(crate) struct ExperimentArgs {
 
 pub(crate) fn run(args: ExperimentArgs) -> Result<(), Error> {
     let rig: RigName = args.rig.parse()?;
+    if let Some(plan) = &args.plan {
+        check_distinct_outputs(&[("--log", args.log.as_path()), ("--plan", plan.as_path())])?;
+    }
     let params = match &args.rig_file {
         Some(path) => RigParams::from_file(rig, path)?,
         None => RigParams::default_for(rig),
@@ -90,7 +100,8 @@ pub(crate) fn run(args: ExperimentArgs) -> Result<(), Error> {
                 seed: args.seed,
                 positions: args.positions,
                 pressure_levels: args.pressure_levels,
-                ..StaticExperiment::default()
+                stroke_m: args.stroke_m,
+                max_gauge_bar: args.max_gauge_bar,
             };
             let log = experiment.run(&axis)?;
             log.write_csv(&args.log)?;
@@ -140,4 +151,17 @@ pub(crate) fn run(args: ExperimentArgs) -> Result<(), Error> {
     }
     say!("wrote {}", args.log.display());
     Ok(())
+}
+
+/// `LO:HI` as two numbers.
+fn parse_range(text: &str) -> Result<(f64, f64), String> {
+    let (a, b) = text
+        .split_once(':')
+        .ok_or_else(|| format!("`{text}`: expected LO:HI, e.g. 0.02:0.29"))?;
+    let number = |s: &str| {
+        s.trim()
+            .parse::<f64>()
+            .map_err(|e| format!("`{s}` in `{text}`: {e}"))
+    };
+    Ok((number(a)?, number(b)?))
 }

@@ -3,7 +3,7 @@
 //! what was kept and why, the free-run validation) and a plot of the free run.
 
 use crate::fit_log::sources;
-use crate::plot::plot_xy;
+use crate::plot::{check_distinct_outputs, check_plot_path, plot_xy};
 use clap::Args;
 use pamkit::error::Error;
 use pamkit::figure::{XySeries, XyStyle};
@@ -59,6 +59,22 @@ pub(crate) struct FitRigArgs {
 
 pub(crate) fn run(args: FitRigArgs) -> Result<(), Error> {
     let rig: RigName = args.rig.parse()?;
+    // Every output checked before anything is fitted or written.
+    let mut outputs = vec![
+        ("--out", args.out.as_path()),
+        ("--report", args.report.as_path()),
+    ];
+    if let Some(plot) = &args.plot {
+        check_plot_path(plot)?;
+        if args.validation_fraction == 0.0 {
+            return Err(Error::invalid(
+                "--plot",
+                "draws the free-run validation, and --validation-fraction 0 holds none out",
+            ));
+        }
+        outputs.push(("--plot", plot.as_path()));
+    }
+    check_distinct_outputs(&outputs)?;
     let base = match &args.rig_file {
         Some(path) => RigParams::from_file(rig, path)?,
         None => RigParams::default_for(rig),
@@ -116,10 +132,15 @@ pub(crate) fn run(args: FitRigArgs) -> Result<(), Error> {
         .iter()
         .filter(|p| !p.name.starts_with("muscle."))
     {
+        // Six significant digits whatever the magnitude (a conductance is about 3e-8).
+        let value = if p.value != 0.0 && p.value.abs() < 1e-3 {
+            format!("{:.5e}", p.value)
+        } else {
+            format!("{:.6}", p.value)
+        };
         say!(
-            "| {} | {:.6} | {:.2e} | {} |",
+            "| {} | {value} | {:.2e} | {} |",
             p.name,
-            p.value,
             p.std_error,
             p.unit
         );
@@ -150,12 +171,17 @@ pub(crate) fn run(args: FitRigArgs) -> Result<(), Error> {
         );
     }
     say!("wrote {} and {}", args.out.display(), args.report.display());
-    if let (Some(plot), Some((v, log))) =
-        (&args.plot, report.validation.first().zip(dynamic.first()))
-    {
+    if let Some(plot) = &args.plot {
+        let Some(v) = report.validation.first() else {
+            return Err(Error::invalid(
+                "--plot",
+                "the fit made no free-run validation",
+            ));
+        };
+        let log = &dynamic[v.log_index];
         // The first 5 s of the held-out part: long enough for a few excitation steps,
         // short enough that the two curves can be told apart.
-        let cut = log.len() - v.samples;
+        let cut = v.first_sample;
         let shown = v.samples.min((5.0 / log.dt).round() as usize);
         let t0 = cut as f64 * log.dt;
         let series = |label: &str, x: &[f64], style| XySeries {

@@ -79,10 +79,46 @@ trait Figure {
     fn draw<DB: DrawingBackend>(&self, root: &DrawingArea<DB, Shift>) -> Result<(), String>;
 }
 
+/// Checks that `path` names a plot pamkit can draw (.png or .svg), before anything is
+/// computed or written.
+pub fn check_plot_path(path: &Path) -> Result<(), Error> {
+    let ext = path
+        .extension()
+        .and_then(|e| e.to_str())
+        .map(str::to_ascii_lowercase);
+    match ext.as_deref() {
+        Some("png" | "svg") => Ok(()),
+        _ => Err(Error::Plot {
+            path: path.to_path_buf(),
+            message: "the file name must end in .png or .svg".into(),
+        }),
+    }
+}
+
+/// Checks that the output files `outputs` (flag, path) are pairwise different, so that no
+/// output overwrites another.
+pub fn check_distinct_outputs(outputs: &[(&str, &Path)]) -> Result<(), Error> {
+    for (i, (a, pa)) in outputs.iter().enumerate() {
+        for (b, pb) in &outputs[i + 1..] {
+            if pa == pb && !pamkit::table::is_device(pa) {
+                return Err(Error::invalid(
+                    *b,
+                    format!(
+                        "is the same file as {a} ({}): one would overwrite the other",
+                        pa.display()
+                    ),
+                ));
+            }
+        }
+    }
+    Ok(())
+}
+
 /// Renders `figure` into `path` (.png or .svg) through a temporary file renamed into place
 /// when complete.
 fn render(figure: &impl Figure, path: &Path) -> Result<(), Error> {
     register_font();
+    check_plot_path(path)?;
     let plot_err = |message: String| Error::Plot {
         path: path.to_path_buf(),
         message,

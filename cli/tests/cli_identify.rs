@@ -183,3 +183,89 @@ fn a_fit_that_cannot_determine_the_rig_says_what_is_missing_and_writes_no_file()
     assert_clean_failure(&o, &["--plan"]);
     assert!(!p("x.csv").exists());
 }
+
+#[test]
+fn outputs_are_checked_before_anything_is_written_and_the_plot_follows_its_log() {
+    let dir = tempfile::tempdir().unwrap();
+    let p = |name: &str| dir.path().join(name);
+    for (name, seconds) in [("short.csv", "12"), ("long.csv", "30")] {
+        let o = pamkit(&[
+            "experiment",
+            "--kind",
+            "dynamic",
+            "--duration",
+            seconds,
+            "--log",
+            s(&p(name)),
+        ]);
+        assert!(o.status.success(), "{}", stderr(&o));
+    }
+    let o = pamkit(&[
+        "experiment",
+        "--kind",
+        "static",
+        "--log",
+        s(&p("static.csv")),
+    ]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    let (out, report) = (p("out.json"), p("r.json"));
+    let (short, long, stat) = (p("short.csv"), p("long.csv"), p("static.csv"));
+    let fit = |extra: &[&str]| {
+        let mut args = vec![
+            "fit",
+            "rig",
+            "--log",
+            s(&short),
+            "--log",
+            s(&long),
+            "--static",
+            s(&stat),
+            "--out",
+            s(&out),
+            "--report",
+            s(&report),
+        ];
+        args.extend_from_slice(extra);
+        pamkit(&args)
+    };
+    // Regression: a plot of an unknown format failed after the rig file and report were
+    // written; --out equal to --report overwrote the rig file.
+    let o = fit(&["--plot", s(&p("fit.jpg"))]);
+    assert_clean_failure(&o, &["fit.jpg", ".png or .svg"]);
+    assert!(!out.exists() && !report.exists());
+    let o = pamkit(&[
+        "fit",
+        "rig",
+        "--log",
+        s(&p("long.csv")),
+        "--static",
+        s(&p("static.csv")),
+        "--out",
+        s(&out),
+        "--report",
+        s(&out),
+    ]);
+    assert_clean_failure(&o, &["--report", "same file as --out"]);
+    assert!(!out.exists());
+    let o = pamkit(&[
+        "experiment",
+        "--kind",
+        "dynamic",
+        "--duration",
+        "6",
+        "--log",
+        s(&p("x.csv")),
+        "--plan",
+        s(&p("x.csv")),
+    ]);
+    assert_clean_failure(&o, &["--plan", "same file as --log"]);
+    // Regression: the plot paired the first validation with the first log, whatever their
+    // lengths; two logs of 12 and 30 s now plot the first log's held-out part.
+    let o = fit(&["--plot", s(&p("fit.png"))]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    let r = read(&report);
+    assert_eq!(r["validation"][0]["log_index"], 0);
+    assert_eq!(r["validation"][0]["first_sample"], 9000);
+    assert_eq!(r["validation"][1]["first_sample"], 22500);
+    assert!(std::fs::metadata(p("fit.png")).unwrap().len() > 10_000);
+}

@@ -140,6 +140,16 @@ impl DynamicExperiment {
         ] {
             require_range(f, r)?;
         }
+        let (g_lo, g_hi) = self.guard_m;
+        if !(0.0 <= g_lo && g_hi <= rig.max_contraction_m) {
+            return Err(Error::invalid(
+                "guard_m",
+                format!(
+                    "({g_lo}, {g_hi}) m must lie inside the stroke [0, max_contraction_m = {}] m",
+                    rig.max_contraction_m
+                ),
+            ));
+        }
         let (lo, hi) = self.mean_pressure_bar;
         if lo * 1e5 < rig.pressure_min_pa || hi * 1e5 > rig.pressure_max_pa {
             return Err(Error::invalid(

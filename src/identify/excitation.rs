@@ -6,7 +6,7 @@
 //!   random 0.2-1.0 s. A step of differential pressure is a step of net force on the carriage;
 //!   the muscles' stiffness makes the axis a lightly damped oscillator (about 2 Hz on the
 //!   default rig), so each step rings with accelerations of several m/s^2 and velocities of
-//!   both signs up to about 0.5 m/s: the content the mass, viscous and Coulomb fits need. The
+//!   both signs up to 0.5-0.9 m/s: the content the mass, viscous and Coulomb fits need. The
 //!   holds are shorter than the ringing decays so that the velocity rarely dwells at zero.
 //! - **mean pressure** `p_m(t)`: levels uniform in `[p_lo, p_hi]`, each held 2-5 s. It moves
 //!   the operating point of the force and volume characteristics and the pressure ratios

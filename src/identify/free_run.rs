@@ -21,6 +21,10 @@ use serde::Serialize;
 pub struct FreeRun {
     /// The log validated on.
     pub log: String,
+    /// Its index among the fit's dynamic logs.
+    pub log_index: usize,
+    /// The first held-out sample, counted in that log.
+    pub first_sample: usize,
     /// Samples and their span, s.
     pub samples: usize,
     /// Duration, s.
@@ -40,8 +44,17 @@ pub struct FreeRun {
     pub x_sim_m: Vec<f64>,
 }
 
-/// Simulates `params` along `log` (module docs).
-pub fn free_run(params: &LinearAxisParams, log: &DynamicLog) -> Result<FreeRun, Error> {
+/// Fewest samples a free run is scored on: the 21 of the initial state's filter
+/// ([`MotionSignals`] with a half window of 10).
+pub const MIN_FREE_RUN_SAMPLES: usize = 21;
+
+/// Simulates `params` along `log`, samples `first_sample..` of the dynamic log `log_index`
+/// (module docs).
+pub fn free_run(
+    params: &LinearAxisParams,
+    log: &DynamicLog,
+    (log_index, first_sample): (usize, usize),
+) -> Result<FreeRun, Error> {
     let mut drive = params.build()?;
     let signals = MotionSignals::new(log, 10)?;
     let options = SimOptions {
@@ -87,6 +100,8 @@ pub fn free_run(params: &LinearAxisParams, log: &DynamicLog) -> Result<FreeRun, 
     let mr = metric(&log.p_pa[1], &sim[2])?;
     Ok(FreeRun {
         log: log.label.clone(),
+        log_index,
+        first_sample,
         samples: n,
         duration_s: log.duration_s(),
         x_fit_percent: mx.fit_percent,

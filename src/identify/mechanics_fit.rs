@@ -34,6 +34,10 @@ pub const MIN_ACCELERATION_MPS2: f64 = 0.1;
 /// smoothing velocity, where the Coulomb part has reached its level).
 pub const MIN_SPEED_MPS: f64 = 0.02;
 
+/// Fewest rows per unknown: 10 (with fewer the residual's variance, and so every standard
+/// error, rests on a handful of degrees of freedom).
+pub const MIN_ROWS_PER_UNKNOWN: usize = 10;
+
 /// Smoothed motion and pressures of one log.
 #[derive(Clone, Debug)]
 pub struct MotionSignals {
@@ -172,6 +176,17 @@ pub fn fit_mechanics(
     } else {
         4
     };
+    if y.len() < MIN_ROWS_PER_UNKNOWN * q {
+        return Err(Error::invalid(
+            "carriage mass and friction",
+            format!(
+                "the logs give {} rows of one filter window each for {q} unknowns; at least \
+                 {} are needed (a longer log, or a faster sample rate)",
+                y.len(),
+                MIN_ROWS_PER_UNKNOWN * q
+            ),
+        ));
+    }
     let design = Mat::<f64>::from_fn(y.len(), q, |i, j| phi[i][j]);
     let ls = least_squares(design.as_ref(), &y, None, &LsSettings::default())
         .map_err(|e| Error::invalid("carriage mass and friction", e.to_string()))?;

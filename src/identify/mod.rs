@@ -15,12 +15,15 @@ pub mod excitation;
 pub mod free_run;
 pub mod instruments;
 pub mod mechanics_fit;
+pub mod muscle_fit;
 pub mod pressure_fit;
 pub mod rig_fit;
 pub mod rig_logs;
+pub mod rig_report;
 pub mod static_experiment;
 
 pub use dynamic_experiment::{DynamicExperiment, DynamicRun};
-pub use rig_fit::{fit_linear_axis, RigFit, RigFitReport, RigFitSettings};
+pub use rig_fit::{fit_linear_axis, RigFit, RigFitSettings};
 pub use rig_logs::{DynamicLog, StaticLog};
+pub use rig_report::RigFitReport;
 pub use static_experiment::StaticExperiment;

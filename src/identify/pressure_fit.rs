@@ -20,7 +20,15 @@
 //! Rows: the log's sample intervals, where the command is held (a zero-order hold) and
 //! `p' = (p_(k+1) - p_k) / dt` is the exact mean rate, averaged in blocks of `block` intervals
 //! (each block one row). The average acts on both sides alike, so it loses nothing of the
-//! model and divides the pressure sensors' noise on `p'` by `sqrt(block)`.
+//! model. The mean rate of a block telescopes to `(p_end - p_start) / (block dt)`, dividing
+//! the pressure sensors' noise on it by `block`. Neighbouring blocks share their end sample,
+//! so the noise's part of their residuals is negatively correlated (about -0.5) and largely
+//! cancels over the log: the estimates are more precise than the white-residual standard
+//! errors say (on the six rigs of `docs/identify-then-control.md` the exponent's error is at
+//! most a third of its standard error), which makes those errors conservative. Leaving a sample
+//! out between blocks would make the residuals independent, at the price of that
+//! cancellation: tried, it spread the exponent's error over -2.4 to +0.1 % where contiguous
+//! blocks give +0.1 to +0.4 %.
 //!
 //! Identifiability: scaling the volume and `C` together leaves every pressure rate unchanged,
 //! so the volume must come from the static log (or be assumed); the exponent is told apart
@@ -158,9 +166,15 @@ pub fn fit_pressure(
             ),
         ));
     }
+    // Over 20 samples, so that a one-count jitter of the encoder (10 mm/s from one sample to
+    // the next at 1 kHz) does not count as motion.
     let peak_rate = logs
         .iter()
-        .flat_map(|l| l.x_m.windows(2).map(move |w| ((w[1] - w[0]) / l.dt).abs()))
+        .flat_map(|l| {
+            l.x_m
+                .windows(21)
+                .map(move |w| ((w[20] - w[0]) / (20.0 * l.dt)).abs())
+        })
         .fold(0.0f64, f64::max);
     if peak_rate < MIN_CONTRACTION_RATE_MPS {
         return Err(Error::invalid(
@@ -252,11 +266,19 @@ pub fn fit_pressure(
         ..*valve
     }
     .conductance();
-    let se_c = var_c.max(0.0).sqrt();
+    // A variance that comes out negative (cancellation) or NaN is no evidence: infinite.
+    let se = |var: f64| {
+        if var >= 0.0 {
+            var.sqrt()
+        } else {
+            f64::INFINITY
+        }
+    };
+    let se_c = se(var_c);
     Ok(PressureFit {
-        exponent: (n, cov[(1, 1)].max(0.0).sqrt()),
+        exponent: (n, se(cov[(1, 1)])),
         conductance: (c, se_c),
-        critical_ratio: (b, cov[(2, 2)].max(0.0).sqrt()),
+        critical_ratio: (b, se(cov[(2, 2)])),
         // The nominal flow's error also carries b's (through psi at the ISO point); C's
         // dominates and is what is given.
         nominal_flow_l_per_min: (c / per_l_per_min, se_c / per_l_per_min),

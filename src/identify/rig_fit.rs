@@ -29,15 +29,16 @@
 //!   (below what the encoder resolves), the pressure limits and the initial state.
 
 use crate::error::Error;
-use crate::identify::free_run::{free_run, FreeRun};
+use crate::identify::free_run::{free_run, MIN_FREE_RUN_SAMPLES};
 use crate::identify::mechanics_fit::{fit_mechanics, MechanicsCase, MotionSignals};
+use crate::identify::muscle_fit::fit_static;
 use crate::identify::pressure_fit::fit_pressure;
 use crate::identify::rig_logs::{DynamicLog, StaticLog};
+use crate::identify::rig_report::{
+    check_uncertainty, kept_from_base, param, KeptParameter, RigFitReport,
+};
 use crate::plant::linear_axis::LinearAxisParams;
-use crate::plant::muscle::{Muscle, MuscleParams};
-use pamkit_identification::force::{fit_force, ForceForm};
-use pamkit_identification::volume::fit_volume_product;
-use pamkit_identification::LsSettings;
+use crate::plant::muscle::Muscle;
 use serde::{Deserialize, Serialize};
 
 /// Settings of [`fit_linear_axis`].
@@ -56,7 +57,8 @@ pub struct RigFitSettings {
     pub flow_block: usize,
     /// Largest standard error, relative to the value, of a parameter written into the rig:
     /// 0.2. A parameter known to worse than 20 % is not identified; the fit stops and names
-    /// it (the default experiments give at most 2 %).
+    /// it (the default experiments give at most 10 %, the critical ratio's on
+    /// `docs/identify-then-control.md`'s rigs).
     pub max_relative_std_error: f64,
     /// Write the rig even when a parameter exceeds `max_relative_std_error` (each named in
     /// the warnings): false.
@@ -79,55 +81,6 @@ impl Default for RigFitSettings {
 /// Shortest fitting part of a dynamic log, s: 5 (a few steps of the excitation).
 pub const MIN_FIT_DURATION_S: f64 = 5.0;
 
-/// Force below which a static sample counts as a slack muscle, N: three times the load cell's
-/// noise ([`crate::identify::instruments::LOAD_CELL_NOISE_N`]).
-pub const SLACK_THRESHOLD_N: f64 = 3.0 * crate::identify::instruments::LOAD_CELL_NOISE_N;
-
-/// One identified parameter.
-#[derive(Clone, Debug, PartialEq, Serialize)]
-pub struct FittedParameter {
-    /// Rig-file field (or a report-only quantity).
-    pub name: String,
-    /// Value.
-    pub value: f64,
-    /// Standard error (white-residual least squares).
-    pub std_error: f64,
-    /// Unit.
-    pub unit: String,
-    /// The log and fit it comes from.
-    pub from: String,
-}
-
-/// A parameter the logs did not determine.
-#[derive(Clone, Debug, PartialEq, Serialize)]
-pub struct KeptParameter {
-    /// Rig-file field.
-    pub name: String,
-    /// Why it is not fitted.
-    pub why: String,
-}
-
-/// The report of a whole-rig fit.
-#[derive(Clone, Debug, PartialEq, Serialize)]
-pub struct RigFitReport {
-    /// The rig.
-    pub rig: String,
-    /// Fitted parameters.
-    pub parameters: Vec<FittedParameter>,
-    /// Parameters kept from the base rig, with the reason.
-    pub kept_from_base: Vec<KeptParameter>,
-    /// What the logs could and could not tell apart (module docs).
-    pub identifiability: Vec<String>,
-    /// Warnings.
-    pub warnings: Vec<String>,
-    /// RMS residuals of the static fits: force (N) and volume (m^3).
-    pub static_rmse: Option<(f64, f64)>,
-    /// Fit % of the pressure fit's block-mean rates.
-    pub pressure_rate_fit_percent: f64,
-    /// Free-run validation, one per dynamic log.
-    pub validation: Vec<FreeRun>,
-}
-
 /// An identified rig.
 #[derive(Clone, Debug)]
 pub struct RigFit {
@@ -135,86 +88,6 @@ pub struct RigFit {
     pub params: LinearAxisParams,
     /// The report.
     pub report: RigFitReport,
-}
-
-fn param(name: &str, (value, std_error): (f64, f64), unit: &str, from: &str) -> FittedParameter {
-    FittedParameter {
-        name: name.into(),
-        value,
-        std_error,
-        unit: unit.into(),
-        from: from.into(),
-    }
-}
-
-/// The static fits.
-struct StaticFit {
-    /// The muscle with the fitted force and volume.
-    muscle: MuscleParams,
-    /// RMS residuals of force (N) and volume (m^3).
-    rmse: (f64, f64),
-    /// Their coefficients.
-    parameters: Vec<FittedParameter>,
-}
-
-/// The static fits of `log`, on the base muscle's nominal length.
-fn fit_static(base: &MuscleParams, log: &StaticLog) -> Result<StaticFit, Error> {
-    let label = |e: pamkit_identification::FitError, what: &str| {
-        Error::invalid(format!("{}: {what}", log.label), e.to_string())
-    };
-    let form = ForceForm::default();
-    // A slack muscle reads the load cell's noise about zero; its samples say nothing about the
-    // polynomial (which is negative there). They are left out below three noise deviations,
-    // and then, of what is left, where the first fit's polynomial is not positive (a slack
-    // sample's noise can exceed three deviations: 0.13 % of them do).
-    let fit_on = |keep: &dyn Fn(usize) -> bool| {
-        let rows: Vec<usize> = (0..log.force_n.len()).filter(|&i| keep(i)).collect();
-        let pick = |v: &[f64]| rows.iter().map(|&i| v[i]).collect::<Vec<f64>>();
-        fit_force(
-            &pick(&log.dl_m),
-            &pick(&log.p_gauge_pa),
-            &pick(&log.force_n),
-            form,
-            &LsSettings::default(),
-        )
-        .map_err(|e| label(e, "muscle force"))
-    };
-    let pulling = |i: usize| log.force_n[i] > SLACK_THRESHOLD_N;
-    let first = fit_on(&pulling)?;
-    let force =
-        fit_on(&|i| pulling(i) && first.poly.eval(&[log.dl_m[i], log.p_gauge_pa[i]]) > 0.0)?;
-    let volume = fit_volume_product(&log.dl_m, &log.p_gauge_pa, &log.volume_m3, 3, 1)
-        .map_err(|e| label(e, "muscle volume"))?;
-    let from = format!("{} (static)", log.label);
-    let mut parameters: Vec<FittedParameter> = form
-        .names()
-        .iter()
-        .zip(force.ls.theta.iter().zip(&force.ls.std_errors))
-        .map(|(n, (&v, &s))| param(&format!("muscle.force_n[{n}]"), (v, s), "N", &from))
-        .collect();
-    let vnames = ["a_0", "a_1", "a_2", "a_3", "b_1"];
-    parameters.extend(
-        vnames
-            .iter()
-            .zip(volume.ls.theta.iter().zip(&volume.ls.std_errors))
-            .map(|(n, (&v, &s))| {
-                param(
-                    &format!("muscle.volume_m3[{n}]"),
-                    (v, s),
-                    "m^3, per m^j, per Pa",
-                    &from,
-                )
-            }),
-    );
-    Ok(StaticFit {
-        muscle: MuscleParams {
-            nominal_length_m: base.nominal_length_m,
-            force_n: force.poly,
-            volume_m3: volume.poly,
-        },
-        rmse: (force.metrics.rmse, volume.metrics.rmse),
-        parameters,
-    })
 }
 
 /// Fits the linear axis (module docs) to `dynamic` logs and an optional `static_log`, keeping
@@ -243,54 +116,12 @@ pub fn fit_linear_axis(
     }
     let mut warnings = Vec::new();
     let mut identifiability = Vec::new();
-    let mut kept: Vec<KeptParameter> = [
-        (
-            "max_contraction_m",
-            "geometry: measured with a rule, not by the logs",
-        ),
-        (
-            "muscle.nominal_length_m",
-            "geometry: measured with a rule, not by the logs",
-        ),
-        (
-            "valve.neutral_v, valve.full_scale_v",
-            "the valve's command range (its datasheet)",
-        ),
-        (
-            "valve.supply_pa, valve.exhaust_pa",
-            "the supply's regulator and the atmosphere",
-        ),
-        (
-            "valve.laminar_pressure_ratio",
-            "shapes the last 0.1 % of pressure drop only",
-        ),
-        (
-            "gas.gas_constant_j_per_kgk, gas.temperature_k",
-            "air and the laboratory",
-        ),
-        (
-            "friction.smoothing_velocity",
-            "below what a 10 um encoder's counts resolve",
-        ),
-        (
-            "pressure_min_pa, pressure_max_pa, initial_*",
-            "limits and start, not dynamics",
-        ),
-        (
-            "disturbance.amplitude, disturbance.frequency_hz",
-            "no periodic load in the logs",
-        ),
-    ]
-    .into_iter()
-    .map(|(name, why)| KeptParameter {
-        name: name.into(),
-        why: why.into(),
-    })
-    .collect();
+    let mut kept = kept_from_base();
     // Fitting and validation parts.
     let mut train = Vec::new();
     let mut hold = Vec::new();
-    for log in dynamic {
+    for (index, log) in dynamic.iter().enumerate() {
+        log.check_against(base)?;
         let cut = ((1.0 - f) * log.len() as f64).round() as usize;
         let part = log.slice(0..cut);
         if part.duration_s() < MIN_FIT_DURATION_S {
@@ -305,9 +136,23 @@ pub fn fit_linear_axis(
             ));
         }
         train.push(part);
-        if cut + 2 < log.len() {
-            hold.push(log.slice(cut..log.len()));
+        if f > 0.0 {
+            if log.len() - cut < MIN_FREE_RUN_SAMPLES {
+                return Err(Error::invalid(
+                    "validation_fraction",
+                    format!(
+                        "{f} of {} leaves {} samples for the free run, fewer than its \
+                         {MIN_FREE_RUN_SAMPLES}: raise it, or 0 for no validation",
+                        log.label,
+                        log.len() - cut
+                    ),
+                ));
+            }
+            hold.push((index, cut, log.slice(cut..log.len())));
         }
+    }
+    if hold.is_empty() {
+        warnings.push("no free-run validation: validation_fraction is 0".into());
     }
     let mut parameters = Vec::new();
     let (muscle_params, static_rmse) = match static_log {
@@ -429,6 +274,17 @@ pub fn fit_linear_axis(
             .find(|p| p.0 == name)
             .map_or(0.0, |p| p.2)
     };
+    if mech.force_scale <= 0.0 {
+        return Err(Error::invalid(
+            "muscle_force_scale",
+            format!(
+                "fitted {:.4}: the motion says the muscles push; check the base rig's force \
+                 and the pressure columns (left and right swapped?)",
+                mech.force_scale
+            ),
+        ));
+    }
+    let mut clamped = Vec::new();
     for (name, value, slot) in [
         (
             "friction.viscous",
@@ -445,6 +301,7 @@ pub fn fit_linear_axis(
             *slot = value;
         } else if value > -2.0 * se(name) {
             *slot = 0.0;
+            clamped.push(name);
             warnings.push(format!(
                 "{name}: fitted {value:.3} (standard error {:.3}), not distinguishable from \
                  zero; written as 0",
@@ -462,35 +319,11 @@ pub fn fit_linear_axis(
             ));
         }
     }
-    // Parameters the logs barely determine: a warning, and past the bound an error naming
-    // each (the muscle's polynomial coefficients are judged by the static fit's residual and
-    // the force offset is expected to be near zero, so neither is held to it).
-    let mut uncertain = Vec::new();
-    for p in &parameters {
-        let rel = p.std_error / p.value.abs();
-        if p.name.starts_with("muscle.") || p.name == "force_offset_n" || rel.is_nan() || rel <= 0.1
-        {
-            continue;
-        }
-        let line = format!(
-            "{}: standard error {:.1} % of the value; the logs barely determine it",
-            p.name,
-            100.0 * rel
-        );
-        if rel > settings.max_relative_std_error {
-            uncertain.push(line.clone());
-        }
-        warnings.push(line);
-    }
-    if !uncertain.is_empty() && !settings.allow_uncertain {
-        return Err(Error::invalid(
-            "identified rig",
-            format!(
-                "{}; lengthen the experiment or excite it more (a larger differential_bar or                  dither_v), or allow it (--allow-uncertain) to write the rig anyway",
-                uncertain.join("; ")
-            ),
-        ));
-    }
+    let floors = [
+        ("friction.viscous", base.friction.viscous),
+        ("friction.coulomb", base.friction.coulomb),
+    ];
+    check_uncertainty(&parameters, (&clamped, &floors), settings, &mut warnings)?;
     params.build().map_err(|e| {
         Error::invalid(
             "identified rig",
@@ -499,7 +332,7 @@ pub fn fit_linear_axis(
     })?;
     let validation = hold
         .iter()
-        .map(|l| free_run(&params, l))
+        .map(|(index, cut, l)| free_run(&params, l, (*index, *cut)))
         .collect::<Result<Vec<_>, Error>>()?;
     Ok(RigFit {
         params,

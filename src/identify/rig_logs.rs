@@ -3,19 +3,26 @@
 //! real rig's with the same columns) and the static log of
 //! [`crate::identify::static_experiment`], from CSV or a MAT-file variable.
 //!
-//! Every check names the file and the line: a time column that is not uniformly spaced, a
-//! pressure outside 0-20 bar absolute, a valve command outside the rig's command range.
+//! Every check names the file and the line (or MAT-file variable and row): a time column that
+//! is not uniformly spaced, a pressure outside 0-20 bar absolute; against the rig
+//! ([`DynamicLog::check_against`]) a position outside the stroke, a valve command outside its
+//! range and a pressure below the atmosphere's (a gauge log).
 
 use crate::error::Error;
 use crate::identify::dynamic_experiment::DYNAMIC_COLUMNS;
 use crate::identify::static_experiment::STATIC_COLUMNS;
 use crate::log::Log;
+use crate::plant::linear_axis::LinearAxisParams;
 use crate::table::{LogSource, Table};
-use std::path::PathBuf;
+use std::path::{Path, PathBuf};
 
 /// Relative tolerance on the spacing of the time column: 1e-6 of the sample time (a logger's
 /// timestamps in seconds printed with nine digits are that exact).
 const TIME_TOLERANCE: f64 = 1e-6;
+
+/// Lowest absolute pressure a muscle log can hold, Pa: 0.8 bar (the exhaust's 1 bar less a
+/// sensor's offset; a gauge log reads 0 at rest).
+const MIN_ABSOLUTE_PA: f64 = 0.8e5;
 
 /// A dynamic log in SI units.
 #[derive(Clone, Debug, PartialEq)]
@@ -32,8 +39,10 @@ pub struct DynamicLog {
     pub p_pa: [Vec<f64>; 2],
     /// Valve commands, V, left then right.
     pub u_v: [Vec<f64>; 2],
-    /// File line of each sample.
+    /// File line of each sample (a MAT-file variable's row).
     pub lines: Vec<usize>,
+    /// The MAT-file variable the log comes from (`None` for CSV).
+    pub variable: Option<String>,
 }
 
 /// A static log.
@@ -51,6 +60,14 @@ pub struct StaticLog {
     pub volume_m3: Vec<f64>,
 }
 
+/// Every column of `log` by name.
+fn columns_of(log: &Log) -> Vec<(String, Vec<f64>)> {
+    log.columns()
+        .iter()
+        .map(|c| (c.clone(), log.column(c).unwrap_or_default()))
+        .collect()
+}
+
 impl DynamicLog {
     /// Reads the columns `t_s, x_m, p_l_bar, p_r_bar, u_l_v, u_r_v` of `source`.
     pub fn read(source: &LogSource) -> Result<DynamicLog, Error> {
@@ -58,22 +75,11 @@ impl DynamicLog {
         DynamicLog::from_table(source.label(), source.path.clone(), &table)
     }
 
-    /// A log produced in memory (by [`crate::identify::DynamicExperiment::run`]).
+    /// A log in memory (from [`crate::identify::DynamicExperiment::run`], or a front end's
+    /// columns), checked as a file's columns are (finite values, units plausible for their
+    /// names, equal lengths).
     pub fn from_log(label: &str, log: &Log) -> Result<DynamicLog, Error> {
-        let columns = DYNAMIC_COLUMNS
-            .iter()
-            .map(|c| {
-                log.column(c)
-                    .ok_or_else(|| Error::invalid(label, format!("the log has no column `{c}`")))
-            })
-            .collect::<Result<Vec<_>, Error>>()?;
-        let table = Table {
-            names: DYNAMIC_COLUMNS.iter().map(|s| s.to_string()).collect(),
-            lines: (2..2 + log.rows()).collect(),
-            columns,
-            variable: None,
-            notes: Vec::new(),
-        };
+        let table = Table::from_columns(Path::new(label), &columns_of(log), &DYNAMIC_COLUMNS)?;
         DynamicLog::from_table(label.to_string(), PathBuf::from(label), &table)
     }
 
@@ -124,9 +130,54 @@ impl DynamicLog {
             p_pa: [bar(2)?, bar(3)?],
             u_v: [table.columns[4].clone(), table.columns[5].clone()],
             lines: table.lines.clone(),
+            variable: table.variable.clone(),
             label,
             path,
         })
+    }
+
+    /// Checks the log against the rig it is fitted for: positions inside `[0, dl_max]`,
+    /// commands inside the valve's range, pressures not below 0.8 bar absolute (a log in
+    /// gauge pressure reads near 0 there), each error naming the line.
+    pub fn check_against(&self, rig: &LinearAxisParams) -> Result<(), Error> {
+        let (lo, hi) = (
+            rig.valve.neutral_v - rig.valve.full_scale_v,
+            rig.valve.neutral_v + rig.valve.full_scale_v,
+        );
+        if let Some(i) = self
+            .x_m
+            .iter()
+            .position(|x| !(0.0..=rig.max_contraction_m).contains(x))
+        {
+            return Err(self.error_at(
+                i,
+                format!(
+                    "x_m = {} m lies outside the stroke [0, {}] m of the rig (max_contraction_m)",
+                    self.x_m[i], rig.max_contraction_m
+                ),
+            ));
+        }
+        for (side, u) in ["u_l_v", "u_r_v"].iter().zip(&self.u_v) {
+            if let Some(i) = u.iter().position(|v| !(lo - 1e-9..=hi + 1e-9).contains(v)) {
+                return Err(self.error_at(
+                    i,
+                    format!("{side} = {} V lies outside the valve's {lo}-{hi} V", u[i]),
+                ));
+            }
+        }
+        for (side, p) in ["p_l_bar", "p_r_bar"].iter().zip(&self.p_pa) {
+            if let Some(i) = p.iter().position(|v| *v < MIN_ABSOLUTE_PA) {
+                return Err(self.error_at(
+                    i,
+                    format!(
+                        "{side} = {} bar is below 0.8 bar absolute: the log looks like gauge \
+                         pressure, and the fit reads absolute",
+                        p[i] * 1e-5
+                    ),
+                ));
+            }
+        }
+        Ok(())
     }
 
     /// Samples.
@@ -155,15 +206,22 @@ impl DynamicLog {
             p_pa: [cut(&self.p_pa[0]), cut(&self.p_pa[1])],
             u_v: [cut(&self.u_v[0]), cut(&self.u_v[1])],
             lines: self.lines[range].to_vec(),
+            variable: self.variable.clone(),
         }
     }
 
-    /// An error about this log at sample `i`.
+    /// An error about this log at sample `i`: its file and line, or MAT-file variable and row.
     pub fn error_at(&self, i: usize, message: String) -> Error {
-        Error::Csv {
-            path: self.path.clone(),
-            line: self.lines.get(i).copied().unwrap_or(1),
-            message,
+        let line = self.lines.get(i).copied().unwrap_or(1);
+        match &self.variable {
+            Some(v) => {
+                crate::table::mat::mat_error(&self.path, Some(v), format!("row {line}: {message}"))
+            }
+            None => Error::Csv {
+                path: self.path.clone(),
+                line,
+                message,
+            },
         }
     }
 }
@@ -175,16 +233,11 @@ impl StaticLog {
         Ok(StaticLog::from_columns(source.label(), &table.columns))
     }
 
-    /// A log produced in memory (by [`crate::identify::StaticExperiment::run`]).
+    /// A log in memory (from [`crate::identify::StaticExperiment::run`], or a front end's
+    /// columns), checked as a file's columns are.
     pub fn from_log(label: &str, log: &Log) -> Result<StaticLog, Error> {
-        let columns = STATIC_COLUMNS[2..]
-            .iter()
-            .map(|c| {
-                log.column(c)
-                    .ok_or_else(|| Error::invalid(label, format!("the log has no column `{c}`")))
-            })
-            .collect::<Result<Vec<_>, Error>>()?;
-        Ok(StaticLog::from_columns(label.to_string(), &columns))
+        let table = Table::from_columns(Path::new(label), &columns_of(log), &STATIC_COLUMNS[2..])?;
+        Ok(StaticLog::from_columns(label.to_string(), &table.columns))
     }
 
     fn from_columns(label: String, c: &[Vec<f64>]) -> StaticLog {
