@@ -115,24 +115,27 @@ fn check<const N: usize, const M: usize, R: ContinuousModel<N, M> + Clone>(
                 um[k][j] -= hfd;
                 let (xp, xm) = (rollout_f64(&up), rollout_f64(&um));
                 let col = k * M + j;
-                let scale: f64 = (0..N)
-                    .map(|r| {
-                        lin.jacobian[r * lin.cols..(r + 1) * lin.cols]
-                            .iter()
-                            .fold(0.0f64, |m, v| m.max(v.abs()))
-                    })
-                    .fold(0.0, f64::max);
                 for r in 0..N {
+                    // The floor is per row: rows in metres and in pascals differ by orders of
+                    // magnitude, and one floor over all rows would excuse any error in the
+                    // small ones.
+                    let row_scale = lin.jacobian[r * lin.cols..(r + 1) * lin.cols]
+                        .iter()
+                        .fold(0.0f64, |m, v| m.max(v.abs()));
                     let ours = lin.jacobian[r * lin.cols + col];
                     let dual = weights[r] * x[r].eps;
                     let fd = weights[r] * (xp[r] - xm[r]) / (2.0 * hfd);
-                    let floor = 1e-10 * scale;
+                    let floor = 1e-10 * row_scale;
                     assert!(
                         (ours - dual).abs() <= 1e-8 * dual.abs() + floor,
                         "{name} heun={heun} row {r} col {col}: {ours} vs num-dual {dual}"
                     );
+                    // Central differences carry a rounding error of about
+                    // eps |x| / h on top of their truncation error.
+                    let rounding =
+                        weights[r].abs() * 4.0 * f64::EPSILON * xp[r].abs().max(xm[r].abs()) / hfd;
                     assert!(
-                        (ours - fd).abs() <= 1e-5 * fd.abs() + 1e3 * floor,
+                        (ours - fd).abs() <= 1e-5 * fd.abs() + floor + rounding,
                         "{name} heun={heun} row {r} col {col}: {ours} vs finite differences {fd}"
                     );
                 }

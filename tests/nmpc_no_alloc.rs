@@ -33,11 +33,16 @@ fn solves_allocate_nothing() {
         let mut settings = outer_loop_settings(&params, horizon);
         settings.iterations = 3;
         settings.time_limit_s = Some(1.0);
+        // Penalty bounds of 3-5 bar, inside what the experiment's moves ask for, so that the
+        // penalty path runs (the target's own bounds stay the rig's 1-7 bar).
+        settings.input_lower = [3e5; 2];
+        settings.input_upper = [5e5; 2];
         let mut nmpc = linear_axis_nmpc(&params, settings, 0.155, 4e5).unwrap();
         let mut x = SVector::from([0.155, 0.0]);
         let mut p = [4e5];
         let before = allocations();
         let mut statuses = 0u32;
+        let (mut penalised, mut backtracked) = (0u32, 0u32);
         for k in 0..3000 {
             let t = k as f64 * 5e-3;
             // Every 500th sample is a bad measurement.
@@ -49,6 +54,8 @@ fn solves_allocate_nothing() {
             let target = schedule_target(&nmpc, &schedule, t, &mut p, bounds);
             let (_, info) = nmpc.solve(&measured, &target).unwrap();
             statuses += u32::from(info.status.is_fallback());
+            penalised += u32::from(info.active_penalties > 0);
+            backtracked += u32::from(info.trials > 1);
             x = nmpc.predicted_states()[1];
             if !x.iter().all(|v| v.is_finite()) {
                 x = SVector::from([schedule.at(t).x_m, 0.0]);
@@ -64,6 +71,10 @@ fn solves_allocate_nothing() {
         assert!(
             statuses >= 6,
             "the NaN samples must have gone through the fallback"
+        );
+        assert!(
+            penalised > 0 && backtracked > 0,
+            "M = {horizon}: penalised {penalised}, backtracked {backtracked} solves"
         );
     }
 }

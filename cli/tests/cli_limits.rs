@@ -5,14 +5,13 @@
 
 mod common;
 
-use common::{assert_clean_failure, pamkit, stderr};
+use common::{
+    assert_clean_failure, pamkit, run_then_terminate_after_cpu, run_then_terminate_when, stderr,
+};
 use pamkit::limits::{
     BENCH_RUNS, BENCH_STEPS, FAULTS, FIT_DEGREE, FIT_OPERATORS, GRID_SIDE, SUBSTEPS,
 };
-use std::io::Read;
 use std::path::Path;
-use std::process::{Command, Stdio};
-use std::time::Duration;
 
 fn s(p: &Path) -> &str {
     p.to_str().unwrap()
@@ -39,44 +38,6 @@ fn accepted(o: &std::process::Output, field: &str) {
         !(err.contains(&format!("`{field}`")) && err.contains("at most")),
         "{field} rejected at its bound: {err}"
     );
-}
-
-/// Starts `pamkit args`, stops it with SIGTERM after `after`; exit code and stderr.
-fn run_then_terminate(args: &[&str], after: Duration) -> (Option<i32>, String) {
-    let started = std::time::Instant::now();
-    run_then_terminate_when(args, || started.elapsed() >= after)
-}
-
-/// Starts `pamkit args` and stops it with SIGTERM as soon as `ready()` holds (polled every
-/// 10 ms), failing if the run ends first; exit code and stderr.
-fn run_then_terminate_when(args: &[&str], ready: impl Fn() -> bool) -> (Option<i32>, String) {
-    let mut child = Command::new(env!("CARGO_BIN_EXE_pamkit"))
-        .current_dir(concat!(env!("CARGO_MANIFEST_DIR"), "/.."))
-        .args(args)
-        .stdout(Stdio::null())
-        .stderr(Stdio::piped())
-        .spawn()
-        .unwrap();
-    while !ready() {
-        if let Some(status) = child.try_wait().unwrap() {
-            panic!("pamkit {args:?} ended ({status}) before the signal was due");
-        }
-        std::thread::sleep(Duration::from_millis(10));
-    }
-    let killed = Command::new("kill")
-        .args(["-TERM", &child.id().to_string()])
-        .status()
-        .unwrap();
-    assert!(killed.success());
-    let status = child.wait().unwrap();
-    let mut err = String::new();
-    child
-        .stderr
-        .take()
-        .unwrap()
-        .read_to_string(&mut err)
-        .unwrap();
-    (status.code(), err)
 }
 
 #[test]
@@ -134,10 +95,9 @@ fn bench_steps_past_the_bound_fail_and_at_the_bound_stop_on_sigterm_with_figures
     );
     let d = tempfile::tempdir().unwrap();
     let json = d.path().join("bench.json");
-    let (code, err) = run_then_terminate(
-        &["bench", "nmpc", "--steps", &max, "--json", s(&json)],
-        Duration::from_millis(2500),
-    );
+    // Stopped after 1 s of its own CPU time: set up and well into its steps.
+    let (code, err) =
+        run_then_terminate_after_cpu(&["bench", "nmpc", "--steps", &max, "--json", s(&json)], 1.0);
     assert_eq!(code, Some(1), "{err}");
     assert!(
         err.contains("stopped by a signal after") && err.contains("interrupted"),
@@ -222,7 +182,7 @@ fn an_interrupted_run_reports_the_time_it_reached_not_the_time_asked_for() {
         // Regression: a fixed 12 s wait let an unloaded machine finish the 600 s before the
         // signal. The run streams its log into `run.csv.partial` (renamed at the end): stop
         // it once 400 kB are written (a few seconds of the 600), long before its end.
-        || std::fs::metadata(&partial).is_ok_and(|m| m.len() > 400_000),
+        |_| std::fs::metadata(&partial).is_ok_and(|m| m.len() > 400_000),
     );
     assert_eq!(code, Some(1), "{err}");
     let s: serde_json::Value =
@@ -253,7 +213,7 @@ fn bench_cascade_runs_at_and_past_the_bound() {
     // At the bound the runs start and a SIGTERM stops them cleanly.
     let args: Vec<String> = runs(BENCH_RUNS.max);
     let args: Vec<&str> = args.iter().map(String::as_str).collect();
-    let (code, err) = run_then_terminate(&args, Duration::from_millis(1500));
+    let (code, err) = run_then_terminate_after_cpu(&args, 0.5);
     assert_eq!(code, Some(1), "{err}");
     assert!(
         err.contains("interrupted") && !err.contains("at most"),

@@ -3,28 +3,12 @@
 //! summary records the stop; the runs that keep their log in memory (open loop, the other
 //! rigs' controllers) write the samples before the stop.
 
-use std::io::Read;
-use std::path::Path;
-use std::process::{Child, Command, Stdio};
-use std::time::{Duration, Instant};
+mod common;
 
-/// Sends SIGTERM to `child`, waits, and returns its exit code and standard error.
-fn terminate(mut child: Child) -> (Option<i32>, String) {
-    let killed = Command::new("kill")
-        .args(["-TERM", &child.id().to_string()])
-        .status()
-        .unwrap();
-    assert!(killed.success());
-    let status = child.wait().unwrap();
-    let mut err = String::new();
-    child
-        .stderr
-        .take()
-        .unwrap()
-        .read_to_string(&mut err)
-        .unwrap();
-    (status.code(), err)
-}
+use common::{run_then_terminate_after_cpu, terminate};
+use std::path::Path;
+use std::process::{Command, Stdio};
+use std::time::{Duration, Instant};
 
 /// The rows of the CSV log at `path`, each checked complete, numeric and 1 ms after the last.
 fn complete_rows(path: &Path) -> usize {
@@ -41,19 +25,6 @@ fn complete_rows(path: &Path) -> usize {
         rows += 1;
     }
     rows
-}
-
-/// Starts `pamkit` with `args`, lets it run for `after`, then stops it with SIGTERM.
-fn run_then_terminate(args: &[&str], after: Duration) -> (Option<i32>, String) {
-    let child = Command::new(env!("CARGO_BIN_EXE_pamkit"))
-        .current_dir(concat!(env!("CARGO_MANIFEST_DIR"), "/.."))
-        .args(args)
-        .stdout(Stdio::null())
-        .stderr(Stdio::piped())
-        .spawn()
-        .unwrap();
-    std::thread::sleep(after);
-    terminate(child)
 }
 
 #[test]
@@ -84,7 +55,8 @@ fn sigterm_on_in_memory_runs_writes_the_samples_before_the_stop() {
         if name != "open" {
             args.extend(["--summary", summary.to_str().unwrap()]);
         }
-        let (code, err) = run_then_terminate(&args, Duration::from_millis(1500));
+        // Stopped after 0.5 s of its own CPU time: well past the first samples.
+        let (code, err) = run_then_terminate_after_cpu(&args, 0.5);
         assert_eq!(code, Some(1), "{name}: {err}");
         assert!(
             err.contains("interrupted") && !err.contains("panicked"),

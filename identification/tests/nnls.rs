@@ -5,7 +5,7 @@ mod common;
 
 use common::Noise;
 use faer::Mat;
-use pamkit_identification::{kkt, least_squares, nnls, LsSettings, NnlsSettings};
+use pamkit_identification::{least_squares, nnls, LsSettings, NnlsSettings};
 
 fn sse(phi: &Mat<f64>, y: &[f64], theta: &[f64]) -> f64 {
     (0..phi.nrows())
@@ -70,9 +70,30 @@ fn random_problems_satisfy_kkt_and_match_brute_force() {
             sol.at_bound.iter().any(|&b| b),
             "case {case}: negative truths must hit bounds"
         );
-        // The KKT residual computed independently agrees.
-        let scales: Vec<f64> = (0..p).map(|j| phi.col(j).norm_l2()).collect();
-        assert_eq!(kkt(phi.as_ref(), &y, &sol.theta, &mask, &scales), sol.kkt);
+        // The KKT conditions from first principles, not through the crate's `kkt`: with
+        // g = Phi^T (y - Phi theta), a free or unconstrained coefficient has g_j = 0, one held
+        // at its bound theta_j = 0 has g_j <= 0 (raising it would not lower the cost), and no
+        // sign-constrained coefficient is negative; g_j to 1e-8 of |phi_j| |y|.
+        let ynorm = y.iter().map(|v| v * v).sum::<f64>().sqrt();
+        for j in 0..p {
+            let g: f64 = (0..n)
+                .map(|i| {
+                    let fitted: f64 = (0..p).map(|c| phi[(i, c)] * sol.theta[c]).sum();
+                    phi[(i, j)] * (y[i] - fitted)
+                })
+                .sum();
+            let tol = 1e-8 * phi.col(j).norm_l2() * ynorm;
+            let held = mask[j] && sol.theta[j] == 0.0;
+            assert!(
+                !mask[j] || sol.theta[j] >= 0.0,
+                "case {case}: theta_{j} < 0"
+            );
+            if held {
+                assert!(g <= tol, "case {case}: held theta_{j} has g = {g} > 0");
+            } else {
+                assert!(g.abs() <= tol, "case {case}: free theta_{j} has g = {g}");
+            }
+        }
         let best = brute_force(&phi, &y, &mask);
         let got = sse(&phi, &y, &sol.theta);
         assert!(

@@ -51,3 +51,94 @@ pub fn fit_text(dir: &std::path::Path, kind: &str, log_name: &str, text: &str) -
 pub fn stdout(o: &Output) -> String {
     String::from_utf8_lossy(&o.stdout).into_owned()
 }
+
+/// Starts `pamkit args` and stops it with SIGTERM as soon as `ready(pid)` holds (polled every
+/// 10 ms), failing if the run ends first or `ready` never holds within 300 s; exit code and
+/// standard error.
+pub fn run_then_terminate_when(
+    args: &[&str],
+    ready: impl Fn(u32) -> bool,
+) -> (Option<i32>, String) {
+    use std::process::{Command, Stdio};
+    use std::time::{Duration, Instant};
+    let mut child = Command::new(env!("CARGO_BIN_EXE_pamkit"))
+        .current_dir(concat!(env!("CARGO_MANIFEST_DIR"), "/.."))
+        .args(args)
+        .stdout(Stdio::null())
+        .stderr(Stdio::piped())
+        .spawn()
+        .expect("pamkit starts");
+    let started = Instant::now();
+    while !ready(child.id()) {
+        if let Some(status) = child.try_wait().unwrap() {
+            panic!("pamkit {args:?} ended ({status}) before the signal was due");
+        }
+        assert!(
+            started.elapsed() < Duration::from_secs(300),
+            "pamkit {args:?}: not ready to be stopped after 300 s"
+        );
+        std::thread::sleep(Duration::from_millis(10));
+    }
+    terminate(child)
+}
+
+/// Sends SIGTERM to `child`, waits, and returns its exit code and standard error.
+pub fn terminate(mut child: std::process::Child) -> (Option<i32>, String) {
+    use std::io::Read;
+    let killed = std::process::Command::new("kill")
+        .args(["-TERM", &child.id().to_string()])
+        .status()
+        .unwrap();
+    assert!(killed.success());
+    let status = child.wait().unwrap();
+    let mut err = String::new();
+    child
+        .stderr
+        .take()
+        .unwrap()
+        .read_to_string(&mut err)
+        .unwrap();
+    (status.code(), err)
+}
+
+/// Whether process `pid` has its SIGTERM handler installed (bit 14 of `SigCgt` in
+/// `/proc/PID/status`: pamkit installs it before a run starts).
+pub fn catches_sigterm(pid: u32) -> bool {
+    std::fs::read_to_string(format!("/proc/{pid}/status"))
+        .ok()
+        .and_then(|s| {
+            let line = s.lines().find(|l| l.starts_with("SigCgt:"))?;
+            u64::from_str_radix(line["SigCgt:".len()..].trim(), 16).ok()
+        })
+        .is_some_and(|mask| mask & (1 << 14) != 0)
+}
+
+/// CPU time process `pid` has used, s: user plus system time from `/proc/PID/stat` (fields 14
+/// and 15, in clock ticks of 1/100 s, the `USER_HZ` of Linux on every architecture pamkit
+/// runs on).
+pub fn cpu_seconds(pid: u32) -> f64 {
+    let Ok(stat) = std::fs::read_to_string(format!("/proc/{pid}/stat")) else {
+        return 0.0;
+    };
+    // The command name (field 2) is in parentheses and may hold spaces: count after it.
+    let after = stat.rsplit_once(')').map_or("", |(_, rest)| rest);
+    let fields: Vec<&str> = after.split_whitespace().collect();
+    let ticks = |i: usize| {
+        fields
+            .get(i)
+            .and_then(|f| f.parse::<f64>().ok())
+            .unwrap_or(0.0)
+    };
+    // After ")": field 3 is index 0, so fields 14 and 15 are indices 11 and 12.
+    (ticks(11) + ticks(12)) / 100.0
+}
+
+/// Starts `pamkit args` and stops it with SIGTERM once it catches the signal and has run for
+/// `cpu_s` seconds of its own CPU time: progress measured on the process, not on the clock,
+/// so a loaded machine neither signals it before it starts nor after it has finished a run
+/// meant to be interrupted.
+pub fn run_then_terminate_after_cpu(args: &[&str], cpu_s: f64) -> (Option<i32>, String) {
+    run_then_terminate_when(args, |pid| {
+        catches_sigterm(pid) && cpu_seconds(pid) >= cpu_s
+    })
+}
