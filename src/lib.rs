@@ -117,6 +117,7 @@ pub mod robustness;
 pub mod run_outcome;
 #[cfg(test)]
 mod scratch_file;
+pub mod study;
 pub mod table;
 pub mod tune;
 pub mod units;

@@ -41,6 +41,7 @@ mod robustness_output;
 mod scenario_run;
 mod signals;
 mod sim;
+mod study;
 mod synth;
 mod tune;
 
@@ -99,6 +100,9 @@ enum Command {
     /// Tune a controller's declared tunables in closed loop on one cost (tracking + weight x
     /// input HF RMS, within limits); `--list` prints them (`docs/tuning.md`).
     Tune(tune::TuneArgs),
+    /// Run a design study of the seeds (`--list`): figures, a table with the verdict against
+    /// the seed's statement, and plots.
+    Study(study::StudyArgs),
     /// Evaluate a law file (from `pamkit synth hjb`) at a state: prints u and V.
     Eval(synth::EvalArgs),
     /// Export a controller configuration (JSON for the C ABI of ffi/), or a law or table as
@@ -125,6 +129,7 @@ pub fn main() -> ExitCode {
         Command::Inspect(args) => inspect::run(args),
         Command::Robustness(args) => robustness::run(args),
         Command::Tune(args) => tune::run(args),
+        Command::Study(args) => study::run(args),
     };
     match result {
         Ok(()) => ExitCode::SUCCESS,

@@ -1,0 +1,23 @@
+#!/usr/bin/env bash
+# Regenerates the design studies of docs/seeds.md ("The seeds' design studies"): each
+# `pamkit study NAME --out docs/studies` run, its Markdown table with the verdicts spliced into
+# docs/seeds.md between the study's markers.
+# Usage: bash docs/studies.sh [path/to/pamkit]   (from the repository root; the horizon study
+# takes 35 s on 2 cores with the release binary).
+set -euo pipefail
+PAMKIT=${1:-target/release/pamkit}
+OUT=docs/studies
+mkdir -p "$OUT"
+for study in horizon; do
+  "$PAMKIT" study "$study" --out "$OUT" > /dev/null
+  python3 - docs/seeds.md "$OUT/$study.md" "$study" <<'PY'
+import sys
+page, table, name = sys.argv[1], open(sys.argv[2]).read(), sys.argv[3]
+begin, end = f"<!-- study {name} begin -->\n", f"<!-- study {name} end -->"
+text = open(page).read()
+head, rest = text.split(begin, 1)
+_, tail = rest.split(end, 1)
+open(page, "w").write(head + begin + table + end + tail)
+PY
+  echo "wrote $OUT/$study.* and its table into docs/seeds.md" >&2
+done

@@ -1,0 +1,54 @@
+//! The seeds' own design studies (`pamkit study NAME`): each reruns a protocol a seed uses to
+//! justify a design choice, tabulates the figures, and states from them whether pamkit agrees
+//! with the seed's statement.
+//!
+//! - [`horizon`]: seed 001 sections 4.2 and 6, the NMPC's prediction horizon M at
+//!   `t_s = 5 ms`.
+
+pub mod horizon;
+
+use crate::error::Error;
+use std::str::FromStr;
+
+/// The studies `pamkit study` runs.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum StudyName {
+    /// Seed 001's prediction horizon.
+    Horizon,
+}
+
+impl StudyName {
+    /// Every study.
+    pub const ALL: [StudyName; 1] = [StudyName::Horizon];
+
+    /// The command-line name.
+    pub fn as_str(self) -> &'static str {
+        match self {
+            StudyName::Horizon => "horizon",
+        }
+    }
+
+    /// One line on what the study is.
+    pub fn description(self) -> &'static str {
+        match self {
+            StudyName::Horizon => {
+                "seed 001 sections 4.2 and 6: the NMPC horizon M = 3..40 at t_s = 5 ms, \
+                 tracking, effort and solve time on the nominal and the mismatch plant"
+            }
+        }
+    }
+}
+
+impl FromStr for StudyName {
+    type Err = Error;
+    fn from_str(s: &str) -> Result<Self, Error> {
+        StudyName::ALL
+            .into_iter()
+            .find(|n| n.as_str() == s)
+            .ok_or_else(|| Error::UnknownName {
+                what: "study",
+                name: s.to_string(),
+                valid: StudyName::ALL.map(StudyName::as_str).join(", "),
+            })
+    }
+}
