@@ -3,12 +3,13 @@
 //! against G3N (velocity gain and damping, computed from the seed's transfer function), the
 //! friction profile, the rest state and the circuit choice.
 
-use nalgebra::{DMatrix, SVector};
+use nalgebra::SVector;
 use pamkit::cascade::controllers::controller_for;
 use pamkit::plant::ikerlan_arm::IkerlanArmParams;
 use pamkit::plant::ikerlan_arm_circuit::{
     ArmValves, FrictionProfile, SingleValveArm, TwoValveArm, ValveCircuit,
 };
+use pamkit::plant::ikerlan_linearised::linearised_single_valve;
 use pamkit::plant::ikerlan_models::IkerlanLinearModel;
 use pamkit::plant::linear_system::StateSpace;
 use pamkit::plant::model::{dual_jacobians, max_relative_mismatch, ContinuousModel};
@@ -63,31 +64,15 @@ fn jacobians_match_automatic_differentiation_across_the_range() {
     }
 }
 
-/// The arm linearised at rest at the centre (moving-arm friction: no Coulomb stiction term),
-/// input `du` (V), output the angle in degrees.
+/// The arm linearised at rest at the centre (`pamkit::plant::ikerlan_linearised`), input `du`
+/// (V), output the angle in degrees, and its poles.
 fn linearised(tip_mass_kg: f64) -> (StateSpace, Vec<nalgebra::Complex<f64>>) {
-    let mut p = IkerlanArmParams {
+    let p = IkerlanArmParams {
         tip_mass_kg,
         ..IkerlanArmParams::default()
     };
-    p.friction.coulomb = 0.0;
-    let arm = single(&p);
-    let x = SVector::from([0.0, 0.0, 4e5, 4e5]);
-    let (a, b) = arm.jacobians(&x, &SVector::from([0.0]), 0.0);
-    let ss = StateSpace::new(
-        DMatrix::from_fn(4, 4, |i, j| a[(i, j)]),
-        DMatrix::from_fn(4, 1, |i, _| b[(i, 0)]),
-        DMatrix::from_fn(1, 4, |_, j| {
-            if j == 0 {
-                180.0 / std::f64::consts::PI
-            } else {
-                0.0
-            }
-        }),
-        DMatrix::zeros(1, 1),
-    )
-    .unwrap();
-    let poles = a.complex_eigenvalues().iter().copied().collect();
+    let ss = linearised_single_valve(&p).unwrap();
+    let poles = ss.a.complex_eigenvalues().iter().copied().collect();
     (ss, poles)
 }
 

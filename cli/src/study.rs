@@ -7,6 +7,7 @@ use clap::Args;
 use pamkit::error::Error;
 use pamkit::figure::{XySeries, XyStyle};
 use pamkit::study::horizon::{horizon_study, markdown, HorizonStudy, DEFAULT_HORIZONS};
+use pamkit::study::seed002_bode::{bode_study, markdown as bode_markdown, BodePoint};
 use pamkit::study::StudyName;
 use pamkit::table::write_atomically;
 use std::path::{Path, PathBuf};
@@ -42,7 +43,65 @@ pub(crate) fn run(args: StudyArgs) -> Result<(), Error> {
     let name: StudyName = args.name.as_deref().unwrap_or_default().parse()?;
     match name {
         StudyName::Horizon => horizon(&args),
+        StudyName::Seed002Bode => bode(&args),
     }
+}
+
+fn bode(args: &StudyArgs) -> Result<(), Error> {
+    if !args.horizons.is_empty() || args.duration.is_some() {
+        return Err(Error::invalid(
+            "--horizons",
+            "--horizons and --duration belong to the horizon study",
+        ));
+    }
+    let loads = bode_study()?;
+    let table = bode_markdown(&loads);
+    let out = &args.out;
+    write_text(&out.join("seed002-bode.md"), &table)?;
+    let json = serde_json::to_string_pretty(&loads).expect("the study serialises");
+    write_text(&out.join("seed002-bode.json"), &json)?;
+    let series = |value: &dyn Fn(&BodePoint) -> (f64, f64)| {
+        loads
+            .iter()
+            .flat_map(|l| {
+                let line = |label: String, pick: &dyn Fn(&BodePoint) -> f64| XySeries {
+                    label,
+                    points: l
+                        .points
+                        .iter()
+                        .map(|p| (p.omega_rad_s.log10(), pick(p)))
+                        .collect(),
+                    style: XyStyle::Line,
+                };
+                [
+                    line(l.model.clone(), &|p| value(p).0),
+                    line(format!("arm linearised, {} kg", l.tip_mass_kg), &|p| {
+                        value(p).1
+                    }),
+                ]
+            })
+            .collect::<Vec<_>>()
+    };
+    plot_xy_scaled(
+        &series(&|p| (p.seed_db, p.arm_db)),
+        &out.join("seed002-bode-magnitude.png"),
+        "seed 002 Fig. 3: G0, G3N, G6 and the arm linearised at their loads",
+        ("log10 omega, rad/s", "|G|, dB (deg per V)"),
+        false,
+    )?;
+    plot_xy_scaled(
+        &series(&|p| (p.seed_phase_deg, p.arm_phase_deg)),
+        &out.join("seed002-bode-phase.png"),
+        "seed 002 Fig. 3: phase",
+        ("log10 omega, rad/s", "phase, deg"),
+        false,
+    )?;
+    say!("{table}");
+    say!(
+        "wrote {}/seed002-bode.md, seed002-bode.json, seed002-bode-magnitude.png, seed002-bode-phase.png",
+        out.display()
+    );
+    Ok(())
 }
 
 fn horizon(args: &StudyArgs) -> Result<(), Error> {

@@ -19,6 +19,33 @@ fn list_names_the_studies() {
         "{}",
         stdout(&o)
     );
+    assert!(
+        stdout(&o).contains("| seed002-bode | seed 002 Fig. 3"),
+        "{}",
+        stdout(&o)
+    );
+}
+
+#[test]
+fn the_bode_study_writes_its_files_with_a_verdict_per_load() {
+    let dir = tempfile::tempdir().unwrap();
+    let out = dir.path().join("study");
+    let o = pamkit(&["study", "seed002-bode", "--out", out.to_str().unwrap()]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    let loads = read(&out.join("seed002-bode.json"));
+    let loads = loads.as_array().unwrap();
+    assert_eq!(loads.len(), 3);
+    assert_eq!(loads[1]["model"], "G3N");
+    assert_eq!(loads[1]["points"].as_array().unwrap().len(), 31);
+    for f in [
+        "seed002-bode.md",
+        "seed002-bode-magnitude.png",
+        "seed002-bode-phase.png",
+    ] {
+        assert!(out.join(f).is_file(), "{f}");
+    }
+    let o = pamkit(&["study", "seed002-bode", "--horizons", "15"]);
+    assert_clean_failure(&o, &["--horizons", "horizon study"]);
 }
 
 #[test]

@@ -17,6 +17,7 @@ pub mod high_speed_axis;
 pub mod hysteresis;
 pub mod ikerlan_arm;
 pub mod ikerlan_arm_circuit;
+pub mod ikerlan_linearised;
 pub mod ikerlan_models;
 pub mod integrate;
 pub mod linear_axis;

@@ -4,8 +4,11 @@
 //!
 //! - [`horizon`]: seed 001 sections 4.2 and 6, the NMPC's prediction horizon M at
 //!   `t_s = 5 ms`.
+//! - [`seed002_bode`]: seed 002's Fig. 3, the Bode plots of G0, G3N and G6 beside the
+//!   nonlinear arm's linearisation at the same loads.
 
 pub mod horizon;
+pub mod seed002_bode;
 
 use crate::error::Error;
 use std::str::FromStr;
@@ -15,16 +18,19 @@ use std::str::FromStr;
 pub enum StudyName {
     /// Seed 001's prediction horizon.
     Horizon,
+    /// Seed 002's Bode plots against the arm's linearisation.
+    Seed002Bode,
 }
 
 impl StudyName {
     /// Every study.
-    pub const ALL: [StudyName; 1] = [StudyName::Horizon];
+    pub const ALL: [StudyName; 2] = [StudyName::Horizon, StudyName::Seed002Bode];
 
     /// The command-line name.
     pub fn as_str(self) -> &'static str {
         match self {
             StudyName::Horizon => "horizon",
+            StudyName::Seed002Bode => "seed002-bode",
         }
     }
 
@@ -34,6 +40,10 @@ impl StudyName {
             StudyName::Horizon => {
                 "seed 001 sections 4.2 and 6: the NMPC horizon M = 3..40 at t_s = 5 ms, \
                  tracking, effort and solve time on the nominal and the mismatch plant"
+            }
+            StudyName::Seed002Bode => {
+                "seed 002 Fig. 3: Bode plots of G0, G3N and G6 beside the nonlinear arm \
+                 linearised at 0, 3 and 6 kg"
             }
         }
     }
