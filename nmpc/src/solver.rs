@@ -6,7 +6,7 @@
 //!   S   = J J^T + mu I,  lambda = S^-1 e  (Cholesky)          (eq. 27-28)
 //!   du  = -J^T lambda  (the minimum-norm Newton step)         (eq. 29)
 //!   v   = u + eta du,  eta by Armijo on 1/2 ||e||^2           (eq. 30)
-//!   u_k = first M elements of v;  shift v, insert u_d at the tail  (eq. 31-33)
+//!   u_k = first m elements of v (one input);  shift v, insert u_d at the tail  (eq. 31-33)
 //! ```
 
 use crate::accessors::shared_accessors;

@@ -24,7 +24,9 @@
 //!   transformation"), [`crate::control::disturbance_observer::pressure_compensation`].
 //! - **Velocity filter** (every inner sample): the measured velocity through the model-based
 //!   filter of [`crate::control::velocity_filter`] before the NMPC and the inner loops see it
-//!   (the observer works on the measurement itself, as the seed's reduced-order design does).
+//!   (by default the disturbance observer reads the filtered velocity too,
+//!   `CascadeSettings::observer_on_filtered_velocity`; the seed's reduced-order design works on
+//!   the measurement itself, the setting's `false`).
 //! - **Pressure estimate** (every inner sample, not in the seed): the measured pressures
 //!   through the model-based estimator of [`crate::control::pressure_estimator`] (the pressure
 //!   equation driven by the commanded valve flow, corrected at 80 rad/s); the inner loops, the

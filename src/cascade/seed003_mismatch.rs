@@ -7,8 +7,8 @@
 //!   input (seed 003 eq. 6-10), so their weights do not transfer. What does transfer is what
 //!   they show: the free-sign ASPI fit beats the symmetric PI fit (shift operators matter, the
 //!   real loop is asymmetric) and the loop is about 20 N wide (the nominal model's width). The
-//!   plant therefore gets a loop 25 % wider (play weights 625 instead of 500 N/m, thresholds
-//!   1.5 times longer: 1.5-15 mm) and the asymmetry the model leaves out (shift weights 100 N/m
+//!   plant therefore gets a loop 1.9 times as wide, 37.5 N instead of 20 N (play weights 25 %
+//!   larger, 625 instead of 500 N/m, and thresholds 1.5 times longer: 1.5-15 mm) and the asymmetry the model leaves out (shift weights 100 N/m
 //!   each instead of 0);
 //! - **friction**: viscous 30 N s/m and Coulomb 20 N against the model's 10 and 5 (a guide
 //!   carriage with pretensioned rope pulleys; the model's values are estimates, so three to four

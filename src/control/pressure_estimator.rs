@@ -33,7 +33,7 @@
 //! variance that grows with `w T` (a third of `s` at the default below, on a plant with flow and
 //! spool errors, the tests),
 //! while what the model does not predict (here chiefly the spool's 1.6 ms lag on a changing
-//! command) is corrected at `w`. [`DEFAULT_ESTIMATOR_BANDWIDTH_RADPS`] says why 40 rad/s.
+//! command) is corrected at `w`. [`DEFAULT_ESTIMATOR_BANDWIDTH_RADPS`] says why 80 rad/s.
 
 use crate::error::{require_positive, Error};
 use crate::plant::drive::AntagonisticDrive;
@@ -45,10 +45,10 @@ use crate::plant::pressure::pressure_rate;
 /// what the model misses: the spool's lag (1.6 ms, i.e. 600 rad/s, seen as a short flow error
 /// during fast command changes) and slow flow errors, which the bias state removes. The sweep
 /// of `examples/effort_tradeoff.rs` on `seed001-mismatch` shows the trade: at the default
-/// inner tolerance 20-80 rad/s give the same valve noise within 3 % (160 rad/s 12 % more), and
-/// 80 rad/s tracks best (0.411 mm while moving against 0.439 and 0.478 mm at 40 and 20 rad/s)
-/// and keeps the tracking where the slower estimates lose it at a softer inner loop (0.62 mm
-/// at 0.7 bar against 1.17 mm at 40 rad/s).
+/// inner tolerance 20-80 rad/s give the same valve noise within 3 % (160 rad/s 13 % more), and
+/// 80 rad/s tracks best (0.435 mm while moving against 0.462 and 0.460 mm at 40 and 20 rad/s)
+/// and keeps the tracking where the slower estimates lose it at a softer inner loop (0.63 mm
+/// at 0.7 bar against 1.13 mm at 40 rad/s; `docs/effort.md` has the sweep's table).
 pub const DEFAULT_ESTIMATOR_BANDWIDTH_RADPS: f64 = 80.0;
 
 /// The estimator of both muscles (see the module docs).
