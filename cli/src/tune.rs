@@ -51,8 +51,8 @@ pub(crate) struct TuneArgs {
     #[arg(long, value_name = "FIELD=PERCENT")]
     spread: Vec<String>,
     /// Changes to the default cost J = tracking + weight * input HF RMS and its limits:
-    /// KEY=VALUE,... with weight, max-saturated (fraction), max-hf-rms, max-tv, settled
-    /// (true/false), max-failures, over (worst/mean); see docs/tuning.md.
+    /// KEY=VALUE,... with weight, max-saturated (fraction), max-hf-rms, max-tv, max-peak,
+    /// settled (true/false), max-failures, over (worst/mean); see docs/tuning.md.
     #[arg(long, value_name = "KEY=VALUE,...", default_value = "")]
     objective: String,
     /// NAME=LOWER:UPPER: search bounds of one tunable instead of its declared ones.
