@@ -56,7 +56,8 @@ pub fn free_run(
     (log_index, first_sample): (usize, usize),
 ) -> Result<FreeRun, Error> {
     let mut drive = params.build()?;
-    let signals = MotionSignals::new(log, 10)?;
+    // The initial state needs the filter at the first sample only: its first window.
+    let signals = MotionSignals::new(&log.slice(0..MIN_FREE_RUN_SAMPLES.min(log.len())), 10)?;
     let options = SimOptions {
         duration_s: log.duration_s().max(log.dt),
         sample_time_s: log.dt,

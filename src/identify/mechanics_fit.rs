@@ -25,7 +25,7 @@ use crate::plant::friction::FrictionParams;
 use crate::plant::muscle::Muscle;
 use faer::Mat;
 use pamkit_identification::savgol::{SavGol, SavGolSettings};
-use pamkit_identification::{least_squares, LeastSquares, LsSettings};
+use pamkit_identification::{least_squares, LsSettings};
 
 /// The smallest peak acceleration that identifies the mass, m/s^2: 0.1 (against the 10 um
 /// encoder's differentiated noise of about 0.01 m/s^2 after the 41-sample filter).
@@ -92,6 +92,37 @@ pub enum MechanicsCase<'a> {
     MassKnown(&'a Muscle, f64),
 }
 
+impl<'a> MechanicsCase<'a> {
+    fn muscle(self) -> &'a Muscle {
+        match self {
+            MechanicsCase::ForceKnown(m)
+            | MechanicsCase::BothKnown(m, _)
+            | MechanicsCase::MassKnown(m, _) => m,
+        }
+    }
+
+    /// The coefficient fitted before the friction's, with its unit: the mass, the force scale
+    /// or none.
+    fn lead(self) -> Option<(&'static str, &'static str)> {
+        match self {
+            MechanicsCase::ForceKnown(_) => Some(("carriage_mass_kg", "kg")),
+            MechanicsCase::BothKnown(..) => None,
+            MechanicsCase::MassKnown(..) => Some(("muscle_force_scale", "1")),
+        }
+    }
+
+    /// One row of the module docs' regression at acceleration `a` and net muscle force
+    /// `net`: the lead column (if any), the sign of the friction and offset columns, and the
+    /// left-hand side.
+    fn row(self, a: f64, net: f64) -> (Option<f64>, f64, f64) {
+        match self {
+            MechanicsCase::ForceKnown(_) => (Some(a), 1.0, net),
+            MechanicsCase::BothKnown(_, m) => (None, 1.0, net - m * a),
+            MechanicsCase::MassKnown(_, m) => (Some(net), -1.0, m * a),
+        }
+    }
+}
+
 /// The fitted carriage.
 #[derive(Clone, Debug)]
 pub struct MechanicsFit {
@@ -105,8 +136,6 @@ pub struct MechanicsFit {
     pub offset_n: f64,
     /// Force scale `s_F` (1 unless fitted).
     pub force_scale: f64,
-    /// The least squares.
-    pub ls: LeastSquares,
 }
 
 /// Fits the carriage of the module docs to `signals` (one per log), for stroke `dl_max` and
@@ -118,34 +147,20 @@ pub fn fit_mechanics(
     case: MechanicsCase<'_>,
 ) -> Result<MechanicsFit, Error> {
     let vs = friction.smoothing_velocity;
-    let (mut phi, mut y): (Vec<[f64; 4]>, Vec<f64>) = (Vec::new(), Vec::new());
+    let muscle = case.muscle();
+    let q = 3 + usize::from(case.lead().is_some());
+    let (mut phi, mut y): (Vec<f64>, Vec<f64>) = (Vec::new(), Vec::new());
     let (mut peak_a, mut peak_v) = (0.0f64, 0.0f64);
     for s in signals {
         for k in s.rows() {
             let (x, v, a) = (s.x[k], s.v[k], s.a[k]);
             peak_a = peak_a.max(a.abs());
             peak_v = peak_v.max(v.abs());
-            let muscle = match case {
-                MechanicsCase::ForceKnown(m)
-                | MechanicsCase::BothKnown(m, _)
-                | MechanicsCase::MassKnown(m, _) => m,
-            };
             let net = muscle.force(x, s.p[0][k]) - muscle.force(dl_max - x, s.p[1][k]);
-            let t = (v / vs).tanh();
-            match case {
-                MechanicsCase::ForceKnown(_) => {
-                    phi.push([a, v, t, 1.0]);
-                    y.push(net);
-                }
-                MechanicsCase::BothKnown(_, m) => {
-                    phi.push([v, t, 1.0, 0.0]);
-                    y.push(net - m * a);
-                }
-                MechanicsCase::MassKnown(_, m) => {
-                    phi.push([net, -v, -t, -1.0]);
-                    y.push(m * a);
-                }
-            }
+            let (lead, sign, lhs) = case.row(a, net);
+            phi.extend(lead);
+            phi.extend([v, (v / vs).tanh(), 1.0].map(|c| sign * c));
+            y.push(lhs);
         }
     }
     let needs_acceleration = !matches!(case, MechanicsCase::BothKnown(..));
@@ -171,11 +186,6 @@ pub fn fit_mechanics(
             ),
         ));
     }
-    let q = if matches!(case, MechanicsCase::BothKnown(..)) {
-        3
-    } else {
-        4
-    };
     if y.len() < MIN_ROWS_PER_UNKNOWN * q {
         return Err(Error::invalid(
             "carriage mass and friction",
@@ -187,49 +197,32 @@ pub fn fit_mechanics(
             ),
         ));
     }
-    let design = Mat::<f64>::from_fn(y.len(), q, |i, j| phi[i][j]);
+    let design = Mat::<f64>::from_fn(y.len(), q, |i, j| phi[i * q + j]);
     let ls = least_squares(design.as_ref(), &y, None, &LsSettings::default())
         .map_err(|e| Error::invalid("carriage mass and friction", e.to_string()))?;
     let (th, se) = (&ls.theta, &ls.std_errors);
-    let fit = match case {
-        MechanicsCase::ForceKnown(_) => MechanicsFit {
-            parameters: vec![
-                ("carriage_mass_kg", th[0], se[0], "kg"),
-                ("friction.viscous", th[1], se[1], "N s/m"),
-                ("friction.coulomb", th[2], se[2], "N"),
-                ("force_offset_n", th[3], se[3], "N"),
-            ],
-            mass_kg: th[0],
-            friction: (th[1], th[2]),
-            offset_n: th[3],
-            force_scale: 1.0,
-            ls: ls.clone(),
-        },
-        MechanicsCase::BothKnown(_, m) => MechanicsFit {
-            parameters: vec![
-                ("friction.viscous", th[0], se[0], "N s/m"),
-                ("friction.coulomb", th[1], se[1], "N"),
-                ("force_offset_n", th[2], se[2], "N"),
-            ],
-            mass_kg: m,
-            friction: (th[0], th[1]),
-            offset_n: th[2],
-            force_scale: 1.0,
-            ls: ls.clone(),
-        },
-        MechanicsCase::MassKnown(_, m) => MechanicsFit {
-            parameters: vec![
-                ("muscle_force_scale", th[0], se[0], "1"),
-                ("friction.viscous", th[1], se[1], "N s/m"),
-                ("friction.coulomb", th[2], se[2], "N"),
-                ("force_offset_n", th[3], se[3], "N"),
-            ],
-            mass_kg: m,
-            friction: (th[1], th[2]),
-            offset_n: th[3],
-            force_scale: th[0],
-            ls: ls.clone(),
-        },
+    // The friction and offset columns follow the lead one, if there is one.
+    let k = q - 3;
+    let mut parameters: Vec<_> = case
+        .lead()
+        .map(|(name, unit)| (name, th[0], se[0], unit))
+        .into_iter()
+        .collect();
+    parameters.extend([
+        ("friction.viscous", th[k], se[k], "N s/m"),
+        ("friction.coulomb", th[k + 1], se[k + 1], "N"),
+        ("force_offset_n", th[k + 2], se[k + 2], "N"),
+    ]);
+    let (mass_kg, force_scale) = match case {
+        MechanicsCase::ForceKnown(_) => (th[0], 1.0),
+        MechanicsCase::BothKnown(_, m) => (m, 1.0),
+        MechanicsCase::MassKnown(_, m) => (m, th[0]),
     };
-    Ok(fit)
+    Ok(MechanicsFit {
+        parameters,
+        mass_kg,
+        friction: (th[k], th[k + 1]),
+        offset_n: th[k + 2],
+        force_scale,
+    })
 }
