@@ -31,10 +31,7 @@ pub(crate) fn fit_rig(args: FitRigBenchArgs) -> Result<(), Error> {
     if args.runs == 0 {
         return Err(Error::invalid("runs", "must be at least 1"));
     }
-    let params = match &args.rig_file {
-        Some(path) => RigParams::from_file(RigName::LinearAxis, path)?,
-        None => RigParams::default_for(RigName::LinearAxis),
-    };
+    let params = RigParams::from_file_or_default(RigName::LinearAxis, args.rig_file.as_deref())?;
     let RigParams::LinearAxis(rig) = params else {
         return Err(Error::invalid(
             "--rig-file",

@@ -78,10 +78,7 @@ pub(crate) struct CompareArgs {
 
 pub(crate) fn run(args: CompareArgs) -> Result<(), Error> {
     let scenario = Scenario::builtin(args.scenario.parse::<ScenarioName>()?);
-    let params = match &args.rig_file {
-        Some(path) => RigParams::from_file(scenario.rig, path)?,
-        None => RigParams::default_for(scenario.rig),
-    };
+    let params = RigParams::from_file_or_default(scenario.rig, args.rig_file.as_deref())?;
     let mut tunings = Vec::new();
     for path in &args.tuned {
         let (controller, tuning) = read_tuned(path)?;

@@ -73,10 +73,7 @@ pub(crate) fn run(args: ExperimentArgs) -> Result<(), Error> {
     if let Some(plan) = &args.plan {
         check_distinct_outputs(&[("--log", args.log.as_path()), ("--plan", plan.as_path())])?;
     }
-    let params = match &args.rig_file {
-        Some(path) => RigParams::from_file(rig, path)?,
-        None => RigParams::default_for(rig),
-    };
+    let params = RigParams::from_file_or_default(rig, args.rig_file.as_deref())?;
     let RigParams::LinearAxis(axis) = params else {
         return Err(Error::invalid(
             "--rig",

@@ -103,10 +103,7 @@ fn run_controller(args: &ExportArgs) -> Result<(), Error> {
             ),
         ));
     }
-    let params = match &args.rig_file {
-        Some(path) => RigParams::from_file(rig, path)?,
-        None => RigParams::default_for(rig),
-    };
+    let params = RigParams::from_file_or_default(rig, args.rig_file.as_deref())?;
     let RigParams::LinearAxis(p) = &params else {
         return Err(Error::invalid(
             "rig",

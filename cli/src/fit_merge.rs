@@ -28,10 +28,7 @@ pub(crate) struct MergeArgs {
 
 pub(crate) fn run(args: MergeArgs) -> Result<(), Error> {
     let rig: RigName = args.rig.parse()?;
-    let mut params = match &args.rig_file {
-        Some(path) => RigParams::from_file(rig, path)?,
-        None => RigParams::default_for(rig),
-    };
+    let mut params = RigParams::from_file_or_default(rig, args.rig_file.as_deref())?;
     let text = std::fs::read_to_string(&args.model).map_err(|e| Error::io(&args.model, e))?;
     let model: Value = serde_json::from_str(&text).map_err(|e| Error::json(&args.model, &e))?;
     let model = FittedModel::from_json(model, &args.model)?;

@@ -75,10 +75,7 @@ pub(crate) fn run(args: FitRigArgs) -> Result<(), Error> {
         outputs.push(("--plot", plot.as_path()));
     }
     check_distinct_outputs(&outputs)?;
-    let base = match &args.rig_file {
-        Some(path) => RigParams::from_file(rig, path)?,
-        None => RigParams::default_for(rig),
-    };
+    let base = RigParams::from_file_or_default(rig, args.rig_file.as_deref())?;
     let RigParams::LinearAxis(base) = base else {
         return Err(Error::invalid(
             "--rig",

@@ -63,10 +63,7 @@ pub(crate) fn run(args: ReferenceArgs) -> Result<(), Error> {
         duration_s,
         ..
     } = scenario;
-    let params = match &args.rig_file {
-        Some(path) => RigParams::from_file(rig, path)?,
-        None => RigParams::default_for(rig),
-    };
+    let params = RigParams::from_file_or_default(rig, args.rig_file.as_deref())?;
     let input_columns = params.simulator()?.excitation().input_columns;
     let mut inverse = feedforward_for(&params, reference.columns()).ok();
     let mut columns = vec!["t_s".to_string()];

@@ -38,10 +38,7 @@ pub(crate) fn run(action: RigAction) -> Result<(), Error> {
     match action {
         RigAction::Show { name, rig_file } => {
             let rig: RigName = name.parse()?;
-            let params = match rig_file {
-                Some(path) => RigParams::from_file(rig, &path)?,
-                None => RigParams::default_for(rig),
-            };
+            let params = RigParams::from_file_or_default(rig, rig_file.as_deref())?;
             say!("{}", params.to_json());
             Ok(())
         }

@@ -178,10 +178,7 @@ fn run_sweep(args: RunArgs) -> Result<(), Error> {
     let rig: RigName = args.rig.parse()?;
     let scenario = scenario_for(rig, name, controller)?;
     let shard = args.shard.as_deref().map(Shard::parse).transpose()?;
-    let base = match &args.rig_file {
-        Some(path) => RigParams::from_file(rig, path)?,
-        None => RigParams::default_for(rig),
-    };
+    let base = RigParams::from_file_or_default(rig, args.rig_file.as_deref())?;
     let force = match (&args.model, &args.report) {
         (Some(m), Some(r)) => Some(ForceFit::read(m, r)?),
         _ => None,

@@ -47,10 +47,7 @@ pub(super) fn run(args: &SimArgs) -> Result<SimSummary, Error> {
         faults: &args.fault,
         sample_time_s: args.sample_time_s,
     })?;
-    let params = match &args.rig_file {
-        Some(path) => RigParams::from_file(rig, path)?,
-        None => RigParams::default_for(rig),
-    };
+    let params = RigParams::from_file_or_default(rig, args.rig_file.as_deref())?;
     let sim = params.simulator()?;
     let options = SimOptions {
         duration_s: args.duration.unwrap_or(scenario.duration_s),

@@ -123,10 +123,7 @@ pub(crate) fn run(args: SimArgs) -> Result<(), Error> {
         .ok_or_else(|| Error::invalid("log", "open-loop runs need --log FILE"))?;
     let duration = args.duration.unwrap_or(OPEN_LOOP_DURATION_S);
     let rig: RigName = args.rig.parse()?;
-    let params = match &args.rig_file {
-        Some(path) => RigParams::from_file(rig, path)?,
-        None => RigParams::default_for(rig),
-    };
+    let params = RigParams::from_file_or_default(rig, args.rig_file.as_deref())?;
     let mut sim = params.simulator()?;
     let integrator = integrator(&args, sim.as_ref())?;
     let options = SimOptions {

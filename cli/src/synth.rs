@@ -170,10 +170,7 @@ fn parse_grid(text: &str) -> Result<[usize; 2], Error> {
 
 fn run_table(args: TableArgs) -> Result<(), Error> {
     let rig: RigName = args.rig.parse()?;
-    let params = match &args.rig_file {
-        Some(path) => RigParams::from_file(rig, path)?,
-        None => RigParams::default_for(rig),
-    };
+    let params = RigParams::from_file_or_default(rig, args.rig_file.as_deref())?;
     let RigParams::LinearAxis(params) = params else {
         return Err(Error::UnknownName {
             what: "rig with HJB pressure loops",

@@ -119,10 +119,7 @@ pub(crate) fn run(args: TuneArgs) -> Result<(), Error> {
         .map(|s| s.parse().map(Scenario::builtin))
         .collect::<Result<Vec<Scenario>, Error>>()?;
     let rig = rig_of(args.rig.as_deref(), scenarios.first(), &args.controller)?;
-    let params = match &args.rig_file {
-        Some(path) => RigParams::from_file(rig, path)?,
-        None => RigParams::default_for(rig),
-    };
+    let params = RigParams::from_file_or_default(rig, args.rig_file.as_deref())?;
     let id = ControllerId::parse_on(&args.controller, rig)?;
     if args.list {
         say!(

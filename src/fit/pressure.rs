@@ -130,10 +130,7 @@ pub(crate) fn fit(
     validation: Option<&FitData>,
 ) -> Result<Outcome, Error> {
     let rig = args.rig;
-    let params = match &args.rig_file {
-        Some(path) => RigParams::from_file(rig, path)?,
-        None => RigParams::default_for(rig),
-    };
+    let params = RigParams::from_file_or_default(rig, args.rig_file.as_deref())?;
     let (muscle, gas, valve) = match &params {
         RigParams::LinearAxis(p) => (&p.muscle, p.gas, p.valve),
         RigParams::HighSpeedAxis(p) => (&p.muscle, p.gas, p.valve),

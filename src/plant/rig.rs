@@ -154,6 +154,15 @@ impl RigParams {
         Ok(params)
     }
 
+    /// The parameters in `path` (a `--rig-file`) when given, else the embedded default of
+    /// `name`.
+    pub fn from_file_or_default(name: RigName, path: Option<&Path>) -> Result<RigParams, Error> {
+        match path {
+            Some(path) => RigParams::from_file(name, path),
+            None => Ok(RigParams::default_for(name)),
+        }
+    }
+
     /// Reads and validates a parameter file.
     pub fn from_file(name: RigName, path: &Path) -> Result<RigParams, Error> {
         let text = std::fs::read_to_string(path).map_err(|e| Error::io(path, e))?;
